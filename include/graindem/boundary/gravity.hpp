@@ -1,0 +1,44 @@
+#pragma once
+// Uniform gravity as a body force m g on every particle (LIGGGHTS
+// `fix gravity <magnitude> vector <dx> <dy> <dz>`).
+#include <cmath>
+
+#include <graindem/core/error.hpp>
+#include <graindem/core/force_context.hpp>
+#include <graindem/storage/particles.hpp>
+
+namespace graindem {
+
+struct gravity {
+  vec3d acceleration{0.0, 0.0, -9.81};  // [m/s^2]
+
+  // The acceleration LIGGGHTS derives from a magnitude and a direction:
+  // magnitude * (d / |d|), evaluated in its order.
+  static gravity from_direction(double magnitude, vec3d direction) {
+    const double length = std::sqrt(direction.x * direction.x + direction.y * direction.y +
+                                    direction.z * direction.z);
+    if (!(length > 0) || !std::isfinite(length) || !std::isfinite(magnitude))
+      throw configuration_error(detail::message("gravity direction (", direction.x, ", ", direction.y,
+                                                ", ", direction.z, ") or magnitude ", magnitude,
+                                                " is not usable"));
+    return {{magnitude * (direction.x / length), magnitude * (direction.y / length),
+             magnitude * (direction.z / length)}};
+  }
+  // Lunar surface gravity, the seed paper's value.
+  static gravity lunar() { return from_direction(1.625, {0.0, 0.0, -1.0}); }
+
+  void add_forces(force_context& ctx) const {
+    particles& p = ctx.p;
+    const double* m = p[field::mass];
+    double* fx = p[field::fx];
+    double* fy = p[field::fy];
+    double* fz = p[field::fz];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      fx[i] += m[i] * acceleration.x;
+      fy[i] += m[i] * acceleration.y;
+      fz[i] += m[i] * acceleration.z;
+    }
+  }
+};
+
+}  // namespace graindem

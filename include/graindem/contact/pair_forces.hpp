@@ -1,0 +1,114 @@
+#pragma once
+// The particle-particle force loop over a half Verlet list (scalar reference
+// path). For each listed pair that overlaps (r^2 < (R_i + R_j)^2, strictly),
+// it fills a contact, lets the law add its slots' forces, and applies the
+// result to both particles; the pair's history record is loaded before and
+// stored after. A driven particle (frozen, piston, tapping floor) is
+// infinitely massive in its contacts: m* becomes the other particle's mass.
+#include <array>
+
+#include <graindem/contact/contact_law.hpp>
+#include <graindem/contact/kinematics.hpp>
+#include <graindem/neighbor/pair_history.hpp>
+#include <graindem/neighbor/verlet_list.hpp>
+
+namespace graindem {
+
+struct pair_force_stats {
+  std::size_t contacts = 0;  // overlapping pairs this evaluation
+};
+
+template <contact_law_type Law>
+pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair_history& history,
+                                     const material_table& materials, const Law& law,
+                                     const domain& d, double dt, bool update_history) {
+  constexpr std::size_t H = Law::history_size;
+  const image_shifts shifts(d);
+  const double* x = p[field::x];
+  const double* y = p[field::y];
+  const double* z = p[field::z];
+  const double* vx = p[field::vx];
+  const double* vy = p[field::vy];
+  const double* vz = p[field::vz];
+  const double* wx = p[field::wx];
+  const double* wy = p[field::wy];
+  const double* wz = p[field::wz];
+  const double* rad = p[field::radius];
+  const double* mass = p[field::mass];
+  double* fx = p[field::fx];
+  double* fy = p[field::fy];
+  double* fz = p[field::fz];
+  double* tx = p[field::tx];
+  double* ty = p[field::ty];
+  double* tz = p[field::tz];
+  const int* type = p.type();
+  const motion* mo = p.motion_of();
+  std::array<double*, H == 0 ? 1 : H> hist{};
+  for (std::size_t c = 0; c < H; ++c) hist[c] = history.component(c);
+  std::uint8_t* touched = history.touched();
+
+  pair_force_stats stats;
+  const std::size_t n = list.rows();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+      const std::size_t j = list.partner(k);
+      const vec3d& sh = shifts.shift[list.image(k)];
+      const double delx = x[i] - (x[j] + sh.x);
+      const double dely = y[i] - (y[j] + sh.y);
+      const double delz = z[i] - (z[j] + sh.z);
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radsum = rad[i] + rad[j];
+      if (!(rsq < radsum * radsum)) {
+        if constexpr (std::is_same_v<typename Law::lifetime, reset_on_separation>) {
+          if (touched[k]) {
+            for (std::size_t c = 0; c < H; ++c) hist[c][k] = 0.0;
+            touched[k] = 0;
+          }
+        }
+        continue;
+      }
+      contact<double, particle_pair> c;
+      c.dt = dt;
+      c.update_history = update_history;
+      c.delta = {delx, dely, delz};
+      c.r = std::sqrt(rsq);
+      c.rinv = 1.0 / c.r;
+      c.en = {delx * c.rinv, dely * c.rinv, delz * c.rinv};
+      c.deltan = radsum - c.r;
+      c.radi = rad[i];
+      c.radj = rad[j];
+      c.reff = rad[i] * rad[j] / (rad[i] + rad[j]);
+      c.mi = mass[i];
+      c.mj = mass[j];
+      c.meff = mass[i] * mass[j] / (mass[i] + mass[j]);
+      if (mo[i] == motion::driven) c.meff = mass[j];
+      if (mo[j] == motion::driven) c.meff = mass[i];
+      c.omega_i = {wx[i], wy[i], wz[i]};
+      c.omega_j = {wx[j], wy[j], wz[j]};
+      contact_kinematics(c, vec3d{vx[i], vy[i], vz[i]}, vec3d{vx[j], vy[j], vz[j]});
+
+      std::array<double, H == 0 ? 1 : H> h{};
+      for (std::size_t q = 0; q < H; ++q) h[q] = hist[q][k];
+      law.apply(c, materials.coefficients(type[i], type[j]), h.data());
+      for (std::size_t q = 0; q < H; ++q) hist[q][k] = h[q];
+      touched[k] = 1;
+      ++stats.contacts;
+
+      fx[i] += c.force_i.x;
+      fy[i] += c.force_i.y;
+      fz[i] += c.force_i.z;
+      fx[j] -= c.force_i.x;
+      fy[j] -= c.force_i.y;
+      fz[j] -= c.force_i.z;
+      tx[i] += c.torque_i.x;
+      ty[i] += c.torque_i.y;
+      tz[i] += c.torque_i.z;
+      tx[j] += c.torque_j.x;
+      ty[j] += c.torque_j.y;
+      tz[j] += c.torque_j.z;
+    }
+  }
+  return stats;
+}
+
+}  // namespace graindem

@@ -1,0 +1,50 @@
+#pragma once
+// One kernel source for scalar and SIMD arithmetic. Contact slots are written
+// against these few functions; with T = double they are the plain scalar
+// operations, with T = xsimd::batch<double, Arch> they act lane by lane.
+// Branches become select(), so a lane that takes the other branch is computed
+// and then discarded, never spread into the result.
+#include <cmath>
+#include <type_traits>
+
+#include <xsimd/xsimd.hpp>
+
+namespace graindem::lanes {
+
+template <class T>
+struct traits {
+  using mask = bool;
+  static constexpr std::size_t width = 1;
+};
+
+template <class A>
+struct traits<xsimd::batch<double, A>> {
+  using mask = xsimd::batch_bool<double, A>;
+  static constexpr std::size_t width = xsimd::batch<double, A>::size;
+};
+
+template <class T> using mask_t = typename traits<T>::mask;
+template <class T> inline constexpr std::size_t width_v = traits<T>::width;
+
+inline double select(bool m, double a, double b) { return m ? a : b; }
+inline double sqrt(double a) { return std::sqrt(a); }
+inline double abs(double a) { return std::fabs(a); }
+inline bool any(bool m) { return m; }
+inline bool all(bool m) { return m; }
+
+template <class A>
+xsimd::batch<double, A> select(const xsimd::batch_bool<double, A>& m,
+                               const xsimd::batch<double, A>& a,
+                               const xsimd::batch<double, A>& b) {
+  return xsimd::select(m, a, b);
+}
+template <class A> xsimd::batch<double, A> sqrt(const xsimd::batch<double, A>& a) {
+  return xsimd::sqrt(a);
+}
+template <class A> xsimd::batch<double, A> abs(const xsimd::batch<double, A>& a) {
+  return xsimd::abs(a);
+}
+template <class A> bool any(const xsimd::batch_bool<double, A>& m) { return xsimd::any(m); }
+template <class A> bool all(const xsimd::batch_bool<double, A>& m) { return xsimd::all(m); }
+
+}  // namespace graindem::lanes

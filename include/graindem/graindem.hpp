@@ -1,0 +1,42 @@
+#pragma once
+// Everything graindem offers, in one include.
+#include <graindem/version.hpp>
+
+#include <graindem/core/error.hpp>
+#include <graindem/core/force_context.hpp>
+#include <graindem/core/lanes.hpp>
+#include <graindem/core/vec3.hpp>
+
+#include <graindem/storage/particles.hpp>
+
+#include <graindem/material/material_table.hpp>
+#include <graindem/material/time_step.hpp>
+
+#include <graindem/contact/contact.hpp>
+#include <graindem/contact/contact_law.hpp>
+#include <graindem/contact/hertz.hpp>
+#include <graindem/contact/kinematics.hpp>
+#include <graindem/contact/pair_forces.hpp>
+#include <graindem/contact/rolling_epsd.hpp>
+#include <graindem/contact/sjkr.hpp>
+#include <graindem/contact/slot.hpp>
+#include <graindem/contact/tangential_history.hpp>
+
+#include <graindem/neighbor/brute_force.hpp>
+#include <graindem/neighbor/cell_grid.hpp>
+#include <graindem/neighbor/kd_tree.hpp>
+#include <graindem/neighbor/pair_history.hpp>
+#include <graindem/neighbor/verlet_list.hpp>
+
+#include <graindem/boundary/domain.hpp>
+#include <graindem/boundary/gravity.hpp>
+#include <graindem/boundary/plane_wall.hpp>
+
+#include <graindem/integrate/velocity_verlet.hpp>
+
+#include <graindem/drive/group_motion.hpp>
+
+#include <graindem/io/data_file.hpp>
+#include <graindem/io/dump.hpp>
+
+#include <graindem/system.hpp>

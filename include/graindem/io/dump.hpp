@@ -1,0 +1,294 @@
+#pragma once
+// LAMMPS/LIGGGHTS `dump custom` text files: reading any column order (so a
+// bed can come from LIGGGHTS) and writing frames that LIGGGHTS' and LAMMPS'
+// own tools, OVITO and Pizza.py read.
+//
+// Recognised columns: id type radius|diameter mass|density x y z | xs ys zs
+// (scaled) | xu yu zu (unwrapped), vx vy vz, omegax omegay omegaz, fx fy fz,
+// tqx tqy tqz. Other columns are kept in the frame but not interpreted.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <graindem/boundary/domain.hpp>
+#include <graindem/core/error.hpp>
+#include <graindem/io/detail/text.hpp>
+#include <graindem/storage/particles.hpp>
+
+namespace graindem::io {
+
+struct dump_frame {
+  std::int64_t timestep = 0;
+  std::array<double, 3> lo{}, hi{};
+  std::array<std::string, 3> boundary{"pp", "pp", "pp"};  // LAMMPS flags per axis
+  std::vector<std::string> columns;
+  std::vector<double> values;  // atoms() rows of columns.size() values
+
+  std::size_t atoms() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+  std::ptrdiff_t column(const std::string& name) const {
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      if (columns[c] == name) return std::ptrdiff_t(c);
+    return -1;
+  }
+  double at(std::size_t row, std::size_t col) const { return values[row * columns.size() + col]; }
+
+  // The domain these box bounds and boundary flags describe: 'p' periodic,
+  // 'f' bounded, 's'/'m' (shrink-wrapped) open.
+  domain box() const {
+    domain d;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const char f = boundary[a].empty() ? 'p' : boundary[a][0];
+      const axis_kind k = f == 'p' ? axis_kind::periodic : f == 'f' ? axis_kind::bounded : axis_kind::open;
+      d.axes[a] = {k, lo[a], hi[a]};
+    }
+    return d;
+  }
+};
+
+// Reads the frames of a dump file one after another.
+class dump_reader {
+ public:
+  explicit dump_reader(std::string path) : path_(std::move(path)), in_(path_) {
+    if (!in_) throw io_error(graindem::detail::message("cannot open dump file '", path_, "'"));
+  }
+
+  std::optional<dump_frame> next() {
+    std::string line;
+    while (getline(line)) {
+      if (detail::trim(line).empty()) continue;
+      if (detail::trim(line) != "ITEM: TIMESTEP") fail("expected 'ITEM: TIMESTEP'", line);
+      dump_frame f;
+      f.timestep = detail::to_int(detail::trim(require_line()), path_, line_);
+      expect_item("ITEM: NUMBER OF ATOMS");
+      const std::int64_t n = detail::to_int(detail::trim(require_line()), path_, line_);
+      if (n < 0) fail("negative number of atoms", std::to_string(n));
+      const std::string box = require_line();
+      if (!detail::starts_with(box, "ITEM: BOX BOUNDS")) fail("expected 'ITEM: BOX BOUNDS'", box);
+      auto flags = detail::split(std::string_view(box).substr(16));
+      for (auto fl : flags)
+        if (fl == "xy" || fl == "xz" || fl == "yz")
+          fail("triclinic boxes are not supported", box);
+      for (std::size_t a = 0; a < 3 && a < flags.size(); ++a) f.boundary[a] = std::string(flags[a]);
+      for (std::size_t a = 0; a < 3; ++a) {
+        const std::string b = require_line();
+        auto t = detail::split(b);
+        if (t.size() < 2) fail("expected two box bounds", b);
+        f.lo[a] = detail::to_double(t[0], path_, line_);
+        f.hi[a] = detail::to_double(t[1], path_, line_);
+      }
+      const std::string atoms = require_line();
+      if (!detail::starts_with(atoms, "ITEM: ATOMS")) fail("expected 'ITEM: ATOMS'", atoms);
+      for (auto c : detail::split(std::string_view(atoms).substr(11))) f.columns.emplace_back(c);
+      if (f.columns.empty()) fail("no columns in the ATOMS line", atoms);
+      f.values.reserve(std::size_t(n) * f.columns.size());
+      for (std::int64_t r = 0; r < n; ++r) {
+        const std::string row = require_line();
+        auto t = detail::split(row);
+        if (t.size() != f.columns.size())
+          fail("row has " + std::to_string(t.size()) + " values for " +
+                   std::to_string(f.columns.size()) + " columns",
+               row);
+        for (auto tok : t) f.values.push_back(detail::to_double(tok, path_, line_));
+      }
+      return f;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  bool getline(std::string& line) {
+    if (!std::getline(in_, line)) return false;
+    ++line_;
+    return true;
+  }
+  std::string require_line() {
+    std::string line;
+    if (!getline(line))
+      throw io_error(graindem::detail::message(path_, ":", line_, ": file ends in the middle of a frame"));
+    return line;
+  }
+  void expect_item(const char* item) {
+    const std::string l = require_line();
+    if (detail::trim(l) != item) fail(std::string("expected '") + item + "'", l);
+  }
+  [[noreturn]] void fail(const std::string& what, const std::string& line) const {
+    throw io_error(graindem::detail::message(path_, ":", line_, ": ", what, " (found '",
+                                             line.substr(0, 80), "')"));
+  }
+
+  std::string path_;
+  std::ifstream in_;
+  std::size_t line_ = 0;
+};
+
+inline std::vector<dump_frame> read_dump(const std::string& path) {
+  dump_reader r(path);
+  std::vector<dump_frame> frames;
+  while (auto f = r.next()) frames.push_back(std::move(*f));
+  return frames;
+}
+
+// The last frame of a dump file (e.g. the settled bed at the end of a preparation run).
+inline dump_frame read_last_frame(const std::string& path) {
+  dump_reader r(path);
+  std::optional<dump_frame> last;
+  while (auto f = r.next()) last = std::move(f);
+  if (!last) throw io_error(graindem::detail::message("dump file '", path, "' holds no frame"));
+  return *last;
+}
+
+struct particle_import {
+  // Used when the frame has neither a mass nor a density column [kg/m^3].
+  std::optional<double> density;
+  // Used when the frame has neither a radius nor a diameter column [m].
+  std::optional<double> radius;
+};
+
+// Particles of a frame, in row order. Ids, types and every state column are
+// taken as written; missing velocities are zero.
+inline particles to_particles(const dump_frame& f, const particle_import& opt = {}) {
+  auto col = [&](const char* n) { return f.column(n); };
+  const std::ptrdiff_t cid = col("id"), ctype = col("type");
+  const std::ptrdiff_t crad = col("radius"), cdia = col("diameter");
+  const std::ptrdiff_t cmass = col("mass"), cdens = col("density");
+  if (cid < 0) throw io_error(graindem::detail::message("dump frame at step ", f.timestep, " has no 'id' column"));
+  if (crad < 0 && cdia < 0 && !opt.radius)
+    throw io_error(graindem::detail::message("dump frame at step ", f.timestep,
+                                             " has no 'radius' or 'diameter' column and no radius was given"));
+  if (cmass < 0 && cdens < 0 && !opt.density)
+    throw io_error(graindem::detail::message("dump frame at step ", f.timestep,
+                                             " has no 'mass' or 'density' column and no density was given"));
+  std::array<std::ptrdiff_t, 3> cx{}, cs{}, cu{};
+  const char* xs[] = {"x", "y", "z"};
+  const char* ss[] = {"xs", "ys", "zs"};
+  const char* us[] = {"xu", "yu", "zu"};
+  for (std::size_t a = 0; a < 3; ++a) {
+    cx[a] = col(xs[a]);
+    cs[a] = col(ss[a]);
+    cu[a] = col(us[a]);
+    if (cx[a] < 0 && cs[a] < 0 && cu[a] < 0)
+      throw io_error(graindem::detail::message("dump frame at step ", f.timestep, " has no '", xs[a],
+                                               "', '", ss[a], "' or '", us[a], "' column"));
+  }
+  const std::array<std::ptrdiff_t, 3> cv{col("vx"), col("vy"), col("vz")};
+  const std::array<std::ptrdiff_t, 3> cw{col("omegax"), col("omegay"), col("omegaz")};
+  particles p;
+  p.reserve(f.atoms());
+  for (std::size_t r = 0; r < f.atoms(); ++r) {
+    auto get = [&](std::ptrdiff_t c) { return f.at(r, std::size_t(c)); };
+    particle q;
+    const double idv = get(cid);
+    q.id = static_cast<std::int64_t>(idv);
+    if (double(q.id) != idv || q.id < 0)
+      throw io_error(graindem::detail::message("dump frame at step ", f.timestep, ", row ", r + 1,
+                                               ": id ", idv, " is not a non-negative integer"));
+    q.type = ctype >= 0 ? static_cast<int>(get(ctype)) : 1;
+    q.radius = crad >= 0 ? get(crad) : cdia >= 0 ? 0.5 * get(cdia) : *opt.radius;
+    q.mass = cmass >= 0 ? get(cmass) : sphere_mass(q.radius, cdens >= 0 ? get(cdens) : *opt.density);
+    for (std::size_t a = 0; a < 3; ++a) {
+      double v;
+      if (cx[a] >= 0) v = get(cx[a]);
+      else if (cu[a] >= 0) v = get(cu[a]);
+      else v = f.lo[a] + get(cs[a]) * (f.hi[a] - f.lo[a]);
+      component(q.position, int(a)) = v;
+      component(q.velocity, int(a)) = cv[a] >= 0 ? get(cv[a]) : 0.0;
+      component(q.angular_velocity, int(a)) = cw[a] >= 0 ? get(cw[a]) : 0.0;
+    }
+    try {
+      p.add(q);
+    } catch (const configuration_error& e) {
+      throw io_error(graindem::detail::message("dump frame at step ", f.timestep, ", row ", r + 1, ": ",
+                                               std::string(e.what()).substr(11)));
+    }
+  }
+  return p;
+}
+
+// Writes frames in `dump custom` format with full double precision by default.
+class dump_writer {
+ public:
+  static std::vector<std::string> default_columns() {
+    return {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz"};
+  }
+
+  explicit dump_writer(std::string path, std::vector<std::string> columns = default_columns(),
+                       int precision = 17)
+      : path_(std::move(path)), columns_(std::move(columns)), precision_(precision) {
+    static const char* known[] = {"id", "type", "radius", "diameter", "mass", "density", "x", "y", "z",
+                                  "vx", "vy", "vz", "omegax", "omegay", "omegaz", "fx", "fy", "fz",
+                                  "tqx", "tqy", "tqz"};
+    for (const std::string& c : columns_) {
+      bool ok = false;
+      for (const char* k : known) ok = ok || c == k;
+      if (!ok) throw configuration_error(graindem::detail::message("dump column '", c, "' is not known"));
+    }
+    out_ = std::fopen(path_.c_str(), "w");
+    if (!out_) throw io_error(graindem::detail::message("cannot open '", path_, "' for writing"));
+  }
+  dump_writer(const dump_writer&) = delete;
+  dump_writer& operator=(const dump_writer&) = delete;
+  ~dump_writer() {
+    if (out_) std::fclose(out_);
+  }
+
+  void write(const particles& p, const domain& d, std::int64_t step) {
+    std::fprintf(out_, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\nITEM: BOX BOUNDS",
+                 static_cast<long long>(step), p.size());
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      const axis_bounds& b = d.axes[std::size_t(a)];
+      const char* flag = b.kind == axis_kind::periodic ? "pp" : b.kind == axis_kind::bounded ? "ff" : "ss";
+      std::fprintf(out_, " %s", flag);
+      lo[a] = b.lo;
+      hi[a] = b.hi;
+      if (b.kind == axis_kind::open && p.size() > 0) {
+        const double* x = p[static_cast<field>(a)];
+        lo[a] = *std::min_element(x, x + p.size()) - p.max_radius();
+        hi[a] = *std::max_element(x, x + p.size()) + p.max_radius();
+      }
+    }
+    std::fprintf(out_, "\n");
+    for (int a = 0; a < 3; ++a) std::fprintf(out_, "%.*g %.*g\n", precision_, lo[a], precision_, hi[a]);
+    std::fprintf(out_, "ITEM: ATOMS");
+    for (const std::string& c : columns_) std::fprintf(out_, " %s", c.c_str());
+    std::fprintf(out_, "\n");
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (std::size_t k = 0; k < columns_.size(); ++k) {
+        const std::string& c = columns_[k];
+        const char* sep = k + 1 < columns_.size() ? " " : "\n";
+        if (c == "id") std::fprintf(out_, "%lld%s", static_cast<long long>(p.id()[i]), sep);
+        else if (c == "type") std::fprintf(out_, "%d%s", p.type()[i], sep);
+        else std::fprintf(out_, "%.*g%s", precision_, value(p, i, c), sep);
+      }
+    }
+    std::fflush(out_);
+    if (std::ferror(out_)) throw io_error(graindem::detail::message("writing '", path_, "' failed"));
+  }
+
+ private:
+  static double value(const particles& p, std::size_t i, const std::string& c) {
+    const double r = p.radius(i);
+    if (c == "radius") return r;
+    if (c == "diameter") return 2 * r;
+    if (c == "mass") return p.mass(i);
+    if (c == "density") return p.mass(i) / (4.0 * 3.14159265358979323846 / 3.0 * r * r * r);
+    static const char* names[] = {"x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz",
+                                  "fx", "fy", "fz", "tqx", "tqy", "tqz"};
+    for (std::size_t k = 0; k < 15; ++k)
+      if (c == names[k]) return p[static_cast<field>(k)][i];
+    return 0.0;
+  }
+
+  std::string path_;
+  std::vector<std::string> columns_;
+  int precision_;
+  std::FILE* out_ = nullptr;
+};
+
+}  // namespace graindem::io

@@ -1,0 +1,122 @@
+#pragma once
+// A uniform grid of cells no smaller than the interaction cutoff, filled by a
+// counting sort, so every partner of a particle lies in its own or one of the
+// adjacent cells. Periodic axes span the box; other axes span the particles'
+// current extent (an open top needs no bound).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <graindem/boundary/domain.hpp>
+#include <graindem/storage/particles.hpp>
+
+namespace graindem {
+
+class cell_grid {
+ public:
+  // Bins the first n particles; cutoff is the largest centre distance at
+  // which two particles can be partners.
+  void build(const particles& p, const domain& d, double cutoff) {
+    const std::size_t n = p.size();
+    const double* xs[3] = {p[field::x], p[field::y], p[field::z]};
+    std::size_t total = 1;
+    for (int a = 0; a < 3; ++a) {
+      double lo, hi;
+      if (d.periodic(a)) {
+        lo = d.axes[std::size_t(a)].lo;
+        hi = d.axes[std::size_t(a)].hi;
+      } else {
+        lo = n ? *std::min_element(xs[a], xs[a] + n) : 0.0;
+        hi = n ? *std::max_element(xs[a], xs[a] + n) : 0.0;
+      }
+      const double extent = std::max(hi - lo, 0.0);
+      long count = cutoff > 0 ? static_cast<long>(std::floor(extent / cutoff)) : 1;
+      count = std::clamp(count, 1L, 1L << 20);
+      lo_[a] = lo;
+      periodic_[a] = d.periodic(a);
+      count_[a] = count;
+      size_[a] = extent > 0 ? extent / double(count) : 1.0;
+      total *= std::size_t(count);
+    }
+    // A scattered configuration (one particle far away) must not allocate a
+    // huge empty grid: coarsen until there are at most ~2 cells per particle.
+    const std::size_t cap = std::max<std::size_t>(64, 2 * n);
+    while (total > cap) {
+      total = 1;
+      for (int a = 0; a < 3; ++a) {
+        if (count_[a] > 1) {
+          count_[a] = (count_[a] + 1) / 2;
+          size_[a] = size_[a] * 2;
+        }
+        total *= std::size_t(count_[a]);
+      }
+    }
+    cell_of_.resize(n);
+    start_.assign(total + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t c = cell_index(coordinates(xs[0][i], xs[1][i], xs[2][i]));
+      cell_of_[i] = static_cast<std::uint32_t>(c);
+      ++start_[c + 1];
+    }
+    for (std::size_t c = 0; c < total; ++c) start_[c + 1] += start_[c];
+    items_.resize(n);
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  std::array<long, 3> coordinates(double x, double y, double z) const {
+    const double v[3] = {x, y, z};
+    std::array<long, 3> c{};
+    for (int a = 0; a < 3; ++a) {
+      const long k = static_cast<long>(std::floor((v[a] - lo_[a]) / size_[a]));
+      c[std::size_t(a)] = std::clamp(k, 0L, count_[a] - 1);
+    }
+    return c;
+  }
+  std::size_t cell_index(const std::array<long, 3>& c) const {
+    return std::size_t((c[2] * count_[1] + c[1]) * count_[0] + c[0]);
+  }
+  std::array<long, 3> cell_coordinates(std::size_t cell) const {
+    const long c = long(cell);
+    return {c % count_[0], (c / count_[0]) % count_[1], c / (count_[0] * count_[1])};
+  }
+
+  // Calls f(cell) once for each distinct cell adjacent to (or equal to) c.
+  template <class F>
+  void for_each_adjacent(const std::array<long, 3>& c, F&& f) const {
+    long cand[3][3];
+    int nc[3];
+    for (int a = 0; a < 3; ++a) {
+      nc[a] = 0;
+      for (long d = -1; d <= 1; ++d) {
+        long k = c[std::size_t(a)] + d;
+        if (periodic_[a]) k = (k % count_[a] + count_[a]) % count_[a];
+        else if (k < 0 || k >= count_[a]) continue;
+        bool seen = false;
+        for (int q = 0; q < nc[a]; ++q) seen = seen || cand[a][q] == k;
+        if (!seen) cand[a][nc[a]++] = k;
+      }
+    }
+    for (int iz = 0; iz < nc[2]; ++iz)
+      for (int iy = 0; iy < nc[1]; ++iy)
+        for (int ix = 0; ix < nc[0]; ++ix)
+          f(cell_index({cand[0][ix], cand[1][iy], cand[2][iz]}));
+  }
+
+  std::size_t cell_count() const { return start_.size() - 1; }
+  std::uint32_t cell_of(std::size_t i) const { return cell_of_[i]; }
+  // Particles of a cell, in increasing index order.
+  const std::uint32_t* begin(std::size_t cell) const { return items_.data() + start_[cell]; }
+  const std::uint32_t* end(std::size_t cell) const { return items_.data() + start_[cell + 1]; }
+
+ private:
+  double lo_[3]{}, size_[3]{1, 1, 1};
+  long count_[3]{1, 1, 1};
+  bool periodic_[3]{};
+  std::vector<std::uint32_t> cell_of_, items_;
+  std::vector<std::size_t> start_;
+};
+
+}  // namespace graindem

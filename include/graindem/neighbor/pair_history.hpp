@@ -1,0 +1,145 @@
+#pragma once
+// Per-pair contact history, aligned with the entries of a verlet_list: one
+// array per history component (structure of arrays) plus a flag recording
+// whether the pair has touched since the last rebuild.
+//
+// History is owned by pairs of particle ids, not by list positions or storage
+// indices: before a rebuild it is saved per particle id, and after the rebuild
+// (and any reordering or removal of particles in between) it is handed back to
+// the pairs that still qualify. A pair's record is antisymmetric: seen from
+// the partner, every component changes sign (LIGGGHTS' convention for shear
+// displacement and rolling torque).
+#include <algorithm>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include <graindem/core/aligned_vector.hpp>
+#include <graindem/neighbor/verlet_list.hpp>
+#include <graindem/storage/particles.hpp>
+
+namespace graindem {
+
+class pair_history {
+ public:
+  explicit pair_history(std::size_t components = 0) : components_(components), values_(components) {}
+
+  std::size_t components() const { return components_; }
+  std::size_t size() const { return touched_.size(); }
+  double* component(std::size_t c) { return values_[c].data(); }
+  const double* component(std::size_t c) const { return values_[c].data(); }
+  std::uint8_t* touched() { return touched_.data(); }
+  const std::uint8_t* touched() const { return touched_.data(); }
+
+  void resize(std::size_t pairs) {
+    for (auto& v : values_) v.assign(pairs, 0.0);
+    touched_.assign(pairs, 0);
+  }
+
+  // History saved across a rebuild: for each particle (by storage index at
+  // save time), the ids of the partners it touched and the records as seen
+  // from that particle.
+  struct saved {
+    std::vector<std::int64_t> ids;        // particle id of each row
+    std::vector<std::uint32_t> offset;    // CSR rows
+    std::vector<std::int64_t> partner;    // partner id of each entry
+    std::vector<double> values;           // components() values per entry
+  };
+
+  // Saves the records of all pairs flagged as touched, in both directions.
+  saved save(const verlet_list& list, const particles& p) const {
+    saved s;
+    const std::size_t n = list.rows();
+    s.ids.assign(p.id(), p.id() + n);
+    std::vector<std::uint32_t> count(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
+        if (touched_[k]) {
+          ++count[i + 1];
+          ++count[list.partner(k) + 1];
+        }
+    for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
+    s.offset = count;
+    s.partner.resize(count[n]);
+    s.values.resize(std::size_t(count[n]) * components_);
+    std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+        if (!touched_[k]) continue;
+        const std::size_t j = list.partner(k);
+        const std::uint32_t a = fill[i]++, b = fill[j]++;
+        s.partner[a] = p.id()[j];
+        s.partner[b] = p.id()[i];
+        for (std::size_t c = 0; c < components_; ++c) {
+          s.values[a * components_ + c] = values_[c][k];
+          s.values[b * components_ + c] = -values_[c][k];
+        }
+      }
+    return s;
+  }
+
+  // Gives saved records back to the pairs of a freshly built list. A pair
+  // keeps its record when it touched before the rebuild and overlaps now
+  // (rsq < (R_i + R_j)^2 at the rebuild positions), the rule of LIGGGHTS with
+  // contact_distance_factor 1; every other pair starts from zero.
+  void restore(const verlet_list& list, const particles& p, const domain& d, const saved& s) {
+    resize(list.pair_count());
+    if (s.partner.empty() || components_ == 0) {
+      // Nothing to restore, but overlapping pairs still count as touched
+      // only once they are evaluated.
+      return;
+    }
+    const std::size_t n = list.rows();
+    // Map current storage rows to saved rows; identity unless particles were
+    // reordered, removed or added in between.
+    std::vector<std::ptrdiff_t> row(n, -1);
+    bool identity = s.ids.size() == n;
+    for (std::size_t i = 0; identity && i < n; ++i) identity = s.ids[i] == p.id()[i];
+    if (identity) {
+      for (std::size_t i = 0; i < n; ++i) row[i] = std::ptrdiff_t(i);
+    } else {
+      std::unordered_map<std::int64_t, std::size_t> by_id;
+      by_id.reserve(s.ids.size());
+      for (std::size_t r = 0; r < s.ids.size(); ++r) by_id.emplace(s.ids[r], r);
+      for (std::size_t i = 0; i < n; ++i) {
+        auto it = by_id.find(p.id()[i]);
+        if (it != by_id.end()) row[i] = std::ptrdiff_t(it->second);
+      }
+    }
+    const image_shifts shifts(d);
+    const double* x = p[field::x];
+    const double* y = p[field::y];
+    const double* z = p[field::z];
+    const double* rad = p[field::radius];
+    for (std::size_t i = 0; i < n; ++i) {
+      if (row[i] < 0) continue;
+      const std::uint32_t first = s.offset[std::size_t(row[i])];
+      const std::uint32_t last = s.offset[std::size_t(row[i]) + 1];
+      if (first == last) continue;
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+        const std::size_t j = list.partner(k);
+        const vec3d& sh = shifts.shift[list.image(k)];
+        const double dx = x[i] - (x[j] + sh.x);
+        const double dy = y[i] - (y[j] + sh.y);
+        const double dz = z[i] - (z[j] + sh.z);
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        const double radsum = rad[i] + rad[j];
+        if (!(rsq < radsum * radsum)) continue;
+        const std::int64_t jid = p.id()[j];
+        for (std::uint32_t e = first; e < last; ++e)
+          if (s.partner[e] == jid) {
+            for (std::size_t c = 0; c < components_; ++c) values_[c][k] = s.values[e * components_ + c];
+            touched_[k] = 1;
+            break;
+          }
+      }
+    }
+  }
+
+ private:
+  std::size_t components_;
+  std::vector<aligned_vector<double>> values_;
+  std::vector<std::uint8_t> touched_;
+};
+
+}  // namespace graindem

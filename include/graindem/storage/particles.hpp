@@ -1,0 +1,368 @@
+#pragma once
+// Particle storage as a structure of arrays. Each per-particle quantity lives
+// in its own aligned array whose length is padded to a multiple of
+// particles::pad, so SIMD loops over whole registers never need a scalar tail.
+// Padding entries are inert (radius 1, mass 1, zero everywhere else) and are
+// never part of a neighbour list.
+//
+// Particles are identified by a stable id, which survives reordering, removal
+// of others, and file round trips; the storage index does not. Components that
+// keep their own per-particle data (wall contact history, sensors) register it
+// as an attached field, which is permuted and compacted together with the
+// built-in fields, so nothing can fall out of step with the particle it
+// belongs to.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <graindem/core/aligned_vector.hpp>
+#include <graindem/core/error.hpp>
+#include <graindem/core/vec3.hpp>
+
+namespace graindem {
+
+enum class field : std::size_t {
+  x, y, z,        // position [m]
+  vx, vy, vz,     // velocity [m/s]
+  wx, wy, wz,     // angular velocity [rad/s]
+  fx, fy, fz,     // force [N], the net force of the last force evaluation
+  tx, ty, tz,     // torque [N m]
+  radius,         // [m]
+  mass,           // [kg]
+  count_
+};
+inline constexpr std::size_t field_count = static_cast<std::size_t>(field::count_);
+
+// How the integrator treats a particle.
+enum class motion : std::uint8_t {
+  integrated = 0,  // Newton's equations, advanced by the integrator
+  driven = 1,      // position and velocity prescribed (frozen, piston, tapping floor);
+                   // behaves as infinitely massive in its contacts
+};
+
+// One particle, as passed in and out of the storage.
+struct particle {
+  std::int64_t id = -1;  // -1: assign the next free id
+  int type = 1;          // material type, 1-based as in LAMMPS/LIGGGHTS
+  double radius = 0;
+  double mass = 0;
+  vec3d position{};
+  vec3d velocity{};
+  vec3d angular_velocity{};
+  std::uint32_t groups = 0;
+};
+
+// Mass of a homogeneous sphere, evaluated in the same order as LIGGGHTS so
+// that beds created from a density reproduce LIGGGHTS masses bit for bit.
+inline double sphere_mass(double radius, double density) {
+  return 4.0 * 3.14159265358979323846 / 3.0 * radius * radius * radius * density;
+}
+
+// Moment of inertia of a solid sphere. Computed, not stored, so it can never
+// disagree with the mass and radius it derives from.
+inline double sphere_inertia(double mass, double radius) { return 0.4 * mass * radius * radius; }
+
+class particles {
+ public:
+  static constexpr std::size_t pad = 8;
+
+  std::size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  std::size_t padded_size() const { return round_up(n_); }
+
+  void reserve(std::size_t n) {
+    const std::size_t p = round_up(n);
+    for (auto& f : fields_) f.reserve(p);
+    type_.reserve(p);
+    id_.reserve(p);
+    groups_.reserve(p);
+    motion_.reserve(p);
+  }
+
+  // Adds a particle after checking it; returns its storage index.
+  std::size_t add(particle p) {
+    if (p.id < -1)
+      throw configuration_error(detail::message("particle id ", p.id, " is negative"));
+    if (p.id == -1) p.id = next_id_;
+    check(p);
+    ensure_index();
+    if (index_.count(p.id))
+      throw configuration_error(detail::message("particle id ", p.id, " is used twice"));
+    const std::size_t i = n_;
+    resize(n_ + 1);
+    set(i, p);
+    index_.emplace(p.id, i);
+    next_id_ = std::max(next_id_, p.id + 1);
+    return i;
+  }
+
+  particle get(std::size_t i) const {
+    particle p;
+    p.id = id_[i];
+    p.type = type_[i];
+    p.radius = (*this)[field::radius][i];
+    p.mass = (*this)[field::mass][i];
+    p.position = position(i);
+    p.velocity = velocity(i);
+    p.angular_velocity = angular_velocity(i);
+    p.groups = groups_[i];
+    return p;
+  }
+
+  // Raw arrays: size() valid entries followed by padding up to padded_size().
+  double* operator[](field f) { return fields_[static_cast<std::size_t>(f)].data(); }
+  const double* operator[](field f) const { return fields_[static_cast<std::size_t>(f)].data(); }
+  std::span<double> values(field f) { return {(*this)[f], n_}; }
+  std::span<const double> values(field f) const { return {(*this)[f], n_}; }
+
+  const int* type() const { return type_.data(); }
+  int* type() { return type_.data(); }
+  const std::int64_t* id() const { return id_.data(); }
+  std::uint32_t* groups() { return groups_.data(); }
+  const std::uint32_t* groups() const { return groups_.data(); }
+  const motion* motion_of() const { return motion_.data(); }
+  void set_motion(std::size_t i, motion m) { motion_[i] = m; }
+  bool driven(std::size_t i) const { return motion_[i] == motion::driven; }
+
+  vec3d position(std::size_t i) const { return get3(field::x, i); }
+  vec3d velocity(std::size_t i) const { return get3(field::vx, i); }
+  vec3d angular_velocity(std::size_t i) const { return get3(field::wx, i); }
+  vec3d force(std::size_t i) const { return get3(field::fx, i); }
+  vec3d torque(std::size_t i) const { return get3(field::tx, i); }
+  void set_position(std::size_t i, const vec3d& v) { set3(field::x, i, v); }
+  void set_velocity(std::size_t i, const vec3d& v) { set3(field::vx, i, v); }
+  void set_angular_velocity(std::size_t i, const vec3d& v) { set3(field::wx, i, v); }
+  double radius(std::size_t i) const { return (*this)[field::radius][i]; }
+  double mass(std::size_t i) const { return (*this)[field::mass][i]; }
+
+  // Index of the particle with this id, if present.
+  std::ptrdiff_t index_of(std::int64_t id) const {
+    ensure_index();
+    auto it = index_.find(id);
+    return it == index_.end() ? -1 : static_cast<std::ptrdiff_t>(it->second);
+  }
+
+  // ---- attached per-particle data ------------------------------------------
+  // A named block of `components` doubles per particle (row i holds particle
+  // i's values), moved together with the particle. Returns a handle.
+  std::size_t attach(std::string name, std::size_t components) {
+    for (std::size_t h = 0; h < attached_.size(); ++h)
+      if (attached_[h].name == name)
+        throw configuration_error(detail::message("attached field '", name, "' exists already"));
+    attached_.push_back({std::move(name), components, {}});
+    attached_.back().values.assign(round_up(n_) * components, 0.0);
+    return attached_.size() - 1;
+  }
+  double* attached(std::size_t handle) { return attached_.at(handle).values.data(); }
+  const double* attached(std::size_t handle) const { return attached_.at(handle).values.data(); }
+  std::size_t attached_components(std::size_t handle) const { return attached_.at(handle).components; }
+  std::ptrdiff_t find_attached(const std::string& name) const {
+    for (std::size_t h = 0; h < attached_.size(); ++h)
+      if (attached_[h].name == name) return static_cast<std::ptrdiff_t>(h);
+    return -1;
+  }
+
+  // ---- named groups ---------------------------------------------------------
+  // A group is one bit of the per-particle group mask; up to 32 exist.
+  std::uint32_t define_group(const std::string& name) {
+    if (auto m = group_mask(name)) return m;
+    for (std::size_t b = 0; b < group_names_.size(); ++b)
+      if (group_names_[b].empty()) {
+        group_names_[b] = name;
+        return std::uint32_t{1} << b;
+      }
+    throw configuration_error(detail::message("cannot define group '", name,
+                                              "': all 32 group bits are in use"));
+  }
+  // The bit of a defined group, 0 if no group has this name.
+  std::uint32_t group_mask(const std::string& name) const {
+    for (std::size_t b = 0; b < group_names_.size(); ++b)
+      if (!name.empty() && group_names_[b] == name) return std::uint32_t{1} << b;
+    return 0;
+  }
+  // Adds every particle for which pred(index) holds to the group; returns how many.
+  template <class Pred>
+  std::size_t add_to_group(std::uint32_t mask, Pred pred) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (pred(i)) {
+        groups_[i] |= mask;
+        ++n;
+      }
+    return n;
+  }
+  std::vector<std::size_t> members(std::uint32_t mask) const {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (groups_[i] & mask) out.push_back(i);
+    return out;
+  }
+
+  // ---- structural changes ---------------------------------------------------
+  // Reorders storage so that new index k holds old particle order[k].
+  void permute(const std::vector<std::size_t>& order) {
+    if (order.size() != n_)
+      throw configuration_error(detail::message("permutation of ", order.size(),
+                                                " entries for ", n_, " particles"));
+    for (auto& f : fields_) permute_array(f, order, 1);
+    permute_array(type_, order, 1);
+    permute_array(id_, order, 1);
+    permute_array(groups_, order, 1);
+    permute_array(motion_, order, 1);
+    for (auto& a : attached_) permute_array(a.values, order, a.components);
+    index_valid_ = false;
+  }
+
+  // Removes every particle for which pred(index) is true, keeping the order of
+  // the rest; returns the removed particles so the caller can report them.
+  template <class Pred>
+  std::vector<particle> remove_if(Pred pred) {
+    std::vector<particle> removed;
+    std::vector<std::size_t> keep;
+    keep.reserve(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (pred(i)) removed.push_back(get(i));
+      else keep.push_back(i);
+    }
+    if (removed.empty()) return removed;
+    const std::size_t n_new = keep.size();
+    for (auto& f : fields_) compact_array(f, keep, 1);
+    compact_array(type_, keep, 1);
+    compact_array(id_, keep, 1);
+    compact_array(groups_, keep, 1);
+    compact_array(motion_, keep, 1);
+    for (auto& a : attached_) compact_array(a.values, keep, a.components);
+    n_ = n_new;
+    resize(n_new);
+    index_valid_ = false;
+    return removed;
+  }
+
+  void zero_forces() {
+    const std::size_t np = padded_size();
+    for (field f : {field::fx, field::fy, field::fz, field::tx, field::ty, field::tz})
+      std::fill_n((*this)[f], np, 0.0);
+  }
+
+  double max_radius() const {
+    double r = 0;
+    for (std::size_t i = 0; i < n_; ++i) r = std::max(r, radius(i));
+    return r;
+  }
+
+ private:
+  struct attached_field {
+    std::string name;
+    std::size_t components;
+    aligned_vector<double> values;
+  };
+
+  static std::size_t round_up(std::size_t n) { return (n + pad - 1) / pad * pad; }
+
+  static void check(const particle& p) {
+    auto finite3 = [](const vec3d& v) {
+      return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
+    if (!(p.radius > 0) || !std::isfinite(p.radius))
+      throw configuration_error(detail::message("particle ", p.id, ": radius ", p.radius,
+                                                " must be positive and finite"));
+    if (!(p.mass > 0) || !std::isfinite(p.mass))
+      throw configuration_error(detail::message("particle ", p.id, ": mass ", p.mass,
+                                                " must be positive and finite"));
+    if (p.type < 1)
+      throw configuration_error(detail::message("particle ", p.id, ": type ", p.type,
+                                                " must be 1 or more (types are 1-based)"));
+    if (!finite3(p.position) || !finite3(p.velocity) || !finite3(p.angular_velocity))
+      throw configuration_error(detail::message(
+          "particle ", p.id, ": position, velocity and angular velocity must be finite"));
+  }
+
+  // Grows or shrinks every array to the padded length of n, with inert padding.
+  void resize(std::size_t n) {
+    const std::size_t p = round_up(n);
+    for (std::size_t f = 0; f < field_count; ++f) {
+      const double fill = (f == static_cast<std::size_t>(field::radius) ||
+                           f == static_cast<std::size_t>(field::mass)) ? 1.0 : 0.0;
+      fields_[f].resize(p, fill);
+      std::fill(fields_[f].begin() + static_cast<std::ptrdiff_t>(n), fields_[f].end(), fill);
+    }
+    type_.resize(p, 1);
+    id_.resize(p, -1);
+    groups_.resize(p, 0);
+    motion_.resize(p, motion::driven);
+    std::fill(motion_.begin() + static_cast<std::ptrdiff_t>(n), motion_.end(), motion::driven);
+    for (auto& a : attached_) {
+      a.values.resize(p * a.components, 0.0);
+      std::fill(a.values.begin() + static_cast<std::ptrdiff_t>(n * a.components), a.values.end(), 0.0);
+    }
+    n_ = n;
+  }
+
+  void set(std::size_t i, const particle& p) {
+    id_[i] = p.id;
+    type_[i] = p.type;
+    groups_[i] = p.groups;
+    motion_[i] = motion::integrated;
+    (*this)[field::radius][i] = p.radius;
+    (*this)[field::mass][i] = p.mass;
+    set3(field::x, i, p.position);
+    set3(field::vx, i, p.velocity);
+    set3(field::wx, i, p.angular_velocity);
+    set3(field::fx, i, {});
+    set3(field::tx, i, {});
+  }
+
+  vec3d get3(field f, std::size_t i) const {
+    const std::size_t b = static_cast<std::size_t>(f);
+    return {fields_[b][i], fields_[b + 1][i], fields_[b + 2][i]};
+  }
+  void set3(field f, std::size_t i, const vec3d& v) {
+    const std::size_t b = static_cast<std::size_t>(f);
+    fields_[b][i] = v.x;
+    fields_[b + 1][i] = v.y;
+    fields_[b + 2][i] = v.z;
+  }
+
+  template <class V>
+  static void permute_array(V& a, const std::vector<std::size_t>& order, std::size_t comps) {
+    V out(a.size(), typename V::value_type{});
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (std::size_t c = 0; c < comps; ++c) out[k * comps + c] = a[order[k] * comps + c];
+    for (std::size_t k = order.size() * comps; k < a.size(); ++k) out[k] = a[k];
+    a.swap(out);
+  }
+  template <class V>
+  static void compact_array(V& a, const std::vector<std::size_t>& keep, std::size_t comps) {
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      for (std::size_t c = 0; c < comps; ++c) a[k * comps + c] = a[keep[k] * comps + c];
+  }
+
+  void ensure_index() const {
+    if (index_valid_) return;
+    index_.clear();
+    index_.reserve(n_);
+    for (std::size_t i = 0; i < n_; ++i) index_.emplace(id_[i], i);
+    index_valid_ = true;
+  }
+
+  std::size_t n_ = 0;
+  std::int64_t next_id_ = 1;
+  std::array<aligned_vector<double>, field_count> fields_;
+  aligned_vector<int> type_;
+  aligned_vector<std::int64_t> id_;
+  aligned_vector<std::uint32_t> groups_;
+  aligned_vector<motion> motion_;
+  std::vector<attached_field> attached_;
+  std::array<std::string, 32> group_names_{};
+  mutable std::unordered_map<std::int64_t, std::size_t> index_;
+  mutable bool index_valid_ = true;
+};
+
+}  // namespace graindem

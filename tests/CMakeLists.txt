@@ -1,0 +1,23 @@
+find_package(doctest REQUIRED)
+
+add_library(graindem_test_main OBJECT support/test_main.cpp)
+target_link_libraries(graindem_test_main PUBLIC doctest::doctest)
+
+# One executable per test file; `labels` chooses the ctest labels
+# (default: unit). The heavy physics runs carry `slow` and stay out of the
+# default suite (ctest -LE slow).
+function(graindem_test name)
+  cmake_parse_arguments(T "" "" "LABELS" ${ARGN})
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE graindem::graindem graindem_test_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE GRAINDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+graindem_test(test_liggghts LABELS physics)

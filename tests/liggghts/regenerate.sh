@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Regenerates the LIGGGHTS reference data in reference/ with Debian's
+# liggghts 3.8.0 package (installed if missing). Each case is an input script
+# in this folder; `e`, `every` and `name` are passed as variables. The
+# packing case starts from packing.data, written by make_packing_data.py.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+if ! command -v liggghts >/dev/null; then
+  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y liggghts
+fi
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cp "$here"/in.* "$here"/common.in "$here"/dump.in "$here"/make_packing_data.py "$work"/
+cd "$work"
+run() {  # name input e every
+  liggghts -in "$2" -var name "$1" -var e "$3" -var every "$4" -log "$1.log" -echo none -screen none
+  cp "$1.dump" "$here/reference/"
+}
+for e in 0.1 0.5 0.9; do run "headon_e$e" in.headon "$e" 10; done
+run oblique_spin in.oblique_spin 0.5 20
+run plane_roll in.plane_roll 0.5 200
+run bounce_fixed in.bounce_fixed 0.7 250
+run periodic_pair in.periodic_pair 0.5 20
+python3 make_packing_data.py
+cp packing.data "$here/reference/"
+liggghts -in in.packing -var name packing -var e 0.5 -var every 2000 -log packing.log -echo none -screen none
+cp packing.dump packing.thermo "$here/reference/"
+echo "reference data written to $here/reference"
