@@ -21,3 +21,6 @@ function(graindem_test name)
 endfunction()
 
 graindem_test(test_liggghts LABELS physics)
+graindem_test(test_analytic LABELS physics)
+graindem_test(test_slots)
+graindem_test(test_materials)
