@@ -164,6 +164,7 @@ class simulation {
     const std::ptrdiff_t a = p_.index_of(id_a), b = p_.index_of(id_b);
     if (a < 0 || b < 0) return std::nullopt;
     const std::size_t i = std::size_t(std::min(a, b)), j = std::size_t(std::max(a, b));
+    if (i >= list_.rows()) return std::nullopt;  // no list built yet, or particles changed since
     for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k)
       if (list_.partner(k) == j) {
         std::vector<double> r(history_.components());
