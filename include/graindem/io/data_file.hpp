@@ -81,7 +81,8 @@ inline data_file read_data_file(const std::string& path) {
     }
     for (std::size_t r = 0; r < count; ++r, ++k) {
       if (k >= lines.size()) fail(k, "file ends inside section '" + head + "'");
-      auto t = detail::split(strip(lines[k]));
+      const std::string content = strip(lines[k]);
+      auto t = detail::split(content);
       if (head == "Masses") continue;
       if (head == "Atoms") {
         if (t.size() != 7 && t.size() != 10)

@@ -1,0 +1,155 @@
+// LAMMPS/LIGGGHTS dump and data files.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include <graindem/graindem.hpp>
+
+#include "support/temp_dir.hpp"
+
+namespace gd = graindem;
+
+namespace {
+template <class F>
+std::string io_error_of(F&& f) {
+  try {
+    f();
+  } catch (const gd::io_error& e) {
+    return e.what();
+  }
+  return "";
+}
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+const std::string ref = GRAINDEM_TEST_DATA "/liggghts/reference/";
+}  // namespace
+
+TEST_CASE("a written dump reads back bit for bit") {
+  gd::test::temp_dir tmp;
+  gd::particles p;
+  for (int i = 0; i < 20; ++i)
+    p.add({.id = 3 * i + 1, .type = 1 + i % 2, .radius = 1e-3 * (1 + 0.01 * i), .mass = 1e-5 / 3.0 * (i + 1),
+           .position = {0.1 / 3 * i, -1e-7 * i, M_PI * i}, .velocity = {1.0 / 7, -2.0 / 9, 1e-300},
+           .angular_velocity = {std::sqrt(2.0) * i, 0, -1}});
+  gd::domain d;
+  d.axes = {gd::axis_bounds{gd::axis_kind::periodic, 0, 0.7}, {gd::axis_kind::bounded, -1, 1},
+            {gd::axis_kind::open, 0, 0}};
+  {
+    gd::io::dump_writer w(tmp.file("a.dump"));
+    w.write(p, d, 0);
+    w.write(p, d, 1000);
+  }
+  const auto frames = gd::io::read_dump(tmp.file("a.dump"));
+  REQUIRE(frames.size() == 2);
+  CHECK(frames[1].timestep == 1000);
+  CHECK(frames[0].boundary[0] == "pp");
+  CHECK(frames[0].boundary[1] == "ff");
+  CHECK(frames[0].boundary[2] == "ss");
+  const gd::domain back = frames[0].box();
+  CHECK(back.axes[0].kind == gd::axis_kind::periodic);
+  CHECK(back.axes[0].hi == 0.7);
+  CHECK(back.axes[1].kind == gd::axis_kind::bounded);
+  const gd::particles q = gd::io::to_particles(frames[1]);
+  REQUIRE(q.size() == p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    CHECK(q.id()[i] == p.id()[i]);
+    CHECK(q.type()[i] == p.type()[i]);
+    CHECK(q.radius(i) == p.radius(i));
+    CHECK(q.mass(i) == p.mass(i));
+    for (int a = 0; a < 3; ++a) {
+      CHECK(gd::component(q.position(i), a) == gd::component(p.position(i), a));
+      CHECK(gd::component(q.velocity(i), a) == gd::component(p.velocity(i), a));
+      CHECK(gd::component(q.angular_velocity(i), a) == gd::component(p.angular_velocity(i), a));
+    }
+  }
+}
+
+TEST_CASE("dump columns may come in any order, scaled, or as diameter and density") {
+  gd::test::temp_dir tmp;
+  const std::string f = tmp.write("b.dump",
+                                  "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp ff ff\n"
+                                  "0 2\n-1 1\n0 4\nITEM: ATOMS vz xs id ys density diameter zs type extra\n"
+                                  "0.5 0.25 7 0.5 2500 0.002 0.5 2 9\n"
+                                  "-1 0.75 3 0 1000 0.004 1 1 9\n");
+  const auto fr = gd::io::read_last_frame(f);
+  CHECK(fr.timestep == 5);
+  const gd::particles p = gd::io::to_particles(fr);
+  REQUIRE(p.size() == 2);
+  CHECK(p.id()[0] == 7);
+  CHECK(p.type()[0] == 2);
+  CHECK(p.position(0).x == 0.5);
+  CHECK(p.position(0).y == 0.0);
+  CHECK(p.position(0).z == 2.0);
+  CHECK(p.velocity(0).z == 0.5);
+  CHECK(p.radius(1) == 0.002);
+  CHECK(p.mass(0) == gd::sphere_mass(0.001, 2500));
+  CHECK(p.position(1).x == 1.5);
+}
+
+TEST_CASE("malformed dumps give an error naming the file and line") {
+  gd::test::temp_dir tmp;
+  const std::string head = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\n";
+  auto read = [&](const std::string& name, const std::string& body) {
+    return io_error_of([&] { gd::io::to_particles(gd::io::read_last_frame(tmp.write(name, body))); });
+  };
+  CHECK(contains(read("trunc", head + "ITEM: ATOMS id radius mass x y z\n1 0.001 1 0 0 0\n"),
+                 "file ends in the middle of a frame"));
+  CHECK(contains(read("nan", head + "ITEM: ATOMS id radius mass x y z\n1 0.001 1 0 0 0\n2 0.001 1 0 x 0\n"),
+                 "nan:11: 'x' is not a number"));
+  CHECK(contains(read("count", head + "ITEM: ATOMS id radius mass x y z\n1 0.001 1 0 0 0\n2 0.001 1 0 0\n"),
+                 "row has 5 values for 6 columns"));
+  CHECK(contains(read("nox", head + "ITEM: ATOMS id radius mass y z\n1 0.001 1 0 0\n2 0.001 1 0 0\n"),
+                 "no 'x', 'xs' or 'xu' column"));
+  CHECK(contains(read("nomass", head + "ITEM: ATOMS id radius x y z\n1 0.001 0 0 0\n2 0.001 0 0 0\n"),
+                 "no 'mass' or 'density' column"));
+  CHECK(contains(read("noid", head + "ITEM: ATOMS radius mass x y z\n0.001 1 0 0 0\n0.001 1 0 0 0\n"),
+                 "no 'id' column"));
+  CHECK(contains(read("dup", head + "ITEM: ATOMS id radius mass x y z\n1 0.001 1 0 0 0\n1 0.001 1 0 0 0\n"),
+                 "row 2: particle id 1 is used twice"));
+  CHECK(contains(read("neg", head + "ITEM: ATOMS id radius mass x y z\n1 -0.001 1 0 0 0\n2 0.001 1 0 0 0\n"),
+                 "row 1: particle 1: radius -0.001"));
+  CHECK(contains(read("tri", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS xy xz yz pp pp pp\n"),
+                 "triclinic"));
+  CHECK(contains(read("junk", "hello\n"), "expected 'ITEM: TIMESTEP'"));
+  CHECK(contains(read("empty", ""), "holds no frame"));
+  CHECK(contains(io_error_of([&] { gd::io::read_dump(tmp.file("missing")); }), "cannot open dump file"));
+  // a missing mass column is fine when a density is given
+  const gd::particles p = gd::io::to_particles(
+      gd::io::read_last_frame(tmp.write("dens", head + "ITEM: ATOMS id radius x y z\n1 0.001 0 0 0\n2 0.001 0 0 0\n")),
+      {.density = 2500, .radius = std::nullopt});
+  CHECK(p.mass(1) == gd::sphere_mass(0.001, 2500));
+}
+
+TEST_CASE("data files (atom_style granular) read as LIGGGHTS reads them") {
+  // The packing reference: LIGGGHTS read packing.data and dumped its masses.
+  const gd::io::data_file data = gd::io::read_data_file(ref + "packing.data");
+  CHECK(data.atoms.size() == 300);
+  CHECK(data.atom_types == 1);
+  CHECK(data.hi[0] == 0.015);
+  const auto frame = gd::io::read_dump(ref + "packing.dump").front();
+  const gd::particles dumped = gd::io::to_particles(frame);
+  for (std::size_t i = 0; i < dumped.size(); ++i) {
+    const std::size_t j = std::size_t(data.atoms.index_of(dumped.id()[i]));
+    CHECK(data.atoms.mass(j) == dumped.mass(i));  // bit for bit
+    CHECK(data.atoms.position(j).z == dumped.position(i).z);
+    CHECK(data.atoms.velocity(j).x == dumped.velocity(i).x);
+    CHECK(data.atoms.angular_velocity(j).y == dumped.angular_velocity(i).y);
+  }
+}
+
+TEST_CASE("malformed data files give an error naming the file and line") {
+  gd::test::temp_dir tmp;
+  auto read = [&](const std::string& body) {
+    return io_error_of([&] { gd::io::read_data_file(tmp.write("x.data", body)); });
+  };
+  const std::string head = "title\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\n";
+  CHECK(contains(read(head + "Atoms\n\n1 1 0.002 2500 0 0 0\n"), "file ends inside section 'Atoms'"));
+  CHECK(contains(read(head + "Atoms\n\n1 1 0.002 2500 0 0 0\n2 1 0.002 2500 0 0\n"), "x.data:12: an Atoms line"));
+  CHECK(contains(read(head + "Atoms # full\n\n1 1 0.002 2500 0 0 0\n2 1 0.002 2500 0 0 0\n"),
+                 "atom style 'full' is not granular"));
+  CHECK(contains(read(head + "Bonds\n\n1 1 1 2\n"), "section 'Bonds' cannot be read"));
+  CHECK(contains(read(head + "Atoms\n\n1 1 0.002 2500 0 0 0\n2 1 0.002 2500 0 0 0\n\nVelocities\n\n1 0 0 0 0 0 0\n3 0 0 0 0 0 0\n"),
+                 "velocity for unknown atom id 3"));
+  CHECK(contains(read("title\n\n1 1 xlo xhi\n"), "does not give the number of atoms"));
+  CHECK(contains(read(head + "Atoms\n\n1 1 -0.002 2500 0 0 0\n2 1 0.002 2500 0 0 0\n"), "radius -0.001"));
+}
