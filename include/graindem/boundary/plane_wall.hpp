@@ -42,9 +42,11 @@ class plane_wall {
   const params& parameters() const { return p_; }
   int axis_index() const { return static_cast<int>(p_.normal); }
 
-  // Registers the per-particle history with the particle storage.
-  void attach(particles& p, std::size_t index) {
-    name_ = "plane_wall." + std::to_string(index) + ".history";
+  // Registers the per-particle history with the particle storage; the
+  // simulation passes the wall's position among its external interactions.
+  void attach(particles& p, std::size_t index) { attach(p, "plane_wall." + std::to_string(index) + ".history"); }
+  void attach(particles& p, std::string name) {
+    name_ = std::move(name);
     if constexpr (history_size > 0) {
       const std::ptrdiff_t h = p.find_attached(name_);
       handle_ = h >= 0 ? std::size_t(h) : p.attach(name_, history_size);
@@ -116,10 +118,12 @@ class plane_wall {
       p[field::ty][i] += c.torque_i.y;
       p[field::tz][i] += c.torque_i.z;
     }
+    touching_ = touching;
     return touching;
   }
 
   const std::vector<std::uint32_t>& near_particles() const { return near_; }
+  std::size_t touching() const { return touching_; }
   const std::string& history_name() const { return name_; }
 
  private:
@@ -127,6 +131,35 @@ class plane_wall {
   std::string name_;
   std::size_t handle_ = 0;
   std::vector<std::uint32_t> near_;
+  std::size_t touching_ = 0;
+};
+
+// Any number of plane walls sharing one contact law, chosen at run time (as a
+// program reading a LIGGGHTS script does). Forces are added wall by wall in
+// the order given.
+template <contact_law_type Law>
+class plane_walls {
+ public:
+  plane_walls() = default;
+  explicit plane_walls(std::vector<plane_wall<Law>> walls) : walls_(std::move(walls)) {}
+
+  void attach(particles& p, std::size_t index) {
+    for (std::size_t k = 0; k < walls_.size(); ++k)
+      walls_[k].attach(p, "plane_walls." + std::to_string(index) + "." + std::to_string(k) + ".history");
+  }
+  void rebuild(particles& p, const material_table& m, double skin) {
+    for (auto& w : walls_) w.rebuild(p, m, skin);
+  }
+  std::size_t add_forces(force_context& ctx) {
+    std::size_t n = 0;
+    for (auto& w : walls_) n += w.add_forces(ctx);
+    return n;
+  }
+  std::size_t size() const { return walls_.size(); }
+  const plane_wall<Law>& operator[](std::size_t k) const { return walls_[k]; }
+
+ private:
+  std::vector<plane_wall<Law>> walls_;
 };
 
 }  // namespace graindem

@@ -1,0 +1,21 @@
+add_executable(continue_dump continue_dump/continue_dump.cpp)
+target_link_libraries(continue_dump PRIVATE graindem::graindem)
+target_compile_options(continue_dump PRIVATE -Wall -Wextra)
+add_executable(compare_dumps continue_dump/compare_dumps.cpp)
+target_link_libraries(compare_dumps PRIVATE graindem::graindem)
+target_compile_options(compare_dumps PRIVATE -Wall -Wextra)
+
+if(GRAINDEM_BUILD_TESTS)
+  # The LIGGGHTS packing reference continued from its first frame: graindem's
+  # frame at step 2000 must match LIGGGHTS' to 1e-9.
+  set(_ref ${PROJECT_SOURCE_DIR}/tests/liggghts/reference)
+  add_test(NAME example_continue_dump
+           COMMAND continue_dump --dump ${_ref}/packing.dump --frame first --box 0 0.015 0 0.015 0 0.06
+                   --wall zplane 0 --gravity 9.81 0 0 -1 --steps 2000 --dump-every 2000
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/packing_continued.dump)
+  add_test(NAME example_continue_dump_matches_liggghts
+           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/packing_continued.dump ${_ref}/packing.dump
+                   --tolerance 1e-9)
+  set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
+  set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
+endif()
