@@ -19,3 +19,7 @@ if(GRAINDEM_BUILD_TESTS)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
 endif()
+
+add_executable(settle_channel settle_channel/settle_channel.cpp)
+target_link_libraries(settle_channel PRIVATE graindem::graindem)
+target_compile_options(settle_channel PRIVATE -Wall -Wextra)

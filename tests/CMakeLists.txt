@@ -29,3 +29,9 @@ graindem_test(test_history)
 graindem_test(test_particles)
 graindem_test(test_io)
 graindem_test(test_drive)
+
+# The installed package works for a downstream project (find_package + link).
+add_test(NAME install_and_use_package
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+set_tests_properties(install_and_use_package PROPERTIES LABELS install)

@@ -5,6 +5,7 @@
 #include <graindem/core/error.hpp>
 #include <graindem/core/force_context.hpp>
 #include <graindem/core/lanes.hpp>
+#include <graindem/core/random.hpp>
 #include <graindem/core/vec3.hpp>
 
 #include <graindem/storage/particles.hpp>
