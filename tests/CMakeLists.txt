@@ -35,3 +35,15 @@ add_test(NAME install_and_use_package
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install_and_use_package PROPERTIES LABELS install)
+
+# Wrong compositions are refused at compile time with a message a user understands.
+get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(_gd_includes ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include ${_eigen_inc})
+file(GLOB _compile_fail_sources ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+foreach(src ${_compile_fail_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME compile_fail_${name}
+           COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DINCLUDES=${_gd_includes}" -DSOURCE=${src}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/check.cmake)
+  set_tests_properties(compile_fail_${name} PROPERTIES LABELS compile_fail)
+endforeach()

@@ -51,8 +51,14 @@ struct lost_particle {
   double time;
 };
 
-template <contact_law_type Law, integrator Integrator, class... Externals>
+template <class Law, class Integrator, class... Externals>
 class simulation {
+  static_assert(contact_law_type<Law>,
+                "[graindem] simulation: the pair law must be a graindem::contact_law<normal, tangential, "
+                "cohesion, rolling> (or provide lifetime, history_size and apply(contact&, coefficients, history*))");
+  static_assert(integrator<Integrator>,
+                "[graindem] simulation: the integrator needs initial_integrate(particles&, double dt) and "
+                "final_integrate(particles&, double dt) (see integrate/velocity_verlet.hpp)");
   static_assert((external_interaction<Externals> && ...),
                 "[graindem] simulation: every external interaction needs "
                 "add_forces(graindem::force_context&) (see boundary/gravity.hpp)");
@@ -353,7 +359,7 @@ class simulation {
   bool ready_ = false;
 };
 
-template <contact_law_type Law, integrator Integrator, class... Externals>
+template <class Law, class Integrator, class... Externals>
 auto make_simulation(particles p, domain d, material_table m, Law law, Integrator integ,
                      simulation_options o, Externals... ext) {
   return simulation<Law, Integrator, Externals...>(std::move(p), std::move(d), std::move(m),

@@ -20,8 +20,11 @@ namespace graindem {
 
 enum class axis : int { x = 0, y = 1, z = 2 };
 
-template <contact_law_type Law>
+template <class Law>
 class plane_wall {
+  static_assert(contact_law_type<Law>,
+                "[graindem] plane_wall<Law>: Law must be a graindem::contact_law<...>, the wall's own model list");
+
  public:
   using law_type = Law;
   static constexpr std::size_t history_size = Law::history_size;
@@ -137,7 +140,7 @@ class plane_wall {
 // Any number of plane walls sharing one contact law, chosen at run time (as a
 // program reading a LIGGGHTS script does). Forces are added wall by wall in
 // the order given.
-template <contact_law_type Law>
+template <class Law>
 class plane_walls {
  public:
   plane_walls() = default;

@@ -1,0 +1,17 @@
+# Compiles SOURCE, which must fail, and checks that the compiler output
+# contains the message named on the file's "// expect:" line.
+file(STRINGS "${SOURCE}" expect_line REGEX "^// expect: ")
+string(REGEX REPLACE "^// expect: " "" expected "${expect_line}")
+set(flags -std=c++20 -fsyntax-only)
+foreach(dir ${INCLUDES})
+  list(APPEND flags -I${dir})
+endforeach()
+execute_process(COMMAND ${CXX} ${flags} ${SOURCE} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "${SOURCE} compiled, but must be refused with: ${expected}")
+endif()
+string(FIND "${out}${err}" "[graindem]" has_prefix)
+string(FIND "${out}${err}" "${expected}" has_message)
+if(has_prefix EQUAL -1 OR has_message EQUAL -1)
+  message(FATAL_ERROR "${SOURCE} failed without the expected message '[graindem] ... ${expected}':\n${err}")
+endif()
