@@ -7,6 +7,7 @@
 
 #include <graindem/graindem.hpp>
 
+#include "support/errors.hpp"
 #include "support/paper.hpp"
 
 namespace gd = graindem;
@@ -106,12 +107,7 @@ TEST_CASE("a particle leaving a bounded axis stops the run, or is removed and re
     return gd::make_simulation(std::move(p), d, elastic(0.5), normal_only{}, gd::velocity_verlet{}, {.dt = 1e-6});
   };
   auto stop = make(gd::lost_particle_policy::stop);
-  std::string msg;
-  try {
-    stop.run(3000);
-  } catch (const gd::instability_error& e) {
-    msg = e.what();
-  }
+  const std::string msg = gd::test::message_of<gd::instability_error>([&] { stop.run(3000); });
   CHECK(msg.find("particle 5 left the domain at step") != std::string::npos);
   CHECK(msg.find("remove_and_report") != std::string::npos);
 
@@ -132,12 +128,7 @@ TEST_CASE("a non-finite state stops the run with a message naming the particle a
                                  {.dt = 1e-6});
   sim.run(10);
   sim.modify()[gd::field::vy][1] = NAN;
-  std::string msg;
-  try {
-    sim.run(10);
-  } catch (const gd::instability_error& e) {
-    msg = e.what();
-  }
+  const std::string msg = gd::test::message_of<gd::instability_error>([&] { sim.run(10); });
   CHECK(msg.find("particle 12 has a non-finite state at step 10") != std::string::npos);
   CHECK(msg.find("Rayleigh time") != std::string::npos);
 }

@@ -6,6 +6,7 @@
 
 #include <graindem/graindem.hpp>
 
+#include "support/errors.hpp"
 #include "support/temp_dir.hpp"
 
 namespace gd = graindem;
@@ -13,14 +14,9 @@ namespace gd = graindem;
 namespace {
 template <class F>
 std::string io_error_of(F&& f) {
-  try {
-    f();
-  } catch (const gd::io_error& e) {
-    return e.what();
-  }
-  return "";
+  return gd::test::message_of<gd::io_error>(std::forward<F>(f));
 }
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using gd::test::contains;
 const std::string ref = GRAINDEM_TEST_DATA "/liggghts/reference/";
 }  // namespace
 

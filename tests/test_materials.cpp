@@ -6,22 +6,17 @@
 
 #include <graindem/graindem.hpp>
 
+#include "support/errors.hpp"
 #include "support/paper.hpp"
 
 namespace gd = graindem;
 
 namespace {
-// The message of the configuration_error that f throws ("" if none).
 template <class F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gd::configuration_error& e) {
-    return e.what();
-  }
-  return "";
+  return gd::test::message_of<gd::configuration_error>(std::forward<F>(f));
 }
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using gd::test::contains;
 }  // namespace
 
 TEST_CASE("pair mixing follows LIGGGHTS' Y*, G* and beta") {
