@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   record(sim);
   for (long s = 1; s <= steps; ++s) {
     sim.run(1);
-    if (s > fall && (s - fall) % zero_every == 0) {
+    if (s > fall && s < steps && (s - fall) % zero_every == 0) {
       // the paper's preparation: remove kinetic energy every 25 ms
       auto& p = sim.modify();
       for (std::size_t i = 0; i < p.size(); ++i) {
