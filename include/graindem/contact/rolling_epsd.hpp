@@ -80,7 +80,7 @@ struct rolling_spring_dashpot {
       hist[2] = M.z;
     }
     if constexpr (has_dashpot) {
-      const T r_coef = k.rolling_damping * 2 * lanes::sqrt(r_inertia * kr);
+      const T r_coef = k.rolling_damping * 2.0 * lanes::sqrt(r_inertia * kr);
       const T zero(0.0);
       M = {M.x + lanes::select(mobilised, zero, r_coef * w_roll.x),
            M.y + lanes::select(mobilised, zero, r_coef * w_roll.y),
