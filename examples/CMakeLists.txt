@@ -23,3 +23,13 @@ endif()
 add_executable(settle_channel settle_channel/settle_channel.cpp)
 target_link_libraries(settle_channel PRIVATE graindem::graindem)
 target_compile_options(settle_channel PRIVATE -Wall -Wextra)
+
+add_executable(chain1d chain1d/chain1d.cpp)
+target_link_libraries(chain1d PRIVATE graindem::graindem)
+target_compile_options(chain1d PRIVATE -Wall -Wextra)
+target_compile_definitions(chain1d PRIVATE GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+if(GRAINDEM_BUILD_TESTS)
+  # The paper's full sweep at its own time steps (steel 1e-10 s): a few minutes.
+  add_test(NAME example_chain1d_full_sweep COMMAND chain1d --out ${CMAKE_CURRENT_BINARY_DIR}/chain1d --no-plot)
+  set_tests_properties(example_chain1d_full_sweep PROPERTIES LABELS "example;slow")
+endif()

@@ -48,3 +48,5 @@ foreach(src ${_compile_fail_sources})
   set_tests_properties(compile_fail_${name} PROPERTIES LABELS compile_fail)
 endforeach()
 graindem_test(test_lanes)
+
+graindem_test(test_chain1d LABELS physics)

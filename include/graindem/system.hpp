@@ -104,11 +104,10 @@ class simulation {
   // Prescribes the motion of every particle now in the group(s) `mask`.
   // Returns the number of particles driven.
   std::size_t drive(std::uint32_t mask, group_motion m) {
-    if (origin_ == std::size_t(-1)) origin_ = p_.attach("drive.origin", 3);
-    driver dr{mask, std::move(m), time()};
-    if (auto* t = std::get_if<prescribed_trajectory>(&dr.m))
+    if (const auto* t = std::get_if<prescribed_trajectory>(&m))
       if (!t->displacement || !t->velocity)
         throw configuration_error(detail::message("prescribed_trajectory needs both a displacement and a velocity function"));
+    if (origin_ == std::size_t(-1)) origin_ = p_.attach("drive.origin", 3);
     std::size_t n = 0;
     double* o = p_.attached(origin_);
     for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -123,7 +122,7 @@ class simulation {
       o[3 * i + 2] = p_[field::z][i];
       ++n;
     }
-    drivers_.push_back(std::move(dr));
+    drivers_.emplace_back(mask, std::move(m), time());
     apply_driver(drivers_.back(), time());
     return n;
   }

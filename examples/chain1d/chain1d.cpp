@@ -1,0 +1,233 @@
+// chain1d: the seed paper's 1D validation. A 5x5 square grid of spheres
+// (R = 10.32 mm) standing on a floor is struck on top of its middle column by
+// an incident sphere at v_im; the wave speed c_w is fitted from the peak-force
+// times down the column, for an impact-speed sweep and for the paper's steel
+// and soft materials. Straight chains check the solitary-wave speed of an
+// uncompressed chain and the sound speed of a precompressed one against
+// theory. Writes <out>/chain1d_sweep.csv, <out>/chain1d_straight.csv and the
+// plot <out>/chain1d.png (with gnuplot), and prints a report.
+//
+// usage: chain1d [--out DIR] [--material steel|soft|both] [--vmin V] [--vmax V]
+//                [--per-decade N] [--gravity G] [--steel-dt DT] [--soft-dt DT]
+//                [--strong-from V] [--properties CSV] [--no-straight] [--no-plot]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <graindem/validation/chain_impact.hpp>
+
+namespace gd = graindem;
+namespace gv = graindem::validation;
+namespace th = graindem::theory;
+
+#ifndef GRAINDEM_DATA_DIR
+#define GRAINDEM_DATA_DIR "data"
+#endif
+
+namespace {
+
+struct options {
+  std::string out = "out", material = "both", properties = GRAINDEM_DATA_DIR "/paper/chain1d_properties.csv";
+  double vmin = 1e-5, vmax = 10, gravity = 1.625, steel_dt = 0, soft_dt = 0, strong_from = 1.0;
+  int per_decade = 2;
+  bool straight = true, plot = true;
+};
+
+[[noreturn]] void usage(const char* why) {
+  std::fprintf(stderr,
+               "chain1d: %s\nusage: chain1d [--out DIR] [--material steel|soft|both] [--vmin V] [--vmax V] "
+               "[--per-decade N] [--gravity G] [--steel-dt DT] [--soft-dt DT] [--strong-from V] "
+               "[--properties CSV] [--no-straight] [--no-plot]\n",
+               why);
+  std::exit(2);
+}
+
+options parse(int argc, char** argv) {
+  options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage((a + " needs a value").c_str());
+      return argv[++i];
+    };
+    auto number = [&] {
+      const std::string v = value();
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end) usage((a + ": '" + v + "' is not a number").c_str());
+      return x;
+    };
+    if (a == "--out") o.out = value();
+    else if (a == "--material") o.material = value();
+    else if (a == "--properties") o.properties = value();
+    else if (a == "--vmin") o.vmin = number();
+    else if (a == "--vmax") o.vmax = number();
+    else if (a == "--per-decade") o.per_decade = int(number());
+    else if (a == "--gravity") o.gravity = number();
+    else if (a == "--steel-dt") o.steel_dt = number();
+    else if (a == "--soft-dt") o.soft_dt = number();
+    else if (a == "--strong-from") o.strong_from = number();
+    else if (a == "--no-straight") o.straight = false;
+    else if (a == "--no-plot") o.plot = false;
+    else if (a == "--help" || a == "-h") usage("the 1D chain validation of the seed paper");
+    else usage(("unknown option '" + a + "'").c_str());
+  }
+  if (o.material != "steel" && o.material != "soft" && o.material != "both") usage("--material: steel, soft or both");
+  return o;
+}
+
+// The static contact force that gives sound speed c0 (inverting c0(delta0)).
+double implied_force(const gv::chain_material& m, double c0) {
+  const double k = m.youngs_modulus * std::sqrt(2 * m.radius) * 6 * m.radius * m.radius /
+                   (3 * (1 - m.poisson_ratio * m.poisson_ratio) * m.mass());
+  const double delta0 = std::pow(c0 * c0 / k, 2);
+  return th::static_force(m.youngs_modulus, m.poisson_ratio, m.radius, delta0);
+}
+
+void write_plot(const options& o, const std::vector<std::string>& materials, double exponent_hint) {
+  const std::string gp = o.out + "/chain1d.gp";
+  std::ofstream g(gp);
+  g << "set terminal pngcairo size 900,650 font \",11\"\n"
+    << "set output '" << o.out << "/chain1d.png'\n"
+    << "set datafile separator ','\n"
+    << "set logscale xy\nset format x '10^{%L}'\nset grid\n"
+    << "set xlabel 'impact velocity v_{im} [m/s]'\nset ylabel 'c_w / c_w(v_{im} = 1 m/s)'\n"
+    << "set title 'Normalized wave speed against impact velocity (5x5 grid, g = " << o.gravity << " m/s^2)'\n"
+    << "set key top left\n"
+    << "plot ";
+  const char* colours[] = {"#1f77b4", "#d62728"};
+  for (std::size_t k = 0; k < materials.size(); ++k)
+    g << "'" << o.out << "/chain1d_sweep.csv' using 2:(stringcolumn(1) eq '" << materials[k]
+      << "' ? $4 : 1/0) with linespoints lw 2 pt 7 lc rgb '" << colours[k % 2] << "' title '" << materials[k]
+      << "', ";
+  g << "(x >= 0.1 ? x**" << exponent_hint << " : 1/0) with lines dt 2 lw 2 lc rgb 'black' title 'v_{im}^{1/5}'\n";
+  g.close();
+  const std::string cmd = "gnuplot '" + gp + "'";
+  if (std::system(cmd.c_str()) != 0)
+    std::printf("  (gnuplot did not run; the plot script is %s)\n", gp.c_str());
+  else
+    std::printf("  plot: %s/chain1d.png\n", o.out.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const options o = parse(argc, argv);
+  try {
+    std::filesystem::create_directories(o.out);
+    const auto refs = gv::read_chain_references(o.properties);
+    const std::vector<double> speeds = gv::log_spaced(o.vmin, o.vmax, o.per_decade);
+    std::ofstream sweep(o.out + "/chain1d_sweep.csv");
+    sweep << "material,v_im_m_s,c_w_m_s,c_w_over_c_w_1,particles_fitted,c_w_error_m_s,steps\n";
+    std::ofstream straight(o.out + "/chain1d_straight.csv");
+    straight << "material,case,v_im_m_s,F0_N,measured_m_s,theory_m_s,relative_difference,particle_velocity_m_s,"
+                "pulse_width_diameters\n";
+    std::vector<std::string> plotted;
+
+    for (const gv::chain_reference& ref : refs) {
+      gv::chain_material m = ref.material;
+      if (o.material != "both" && o.material != m.name) continue;
+      if (m.name == "steel" && o.steel_dt > 0) m.dt = o.steel_dt;
+      if (m.name == "soft" && o.soft_dt > 0) m.dt = o.soft_dt;
+      plotted.push_back(m.name);
+      std::printf("\n%s: E = %g Pa, nu = %g, rho = %g kg/m^3, R = %g mm, mu = %g, dt = %g s\n", m.name.c_str(),
+                  m.youngs_modulus, m.poisson_ratio, m.density, m.radius * 1e3, m.friction, m.dt);
+      std::printf("  material sound speed c_m = %.4g m/s (the paper prints %.4g)\n",
+                  th::material_sound_speed(m.youngs_modulus, m.poisson_ratio, m.density), ref.material_sound_speed);
+
+      // ---- the grid sweep ----
+      std::vector<gv::impact_result> results;
+      double c_at_1 = 0;
+      for (double v : speeds) {
+        const gv::impact_case c{.material = m, .impact_speed = v, .gravity = o.gravity};
+        results.push_back(gv::run_impact(c));
+        if (std::fabs(std::log10(v)) < 1e-9) c_at_1 = results.back().wave_speed;
+      }
+      if (c_at_1 == 0) {  // 1 m/s not in the sweep: normalise by the fastest run's trend
+        const gv::impact_case c{.material = m, .impact_speed = 1.0, .gravity = o.gravity};
+        c_at_1 = gv::run_impact(c).wave_speed;
+      }
+      double c0_sum = 0;
+      int c0_n = 0;
+      for (std::size_t k = 0; k < speeds.size(); ++k) {
+        const gv::impact_result& r = results[k];
+        sweep << m.name << ',' << speeds[k] << ',' << r.wave_speed << ',' << r.wave_speed / c_at_1 << ','
+              << r.fit.points << ',' << r.fit.slope_error << ',' << r.steps << '\n';
+        std::printf("  v_im = %-8.3g c_w = %8.4g m/s  (%zu of %zu particles fitted)%s\n", speeds[k], r.wave_speed,
+                    r.fit.points, r.arrival.size(), r.complete ? "" : "  [wave did not cross]");
+        if (speeds[k] <= 1e-4 * (1 + 1e-9) && r.complete) {
+          c0_sum += r.wave_speed;
+          ++c0_n;
+        }
+      }
+      const gv::impact_case slow{.material = m, .impact_speed = speeds.front(), .gravity = o.gravity};
+      const double predicted = gv::predicted_sound_speed(slow, results.front());
+      if (c0_n) {
+        const double c0 = c0_sum / c0_n;
+        std::printf("  c0 (mean c_w for v_im <= 1e-4 m/s) = %.4g m/s; the paper: %.2f +- %.2f m/s\n", c0,
+                    ref.sound_speed, ref.sound_speed_sigma);
+        std::printf("    theory for this grid's gravity-loaded contacts (Coste delta0, Nesterenko c0): %.4g m/s\n",
+                    predicted);
+        std::printf("    the paper's c0 needs a static contact force of %.3g N (%.2f sphere weights at g = %g)\n",
+                    implied_force(m, ref.sound_speed), implied_force(m, ref.sound_speed) / (m.mass() * o.gravity),
+                    o.gravity);
+      }
+      const auto law = gv::power_law(speeds, results, o.strong_from, o.vmax);
+      std::printf("  strong-impact exponent (v_im from %g to %g m/s): %.4f +- %.4f; expected 1/5\n", o.strong_from,
+                  o.vmax, law.slope, law.slope_error);
+
+      if (!o.straight) continue;
+      // ---- straight chains ----
+      // The straight chains resolve each contact with 5000 steps at least, and
+      // use a longer step than the paper's when that is enough (steel's 1e-10 s
+      // would take minutes for waves crossing 40 spheres).
+      auto straight_dt = [&](double v) {
+        const double yeff = m.youngs_modulus / (2 * (1 - m.poisson_ratio * m.poisson_ratio));
+        return std::max(m.dt, th::hertz_contact_time(m.mass() / 2, m.radius / 2, yeff, v) / 5000);
+      };
+      std::printf("  straight chain of 40, no precompression (solitary waves):\n");
+      for (double v : {1e-3, 1e-2, 1e-1}) {
+        const gv::impact_case c{.material = m, .layout = gv::chain_layout::straight, .length = 40,
+                                .impact_speed = v, .dt = straight_dt(v), .skip = 12};
+        const gv::impact_result r = gv::run_impact(c);
+        const double vs = th::soliton_speed(m.youngs_modulus, m.poisson_ratio, m.density, r.particle_velocity);
+        std::printf("    v_im = %-6g v_m = %.4g m/s: V = %.5g m/s, Nesterenko V_s = %.5g m/s (%+.2f%%), "
+                    "width %.2f diameters (continuum %.2f)\n",
+                    v, r.particle_velocity, r.wave_speed, vs, 100 * (r.wave_speed / vs - 1), r.pulse_width,
+                    th::soliton_width(1e-3));
+        straight << m.name << ",soliton," << v << ",0," << r.wave_speed << ',' << vs << ',' << r.wave_speed / vs - 1
+                 << ',' << r.particle_velocity << ',' << r.pulse_width << '\n';
+      }
+      std::printf("  straight chain of 300 under a static force F0 at its ends, smooth push of 30 spacings"
+                  " (sound waves):\n");
+      const std::vector<double> forces = m.name == "steel" ? std::vector<double>{0.1, 1.0} : std::vector<double>{0.01, 0.1};
+      for (double f : forces) {
+        gv::chain_material mm = m;
+        if (m.name == "steel") mm.dt = std::max(m.dt, 1e-8);  // the sound period is ~1e-4 s
+        const gv::impact_case c{.material = mm, .layout = gv::chain_layout::straight, .length = 300,
+                                .precompression = f, .skip = 60, .tail = 60,
+                                .measure = gv::arrival_measure::overlap, .start = gv::excitation::smooth_push,
+                                .push_spacings = 30, .push_amplitude = 1e-2};
+        const gv::impact_result r = gv::run_impact(c);
+        const double d0 = th::static_overlap(m.youngs_modulus, m.poisson_ratio, m.radius, f);
+        const double c0 = th::chain_sound_speed(m.youngs_modulus, m.poisson_ratio, m.radius, m.mass(), d0);
+        std::printf("    F0 = %-5g N: delta0 = %.4g m, c = %.5g m/s, c0(delta0) = %.5g m/s (%+.2f%%)\n", f, d0,
+                    r.wave_speed, c0, 100 * (r.wave_speed / c0 - 1));
+        straight << m.name << ",sound,," << f << ',' << r.wave_speed << ',' << c0 << ',' << r.wave_speed / c0 - 1
+                 << ",," << '\n';
+      }
+    }
+    sweep.close();
+    straight.close();
+    std::printf("\n  wrote %s/chain1d_sweep.csv and %s/chain1d_straight.csv\n", o.out.c_str(), o.out.c_str());
+    if (o.plot && !plotted.empty()) write_plot(o, plotted, 0.2);
+  } catch (const gd::error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
