@@ -1,9 +1,15 @@
-add_executable(continue_dump continue_dump/continue_dump.cpp)
-target_link_libraries(continue_dump PRIVATE graindem::graindem)
-target_compile_options(continue_dump PRIVATE -Wall -Wextra)
-add_executable(compare_dumps continue_dump/compare_dumps.cpp)
-target_link_libraries(compare_dumps PRIVATE graindem::graindem)
-target_compile_options(compare_dumps PRIVATE -Wall -Wextra)
+# An example program: one source file, linked against the library.
+function(graindem_example name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE graindem::graindem)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+
+graindem_example(continue_dump continue_dump/continue_dump.cpp)
+graindem_example(compare_dumps continue_dump/compare_dumps.cpp)
+graindem_example(settle_channel settle_channel/settle_channel.cpp)
+graindem_example(chain1d chain1d/chain1d.cpp)
+target_compile_definitions(chain1d PRIVATE GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 if(GRAINDEM_BUILD_TESTS)
   # The LIGGGHTS packing reference continued from its first frame: graindem's
@@ -19,15 +25,6 @@ if(GRAINDEM_BUILD_TESTS)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
 endif()
-
-add_executable(settle_channel settle_channel/settle_channel.cpp)
-target_link_libraries(settle_channel PRIVATE graindem::graindem)
-target_compile_options(settle_channel PRIVATE -Wall -Wextra)
-
-add_executable(chain1d chain1d/chain1d.cpp)
-target_link_libraries(chain1d PRIVATE graindem::graindem)
-target_compile_options(chain1d PRIVATE -Wall -Wextra)
-target_compile_definitions(chain1d PRIVATE GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(GRAINDEM_BUILD_TESTS)
   # The paper's full sweep at its own time steps (steel 1e-10 s): a few minutes.
   add_test(NAME example_chain1d_full_sweep COMMAND chain1d --out ${CMAKE_CURRENT_BINARY_DIR}/chain1d --no-plot)
