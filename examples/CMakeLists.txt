@@ -24,8 +24,7 @@ if(GRAINDEM_BUILD_TESTS)
                    --tolerance 1e-9)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
-endif()
-if(GRAINDEM_BUILD_TESTS)
+
   # The paper's full sweep at its own time steps (steel 1e-10 s): a few minutes.
   add_test(NAME example_chain1d_full_sweep COMMAND chain1d --out ${CMAKE_CURRENT_BINARY_DIR}/chain1d --no-plot)
   set_tests_properties(example_chain1d_full_sweep PROPERTIES LABELS "example;slow")
