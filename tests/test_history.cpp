@@ -135,6 +135,8 @@ TEST_CASE("saved history follows particle ids through reordering and rebuilds") 
       const std::size_t a = std::size_t(q.index_of(p.id()[i])), b = std::size_t(q.index_of(p.id()[j]));
       const std::size_t lo = std::min(a, b), hi = std::max(a, b);
       const double sign = lo == a ? 1.0 : -1.0;
+      // From a full list, the record restored for (lo, hi) is lo's own copy: check it from lo's row.
+      if (list.kind() == gd::list_kind::full && lo != a) continue;
       for (std::uint32_t m = list2.begin(lo); m < list2.end(lo); ++m) {
         if (list2.partner(m) != hi) continue;
         for (std::size_t c = 0; c < law::history_size; ++c)

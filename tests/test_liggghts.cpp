@@ -82,16 +82,40 @@ gd::particles start(const std::vector<gd::io::dump_frame>& frames) {
 
 constexpr double tolerance = 1e-9;
 
+// Every case runs with the LIGGGHTS-order reference loop and the vectorized one.
+constexpr gd::force_loop loops[] = {gd::force_loop::reference, gd::force_loop::vectorized};
+const char* name(gd::force_loop l) { return l == gd::force_loop::reference ? "reference" : "vectorized"; }
+gd::simulation_options options(gd::force_loop loop) { return {.dt = 1e-6, .skin = 0.0005, .loop = loop}; }
+
 }  // namespace
 
 TEST_CASE("LIGGGHTS: head-on collisions for several restitution coefficients") {
-  for (const char* e : {"0.1", "0.5", "0.9"}) {
-    CAPTURE(e);
-    std::printf("  head-on, e = %s\n", e);
-    const auto frames = gd::io::read_dump(ref + "headon_e" + e + ".dump");
-    auto sim = gd::make_simulation(start(frames), bounded_box(-0.01, 0.01),
-                                   gd::test::paper_materials(std::stod(e)), law{}, gd::velocity_verlet{},
-                                   {.dt = 1e-6, .skin = 0.0005});
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    for (const char* e : {"0.1", "0.5", "0.9"}) {
+      CAPTURE(e);
+      std::printf("  head-on, e = %s\n", e);
+      const auto frames = gd::io::read_dump(ref + "headon_e" + e + ".dump");
+      auto sim = gd::make_simulation(start(frames), bounded_box(-0.01, 0.01),
+                                     gd::test::paper_materials(std::stod(e)), law{}, gd::velocity_verlet{},
+                                     options(loop));
+      const deviation d = compare(sim, frames);
+      CHECK(d.position <= tolerance);
+      CHECK(d.velocity <= tolerance);
+      CHECK(d.angular_velocity <= tolerance);
+    }
+  }
+}
+
+TEST_CASE("LIGGGHTS: oblique collision of spinning spheres") {
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    std::printf("  oblique, spinning\n");
+    const auto frames = gd::io::read_dump(ref + "oblique_spin.dump");
+    auto sim = gd::make_simulation(start(frames), bounded_box(-0.01, 0.01), gd::test::paper_materials(),
+                                   law{}, gd::velocity_verlet{}, options(loop));
     const deviation d = compare(sim, frames);
     CHECK(d.position <= tolerance);
     CHECK(d.velocity <= tolerance);
@@ -99,96 +123,101 @@ TEST_CASE("LIGGGHTS: head-on collisions for several restitution coefficients") {
   }
 }
 
-TEST_CASE("LIGGGHTS: oblique collision of spinning spheres") {
-  std::printf("  oblique, spinning\n");
-  const auto frames = gd::io::read_dump(ref + "oblique_spin.dump");
-  auto sim = gd::make_simulation(start(frames), bounded_box(-0.01, 0.01), gd::test::paper_materials(),
-                                 law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = 0.0005});
-  const deviation d = compare(sim, frames);
-  CHECK(d.position <= tolerance);
-  CHECK(d.velocity <= tolerance);
-  CHECK(d.angular_velocity <= tolerance);
-}
-
 TEST_CASE("LIGGGHTS: spinning cohesive sphere sliding and rolling on a plane") {
-  std::printf("  sphere on a plane\n");
-  const auto frames = gd::io::read_dump(ref + "plane_roll.dump");
-  gd::domain d;
-  d.axes = {gd::axis_bounds{gd::axis_kind::bounded, -0.05, 0.05}, {gd::axis_kind::bounded, -0.05, 0.05},
-            {gd::axis_kind::bounded, -0.01, 0.05}};
-  auto sim = gd::make_simulation(start(frames), d, gd::test::paper_materials(), law{}, gd::velocity_verlet{},
-                                 {.dt = 1e-6, .skin = 0.0005},
-                                 gd::gravity::from_direction(9.81, {0, 0, -1}),
-                                 gd::plane_wall<law>({.normal = gd::axis::z, .position = 0.0}));
-  const deviation dev = compare(sim, frames);
-  CHECK(dev.position <= tolerance);
-  CHECK(dev.velocity <= tolerance);
-  CHECK(dev.angular_velocity <= tolerance);
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    std::printf("  sphere on a plane\n");
+    const auto frames = gd::io::read_dump(ref + "plane_roll.dump");
+    gd::domain d;
+    d.axes = {gd::axis_bounds{gd::axis_kind::bounded, -0.05, 0.05}, {gd::axis_kind::bounded, -0.05, 0.05},
+              {gd::axis_kind::bounded, -0.01, 0.05}};
+    auto sim = gd::make_simulation(start(frames), d, gd::test::paper_materials(), law{}, gd::velocity_verlet{},
+                                   options(loop),
+                                   gd::gravity::from_direction(9.81, {0, 0, -1}),
+                                   gd::plane_wall<law>({.normal = gd::axis::z, .position = 0.0}));
+    const deviation dev = compare(sim, frames);
+    CHECK(dev.position <= tolerance);
+    CHECK(dev.velocity <= tolerance);
+    CHECK(dev.angular_velocity <= tolerance);
+  }
 }
 
 TEST_CASE("LIGGGHTS: a sphere bouncing repeatedly on a frozen sphere (history lifetime)") {
-  std::printf("  bouncing on a frozen sphere\n");
-  const auto frames = gd::io::read_dump(ref + "bounce_fixed.dump");
-  gd::particles p = start(frames);
-  const auto base = p.define_group("base");
-  p.add_to_group(base, [&](std::size_t i) { return p.id()[i] == 1; });
-  auto sim = gd::make_simulation(std::move(p), bounded_box(-0.02, 0.02), gd::test::paper_materials(0.7),
-                                 law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = 0.0005},
-                                 gd::gravity::from_direction(9.81, {0, 0, -1}));
-  sim.drive(base, gd::frozen{});
-  const deviation dev = compare(sim, frames);
-  CHECK(dev.position <= tolerance);
-  CHECK(dev.velocity <= tolerance);
-  CHECK(dev.angular_velocity <= tolerance);
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    std::printf("  bouncing on a frozen sphere\n");
+    const auto frames = gd::io::read_dump(ref + "bounce_fixed.dump");
+    gd::particles p = start(frames);
+    const auto base = p.define_group("base");
+    p.add_to_group(base, [&](std::size_t i) { return p.id()[i] == 1; });
+    auto sim = gd::make_simulation(std::move(p), bounded_box(-0.02, 0.02), gd::test::paper_materials(0.7),
+                                   law{}, gd::velocity_verlet{}, options(loop),
+                                   gd::gravity::from_direction(9.81, {0, 0, -1}));
+    sim.drive(base, gd::frozen{});
+    const deviation dev = compare(sim, frames);
+    CHECK(dev.position <= tolerance);
+    CHECK(dev.velocity <= tolerance);
+    CHECK(dev.angular_velocity <= tolerance);
+  }
 }
 
 TEST_CASE("LIGGGHTS: pair contact across the periodic x boundary") {
-  std::printf("  periodic pair\n");
-  const auto frames = gd::io::read_dump(ref + "periodic_pair.dump");
-  gd::domain d = bounded_box(-0.01, 0.01);
-  d.axes[0] = {gd::axis_kind::periodic, 0.0, 0.01};
-  auto sim = gd::make_simulation(start(frames), d, gd::test::paper_materials(), law{}, gd::velocity_verlet{},
-                                 {.dt = 1e-6, .skin = 0.0005});
-  const deviation dev = compare(sim, frames);
-  CHECK(dev.position <= tolerance);
-  CHECK(dev.velocity <= tolerance);
-  CHECK(dev.angular_velocity <= tolerance);
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    std::printf("  periodic pair\n");
+    const auto frames = gd::io::read_dump(ref + "periodic_pair.dump");
+    gd::domain d = bounded_box(-0.01, 0.01);
+    d.axes[0] = {gd::axis_kind::periodic, 0.0, 0.01};
+    auto sim = gd::make_simulation(start(frames), d, gd::test::paper_materials(), law{}, gd::velocity_verlet{},
+                                   options(loop));
+    const deviation dev = compare(sim, frames);
+    CHECK(dev.position <= tolerance);
+    CHECK(dev.velocity <= tolerance);
+    CHECK(dev.angular_velocity <= tolerance);
+  }
 }
 
 TEST_CASE("LIGGGHTS: a random packing of 300 spheres with every model on") {
-  const auto frames = gd::io::read_dump(ref + "packing.dump");
-  gd::domain d;
-  d.axes = {gd::axis_bounds{gd::axis_kind::periodic, 0, 0.015}, {gd::axis_kind::periodic, 0, 0.015},
-            {gd::axis_kind::bounded, 0, 0.06}};
-  auto sim = gd::make_simulation(start(frames), d, gd::test::paper_materials(), law{}, gd::velocity_verlet{},
-                                 {.dt = 1e-6, .skin = 0.0005},
-                                 gd::gravity::from_direction(9.81, {0, 0, -1}),
-                                 gd::plane_wall<law>({.normal = gd::axis::z, .position = 0.0}));
-  std::ifstream thermo(ref + "packing.thermo");
-  REQUIRE(thermo);
-  std::string line;
-  std::getline(thermo, line);
-  double worst_ke_2000 = 0, worst_cn_2000 = 0, worst_ke = 0, worst_cn = 0;
-  while (std::getline(thermo, line)) {
-    std::istringstream in(line);
-    long step;
-    double ke, rke, cn;
-    in >> step >> ke >> rke >> cn;
-    sim.run(step - sim.step_count());
-    const double my_ke = sim.translational_kinetic_energy();
-    const double my_cn = 2.0 * double(sim.contact_count()) / double(sim.state().size());
-    const double dke = std::fabs(my_ke - ke) / ke;
-    const double dcn = cn > 0 ? std::fabs(my_cn - cn) / cn : std::fabs(my_cn);
-    worst_ke = std::max(worst_ke, dke);
-    worst_cn = std::max(worst_cn, dcn);
-    if (step <= 2000) {
-      worst_ke_2000 = std::max(worst_ke_2000, dke);
-      worst_cn_2000 = std::max(worst_cn_2000, dcn);
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    const auto frames = gd::io::read_dump(ref + "packing.dump");
+    gd::domain d;
+    d.axes = {gd::axis_bounds{gd::axis_kind::periodic, 0, 0.015}, {gd::axis_kind::periodic, 0, 0.015},
+              {gd::axis_kind::bounded, 0, 0.06}};
+    auto sim = gd::make_simulation(start(frames), d, gd::test::paper_materials(), law{}, gd::velocity_verlet{},
+                                   options(loop),
+                                   gd::gravity::from_direction(9.81, {0, 0, -1}),
+                                   gd::plane_wall<law>({.normal = gd::axis::z, .position = 0.0}));
+    std::ifstream thermo(ref + "packing.thermo");
+    REQUIRE(thermo);
+    std::string line;
+    std::getline(thermo, line);
+    double worst_ke_2000 = 0, worst_cn_2000 = 0, worst_ke = 0, worst_cn = 0;
+    while (std::getline(thermo, line)) {
+      std::istringstream in(line);
+      long step;
+      double ke, rke, cn;
+      in >> step >> ke >> rke >> cn;
+      sim.run(step - sim.step_count());
+      const double my_ke = sim.translational_kinetic_energy();
+      const double my_cn = 2.0 * double(sim.contact_count()) / double(sim.state().size());
+      const double dke = std::fabs(my_ke - ke) / ke;
+      const double dcn = cn > 0 ? std::fabs(my_cn - cn) / cn : std::fabs(my_cn);
+      worst_ke = std::max(worst_ke, dke);
+      worst_cn = std::max(worst_cn, dcn);
+      if (step <= 2000) {
+        worst_ke_2000 = std::max(worst_ke_2000, dke);
+        worst_cn_2000 = std::max(worst_cn_2000, dcn);
+      }
     }
+    std::printf("  packing: kinetic energy within %.3g and mean contact count within %.3g up to step 2000;"
+                " %.3g and %.3g up to step 20000\n",
+                worst_ke_2000, worst_cn_2000, worst_ke, worst_cn);
+    CHECK(worst_ke_2000 <= 1e-6);
+    CHECK(worst_cn_2000 <= 1e-6);
   }
-  std::printf("  packing: kinetic energy within %.3g and mean contact count within %.3g up to step 2000;"
-              " %.3g and %.3g up to step 20000\n",
-              worst_ke_2000, worst_cn_2000, worst_ke, worst_cn);
-  CHECK(worst_ke_2000 <= 1e-6);
-  CHECK(worst_cn_2000 <= 1e-6);
 }

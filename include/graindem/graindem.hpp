@@ -5,6 +5,7 @@
 #include <graindem/core/error.hpp>
 #include <graindem/core/force_context.hpp>
 #include <graindem/core/lanes.hpp>
+#include <graindem/core/parallel.hpp>
 #include <graindem/core/random.hpp>
 #include <graindem/core/vec3.hpp>
 
@@ -18,6 +19,7 @@
 #include <graindem/contact/hertz.hpp>
 #include <graindem/contact/kinematics.hpp>
 #include <graindem/contact/pair_forces.hpp>
+#include <graindem/contact/pair_forces_simd.hpp>
 #include <graindem/contact/rolling_epsd.hpp>
 #include <graindem/contact/sjkr.hpp>
 #include <graindem/contact/slot.hpp>
@@ -31,6 +33,7 @@
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/boundary/gravity.hpp>
+#include <graindem/boundary/group_force.hpp>
 #include <graindem/boundary/plane_wall.hpp>
 
 #include <graindem/integrate/velocity_verlet.hpp>
@@ -41,3 +44,7 @@
 #include <graindem/io/dump.hpp>
 
 #include <graindem/system.hpp>
+
+#include <graindem/analyze/linear_fit.hpp>
+#include <graindem/analyze/theory.hpp>
+#include <graindem/validation/chain_impact.hpp>

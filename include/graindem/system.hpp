@@ -27,6 +27,7 @@
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/contact/pair_forces.hpp>
+#include <graindem/contact/pair_forces_simd.hpp>
 #include <graindem/core/force_context.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
@@ -38,11 +39,20 @@
 
 namespace graindem {
 
+// Which particle-pair force loop a simulation uses.
+//  vectorized: full neighbour list, SIMD, threads; bit-identical for any
+//              thread count; agrees with `reference` to round-off.
+//  reference:  half neighbour list, scalar, one thread; the summation order of
+//              LIGGGHTS 3.8.0, so its trajectories match LIGGGHTS bit for bit.
+enum class force_loop { vectorized, reference };
+
 struct simulation_options {
   double dt = 1e-6;             // [s]
   double skin = 5e-4;           // [m] neighbour skin (LIGGGHTS `neighbor <skin> bin`)
   time_step_guard guard{};      // refuses unsafe time steps at the start of a run
   std::size_t sort_every = 0;   // reorder particles spatially every N rebuilds (0: never)
+  force_loop loop = force_loop::vectorized;
+  int threads = 1;              // threads for the vectorized loop (0: OpenMP's default)
 };
 
 struct lost_particle {
@@ -168,7 +178,10 @@ class simulation {
   std::optional<std::vector<double>> pair_record(std::int64_t id_a, std::int64_t id_b) const {
     const std::ptrdiff_t a = p_.index_of(id_a), b = p_.index_of(id_b);
     if (a < 0 || b < 0) return std::nullopt;
-    const std::size_t i = std::size_t(std::min(a, b)), j = std::size_t(std::max(a, b));
+    // a half list holds the pair in the row of the lower index, a full list in both
+    const bool full = list_.kind() == list_kind::full;
+    const std::size_t i = full ? std::size_t(a) : std::size_t(std::min(a, b));
+    const std::size_t j = full ? std::size_t(b) : std::size_t(std::max(a, b));
     if (i >= list_.rows()) return std::nullopt;  // no list built yet, or particles changed since
     for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k)
       if (list_.partner(k) == j) {
@@ -228,7 +241,9 @@ class simulation {
 
   void compute_forces(bool update_history) {
     p_.zero_forces();
-    contacts_ = compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
+    contacts_ = o_.loop == force_loop::vectorized
+                    ? compute_pair_forces_rows(p_, list_, history_, m_, law_, d_, o_.dt, update_history, o_.threads).contacts
+                    : compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
     force_context ctx{p_, m_, o_.dt, update_history};
     std::apply([&](auto&... e) { (e.add_forces(ctx), ...); }, ext_);
   }
@@ -238,7 +253,7 @@ class simulation {
     check_finite();
     wrap_and_collect_lost();
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    list_.build(p_, d_, o_.skin);
+    list_.build(p_, d_, o_.skin, o_.loop == force_loop::vectorized ? list_kind::full : list_kind::half);
     history_.restore(list_, p_, d_, saved);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
   }

@@ -1,9 +1,13 @@
 #pragma once
-// Half Verlet list: each pair once, stored in the row of its lower index, with
-// the periodic image of the partner. Pairs are listed when their surfaces are
-// within `skin` of each other (r <= R_i + R_j + skin), and the list is rebuilt
-// once any particle has moved more than skin/2 since the last build, the
-// LAMMPS rule (`neigh_modify delay 0 every 1 check yes`).
+// Verlet list with the periodic image of each partner. Pairs are listed when
+// their surfaces are within `skin` of each other (r <= R_i + R_j + skin), and
+// the list is rebuilt once any particle has moved more than skin/2 since the
+// last build, the LAMMPS rule (`neigh_modify delay 0 every 1 check yes`).
+//  half: each pair once, in the row of its lower index (LIGGGHTS' newton off
+//        list; the scalar reference force loop);
+//  full: each pair in both rows, so a row holds all of a particle's partners
+//        and a force loop over rows writes only to its own particle (the SIMD
+//        and threaded force loop).
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -50,12 +54,16 @@ inline int minimum_image(double xi, double xj, double length) {
 }
 }  // namespace detail
 
+enum class list_kind { half, full };
+
 class verlet_list {
  public:
   // Builds the list for wrapped positions (inside [lo, hi) on periodic axes).
-  void build(const particles& p, const domain& d, double skin) {
+  void build(const particles& p, const domain& d, double skin, list_kind kind = list_kind::half) {
     const std::size_t n = p.size();
     skin_ = skin;
+    kind_ = kind;
+    const bool full = kind == list_kind::full;
     const double max_radius = p.max_radius();
     cutoff_ = 2 * max_radius + skin;
     for (int a = 0; a < 3; ++a)
@@ -81,7 +89,7 @@ class verlet_list {
       grid_.for_each_adjacent(ci, [&](std::size_t cell) {
         for (const std::uint32_t* it = grid_.begin(cell); it != grid_.end(cell); ++it) {
           const std::size_t j = *it;
-          if (j <= i) continue;
+          if (full ? j == i : j <= i) continue;
           int s[3] = {0, 0, 0};
           for (int a = 0; a < 3; ++a)
             if (per[a]) s[a] = detail::minimum_image(a == 0 ? x[i] : a == 1 ? y[i] : z[i],
@@ -127,6 +135,7 @@ class verlet_list {
   }
 
   std::size_t rows() const { return offset_.empty() ? 0 : offset_.size() - 1; }
+  list_kind kind() const { return kind_; }
   std::size_t pair_count() const { return partner_.size(); }
   std::uint32_t begin(std::size_t i) const { return offset_[i]; }
   std::uint32_t end(std::size_t i) const { return offset_[i + 1]; }
@@ -141,6 +150,7 @@ class verlet_list {
 
  private:
   double skin_ = 0, cutoff_ = 0;
+  list_kind kind_ = list_kind::half;
   std::vector<std::uint32_t> offset_, partner_;
   std::vector<std::uint8_t> image_;
   std::vector<double> hold_;
