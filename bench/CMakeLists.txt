@@ -1,7 +1,9 @@
 find_package(benchmark REQUIRED)
 
 add_executable(bench_kernels bench_kernels.cpp)
-target_link_libraries(bench_kernels PRIVATE graindem::graindem benchmark::benchmark)
+target_link_libraries(bench_kernels PRIVATE graindem::native benchmark::benchmark)
 
+# The benchmarks measure what graindem does on this machine: compiled for its
+# own instruction set.
 add_executable(bench_run bench_run.cpp)
-target_link_libraries(bench_run PRIVATE graindem::graindem)
+target_link_libraries(bench_run PRIVATE graindem::native)

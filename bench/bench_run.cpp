@@ -3,7 +3,8 @@
 // end walls, lunar gravity, the paper's contact stack), gives the sheet
 // y < 2R a 10 m/s +y velocity (the virtual piston) and runs N steps.
 //
-// usage: bench_run BED.dump STEPS [--length L] [--density RHO]
+// usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference]
+//                  [--length L] [--density RHO]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -15,16 +16,28 @@ namespace gd = graindem;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_run BED.dump STEPS [--length L] [--density RHO]\n");
+    std::fprintf(stderr, "usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference] "
+                         "[--length L] [--density RHO]\n");
     return 2;
   }
   const std::string path = argv[1];
   const long steps = std::atol(argv[2]);
   double length = 0.2, density = 2500;
+  int threads = 1;
+  std::size_t sort_every = 1;
+  gd::force_loop loop = gd::force_loop::vectorized;
   for (int i = 3; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--length") length = std::atof(argv[i + 1]);
-    else if (a == "--density") density = std::atof(argv[i + 1]);
+    const std::string a = argv[i], v = argv[i + 1];
+    if (a == "--length") length = std::atof(v.c_str());
+    else if (a == "--density") density = std::atof(v.c_str());
+    else if (a == "--threads") threads = std::atoi(v.c_str());
+    else if (a == "--sort-every") sort_every = std::size_t(std::atol(v.c_str()));
+    else if (a == "--loop" && (v == "vectorized" || v == "reference"))
+      loop = v == "vectorized" ? gd::force_loop::vectorized : gd::force_loop::reference;
+    else {
+      std::fprintf(stderr, "bench_run: unknown option %s %s\n", a.c_str(), v.c_str());
+      return 2;
+    }
   }
   try {
     const gd::io::dump_frame frame = gd::io::read_last_frame(path);
@@ -37,7 +50,7 @@ int main(int argc, char** argv) {
                                               .rolling_damping = 2.0, .cohesion_energy_density = 1000.0});
     gd::domain d = gd::domain::channel(frame.hi[0] - frame.lo[0], length);
     d.axes[0] = {gd::axis_kind::periodic, frame.lo[0], frame.hi[0]};
-    auto sim = gd::make_simulation(std::move(p), d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = 5e-4},
+    auto sim = gd::make_simulation(std::move(p), d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = 5e-4, .sort_every = sort_every, .loop = loop, .threads = threads},
                                    gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = length}));
@@ -46,9 +59,12 @@ int main(int argc, char** argv) {
     sim.run(steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double n = double(sim.state().size());
-    std::printf("bench_run: %.0f particles, %ld steps, %.3f s: %.3f million particle-steps/s "
-                "(%zu contacts, %zu neighbour builds)\n",
-                n, steps, wall, n * double(steps) / wall / 1e6, sim.contact_count(), sim.rebuild_count());
+    std::printf("bench_run: %.0f particles, %ld steps, %d thread%s, %s loop, SIMD width %zu: %.3f s, "
+                "%.3f million particle-steps/s (%zu contacts, %zu neighbour builds)\n",
+                n, steps, gd::thread_count(threads), gd::thread_count(threads) == 1 ? "" : "s",
+                loop == gd::force_loop::vectorized ? "vectorized" : "reference", xsimd::batch<double>::size, wall,
+                n * double(steps) / wall / 1e6, sim.contact_count(), sim.rebuild_count());
+    std::printf("  %zu neighbour pairs listed\n", sim.neighbors().pair_count());
   } catch (const gd::error& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

@@ -40,10 +40,11 @@
 namespace graindem {
 
 // Which particle-pair force loop a simulation uses.
-//  vectorized: full neighbour list, SIMD, threads; bit-identical for any
-//              thread count; agrees with `reference` to round-off.
-//  reference:  half neighbour list, scalar, one thread; the summation order of
-//              LIGGGHTS 3.8.0, so its trajectories match LIGGGHTS bit for bit.
+//  vectorized: SIMD over contacts, threads; bit-identical for any thread
+//              count; agrees with `reference` to round-off.
+//  reference:  scalar, one thread; the summation order of LIGGGHTS 3.8.0,
+//              so its trajectories match LIGGGHTS bit for bit.
+// Both use the same half neighbour list and contact history.
 enum class force_loop { vectorized, reference };
 
 struct simulation_options {
@@ -242,7 +243,7 @@ class simulation {
   void compute_forces(bool update_history) {
     p_.zero_forces();
     contacts_ = o_.loop == force_loop::vectorized
-                    ? compute_pair_forces_rows(p_, list_, history_, m_, law_, d_, o_.dt, update_history, o_.threads).contacts
+                    ? compute_pair_forces_simd(p_, list_, history_, m_, law_, d_, o_.dt, update_history, work_, o_.threads).contacts
                     : compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
     force_context ctx{p_, m_, o_.dt, update_history};
     std::apply([&](auto&... e) { (e.add_forces(ctx), ...); }, ext_);
@@ -253,7 +254,7 @@ class simulation {
     check_finite();
     wrap_and_collect_lost();
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    list_.build(p_, d_, o_.skin, o_.loop == force_loop::vectorized ? list_kind::full : list_kind::half);
+    list_.build(p_, d_, o_.skin);
     history_.restore(list_, p_, d_, saved);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
   }
@@ -364,6 +365,7 @@ class simulation {
   std::tuple<Externals...> ext_;
   verlet_list list_;
   pair_history history_;
+  pair_workspace work_;
   std::vector<driver> drivers_;
   std::vector<lost_particle> lost_;
   std::size_t origin_ = std::size_t(-1);

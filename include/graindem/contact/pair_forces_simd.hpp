@@ -1,22 +1,20 @@
 #pragma once
-// The particle-pair force loop over a full Verlet list, vectorised with xsimd
-// and threaded with OpenMP.
+// The particle-pair force loop, vectorised with xsimd and threaded with
+// OpenMP, over the same half Verlet list and history as the scalar reference.
 //
-// Each row (one particle i and all its partners) is handled on its own: the
-// overlapping partners are picked out, then evaluated W at a time (W the
-// width of the SIMD batch) by the same slot code as the scalar reference loop,
-// and the forces and torques on i are summed in registers and added to i
-// alone. No particle is written by two rows, so rows run on any number of
-// threads without atomics and each particle's sum is formed in the same order
-// whatever the thread count: results are bit-identical for any number of
-// threads. Every pair is evaluated from both sides. Both sides see exactly
-// negated inputs, so their history records stay exact negatives of each other,
-// except for round-off where a pair crosses a periodic boundary (each side
-// adds the box length to the other's coordinate, as LIGGGHTS' two ghost copies
-// do) and in the rolling inertia of unequal spheres.
+// Each thread takes a contiguous range of list rows (and so of particles).
+// Phase 1: it picks out the overlapping pairs of its rows and evaluates them
+// W at a time (W the SIMD width) with the same slot code as the reference
+// loop, storing each contact's force and its torques on both particles side
+// by side, in row order.
+// Phase 2: it adds to each of its particles first the contacts of the
+// particle's own row, then, scanning all contacts in row order, those in
+// which the particle is the partner.
 //
-// Compared with the scalar half-list loop (the LIGGGHTS-exact reference) only
-// the order of summation differs, so the two agree to round-off.
+// Each particle's sum is formed in the same order whatever the thread count,
+// so results are bit-identical for any number of threads. Against the
+// reference loop only the order of summation differs: the two agree to
+// round-off.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -34,33 +32,77 @@
 
 namespace graindem {
 
+// Scratch space of the vectorised loop, kept between calls so it is not
+// reallocated every step.
+class pair_workspace {
+ public:
+  // A contact: its list entry, its two particles, the partner's image code.
+  struct contact_ref {
+    std::uint32_t entry, i, j, image;
+  };
+  static constexpr std::size_t record = 9;  // force on i, torque on i, torque on j
+
+  std::vector<contact_ref>& found(int t) { return found_[std::size_t(t)]; }
+  const std::vector<contact_ref>& found(int t) const { return found_[std::size_t(t)]; }
+  std::vector<std::uint32_t> row_first;  // per row: its first contact, counted within its thread
+  std::vector<std::size_t> offset;       // first contact of each thread
+  aligned_vector<double> results;        // `record` values per contact, side by side
+
+  void prepare(std::size_t rows, int threads) {
+    row_first.resize(rows + 1);
+    found_.resize(std::size_t(threads));
+    offset.resize(std::size_t(threads) + 1);
+  }
+
+ private:
+  std::vector<std::vector<contact_ref>> found_;
+};
+
 namespace detail {
 
-// Loads lane values v[idx[l]] into a batch (a software gather: portable, and
-// as fast as hardware gathers for this access pattern).
-template <class B, class Get>
-B gather(const std::uint32_t* idx, Get get) {
-  alignas(storage_alignment) std::array<double, B::size> tmp;
-  for (std::size_t l = 0; l < B::size; ++l) tmp[l] = get(idx[l]);
-  return B::load_aligned(tmp.data());
+// Gather and scatter of doubles through 64-bit lane indices, element by
+// element: on the cores measured (AMD Zen 4) this is faster than the AVX-512
+// gather and scatter instructions, which are microcoded there.
+template <class B, class I>
+B gather(const double* base, const I& index) {
+  alignas(storage_alignment) std::array<std::int64_t, B::size> k;
+  alignas(storage_alignment) std::array<double, B::size> v;
+  index.store_aligned(k.data());
+  for (std::size_t l = 0; l < B::size; ++l) v[l] = base[k[l]];
+  return B::load_aligned(v.data());
 }
 
-template <class B>
-double lane_sum(const B& b) {
-  return xsimd::hadd(b);
+template <class B, class I>
+void scatter(const B& value, double* base, const I& index) {
+  alignas(storage_alignment) std::array<std::int64_t, B::size> k;
+  alignas(storage_alignment) std::array<double, B::size> v;
+  index.store_aligned(k.data());
+  value.store_aligned(v.data());
+  for (std::size_t l = 0; l < B::size; ++l) base[k[l]] = v[l];
 }
 
 }  // namespace detail
 
 template <contact_law_type Law, class B = xsimd::batch<double>>
-pair_force_stats compute_pair_forces_rows(particles& p, const verlet_list& list, pair_history& history,
+pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list, pair_history& history,
                                           const material_table& materials, const Law& law, const domain& d,
-                                          double dt, bool update_history, int threads = 1) {
-  if (list.kind() != list_kind::full)
-    throw configuration_error(detail::message("compute_pair_forces_rows needs a full neighbour list"));
+                                          double dt, bool update_history, pair_workspace& work, int threads = 1) {
+  if (list.kind() != list_kind::half)
+    throw configuration_error(detail::message("compute_pair_forces_simd needs a half neighbour list"));
+  using A = typename B::arch_type;
+  using I = xsimd::batch<std::int64_t, A>;
   constexpr std::size_t W = B::size;
   constexpr std::size_t H = Law::history_size;
+  constexpr std::size_t R = pair_workspace::record;
+  static_assert(I::size == W, "[graindem] index and value batches must have the same width");
+
   const image_shifts shifts(d);
+  alignas(storage_alignment) std::array<double, 27> shift_x{}, shift_y{}, shift_z{};
+  for (std::size_t c = 0; c < 27; ++c) {
+    shift_x[c] = shifts.shift[c].x;
+    shift_y[c] = shifts.shift[c].y;
+    shift_z[c] = shifts.shift[c].z;
+  }
   const double* x = p[field::x];
   const double* y = p[field::y];
   const double* z = p[field::z];
@@ -72,12 +114,7 @@ pair_force_stats compute_pair_forces_rows(particles& p, const verlet_list& list,
   const double* wz = p[field::wz];
   const double* rad = p[field::radius];
   const double* mass = p[field::mass];
-  double* fx = p[field::fx];
-  double* fy = p[field::fy];
-  double* fz = p[field::fz];
-  double* tx = p[field::tx];
-  double* ty = p[field::ty];
-  double* tz = p[field::tz];
+  double* f[6] = {p[field::fx], p[field::fy], p[field::fz], p[field::tx], p[field::ty], p[field::tz]};
   const int* type = p.type();
   const motion* mo = p.motion_of();
   std::array<double*, H == 0 ? 1 : H> hist{};
@@ -90,131 +127,161 @@ pair_force_stats compute_pair_forces_rows(particles& p, const verlet_list& list,
   const pair_coefficients<B> broadcast{B(k11.youngs_effective), B(k11.shear_effective), B(k11.beta),
                                        B(k11.friction), B(k11.rolling_friction), B(k11.rolling_damping),
                                        B(k11.cohesion_energy_density)};
-  std::size_t longest = 0;
-  for (std::size_t i = 0; i < list.rows(); ++i) longest = std::max<std::size_t>(longest, list.end(i) - list.begin(i));
+  // pair_history keeps one spare slot past the last entry, for unused lanes
+  const std::int64_t spare = std::int64_t(list.pair_count());
+  const std::size_t rows = list.rows();
+  const int nthreads = thread_count(threads);
+  work.prepare(rows, nthreads);
+  std::uint32_t* row_first = work.row_first.data();
 
-  const long n = long(list.rows());
-  std::size_t contacts = 0;
-  GRAINDEM_OMP(parallel num_threads(thread_count(threads)) reduction(+ : contacts))
+  GRAINDEM_OMP(parallel num_threads(nthreads))
   {
-    std::vector<std::uint32_t> entries(longest + W);  // list entries of the row's contacts
-    std::vector<std::uint32_t> js(longest + W);       // and their partners
-    GRAINDEM_OMP(for schedule(static))
-    for (long ii = 0; ii < n; ++ii) {
-      const std::size_t i = std::size_t(ii);
-      // the overlapping partners of i
-      std::size_t m = 0;
+    int t = 0, nt = 1;
+#if defined(_OPENMP)
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+    const std::size_t r0 = rows * std::size_t(t) / std::size_t(nt), r1 = rows * std::size_t(t + 1) / std::size_t(nt);
+
+    // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
+    std::vector<pair_workspace::contact_ref>& found = work.found(t);
+    found.resize(r1 > r0 ? list.begin(r1 - 1 + 1) - list.begin(r0) : 0);
+    std::size_t m = 0;
+    for (std::size_t i = r0; i < r1; ++i) {
+      row_first[i] = std::uint32_t(m);
+      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        const std::size_t j = partner[k];
-        const vec3d& sh = shifts.shift[image[k]];
-        const double dx = x[i] - (x[j] + sh.x), dy = y[i] - (y[j] + sh.y), dz = z[i] - (z[j] + sh.z);
-        const double radsum = rad[i] + rad[j];
-        if (dx * dx + dy * dy + dz * dz < radsum * radsum) {
-          entries[m] = k;
-          js[m] = std::uint32_t(j);
-          ++m;
-        } else if constexpr (std::is_same_v<typename Law::lifetime, reset_on_separation>) {
-          if (touched[k]) {
+        const std::uint32_t j = partner[k];
+        const std::uint8_t code = image[k];
+        const double dx = xi - (x[j] + shift_x[code]), dy = yi - (y[j] + shift_y[code]),
+                     dz = zi - (z[j] + shift_z[code]);
+        const double radsum = ri + rad[j];
+        const bool hit = dx * dx + dy * dy + dz * dz < radsum * radsum;
+        found[m] = {k, std::uint32_t(i), j, code};  // kept only if it is a contact
+        m += hit;
+        if constexpr (std::is_same_v<typename Law::lifetime, reset_on_separation>) {
+          if (!hit && touched[k]) {
             for (std::size_t c = 0; c < H; ++c) hist[c][k] = 0.0;
-            touched[k] = 0;
           }
+          touched[k] = hit;
+        } else {
+          touched[k] |= std::uint8_t(hit);
         }
       }
-      if (m == 0) continue;
-      contacts += m;
-      // pad the last batch with copies of the first contact, masked out below
-      for (std::size_t q = m; q < (m + W - 1) / W * W; ++q) {
-        entries[q] = entries[0];
-        js[q] = js[0];
-      }
-      const B xi(x[i]), yi(y[i]), zi(z[i]);
-      const vec3<B> vi{B(vx[i]), B(vy[i]), B(vz[i])};
-      const vec3<B> omega_i{B(wx[i]), B(wy[i]), B(wz[i])};
-      const B ri(rad[i]), mi(mass[i]);
-      const bool driven_i = mo[i] == motion::driven;
-      vec3<B> force{}, torque{};
-      for (std::size_t b = 0; b < m; b += W) {
-        const std::uint32_t* e = entries.data() + b;
-        const std::uint32_t* jl = js.data() + b;
-        alignas(storage_alignment) std::array<double, W> valid_lanes;
-        for (std::size_t l = 0; l < W; ++l) valid_lanes[l] = b + l < m ? 1.0 : 0.0;
-        const auto valid = B::load_aligned(valid_lanes.data()) != B(0.0);
-
+    }
+    found.resize(m);
+    if (r1 > r0) row_first[r1] = std::uint32_t(m);  // the end of this thread's last row
+    GRAINDEM_OMP(barrier)
+    GRAINDEM_OMP(single)
+    {
+      work.offset[0] = 0;
+      for (int q = 0; q < nt; ++q) work.offset[std::size_t(q) + 1] = work.offset[std::size_t(q)] + work.found(q).size();
+      work.results.resize(work.offset[std::size_t(nt)] * R);
+    }
+    // ---- phase 1b: evaluate them, W at a time ----
+    const std::size_t base = work.offset[std::size_t(t)];
+    double* results = work.results.data();
+    {
+      alignas(storage_alignment) std::array<std::int64_t, W> ke{}, ki{}, kj{}, kc{}, ks{};
+      alignas(storage_alignment) std::array<double, W> di{}, dj{};
+      alignas(storage_alignment) std::array<std::array<double, W>, R> out{};
+      for (std::size_t c0 = 0; c0 < found.size(); c0 += W) {
+        const std::size_t used = std::min(W, found.size() - c0);
+        for (std::size_t l = 0; l < W; ++l) {
+          // unused lanes repeat the last contact and store its history to the spare slot
+          const pair_workspace::contact_ref& fr = found[c0 + std::min(l, used - 1)];
+          ke[l] = fr.entry;
+          ks[l] = l < used ? std::int64_t(fr.entry) : spare;
+          ki[l] = fr.i;
+          kj[l] = fr.j;
+          kc[l] = fr.image;
+          di[l] = mo[fr.i] == motion::driven ? 1.0 : 0.0;
+          dj[l] = mo[fr.j] == motion::driven ? 1.0 : 0.0;
+        }
+        const I e = I::load_aligned(ke.data()), ii = I::load_aligned(ki.data()), jj = I::load_aligned(kj.data());
+        const I code = I::load_aligned(kc.data()), store = I::load_aligned(ks.data());
+        auto gi = [&](const double* a) { return detail::gather<B>(a, ii); };
+        auto gj = [&](const double* a) { return detail::gather<B>(a, jj); };
         contact<B, particle_pair> c;
         c.dt = dt;
         c.update_history = update_history;
-        const B sx = detail::gather<B>(e, [&](std::uint32_t k) { return shifts.shift[image[k]].x; });
-        const B sy = detail::gather<B>(e, [&](std::uint32_t k) { return shifts.shift[image[k]].y; });
-        const B sz = detail::gather<B>(e, [&](std::uint32_t k) { return shifts.shift[image[k]].z; });
-        const B xj = detail::gather<B>(jl, [&](std::uint32_t j) { return x[j]; });
-        const B yj = detail::gather<B>(jl, [&](std::uint32_t j) { return y[j]; });
-        const B zj = detail::gather<B>(jl, [&](std::uint32_t j) { return z[j]; });
-        const B rj = detail::gather<B>(jl, [&](std::uint32_t j) { return rad[j]; });
-        const B mj = detail::gather<B>(jl, [&](std::uint32_t j) { return mass[j]; });
-        c.delta = {xi - (xj + sx), yi - (yj + sy), zi - (zj + sz)};
+        c.delta = {gi(x) - (gj(x) + detail::gather<B>(shift_x.data(), code)),
+                   gi(y) - (gj(y) + detail::gather<B>(shift_y.data(), code)),
+                   gi(z) - (gj(z) + detail::gather<B>(shift_z.data(), code))};
         const B rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
-        const B radsum = ri + rj;
+        const B ri = gi(rad), rj = gj(rad), mi = gi(mass), mj = gj(mass);
         c.r = lanes::sqrt(rsq);
         c.rinv = B(1.0) / c.r;
         c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
-        c.deltan = radsum - c.r;
+        c.deltan = (ri + rj) - c.r;
         c.radi = ri;
         c.radj = rj;
         c.reff = ri * rj / (ri + rj);
         c.mi = mi;
         c.mj = mj;
-        B meff = mi * mj / (mi + mj);
-        if (driven_i) meff = mj;
-        const B driven_j = detail::gather<B>(jl, [&](std::uint32_t j) { return mo[j] == motion::driven ? 1.0 : 0.0; });
-        c.meff = lanes::select(driven_j != B(0.0), mi, meff);
-        c.omega_i = omega_i;
-        c.omega_j = {detail::gather<B>(jl, [&](std::uint32_t j) { return wx[j]; }),
-                     detail::gather<B>(jl, [&](std::uint32_t j) { return wy[j]; }),
-                     detail::gather<B>(jl, [&](std::uint32_t j) { return wz[j]; })};
-        const vec3<B> vj{detail::gather<B>(jl, [&](std::uint32_t j) { return vx[j]; }),
-                         detail::gather<B>(jl, [&](std::uint32_t j) { return vy[j]; }),
-                         detail::gather<B>(jl, [&](std::uint32_t j) { return vz[j]; })};
-        contact_kinematics(c, vi, vj);
-
+        const B meff = mi * mj / (mi + mj);
+        c.meff = lanes::select(B::load_aligned(dj.data()) != B(0.0), mi,
+                               lanes::select(B::load_aligned(di.data()) != B(0.0), mj, meff));
+        c.omega_i = {gi(wx), gi(wy), gi(wz)};
+        c.omega_j = {gj(wx), gj(wy), gj(wz)};
+        contact_kinematics(c, vec3<B>{gi(vx), gi(vy), gi(vz)}, vec3<B>{gj(vx), gj(vy), gj(vz)});
         std::array<B, H == 0 ? 1 : H> h{};
-        for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(e, [&](std::uint32_t k) { return hist[q][k]; });
+        for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist[q], e);
         if (one_type) {
           law.apply(c, broadcast, h.data());
         } else {
-          auto coef = [&](auto member) {
-            return detail::gather<B>(jl, [&](std::uint32_t j) { return materials.coefficients(type[i], type[j]).*member; });
-          };
-          const pair_coefficients<B> k{coef(&pair_coefficients<>::youngs_effective),
-                                       coef(&pair_coefficients<>::shear_effective), coef(&pair_coefficients<>::beta),
-                                       coef(&pair_coefficients<>::friction),
-                                       coef(&pair_coefficients<>::rolling_friction),
-                                       coef(&pair_coefficients<>::rolling_damping),
-                                       coef(&pair_coefficients<>::cohesion_energy_density)};
+          alignas(storage_alignment) std::array<std::array<double, W>, 7> v;
+          for (std::size_t l = 0; l < W; ++l) {
+            const pair_coefficients<>& k = materials.coefficients(type[ki[l]], type[kj[l]]);
+            v[0][l] = k.youngs_effective;
+            v[1][l] = k.shear_effective;
+            v[2][l] = k.beta;
+            v[3][l] = k.friction;
+            v[4][l] = k.rolling_friction;
+            v[5][l] = k.rolling_damping;
+            v[6][l] = k.cohesion_energy_density;
+          }
+          const pair_coefficients<B> k{B::load_aligned(v[0].data()), B::load_aligned(v[1].data()),
+                                       B::load_aligned(v[2].data()), B::load_aligned(v[3].data()),
+                                       B::load_aligned(v[4].data()), B::load_aligned(v[5].data()),
+                                       B::load_aligned(v[6].data())};
           law.apply(c, k, h.data());
         }
-        const B zero(0.0);
-        force += vec3<B>{lanes::select(valid, c.force_i.x, zero), lanes::select(valid, c.force_i.y, zero),
-                         lanes::select(valid, c.force_i.z, zero)};
-        torque += vec3<B>{lanes::select(valid, c.torque_i.x, zero), lanes::select(valid, c.torque_i.y, zero),
-                          lanes::select(valid, c.torque_i.z, zero)};
-        if constexpr (H > 0) {
-          alignas(storage_alignment) std::array<double, W> out;
-          for (std::size_t q = 0; q < H; ++q) {
-            h[q].store_aligned(out.data());
-            for (std::size_t l = 0; l < W && b + l < m; ++l) hist[q][e[l]] = out[l];
-          }
-        }
-        for (std::size_t l = 0; l < W && b + l < m; ++l) touched[e[l]] = 1;
+        for (std::size_t q = 0; q < H; ++q) detail::scatter(h[q], hist[q], store);
+        const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
+                              &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
+        for (std::size_t q = 0; q < R; ++q) values[q]->store_aligned(out[q].data());
+        for (std::size_t l = 0; l < used; ++l)
+          for (std::size_t q = 0; q < R; ++q) results[(base + c0 + l) * R + q] = out[q][l];
       }
-      fx[i] += detail::lane_sum(force.x);
-      fy[i] += detail::lane_sum(force.y);
-      fz[i] += detail::lane_sum(force.z);
-      tx[i] += detail::lane_sum(torque.x);
-      ty[i] += detail::lane_sum(torque.y);
-      tz[i] += detail::lane_sum(torque.z);
+    }
+    GRAINDEM_OMP(barrier)
+
+    // ---- phase 2a: each particle of this thread, the contacts of its own row ----
+    for (std::size_t i = r0; i < r1; ++i) {
+      double s[6] = {0, 0, 0, 0, 0, 0};
+      for (std::size_t c = base + row_first[i]; c < base + row_first[i + 1]; ++c)
+        for (int a = 0; a < 6; ++a) s[a] += results[c * R + std::size_t(a)];
+      for (int a = 0; a < 6; ++a) f[a][i] += s[a];
+    }
+    // ---- phase 2b: then, in row order, the contacts in which it is the partner ----
+    for (int q = 0; q < nt; ++q) {
+      const std::vector<pair_workspace::contact_ref>& all = work.found(q);
+      const std::size_t b = work.offset[std::size_t(q)];
+      for (std::size_t c = 0; c < all.size(); ++c) {
+        const std::size_t j = all[c].j;
+        if (j < r0 || j >= r1) continue;
+        const double* r = results + (b + c) * R;
+        f[0][j] -= r[0];
+        f[1][j] -= r[1];
+        f[2][j] -= r[2];
+        f[3][j] += r[6];
+        f[4][j] += r[7];
+        f[5][j] += r[8];
+      }
     }
   }
-  return {contacts / 2};
+  return {work.offset[std::size_t(nthreads)]};
 }
 
 }  // namespace graindem

@@ -31,8 +31,10 @@ class pair_history {
   std::uint8_t* touched() { return touched_.data(); }
   const std::uint8_t* touched() const { return touched_.data(); }
 
+  // Zeroed records for `pairs` entries, plus one spare slot per component
+  // that vectorised loops may write unused lanes to.
   void resize(std::size_t pairs) {
-    for (auto& v : values_) v.assign(pairs, 0.0);
+    for (auto& v : values_) v.assign(pairs + 1, 0.0);
     touched_.assign(pairs, 0);
   }
 
