@@ -14,6 +14,7 @@ endif()
 option(GRAINDEM_BUILD_TESTS "Build the test suite" ${GRAINDEM_IS_TOP_LEVEL})
 option(GRAINDEM_BUILD_EXAMPLES "Build the example programs" ${GRAINDEM_IS_TOP_LEVEL})
 option(GRAINDEM_BUILD_BENCH "Build the benchmarks" ${GRAINDEM_IS_TOP_LEVEL})
+option(GRAINDEM_OPENMP "Use OpenMP threads (simulation_options::threads)" ON)
 
 if(GRAINDEM_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -30,6 +31,11 @@ target_include_directories(graindem INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(graindem INTERFACE Eigen3::Eigen xsimd nanoflann::nanoflann)
+if(GRAINDEM_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(graindem INTERFACE OpenMP::OpenMP_CXX)
+endif()
+set(GRAINDEM_WITH_OPENMP ${GRAINDEM_OPENMP})
 
 # Opt-in: compile the consumer for the build machine's own instruction set.
 # Kept separate so the installed package never imposes -march on anyone.

@@ -129,7 +129,6 @@ double elastic_energy(const Sim& sim) {
   for (std::size_t i = 0; i < list.rows(); ++i)
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
       const std::size_t j = list.partner(k);
-      if (list.kind() == gd::list_kind::full && j < i) continue;  // a full list has each pair twice
       const gd::vec3d d = p.position(i) - (p.position(j) + shifts.shift[list.image(k)]);
       const double overlap = p.radius(i) + p.radius(j) - gd::norm(d);
       if (overlap <= 0) continue;

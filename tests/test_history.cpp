@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 #include <random>
+#include <tuple>
 
 #include <graindem/graindem.hpp>
 
@@ -131,12 +132,9 @@ TEST_CASE("saved history follows particle ids through reordering and rebuilds") 
       const std::size_t j = list.partner(k);
       const double r = gd::norm(p.position(i) - (p.position(j) + shifts.shift[list.image(k)]));
       const bool overlapping = r < p.radius(i) + p.radius(j);
-      // the same pair in the new list, oriented either way
+      // the same pair in the new list, in the row of either particle
       const std::size_t a = std::size_t(q.index_of(p.id()[i])), b = std::size_t(q.index_of(p.id()[j]));
-      const std::size_t lo = std::min(a, b), hi = std::max(a, b);
-      const double sign = lo == a ? 1.0 : -1.0;
-      // From a full list, the record restored for (lo, hi) is lo's own copy: check it from lo's row.
-      if (list.kind() == gd::list_kind::full && lo != a) continue;
+      for (const auto& [lo, hi, sign] : {std::tuple{a, b, 1.0}, std::tuple{b, a, -1.0}})
       for (std::uint32_t m = list2.begin(lo); m < list2.end(lo); ++m) {
         if (list2.partner(m) != hi) continue;
         for (std::size_t c = 0; c < law::history_size; ++c)

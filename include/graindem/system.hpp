@@ -179,15 +179,13 @@ class simulation {
   std::optional<std::vector<double>> pair_record(std::int64_t id_a, std::int64_t id_b) const {
     const std::ptrdiff_t a = p_.index_of(id_a), b = p_.index_of(id_b);
     if (a < 0 || b < 0) return std::nullopt;
-    // a half list holds the pair in the row of the lower index, a full list in both
-    const bool full = list_.kind() == list_kind::full;
-    const std::size_t i = full ? std::size_t(a) : std::size_t(std::min(a, b));
-    const std::size_t j = full ? std::size_t(b) : std::size_t(std::max(a, b));
-    if (i >= list_.rows()) return std::nullopt;  // no list built yet, or particles changed since
-    for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k)
-      if (list_.partner(k) == j) {
+    // the pair is in the row of either particle
+    if (std::size_t(std::max(a, b)) >= list_.rows()) return std::nullopt;  // no list yet, or particles changed
+    for (const auto& [i, j, sign] : {std::tuple{std::size_t(a), std::size_t(b), 1.0},
+                                    std::tuple{std::size_t(b), std::size_t(a), -1.0}})
+      for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k) {
+        if (list_.partner(k) != j) continue;
         std::vector<double> r(history_.components());
-        const double sign = std::size_t(a) == i ? 1.0 : -1.0;
         for (std::size_t c = 0; c < r.size(); ++c) r[c] = sign * history_.component(c)[k];
         return r;
       }
@@ -232,20 +230,40 @@ class simulation {
   }
 
   void advance() {
-    integ_.initial_integrate(p_, o_.dt);
+    initial_integrate();
     ++step_;
     for (const driver& dr : drivers_) apply_driver(dr, time());
-    if (list_.needs_rebuild(p_)) rebuild();
+    if (list_.needs_rebuild(p_, o_.threads)) rebuild();
     compute_forces(true);
-    integ_.final_integrate(p_, o_.dt);
+    final_integrate();
+  }
+
+  // Integrators may take a thread count as a third argument.
+  void initial_integrate() {
+    if constexpr (requires { integ_.initial_integrate(p_, o_.dt, o_.threads); })
+      integ_.initial_integrate(p_, o_.dt, o_.threads);
+    else
+      integ_.initial_integrate(p_, o_.dt);
+  }
+  void final_integrate() {
+    if constexpr (requires { integ_.final_integrate(p_, o_.dt, o_.threads); })
+      integ_.final_integrate(p_, o_.dt, o_.threads);
+    else
+      integ_.final_integrate(p_, o_.dt);
   }
 
   void compute_forces(bool update_history) {
-    p_.zero_forces();
+    {
+      double* f[6] = {p_[field::fx], p_[field::fy], p_[field::fz], p_[field::tx], p_[field::ty], p_[field::tz]};
+      const long n = long(p_.padded_size());
+      GRAINDEM_OMP(parallel for num_threads(thread_count(o_.threads)) schedule(static))
+      for (long i = 0; i < n; ++i)
+        for (double* a : f) a[i] = 0.0;
+    }
     contacts_ = o_.loop == force_loop::vectorized
                     ? compute_pair_forces_simd(p_, list_, history_, m_, law_, d_, o_.dt, update_history, work_, o_.threads).contacts
                     : compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
-    force_context ctx{p_, m_, o_.dt, update_history};
+    force_context ctx{p_, m_, o_.dt, update_history, o_.threads};
     std::apply([&](auto&... e) { (e.add_forces(ctx), ...); }, ext_);
   }
 

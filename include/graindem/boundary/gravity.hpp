@@ -5,6 +5,7 @@
 
 #include <graindem/core/error.hpp>
 #include <graindem/core/force_context.hpp>
+#include <graindem/core/parallel.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
@@ -33,10 +34,13 @@ struct gravity {
     double* fx = p[field::fx];
     double* fy = p[field::fy];
     double* fz = p[field::fz];
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      fx[i] += m[i] * acceleration.x;
-      fy[i] += m[i] * acceleration.y;
-      fz[i] += m[i] * acceleration.z;
+    const long n = long(p.size());
+    const vec3d g = acceleration;
+    GRAINDEM_OMP(parallel for num_threads(thread_count(ctx.threads)) schedule(static))
+    for (long i = 0; i < n; ++i) {
+      fx[i] += m[i] * g.x;
+      fy[i] += m[i] * g.y;
+      fz[i] += m[i] * g.z;
     }
   }
 };

@@ -13,6 +13,7 @@
 #include <graindem/contact/kinematics.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/force_context.hpp>
+#include <graindem/core/parallel.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -85,7 +86,10 @@ class plane_wall {
     const int* type = p.type();
     double* h = history_size > 0 ? p.attached(handle_) : nullptr;
     std::size_t touching = 0;
-    for (const std::uint32_t i : near_) {
+    const long nn = long(near_.size());
+    GRAINDEM_OMP(parallel for num_threads(thread_count(ctx.threads)) schedule(static) reduction(+ : touching))
+    for (long q = 0; q < nn; ++q) {
+      const std::uint32_t i = near_[std::size_t(q)];
       // The overlap and normal exactly as LIGGGHTS' primitive wall resolves them.
       const double pos = xa[i];
       const double wall = p_.position;

@@ -42,20 +42,26 @@ class pair_workspace {
   };
   static constexpr std::size_t record = 9;  // force on i, torque on i, torque on j
 
+  // Thread t's contacts: found(t)[0 .. count(t)). The buffer only grows, so
+  // it is not cleared or re-initialised every step.
   std::vector<contact_ref>& found(int t) { return found_[std::size_t(t)]; }
   const std::vector<contact_ref>& found(int t) const { return found_[std::size_t(t)]; }
-  std::vector<std::uint32_t> row_first;  // per row: its first contact, counted within its thread
+  std::size_t& count(int t) { return count_[std::size_t(t)]; }
+  std::size_t count(int t) const { return count_[std::size_t(t)]; }
+  std::vector<std::uint32_t> row_contacts;  // per row: its number of contacts
   std::vector<std::size_t> offset;       // first contact of each thread
   aligned_vector<double> results;        // `record` values per contact, side by side
 
   void prepare(std::size_t rows, int threads) {
-    row_first.resize(rows + 1);
+    row_contacts.resize(rows);
     found_.resize(std::size_t(threads));
+    count_.resize(std::size_t(threads));
     offset.resize(std::size_t(threads) + 1);
   }
 
  private:
   std::vector<std::vector<contact_ref>> found_;
+  std::vector<std::size_t> count_;
 };
 
 namespace detail {
@@ -87,8 +93,6 @@ template <contact_law_type Law, class B = xsimd::batch<double>>
 pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list, pair_history& history,
                                           const material_table& materials, const Law& law, const domain& d,
                                           double dt, bool update_history, pair_workspace& work, int threads = 1) {
-  if (list.kind() != list_kind::half)
-    throw configuration_error(detail::message("compute_pair_forces_simd needs a half neighbour list"));
   using A = typename B::arch_type;
   using I = xsimd::batch<std::int64_t, A>;
   constexpr std::size_t W = B::size;
@@ -132,7 +136,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   const std::size_t rows = list.rows();
   const int nthreads = thread_count(threads);
   work.prepare(rows, nthreads);
-  std::uint32_t* row_first = work.row_first.data();
+  std::uint32_t* row_contacts = work.row_contacts.data();
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
@@ -145,10 +149,11 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
 
     // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
     std::vector<pair_workspace::contact_ref>& found = work.found(t);
-    found.resize(r1 > r0 ? list.begin(r1 - 1 + 1) - list.begin(r0) : 0);
+    const std::size_t capacity = r1 > r0 ? list.begin(r1) - list.begin(r0) : 0;
+    if (found.size() < capacity) found.resize(capacity);
     std::size_t m = 0;
     for (std::size_t i = r0; i < r1; ++i) {
-      row_first[i] = std::uint32_t(m);
+      const std::size_t m0 = m;
       const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::uint32_t j = partner[k];
@@ -168,14 +173,14 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
           touched[k] |= std::uint8_t(hit);
         }
       }
+      row_contacts[i] = std::uint32_t(m - m0);
     }
-    found.resize(m);
-    if (r1 > r0) row_first[r1] = std::uint32_t(m);  // the end of this thread's last row
+    work.count(t) = m;
     GRAINDEM_OMP(barrier)
     GRAINDEM_OMP(single)
     {
       work.offset[0] = 0;
-      for (int q = 0; q < nt; ++q) work.offset[std::size_t(q) + 1] = work.offset[std::size_t(q)] + work.found(q).size();
+      for (int q = 0; q < nt; ++q) work.offset[std::size_t(q) + 1] = work.offset[std::size_t(q)] + work.count(q);
       work.results.resize(work.offset[std::size_t(nt)] * R);
     }
     // ---- phase 1b: evaluate them, W at a time ----
@@ -185,8 +190,8 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
       alignas(storage_alignment) std::array<std::int64_t, W> ke{}, ki{}, kj{}, kc{}, ks{};
       alignas(storage_alignment) std::array<double, W> di{}, dj{};
       alignas(storage_alignment) std::array<std::array<double, W>, R> out{};
-      for (std::size_t c0 = 0; c0 < found.size(); c0 += W) {
-        const std::size_t used = std::min(W, found.size() - c0);
+      for (std::size_t c0 = 0; c0 < m; c0 += W) {
+        const std::size_t used = std::min(W, m - c0);
         for (std::size_t l = 0; l < W; ++l) {
           // unused lanes repeat the last contact and store its history to the spare slot
           const pair_workspace::contact_ref& fr = found[c0 + std::min(l, used - 1)];
@@ -258,17 +263,17 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     GRAINDEM_OMP(barrier)
 
     // ---- phase 2a: each particle of this thread, the contacts of its own row ----
-    for (std::size_t i = r0; i < r1; ++i) {
+    for (std::size_t i = r0, c = base; i < r1; ++i) {
       double s[6] = {0, 0, 0, 0, 0, 0};
-      for (std::size_t c = base + row_first[i]; c < base + row_first[i + 1]; ++c)
+      for (const std::size_t end = c + row_contacts[i]; c < end; ++c)
         for (int a = 0; a < 6; ++a) s[a] += results[c * R + std::size_t(a)];
       for (int a = 0; a < 6; ++a) f[a][i] += s[a];
     }
     // ---- phase 2b: then, in row order, the contacts in which it is the partner ----
     for (int q = 0; q < nt; ++q) {
       const std::vector<pair_workspace::contact_ref>& all = work.found(q);
-      const std::size_t b = work.offset[std::size_t(q)];
-      for (std::size_t c = 0; c < all.size(); ++c) {
+      const std::size_t b = work.offset[std::size_t(q)], total = work.count(q);
+      for (std::size_t c = 0; c < total; ++c) {
         const std::size_t j = all[c].j;
         if (j < r0 || j >= r1) continue;
         const double* r = results + (b + c) * R;

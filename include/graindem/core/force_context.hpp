@@ -11,6 +11,7 @@ struct force_context {
   const material_table& materials;
   double dt;
   bool update_history;  // false during the setup evaluation of a run
+  int threads = 1;      // for interactions that loop over particles in parallel
 };
 
 template <class E>

@@ -6,6 +6,7 @@
 // with I = 0.4 m R^2. Driven particles are skipped: their motion is prescribed.
 #include <cmath>
 
+#include <graindem/core/parallel.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
@@ -34,20 +35,26 @@ inline void drift(particles& p, std::size_t i, double dt) {
 }  // namespace detail
 
 struct velocity_verlet {
-  void initial_integrate(particles& p, double dt) {
+  void initial_integrate(particles& p, double dt, int threads = 1) {
     const double dtf = 0.5 * dt;
     const motion* mo = p.motion_of();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    const long n = long(p.size());
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
+    for (long q = 0; q < n; ++q) {
+      const std::size_t i = std::size_t(q);
       if (mo[i] == motion::driven) continue;
       detail::half_kick(p, i, dtf);
       detail::drift(p, i, dt);
       detail::half_kick_rotation(p, i, dtf);
     }
   }
-  void final_integrate(particles& p, double dt) {
+  void final_integrate(particles& p, double dt, int threads = 1) {
     const double dtf = 0.5 * dt;
     const motion* mo = p.motion_of();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    const long n = long(p.size());
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
+    for (long q = 0; q < n; ++q) {
+      const std::size_t i = std::size_t(q);
       if (mo[i] == motion::driven) continue;
       detail::half_kick(p, i, dtf);
       detail::half_kick_rotation(p, i, dtf);
@@ -63,27 +70,37 @@ struct limited_velocity_verlet {
   double max_displacement = 0.0;  // [m] per step
   std::size_t limited = 0;        // cappings since construction
 
-  void initial_integrate(particles& p, double dt) {
+  void initial_integrate(particles& p, double dt, int threads = 1) {
     check(dt);
     const double dtf = 0.5 * dt;
     const motion* mo = p.motion_of();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    const long n = long(p.size());
+    std::size_t count = 0;
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static) reduction(+ : count))
+    for (long q = 0; q < n; ++q) {
+      const std::size_t i = std::size_t(q);
       if (mo[i] == motion::driven) continue;
       detail::half_kick(p, i, dtf);
-      limit(p, i, dt);
+      count += limit(p, i, dt);
       detail::drift(p, i, dt);
       detail::half_kick_rotation(p, i, dtf);
     }
+    limited += count;
   }
-  void final_integrate(particles& p, double dt) {
+  void final_integrate(particles& p, double dt, int threads = 1) {
     const double dtf = 0.5 * dt;
     const motion* mo = p.motion_of();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    const long n = long(p.size());
+    std::size_t count = 0;
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static) reduction(+ : count))
+    for (long q = 0; q < n; ++q) {
+      const std::size_t i = std::size_t(q);
       if (mo[i] == motion::driven) continue;
       detail::half_kick(p, i, dtf);
-      limit(p, i, dt);
+      count += limit(p, i, dt);
       detail::half_kick_rotation(p, i, dtf);
     }
+    limited += count;
   }
 
  private:
@@ -92,17 +109,17 @@ struct limited_velocity_verlet {
       throw configuration_error(detail::message("limited_velocity_verlet: max_displacement ",
                                                 max_displacement, " m must be positive and finite"));
   }
-  void limit(particles& p, std::size_t i, double dt) {
+  // Caps particle i's speed; returns 1 if it had to.
+  std::size_t limit(particles& p, std::size_t i, double dt) const {
     const double vlimit = max_displacement / dt;
     const double vsq = p[field::vx][i] * p[field::vx][i] + p[field::vy][i] * p[field::vy][i] +
                        p[field::vz][i] * p[field::vz][i];
-    if (vsq > vlimit * vlimit) {
-      ++limited;
-      const double scale = std::sqrt(vlimit * vlimit / vsq);
-      p[field::vx][i] *= scale;
-      p[field::vy][i] *= scale;
-      p[field::vz][i] *= scale;
-    }
+    if (!(vsq > vlimit * vlimit)) return 0;
+    const double scale = std::sqrt(vlimit * vlimit / vsq);
+    p[field::vx][i] *= scale;
+    p[field::vy][i] *= scale;
+    p[field::vz][i] *= scale;
+    return 1;
   }
 };
 

@@ -37,12 +37,22 @@ inline std::vector<listed_pair> brute_force_pairs(const particles& p, const doma
   return out;
 }
 
-// The pairs of a Verlet list in the same form, sorted.
+// The pairs of a Verlet list in the same form (lower index first, with the
+// image of the other), sorted.
 inline std::vector<listed_pair> listed_pairs(const verlet_list& list) {
   std::vector<listed_pair> out;
   for (std::size_t i = 0; i < list.rows(); ++i)
-    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
-      out.push_back({std::uint32_t(i), list.partner(k), list.image(k)});
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+      const std::uint32_t j = list.partner(k);
+      const std::uint8_t c = list.image(k);
+      if (i < j) {
+        out.push_back({std::uint32_t(i), j, c});
+      } else {
+        out.push_back({j, std::uint32_t(i),
+                       periodic_image::code(-periodic_image::shift(c, 0), -periodic_image::shift(c, 1),
+                                            -periodic_image::shift(c, 2))});
+      }
+    }
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -106,9 +106,13 @@ class cell_grid {
   }
 
   std::size_t cell_count() const { return start_.size() - 1; }
+  std::array<long, 3> counts() const { return {count_[0], count_[1], count_[2]}; }
+  // Position in cell order of the first particle of `cell` (cell_count() gives the end).
+  std::uint32_t first(std::size_t cell) const { return std::uint32_t(start_[cell]); }
   std::uint32_t cell_of(std::size_t i) const { return cell_of_[i]; }
   // Particles of a cell, in increasing index order.
   const std::uint32_t* begin(std::size_t cell) const { return items_.data() + start_[cell]; }
+  // (begin(0) lists all particles in cell order)
   const std::uint32_t* end(std::size_t cell) const { return items_.data() + start_[cell + 1]; }
 
  private:

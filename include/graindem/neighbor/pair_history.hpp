@@ -48,10 +48,8 @@ class pair_history {
     std::vector<double> values;           // components() values per entry
   };
 
-  // Saves the records of all pairs flagged as touched, in both directions
-  // (a full list holds both directions already; a half list has each pair once).
+  // Saves the records of all pairs flagged as touched, in both directions.
   saved save(const verlet_list& list, const particles& p) const {
-    const bool mirror = list.kind() == list_kind::half;
     saved s;
     const std::size_t n = list.rows();
     s.ids.assign(p.id(), p.id() + n);
@@ -60,7 +58,7 @@ class pair_history {
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
         if (touched_[k]) {
           ++count[i + 1];
-          if (mirror) ++count[list.partner(k) + 1];
+          ++count[list.partner(k) + 1];
         }
     for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
     s.offset = count;
@@ -74,7 +72,6 @@ class pair_history {
         const std::uint32_t a = fill[i]++;
         s.partner[a] = p.id()[j];
         for (std::size_t c = 0; c < components_; ++c) s.values[a * components_ + c] = values_[c][k];
-        if (!mirror) continue;
         const std::uint32_t b = fill[j]++;
         s.partner[b] = p.id()[i];
         for (std::size_t c = 0; c < components_; ++c) s.values[b * components_ + c] = -values_[c][k];

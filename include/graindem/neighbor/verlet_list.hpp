@@ -1,19 +1,16 @@
 #pragma once
-// Verlet list with the periodic image of each partner. Pairs are listed when
-// their surfaces are within `skin` of each other (r <= R_i + R_j + skin), and
-// the list is rebuilt once any particle has moved more than skin/2 since the
-// last build, the LAMMPS rule (`neigh_modify delay 0 every 1 check yes`).
-//  half: each pair once, in the row of its lower index (LIGGGHTS' newton off
-//        list; the scalar reference force loop);
-//  full: each pair in both rows, so a row holds all of a particle's partners
-//        and a force loop over rows writes only to its own particle (the SIMD
-//        and threaded force loop).
+// Half Verlet list: each pair once, with the periodic image of the partner.
+// Pairs are listed when their surfaces are within `skin` of each other
+// (r <= R_i + R_j + skin), and the list is rebuilt once any particle has moved
+// more than skin/2 since the last build, the LAMMPS rule
+// (`neigh_modify delay 0 every 1 check yes`).
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
+#include <graindem/core/parallel.hpp>
 #include <graindem/neighbor/cell_grid.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -54,18 +51,18 @@ inline int minimum_image(double xi, double xj, double length) {
 }
 }  // namespace detail
 
-enum class list_kind { half, full };
-
 class verlet_list {
  public:
   // Builds the list for wrapped positions (inside [lo, hi) on periodic axes).
-  void build(const particles& p, const domain& d, double skin, list_kind kind = list_kind::half) {
+  // Cells are visited in grid order, each with itself and its 13 "forward"
+  // neighbours (a half stencil), so every pair of cells, and every pair of
+  // particles, is examined once; a pair is stored in the row of the particle
+  // whose cell came first. Positions are copied in cell order first, so the
+  // distance checks read memory contiguously.
+  void build(const particles& p, const domain& d, double skin) {
     const std::size_t n = p.size();
     skin_ = skin;
-    kind_ = kind;
-    const bool full = kind == list_kind::full;
-    const double max_radius = p.max_radius();
-    cutoff_ = 2 * max_radius + skin;
+    cutoff_ = 2 * p.max_radius() + skin;
     for (int a = 0; a < 3; ++a)
       if (d.periodic(a) && n > 1 && d.length(a) < 2 * cutoff_)
         throw configuration_error(detail::message(
@@ -73,51 +70,89 @@ class verlet_list {
             " m, less than twice the neighbour cutoff ", cutoff_,
             " m (largest diameter plus skin): a particle would meet two images of another"));
     grid_.build(p, d, cutoff_);
-    const double* x = p[field::x];
-    const double* y = p[field::y];
-    const double* z = p[field::z];
-    const double* rad = p[field::radius];
+
+    // positions and radii in cell order
+    const std::uint32_t* order = grid_.begin(0);
+    xs_.resize(n);
+    ys_.resize(n);
+    zs_.resize(n);
+    rs_.resize(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::size_t i = order[q];
+      xs_[q] = p[field::x][i];
+      ys_[q] = p[field::y][i];
+      zs_[q] = p[field::z][i];
+      rs_[q] = p[field::radius][i];
+    }
+    const auto counts = grid_.counts();
     const double len[3] = {d.length(0), d.length(1), d.length(2)};
     const bool per[3] = {d.periodic(0), d.periodic(1), d.periodic(2)};
 
-    offset_.assign(n + 1, 0);
-    partner_.clear();
-    image_.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      offset_[i] = static_cast<std::uint32_t>(partner_.size());
-      const auto ci = grid_.cell_coordinates(grid_.cell_of(i));
-      grid_.for_each_adjacent(ci, [&](std::size_t cell) {
-        for (const std::uint32_t* it = grid_.begin(cell); it != grid_.end(cell); ++it) {
-          const std::size_t j = *it;
-          if (full ? j == i : j <= i) continue;
-          int s[3] = {0, 0, 0};
-          for (int a = 0; a < 3; ++a)
-            if (per[a]) s[a] = detail::minimum_image(a == 0 ? x[i] : a == 1 ? y[i] : z[i],
-                                                    a == 0 ? x[j] : a == 1 ? y[j] : z[j], len[a]);
-          const double dx = x[i] - (x[j] + s[0] * (per[0] ? len[0] : 0.0));
-          const double dy = y[i] - (y[j] + s[1] * (per[1] ? len[1] : 0.0));
-          const double dz = z[i] - (z[j] + s[2] * (per[2] ? len[2] : 0.0));
-          const double rsq = dx * dx + dy * dy + dz * dz;
-          const double reach = rad[i] + rad[j] + skin;
-          if (rsq <= reach * reach) {
-            partner_.push_back(static_cast<std::uint32_t>(j));
-            image_.push_back(periodic_image::code(s[0], s[1], s[2]));
+    found_.clear();
+    const std::size_t cells = grid_.cell_count();
+    for (std::size_t c = 0; c < cells; ++c) {
+      const std::uint32_t a0 = grid_.first(c), a1 = grid_.first(c + 1);
+      if (a0 == a1) continue;
+      const auto cc = grid_.cell_coordinates(c);
+      for (const auto& off : half_stencil()) {
+        long nb[3];
+        int shift[3] = {0, 0, 0};
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) {
+          nb[a] = cc[std::size_t(a)] + off[std::size_t(a)];
+          if (nb[a] < 0 || nb[a] >= counts[std::size_t(a)]) {
+            if (!per[a]) {
+              inside = false;
+              break;
+            }
+            // across the periodic boundary: the partner's image is one box away
+            shift[a] = nb[a] < 0 ? -1 : 1;
+            nb[a] = nb[a] < 0 ? nb[a] + counts[std::size_t(a)] : nb[a] - counts[std::size_t(a)];
           }
         }
-      });
+        if (!inside) continue;
+        const bool self = off[0] == 0 && off[1] == 0 && off[2] == 0;
+        const std::size_t c2 = grid_.cell_index({nb[0], nb[1], nb[2]});
+        if (!self && c2 == c && shift[0] == 0 && shift[1] == 0 && shift[2] == 0) continue;
+        const std::uint32_t b0 = grid_.first(c2), b1 = grid_.first(c2 + 1);
+        const double sx = shift[0] * len[0], sy = shift[1] * len[1], sz = shift[2] * len[2];
+        const std::uint8_t code = periodic_image::code(shift[0], shift[1], shift[2]);
+        for (std::uint32_t a = a0; a < a1; ++a) {
+          const double xa = xs_[a], ya = ys_[a], za = zs_[a], ra = rs_[a] + skin;
+          for (std::uint32_t b = self ? a + 1 : b0; b < b1; ++b) {
+            const double dx = xa - (xs_[b] + sx), dy = ya - (ys_[b] + sy), dz = za - (zs_[b] + sz);
+            const double reach = ra + rs_[b];
+            if (dx * dx + dy * dy + dz * dz <= reach * reach) found_.push_back({order[a], order[b], code});
+          }
+        }
+      }
     }
-    offset_[n] = static_cast<std::uint32_t>(partner_.size());
-    hold_.assign(3 * n, 0.0);
+
+    // into rows by particle index (a stable counting sort, so the build is deterministic)
+    offset_.assign(n + 1, 0);
+    for (const auto& e : found_) ++offset_[e.i + 1];
+    for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
+    partner_.resize(found_.size());
+    image_.resize(found_.size());
+    {
+      std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
+      for (const auto& e : found_) {
+        const std::uint32_t k = fill[e.i]++;
+        partner_[k] = e.j;
+        image_[k] = e.image;
+      }
+    }
+    hold_.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
-      hold_[3 * i] = x[i];
-      hold_[3 * i + 1] = y[i];
-      hold_[3 * i + 2] = z[i];
+      hold_[3 * i] = p[field::x][i];
+      hold_[3 * i + 1] = p[field::y][i];
+      hold_[3 * i + 2] = p[field::z][i];
     }
     ++builds_;
   }
 
   // True once some particle has moved more than skin/2 since the last build.
-  bool needs_rebuild(const particles& p) const {
+  bool needs_rebuild(const particles& p, int threads = 1) const {
     const std::size_t n = p.size();
     if (n * 3 != hold_.size()) return true;
     const double trigger = 0.25 * skin_ * skin_;
@@ -125,7 +160,10 @@ class verlet_list {
     const double* y = p[field::y];
     const double* z = p[field::z];
     bool flag = false;
-    for (std::size_t i = 0; i < n; ++i) {
+    const long count = long(n);
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static) reduction(|| : flag))
+    for (long q = 0; q < count; ++q) {
+      const std::size_t i = std::size_t(q);
       const double dx = x[i] - hold_[3 * i];
       const double dy = y[i] - hold_[3 * i + 1];
       const double dz = z[i] - hold_[3 * i + 2];
@@ -135,7 +173,6 @@ class verlet_list {
   }
 
   std::size_t rows() const { return offset_.empty() ? 0 : offset_.size() - 1; }
-  list_kind kind() const { return kind_; }
   std::size_t pair_count() const { return partner_.size(); }
   std::uint32_t begin(std::size_t i) const { return offset_[i]; }
   std::uint32_t end(std::size_t i) const { return offset_[i + 1]; }
@@ -149,9 +186,30 @@ class verlet_list {
   const cell_grid& grid() const { return grid_; }
 
  private:
+  // The 13 cell offsets that, with the cell itself, reach every adjacent cell
+  // pair exactly once.
+  static const std::array<std::array<long, 3>, 14>& half_stencil() {
+    static const std::array<std::array<long, 3>, 14> s = [] {
+      std::array<std::array<long, 3>, 14> o{};
+      std::size_t k = 0;
+      for (long dz = -1; dz <= 1; ++dz)
+        for (long dy = -1; dy <= 1; ++dy)
+          for (long dx = -1; dx <= 1; ++dx)
+            if (dz > 0 || (dz == 0 && dy > 0) || (dz == 0 && dy == 0 && dx >= 0)) o[k++] = {dx, dy, dz};
+      return o;
+    }();
+    return s;
+  }
+
+  struct found_pair {
+    std::uint32_t i, j;
+    std::uint8_t image;
+  };
+
   double skin_ = 0, cutoff_ = 0;
-  list_kind kind_ = list_kind::half;
   std::vector<std::uint32_t> offset_, partner_;
+  std::vector<found_pair> found_;
+  std::vector<double> xs_, ys_, zs_, rs_;
   std::vector<std::uint8_t> image_;
   std::vector<double> hold_;
   cell_grid grid_;
