@@ -253,16 +253,13 @@ class simulation {
   }
 
   void compute_forces(bool update_history) {
-    {
-      double* f[6] = {p_[field::fx], p_[field::fy], p_[field::fz], p_[field::tx], p_[field::ty], p_[field::tz]};
-      const long n = long(p_.padded_size());
-      GRAINDEM_OMP(parallel for num_threads(thread_count(o_.threads)) schedule(static))
-      for (long i = 0; i < n; ++i)
-        for (double* a : f) a[i] = 0.0;
+    if (o_.loop == force_loop::vectorized) {
+      // sets the forces and torques
+      contacts_ = compute_pair_forces_simd(p_, list_, history_, m_, law_, d_, o_.dt, update_history, work_, o_.threads).contacts;
+    } else {
+      p_.zero_forces();
+      contacts_ = compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
     }
-    contacts_ = o_.loop == force_loop::vectorized
-                    ? compute_pair_forces_simd(p_, list_, history_, m_, law_, d_, o_.dt, update_history, work_, o_.threads).contacts
-                    : compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
     force_context ctx{p_, m_, o_.dt, update_history, o_.threads};
     std::apply([&](auto&... e) { (e.add_forces(ctx), ...); }, ext_);
   }

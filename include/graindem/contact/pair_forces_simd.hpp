@@ -89,6 +89,8 @@ void scatter(const B& value, double* base, const I& index) {
 
 }  // namespace detail
 
+// Sets every particle's force and torque to the sum of its pair contacts
+// (unlike compute_pair_forces, which adds to them).
 template <contact_law_type Law, class B = xsimd::batch<double>>
 pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list, pair_history& history,
                                           const material_table& materials, const Law& law, const domain& d,
@@ -263,11 +265,12 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     GRAINDEM_OMP(barrier)
 
     // ---- phase 2a: each particle of this thread, the contacts of its own row ----
+    // (this sets the force and torque, so they need no clearing beforehand)
     for (std::size_t i = r0, c = base; i < r1; ++i) {
       double s[6] = {0, 0, 0, 0, 0, 0};
       for (const std::size_t end = c + row_contacts[i]; c < end; ++c)
         for (int a = 0; a < 6; ++a) s[a] += results[c * R + std::size_t(a)];
-      for (int a = 0; a < 6; ++a) f[a][i] += s[a];
+      for (int a = 0; a < 6; ++a) f[a][i] = s[a];
     }
     // ---- phase 2b: then, in row order, the contacts in which it is the partner ----
     for (int q = 0; q < nt; ++q) {

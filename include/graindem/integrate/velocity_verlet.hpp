@@ -6,6 +6,8 @@
 // with I = 0.4 m R^2. Driven particles are skipped: their motion is prescribed.
 #include <cmath>
 
+#include <xsimd/xsimd.hpp>
+
 #include <graindem/core/parallel.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -34,32 +36,73 @@ inline void drift(particles& p, std::size_t i, double dt) {
 }
 }  // namespace detail
 
+namespace detail {
+
+// One half kick (and, in the first half, the drift) for the particles
+// [begin, end), a SIMD batch at a time: the same operations in the same order
+// as the scalar helpers above, so results are identical; driven particles keep
+// their values.
+template <bool Drift>
+void verlet_batch(particles& p, std::size_t begin, std::size_t end, double dt) {
+  using B = xsimd::batch<double>;
+  constexpr std::size_t W = B::size;
+  const double dtf = 0.5 * dt;
+  const double dtfrotate = dtf / 0.4;
+  double* v[3] = {p[field::vx], p[field::vy], p[field::vz]};
+  double* w[3] = {p[field::wx], p[field::wy], p[field::wz]};
+  double* x[3] = {p[field::x], p[field::y], p[field::z]};
+  const double* f[3] = {p[field::fx], p[field::fy], p[field::fz]};
+  const double* t[3] = {p[field::tx], p[field::ty], p[field::tz]};
+  const double* m = p[field::mass];
+  const double* r = p[field::radius];
+  const motion* mo = p.motion_of();
+  alignas(storage_alignment) double keep[W];
+  for (std::size_t i = begin; i < end; i += W) {
+    for (std::size_t l = 0; l < W; ++l) keep[l] = mo[i + l] == motion::driven ? 1.0 : 0.0;
+    const auto driven = B::load_aligned(keep) != B(0.0);
+    const B mass = B::load_aligned(m + i), rad = B::load_aligned(r + i);
+    const B dtfm = B(dtf) / mass;
+    const B dtirotate = B(dtfrotate) / (rad * rad * mass);
+    for (int a = 0; a < 3; ++a) {
+      const B v0 = B::load_aligned(v[a] + i);
+      const B v1 = xsimd::select(driven, v0, v0 + dtfm * B::load_aligned(f[a] + i));
+      v1.store_aligned(v[a] + i);
+      if constexpr (Drift) {
+        const B x0 = B::load_aligned(x[a] + i);
+        xsimd::select(driven, x0, x0 + B(dt) * v1).store_aligned(x[a] + i);
+      }
+    }
+    for (int a = 0; a < 3; ++a) {
+      const B w0 = B::load_aligned(w[a] + i);
+      xsimd::select(driven, w0, w0 + dtirotate * B::load_aligned(t[a] + i)).store_aligned(w[a] + i);
+    }
+  }
+}
+
+// Splits the padded particle range into SIMD-aligned chunks, one per thread.
+template <bool Drift>
+void verlet_all(particles& p, double dt, int threads) {
+  constexpr std::size_t W = xsimd::batch<double>::size;
+  static_assert(particles::pad % W == 0, "[graindem] particle padding must be a multiple of the SIMD width");
+  const std::size_t blocks = p.padded_size() / W;
+  const int nt = thread_count(threads);
+  GRAINDEM_OMP(parallel num_threads(nt))
+  {
+    int t = 0, n = 1;
+#if defined(_OPENMP)
+    t = omp_get_thread_num();
+    n = omp_get_num_threads();
+#endif
+    const std::size_t b0 = blocks * std::size_t(t) / std::size_t(n), b1 = blocks * std::size_t(t + 1) / std::size_t(n);
+    verlet_batch<Drift>(p, b0 * W, b1 * W, dt);
+  }
+}
+
+}  // namespace detail
+
 struct velocity_verlet {
-  void initial_integrate(particles& p, double dt, int threads = 1) {
-    const double dtf = 0.5 * dt;
-    const motion* mo = p.motion_of();
-    const long n = long(p.size());
-    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
-    for (long q = 0; q < n; ++q) {
-      const std::size_t i = std::size_t(q);
-      if (mo[i] == motion::driven) continue;
-      detail::half_kick(p, i, dtf);
-      detail::drift(p, i, dt);
-      detail::half_kick_rotation(p, i, dtf);
-    }
-  }
-  void final_integrate(particles& p, double dt, int threads = 1) {
-    const double dtf = 0.5 * dt;
-    const motion* mo = p.motion_of();
-    const long n = long(p.size());
-    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
-    for (long q = 0; q < n; ++q) {
-      const std::size_t i = std::size_t(q);
-      if (mo[i] == motion::driven) continue;
-      detail::half_kick(p, i, dtf);
-      detail::half_kick_rotation(p, i, dtf);
-    }
-  }
+  void initial_integrate(particles& p, double dt, int threads = 1) { detail::verlet_all<true>(p, dt, threads); }
+  void final_integrate(particles& p, double dt, int threads = 1) { detail::verlet_all<false>(p, dt, threads); }
 };
 
 // Velocity Verlet that caps each particle's displacement per step, for bed
