@@ -50,3 +50,4 @@ endforeach()
 graindem_test(test_lanes)
 
 graindem_test(test_chain1d LABELS physics)
+graindem_test(test_threads)

@@ -1,0 +1,112 @@
+// The vectorized force loop: bit-identical results for any number of threads,
+// and agreement with the scalar reference loop to round-off.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include <graindem/graindem.hpp>
+
+#include "support/paper.hpp"
+
+namespace gd = graindem;
+using gd::test::radius;
+
+namespace {
+
+using law = gd::paper_law<gd::coulomb::total_force>;
+
+// A random loose packing falling onto a floor, periodic in x and y.
+gd::particles falling_bed(std::size_t n, double box, std::uint64_t seed) {
+  gd::random_stream rng(seed);
+  gd::particles p;
+  const double m = gd::sphere_mass(radius, 2500);
+  while (p.size() < n) {
+    const gd::vec3d x{rng.uniform(0, box), rng.uniform(0, box), rng.uniform(1.1 * radius, 0.025)};
+    bool free = true;
+    for (std::size_t i = 0; i < p.size() && free; ++i) {
+      gd::vec3d d = x - p.position(i);
+      d.x -= box * std::round(d.x / box);
+      d.y -= box * std::round(d.y / box);
+      free = gd::norm_squared(d) > 4.2 * radius * radius;
+    }
+    if (free)
+      p.add({.radius = radius * rng.uniform(0.9, 1.1), .mass = m, .position = x,
+             .velocity = {rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), -0.5},
+             .angular_velocity = {rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)}});
+  }
+  return p;
+}
+
+gd::domain cell(double box) {
+  gd::domain d;
+  d.axes[0] = {gd::axis_kind::periodic, 0, box};
+  d.axes[1] = {gd::axis_kind::periodic, 0, box};
+  return d;
+}
+
+auto make(const gd::particles& p, double box, gd::force_loop loop, int threads) {
+  return gd::make_simulation(p, cell(box), gd::test::paper_materials(), law{}, gd::velocity_verlet{},
+                             {.dt = 1e-6, .sort_every = 4, .loop = loop, .threads = threads},
+                             gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}));
+}
+
+}  // namespace
+
+TEST_CASE("the vectorized loop gives bit-identical results for 1, 2 and 3 threads") {
+  const double box = 0.04;
+  // settle a while first so that the bed is dense with contacts
+  auto start = make(falling_bed(1000, box, 5), box, gd::force_loop::vectorized, 1);
+  start.run(50000);
+  REQUIRE(start.contact_count() > 300);
+  std::printf("  %zu particles, %zu contacts; OpenMP %s\n", start.state().size(), start.contact_count(),
+              gd::has_openmp() ? "on" : "off (all runs use one thread)");
+  auto one = make(start.state(), box, gd::force_loop::vectorized, 1);
+  one.run(2000);
+  for (int threads : {2, 3}) {
+    CAPTURE(threads);
+    auto many = make(start.state(), box, gd::force_loop::vectorized, threads);
+    many.run(2000);
+    const gd::particles& a = one.state();
+    const gd::particles& b = many.state();
+    REQUIRE(a.size() == b.size());
+    for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vy, gd::field::vz,
+                        gd::field::wx, gd::field::wy, gd::field::wz, gd::field::fx, gd::field::tz})
+      CHECK(std::memcmp(a[f], b[f], a.size() * sizeof(double)) == 0);
+    CHECK(std::memcmp(a.id(), b.id(), a.size() * sizeof(std::int64_t)) == 0);
+    CHECK(one.contact_count() == many.contact_count());
+    for (std::size_t c = 0; c < law::history_size; ++c)
+      CHECK(std::memcmp(one.history().component(c), many.history().component(c),
+                        one.history().size() * sizeof(double)) == 0);
+  }
+}
+
+TEST_CASE("the vectorized and reference loops agree to round-off") {
+  const double box = 0.04;
+  auto start = make(falling_bed(1000, box, 6), box, gd::force_loop::reference, 1);
+  start.run(50000);
+  REQUIRE(start.contact_count() > 300);
+  auto ref = make(start.state(), box, gd::force_loop::reference, 1);
+  auto vec = make(start.state(), box, gd::force_loop::vectorized, 2);
+  ref.run(1);
+  vec.run(1);
+  // forces after one step
+  double worst = 0, scale = 0;
+  const gd::particles& a = ref.state();
+  const gd::particles& b = vec.state();
+  for (std::size_t i = 0; i < a.size(); ++i) scale = std::max(scale, gd::norm(a.force(i)));
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, gd::norm(a.force(i) - b.force(i)) / scale);
+  std::printf("  largest force difference after one step: %.3g of the largest force\n", worst);
+  CHECK(worst < 1e-13);
+  CHECK(worst > 0);  // the summation order does differ
+  // trajectories stay together over a short run
+  ref.run(999);
+  vec.run(999);
+  double dv = 0, vscale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) vscale = std::max(vscale, gd::norm(a.velocity(i)));
+  for (std::size_t i = 0; i < a.size(); ++i) dv = std::max(dv, gd::norm(a.velocity(i) - b.velocity(i)) / vscale);
+  std::printf("  largest velocity difference after 1000 steps: %.3g of the largest speed\n", dv);
+  CHECK(dv < 1e-9);
+  CHECK(ref.contact_count() == vec.contact_count());
+}
