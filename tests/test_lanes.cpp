@@ -54,7 +54,7 @@ TEST_CASE("slots on xsimd batches reproduce the scalar results lane by lane") {
   const auto k = m.coefficients(1, 1);
   auto run = [&](auto l) {
     using L = decltype(l);
-    std::array<gd::contact<double>, W> scalar;
+    std::array<gd::contact<double>, W> scalar{};
     std::array<std::array<double, 6>, W> hs;
     for (std::size_t lane = 0; lane < W; ++lane) {
       fill(scalar[lane], lane, 1.0 + double(lane));
@@ -62,7 +62,7 @@ TEST_CASE("slots on xsimd batches reproduce the scalar results lane by lane") {
       hs[lane] = {0, 1e-7 * double(lane % 3), 0, 1e-8 * double(lane), 0, 0};
     }
     // gather the scalar inputs into one batch contact
-    gd::contact<batch> c;
+    gd::contact<batch> c{};
     auto gather = [&](auto get) {
       std::array<double, W> v{};
       for (std::size_t lane = 0; lane < W; ++lane) v[lane] = get(scalar[lane]);

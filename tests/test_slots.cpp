@@ -21,7 +21,7 @@ gd::pair_coefficients<> coefficients(double e = 0.5, double mu = 0.5, double mu_
 
 // A pair contact along +x with overlap d between spheres of radii ri and rj.
 gd::contact<double, gd::particle_pair> pair_contact(double d, double ri = 1e-3, double rj = 1.5e-3) {
-  gd::contact<double, gd::particle_pair> c;
+  gd::contact<double, gd::particle_pair> c{};
   c.r = ri + rj - d;
   c.rinv = 1 / c.r;
   c.delta = {c.r, 0, 0};
@@ -161,7 +161,7 @@ TEST_CASE("sjkr: cohesion k_c times the overlap-circle area") {
   gd::sjkr{{.tangential_reduce = true}}.apply(t, k, no_history);
   CHECK(t.Fn == doctest::Approx(0.1 - 1200 * pi * a2));
 
-  gd::contact<double, gd::particle_wall> w;
+  gd::contact<double, gd::particle_wall> w{};
   w.radi = 1e-3;
   w.r = 0.99e-3;
   w.en = {0, 0, 1};
@@ -224,7 +224,7 @@ TEST_CASE("epsd rolling: k_r = 2.25 k_n mu_r^2 R*^2, dashpot only before full mo
     CHECK(g[2] == doctest::Approx(1.7 * d.kn * 0.09 * d.reff * d.reff * d.dt * 10));
   }
   SUBCASE("at a wall the relative rotation is (c/r) w and I_r = 1.4 m R^2") {
-    gd::contact<double, gd::particle_wall> w;
+    gd::contact<double, gd::particle_wall> w{};
     w.radi = w.reff = 1e-3;
     w.mi = w.meff = 1e-5;
     w.deltan = 1e-5;
