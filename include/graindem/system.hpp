@@ -329,15 +329,11 @@ class simulation {
   }
 
   void sort_spatially() {
-    // Order particles by the cell of the previous grid's geometry: cheap, and
-    // any order is valid since history follows particle ids.
+    // Cell order, as a counting sort already produces it: any order is valid
+    // since history follows particle ids.
     cell_grid g;
-    g.build(p_, d_, list_.cutoff() > 0 ? list_.cutoff() : 2 * p_.max_radius() + o_.skin);
-    std::vector<std::size_t> order(p_.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return g.cell_of(a) < g.cell_of(b); });
-    p_.permute(order);
+    g.build(p_, d_, 2 * p_.max_radius() + o_.skin);
+    p_.permute(std::vector<std::size_t>(g.begin(0), g.begin(0) + p_.size()));
   }
 
   void apply_driver(const driver& dr, double t) {

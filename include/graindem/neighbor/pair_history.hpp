@@ -99,12 +99,24 @@ class pair_history {
     if (identity) {
       for (std::size_t i = 0; i < n; ++i) row[i] = std::ptrdiff_t(i);
     } else {
-      std::unordered_map<std::int64_t, std::size_t> by_id;
-      by_id.reserve(s.ids.size());
-      for (std::size_t r = 0; r < s.ids.size(); ++r) by_id.emplace(s.ids[r], r);
-      for (std::size_t i = 0; i < n; ++i) {
-        auto it = by_id.find(p.id()[i]);
-        if (it != by_id.end()) row[i] = std::ptrdiff_t(it->second);
+      // ids are usually dense: a table beats a hash map by far
+      std::int64_t top = 0;
+      for (const std::int64_t id : s.ids) top = std::max(top, id);
+      if (top < std::int64_t(8 * (s.ids.size() + n) + 1024)) {
+        std::vector<std::ptrdiff_t> by_id(std::size_t(top) + 1, -1);
+        for (std::size_t r = 0; r < s.ids.size(); ++r) by_id[std::size_t(s.ids[r])] = std::ptrdiff_t(r);
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::int64_t id = p.id()[i];
+          if (id <= top) row[i] = by_id[std::size_t(id)];
+        }
+      } else {
+        std::unordered_map<std::int64_t, std::size_t> by_id;
+        by_id.reserve(s.ids.size());
+        for (std::size_t r = 0; r < s.ids.size(); ++r) by_id.emplace(s.ids[r], r);
+        for (std::size_t i = 0; i < n; ++i) {
+          auto it = by_id.find(p.id()[i]);
+          if (it != by_id.end()) row[i] = std::ptrdiff_t(it->second);
+        }
       }
     }
     const image_shifts shifts(d);

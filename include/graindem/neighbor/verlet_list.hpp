@@ -55,10 +55,11 @@ class verlet_list {
  public:
   // Builds the list for wrapped positions (inside [lo, hi) on periodic axes).
   // Cells are visited in grid order, each with itself and its 13 "forward"
-  // neighbours (a half stencil), so every pair of cells, and every pair of
-  // particles, is examined once; a pair is stored in the row of the particle
-  // whose cell came first. Positions are copied in cell order first, so the
-  // distance checks read memory contiguously.
+  // neighbours (a half stencil, taken as five rows of cells along x, which lie
+  // side by side in memory), so every pair of particles is examined once; a
+  // pair is stored in the row of the particle whose cell came first.
+  // Positions are copied in cell order first, so the distance checks read
+  // memory contiguously.
   void build(const particles& p, const domain& d, double skin) {
     const std::size_t n = p.size();
     skin_ = skin;
@@ -89,44 +90,77 @@ class verlet_list {
     const bool per[3] = {d.periodic(0), d.periodic(1), d.periodic(2)};
 
     found_.clear();
-    const std::size_t cells = grid_.cell_count();
-    for (std::size_t c = 0; c < cells; ++c) {
-      const std::uint32_t a0 = grid_.first(c), a1 = grid_.first(c + 1);
-      if (a0 == a1) continue;
-      const auto cc = grid_.cell_coordinates(c);
-      for (const auto& off : half_stencil()) {
-        long nb[3];
-        int shift[3] = {0, 0, 0};
-        bool inside = true;
-        for (int a = 0; a < 3; ++a) {
-          nb[a] = cc[std::size_t(a)] + off[std::size_t(a)];
-          if (nb[a] < 0 || nb[a] >= counts[std::size_t(a)]) {
-            if (!per[a]) {
-              inside = false;
-              break;
-            }
-            // across the periodic boundary: the partner's image is one box away
-            shift[a] = nb[a] < 0 ? -1 : 1;
-            nb[a] = nb[a] < 0 ? nb[a] + counts[std::size_t(a)] : nb[a] - counts[std::size_t(a)];
-          }
-        }
-        if (!inside) continue;
-        const bool self = off[0] == 0 && off[1] == 0 && off[2] == 0;
-        const std::size_t c2 = grid_.cell_index({nb[0], nb[1], nb[2]});
-        if (!self && c2 == c && shift[0] == 0 && shift[1] == 0 && shift[2] == 0) continue;
-        const std::uint32_t b0 = grid_.first(c2), b1 = grid_.first(c2 + 1);
-        const double sx = shift[0] * len[0], sy = shift[1] * len[1], sz = shift[2] * len[2];
-        const std::uint8_t code = periodic_image::code(shift[0], shift[1], shift[2]);
-        for (std::uint32_t a = a0; a < a1; ++a) {
-          const double xa = xs_[a], ya = ys_[a], za = zs_[a], ra = rs_[a] + skin;
-          for (std::uint32_t b = self ? a + 1 : b0; b < b1; ++b) {
-            const double dx = xa - (xs_[b] + sx), dy = ya - (ys_[b] + sy), dz = za - (zs_[b] + sz);
-            const double reach = ra + rs_[b];
-            if (dx * dx + dy * dy + dz * dz <= reach * reach) found_.push_back({order[a], order[b], code});
-          }
-        }
+    std::size_t m = 0;
+    // Appends the pairs of particle a (in cell order) with the particles
+    // [b0, b1) shifted by (sx, sy, sz); found_ only grows, and a pair is
+    // written before it is known to qualify, so the loop has no branch.
+    auto pairs_with = [&](std::uint32_t a, std::uint32_t b0, std::uint32_t b1, double sx, double sy, double sz,
+                          std::uint8_t code) {
+      if (found_.size() < m + (b1 - b0)) found_.resize(2 * (m + (b1 - b0)) + 1024);
+      const double xa = xs_[a] - sx, ya = ys_[a] - sy, za = zs_[a] - sz, ra = rs_[a] + skin;
+      const std::uint32_t ia = order[a];
+      found_pair* out = found_.data();
+      for (std::uint32_t b = b0; b < b1; ++b) {
+        const double dx = xa - xs_[b], dy = ya - ys_[b], dz = za - zs_[b];
+        const double reach = ra + rs_[b];
+        out[m] = {ia, order[b], code};
+        m += dx * dx + dy * dy + dz * dz <= reach * reach;
       }
-    }
+    };
+    const long nx = counts[0], ny = counts[1], nz = counts[2];
+    // neighbour index along an axis and the image shift that wrapping implies; false if outside
+    auto wrap = [&](int a, long k, long n, long& out, int& shift) {
+      shift = 0;
+      if (k < 0 || k >= n) {
+        if (!per[a]) return false;
+        shift = k < 0 ? -1 : 1;
+        k = k < 0 ? k + n : k - n;
+      }
+      out = k;
+      return true;
+    };
+    for (long cz = 0; cz < nz; ++cz)
+      for (long cy = 0; cy < ny; ++cy)
+        for (long cx = 0; cx < nx; ++cx) {
+          const std::size_t c = grid_.cell_index({cx, cy, cz});
+          const std::uint32_t a0 = grid_.first(c), a1 = grid_.first(c + 1);
+          if (a0 == a1) continue;
+          // the cell with itself
+          for (std::uint32_t a = a0; a < a1; ++a) pairs_with(a, a + 1, a1, 0, 0, 0, periodic_image::none);
+          // the half stencil as rows of cells along x: (dy, dz, first dx, last dx)
+          static constexpr long rows[5][4] = {{0, 0, 1, 1}, {1, 0, -1, 1}, {-1, 1, -1, 1}, {0, 1, -1, 1}, {1, 1, -1, 1}};
+          for (const auto& row : rows) {
+            long y2, z2;
+            int sy, sz;
+            if (!wrap(1, cy + row[0], ny, y2, sy) || !wrap(2, cz + row[1], nz, z2, sz)) continue;
+            // the cells of the row, in up to three runs that are contiguous in memory
+            long x_lo = cx + row[2], x_hi = cx + row[3];
+            struct run { long lo, hi; int sx; };
+            run runs[3];
+            int nr = 0;
+            if (x_lo < 0) {
+              if (per[0] && nx > 1) runs[nr++] = {x_lo + nx, nx - 1, -1};
+              x_lo = 0;
+            }
+            long over = 0;
+            if (x_hi >= nx) {
+              over = x_hi - nx + 1;
+              x_hi = nx - 1;
+            }
+            if (x_lo <= x_hi) runs[nr++] = {x_lo, x_hi, 0};
+            if (over > 0 && per[0] && nx > 1) runs[nr++] = {0, over - 1, 1};
+            for (int q = 0; q < nr; ++q) {
+              const run& rr = runs[q];
+              const std::uint32_t b0 = grid_.first(grid_.cell_index({rr.lo, y2, z2}));
+              const std::uint32_t b1 = grid_.first(grid_.cell_index({rr.hi, y2, z2}) + 1);
+              if (b0 == b1) continue;
+              const double sx = rr.sx * len[0], syv = sy * len[1], szv = sz * len[2];
+              const std::uint8_t code = periodic_image::code(rr.sx, sy, sz);
+              for (std::uint32_t a = a0; a < a1; ++a) pairs_with(a, b0, b1, sx, syv, szv, code);
+            }
+          }
+        }
+    found_.resize(m);
 
     // into rows by particle index (a stable counting sort, so the build is deterministic)
     offset_.assign(n + 1, 0);
@@ -186,21 +220,6 @@ class verlet_list {
   const cell_grid& grid() const { return grid_; }
 
  private:
-  // The 13 cell offsets that, with the cell itself, reach every adjacent cell
-  // pair exactly once.
-  static const std::array<std::array<long, 3>, 14>& half_stencil() {
-    static const std::array<std::array<long, 3>, 14> s = [] {
-      std::array<std::array<long, 3>, 14> o{};
-      std::size_t k = 0;
-      for (long dz = -1; dz <= 1; ++dz)
-        for (long dy = -1; dy <= 1; ++dy)
-          for (long dx = -1; dx <= 1; ++dx)
-            if (dz > 0 || (dz == 0 && dy > 0) || (dz == 0 && dy == 0 && dx >= 0)) o[k++] = {dx, dy, dz};
-      return o;
-    }();
-    return s;
-  }
-
   struct found_pair {
     std::uint32_t i, j;
     std::uint8_t image;
