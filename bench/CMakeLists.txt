@@ -7,3 +7,6 @@ target_link_libraries(bench_kernels PRIVATE graindem::native benchmark::benchmar
 # own instruction set.
 add_executable(bench_run bench_run.cpp)
 target_link_libraries(bench_run PRIVATE graindem::native)
+
+add_executable(dump_to_data dump_to_data.cpp)
+target_link_libraries(dump_to_data PRIVATE graindem::graindem)

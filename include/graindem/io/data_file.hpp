@@ -4,7 +4,9 @@
 //   Velocities: id vx vy vz wx wy wz
 // Masses are computed from diameter and density as LIGGGHTS does, so a bed
 // read here has the masses LIGGGHTS gives it after `read_data`.
+#include <algorithm>
 #include <array>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <unordered_map>
@@ -120,6 +122,42 @@ inline data_file read_data_file(const std::string& path) {
     }
   }
   return out;
+}
+
+// Writes particles as a data file for atom_style granular (read_data), with
+// full double precision. The density column is m / (4/3 pi R^3).
+inline void write_data_file(const std::string& path, const particles& p, const domain& d, int atom_types = 0) {
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (!out) throw io_error(graindem::detail::message("cannot open '", path, "' for writing"));
+  int types = atom_types;
+  for (std::size_t i = 0; i < p.size(); ++i) types = std::max(types, p.type()[i]);
+  std::fprintf(out, "graindem data file\n\n%zu atoms\n%d atom types\n\n", p.size(), std::max(types, 1));
+  static const char* names[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    double lo = d.axes[std::size_t(a)].lo, hi = d.axes[std::size_t(a)].hi;
+    if (d.axes[std::size_t(a)].kind == axis_kind::open && p.size() > 0) {
+      const double* x = p[static_cast<field>(a)];
+      lo = *std::min_element(x, x + p.size()) - p.max_radius();
+      hi = *std::max_element(x, x + p.size()) + p.max_radius();
+    }
+    std::fprintf(out, "%.17g %.17g %slo %shi\n", lo, hi, names[a], names[a]);
+  }
+  std::fprintf(out, "\nAtoms # granular\n\n");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius(i);
+    const vec3d x = p.position(i);
+    std::fprintf(out, "%lld %d %.17g %.17g %.17g %.17g %.17g\n", static_cast<long long>(p.id()[i]), p.type()[i],
+                 2 * r, p.mass(i) / (4.0 * 3.14159265358979323846 / 3.0 * r * r * r), x.x, x.y, x.z);
+  }
+  std::fprintf(out, "\nVelocities\n\n");
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const vec3d v = p.velocity(i), w = p.angular_velocity(i);
+    std::fprintf(out, "%lld %.17g %.17g %.17g %.17g %.17g %.17g\n", static_cast<long long>(p.id()[i]), v.x, v.y, v.z,
+                 w.x, w.y, w.z);
+  }
+  const bool failed = std::ferror(out) != 0;
+  std::fclose(out);
+  if (failed) throw io_error(graindem::detail::message("writing '", path, "' failed"));
 }
 
 }  // namespace graindem::io
