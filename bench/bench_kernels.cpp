@@ -1,6 +1,7 @@
-// Micro-benchmarks of the force loop per slot combination, with a raw-loop
-// baseline (Hertz normal force only, written out by hand over the same
-// list), the neighbour build and the integrator. The bed is an FCC lattice
+// Micro-benchmarks of the force loops per slot combination, scalar reference
+// and vectorized, with a raw-loop baseline (Hertz normal force only, written
+// out by hand over the same list), the neighbour build, and the integrator
+// next to a raw loop. The bed is an FCC lattice
 // compressed so that every nearest-neighbour pair overlaps (12 contacts per
 // particle, the dense end of a granular bed).
 #include <benchmark/benchmark.h>
@@ -44,7 +45,7 @@ bed& shared_bed() {
 }
 
 template <class Law>
-void BM_pair_forces(benchmark::State& state) {
+void BM_reference(benchmark::State& state) {
   bed& b = shared_bed();
   gd::pair_history h(Law::history_size);
   h.resize(b.list.pair_count());
@@ -53,6 +54,23 @@ void BM_pair_forces(benchmark::State& state) {
   for (auto _ : state) {
     b.p.zero_forces();
     contacts = gd::compute_pair_forces(b.p, b.list, h, b.m, law, b.d, 1e-6, true).contacts;
+    benchmark::DoNotOptimize(b.p[gd::field::fx]);
+  }
+  state.counters["contacts"] = double(contacts);
+  state.counters["contacts/s"] = benchmark::Counter(double(contacts), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+template <class Law>
+void BM_vectorized(benchmark::State& state) {
+  bed& b = shared_bed();
+  gd::pair_history h(Law::history_size);
+  h.resize(b.list.pair_count());
+  gd::pair_workspace w;
+  const Law law{};
+  const int threads = int(state.range(0));
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    contacts = gd::compute_pair_forces_simd(b.p, b.list, h, b.m, law, b.d, 1e-6, true, w, threads).contacts;
     benchmark::DoNotOptimize(b.p[gd::field::fx]);
   }
   state.counters["contacts"] = double(contacts);
@@ -124,6 +142,40 @@ void BM_integrate(benchmark::State& state) {
   state.counters["particles/s"] = benchmark::Counter(double(p.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The baseline: the same update as plain loops over the arrays (no driven
+// particles, multiplication by precomputed inverses).
+void BM_raw_integrate_loop(benchmark::State& state) {
+  bed& b = shared_bed();
+  gd::particles p = b.p;
+  const std::size_t n = p.size();
+  std::vector<double> inv_m(n), inv_i(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    inv_m[i] = 1 / p.mass(i);
+    inv_i[i] = 1 / (0.4 * p.mass(i) * p.radius(i) * p.radius(i));
+  }
+  const double h = 0.5e-9;
+  for (auto _ : state) {
+    for (int a = 0; a < 3; ++a) {
+      double* v = p[static_cast<gd::field>(3 + a)];
+      double* x = p[static_cast<gd::field>(a)];
+      double* w = p[static_cast<gd::field>(6 + a)];
+      const double* f = p[static_cast<gd::field>(9 + a)];
+      const double* t = p[static_cast<gd::field>(12 + a)];
+      for (std::size_t i = 0; i < n; ++i) {
+        v[i] += h * inv_m[i] * f[i];
+        x[i] += 2 * h * v[i];
+        w[i] += h * inv_i[i] * t[i];
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        v[i] += h * inv_m[i] * f[i];
+        w[i] += h * inv_i[i] * t[i];
+      }
+    }
+    benchmark::DoNotOptimize(p[gd::field::x]);
+  }
+  state.counters["particles/s"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 using normal_only = gd::contact_law<gd::hertz>;
 using with_history = gd::contact_law<gd::hertz, gd::tangential_history<>>;
 using paper = gd::paper_law<gd::coulomb::spring_only>;
@@ -131,11 +183,20 @@ using paper_corrected = gd::paper_law<gd::coulomb::total_force>;
 
 }  // namespace
 
+using with_rolling = gd::contact_law<gd::hertz, gd::tangential_history<>, gd::none, gd::epsd>;
+
 BENCHMARK(BM_raw_hertz_loop);
-BENCHMARK_TEMPLATE(BM_pair_forces, normal_only);
-BENCHMARK_TEMPLATE(BM_pair_forces, with_history);
-BENCHMARK_TEMPLATE(BM_pair_forces, paper);
-BENCHMARK_TEMPLATE(BM_pair_forces, paper_corrected);
+BENCHMARK_TEMPLATE(BM_reference, normal_only);
+BENCHMARK_TEMPLATE(BM_vectorized, normal_only)->Arg(1);
+BENCHMARK_TEMPLATE(BM_reference, with_history);
+BENCHMARK_TEMPLATE(BM_vectorized, with_history)->Arg(1);
+BENCHMARK_TEMPLATE(BM_reference, with_rolling);
+BENCHMARK_TEMPLATE(BM_vectorized, with_rolling)->Arg(1);
+BENCHMARK_TEMPLATE(BM_reference, paper);
+BENCHMARK_TEMPLATE(BM_vectorized, paper)->Arg(1)->Arg(2);
+BENCHMARK_TEMPLATE(BM_reference, paper_corrected);
+BENCHMARK_TEMPLATE(BM_vectorized, paper_corrected)->Arg(1)->Arg(2);
 BENCHMARK(BM_neighbor_build);
 BENCHMARK(BM_integrate);
+BENCHMARK(BM_raw_integrate_loop);
 BENCHMARK_MAIN();
