@@ -3,16 +3,27 @@
 // primitive type T xplane|yplane|zplane`). The plane is two-sided: a particle
 // on either side touches it when its centre is within one radius. The wall
 // has its own contact law (cohesion or rolling act at the wall only if the
-// wall's law has them), its own material type, and one history record per
-// particle, cleared on any step the particle does not touch it.
+// wall's law has them), its own material type, and a history record for each
+// particle near it, cleared on any step the particle does not touch it.
+//
+// The forces are evaluated a SIMD batch of touching particles at a time with
+// the same slot code as the pair loops; each particle has at most one contact
+// with a wall, so the results equal those of a scalar loop exactly.
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <xsimd/xsimd.hpp>
 
 #include <graindem/contact/contact_law.hpp>
 #include <graindem/contact/kinematics.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/force_context.hpp>
+#include <graindem/core/gather.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/storage/particles.hpp>
@@ -46,98 +57,161 @@ class plane_wall {
   const params& parameters() const { return p_; }
   int axis_index() const { return static_cast<int>(p_.normal); }
 
-  // Registers the per-particle history with the particle storage; the
-  // simulation passes the wall's position among its external interactions.
-  void attach(particles& p, std::size_t index) { attach(p, "plane_wall." + std::to_string(index) + ".history"); }
-  void attach(particles& p, std::string name) {
-    name_ = std::move(name);
-    if constexpr (history_size > 0) {
-      const std::ptrdiff_t h = p.find_attached(name_);
-      handle_ = h >= 0 ? std::size_t(h) : p.attach(name_, history_size);
-    }
-  }
-
-  // Lists the particles within reach of the wall: distance <= R + skin. A
-  // particle outside the list has moved less than skin/2 since, so it cannot
-  // touch the wall before the next rebuild.
+  // Lists the particles within reach of the wall, distance <= R + skin (one
+  // outside it has moved less than skin/2 since, so it cannot touch the wall
+  // before the next rebuild), and hands each its history record back by id.
   void rebuild(particles& p, const material_table& m, double skin) {
     m.check_range(p_.type);
+    std::vector<std::pair<std::int64_t, std::size_t>> old(near_id_.size());
+    for (std::size_t e = 0; e < near_id_.size(); ++e) old[e] = {near_id_[e], e};
+    std::sort(old.begin(), old.end());
+    const std::array<aligned_vector<double>, history_size> old_hist = hist_;
     near_.clear();
+    near_id_.clear();
     const double* xa = p[static_cast<field>(axis_index())];
     const double* rad = p[field::radius];
-    double* h = history_size > 0 ? p.attached(handle_) : nullptr;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double dist = std::fabs(xa[i] - p_.position);
-      if (dist <= rad[i] + skin) near_.push_back(static_cast<std::uint32_t>(i));
-      else if (h) for (std::size_t c = 0; c < history_size; ++c) h[i * history_size + c] = 0.0;
-    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (std::fabs(xa[i] - p_.position) <= rad[i] + skin) {
+        near_.push_back(static_cast<std::uint32_t>(i));
+        near_id_.push_back(p.id()[i]);
+      }
+    for (auto& h : hist_) h.assign(near_.size() + 1, 0.0);  // + 1: the slot unused lanes write to
+    if constexpr (history_size > 0)
+      for (std::size_t e = 0; e < near_.size(); ++e) {
+        const auto it = std::lower_bound(old.begin(), old.end(), std::pair{near_id_[e], std::size_t(0)});
+        if (it == old.end() || it->first != near_id_[e]) continue;
+        for (std::size_t c = 0; c < history_size; ++c) hist_[c][e] = old_hist[c][it->second];
+      }
   }
 
   // Adds the wall's forces; returns the number of particles touching it.
   std::size_t add_forces(force_context& ctx) {
+    using B = xsimd::batch<double>;
+    using I = xsimd::batch<std::int64_t, typename B::arch_type>;
+    constexpr std::size_t W = B::size;
+    constexpr std::size_t H = history_size;
     particles& p = ctx.p;
-    const material_table& m = ctx.materials;
-    const double dt = ctx.dt;
-    const bool update_history = ctx.update_history;
     const int a = axis_index();
     const double* xa = p[static_cast<field>(a)];
     const double* rad = p[field::radius];
-    const double* mass = p[field::mass];
-    const int* type = p.type();
-    double* h = history_size > 0 ? p.attached(handle_) : nullptr;
-    std::size_t touching = 0;
+    const double wall = p_.position;
     const long nn = long(near_.size());
-    GRAINDEM_OMP(parallel for num_threads(thread_count(ctx.threads)) schedule(static) reduction(+ : touching))
+    const int nthreads = thread_count(ctx.threads);
+    std::size_t touching = 0;
+    touch_.resize(near_.size());
+
+    // which near particles touch the wall; the others' history is cleared
+    GRAINDEM_OMP(parallel for num_threads(nthreads) schedule(static) reduction(+ : touching))
     for (long q = 0; q < nn; ++q) {
-      const std::uint32_t i = near_[std::size_t(q)];
-      // The overlap and normal exactly as LIGGGHTS' primitive wall resolves them.
+      const std::size_t i = near_[std::size_t(q)];
       const double pos = xa[i];
-      const double wall = p_.position;
+      // the gap exactly as LIGGGHTS' primitive wall resolves it
       const double gap = pos > wall ? pos - wall - rad[i] : wall - pos - rad[i];
-      if (!(gap <= 0)) {
-        if (h) for (std::size_t c = 0; c < history_size; ++c) h[i * history_size + c] = 0.0;
-        continue;
-      }
-      ++touching;
-      contact<double, particle_wall> c;
-      c.dt = dt;
-      c.update_history = update_history;
-      c.deltan = -gap;
-      vec3d delta{0.0, 0.0, 0.0};
-      component(delta, a) = -(wall - pos);
-      c.delta = delta;
-      c.radi = rad[i];
-      c.r = c.radi - c.deltan;
-      c.rinv = 1.0 / c.r;
-      c.en = {delta.x * c.rinv, delta.y * c.rinv, delta.z * c.rinv};
-      c.reff = rad[i];
-      c.mi = mass[i];
-      c.meff = mass[i];
-      c.omega_i = p.angular_velocity(i);
-      contact_kinematics(c, p.velocity(i), vec3d{0.0, 0.0, 0.0});
-      double* hi = h ? h + std::size_t(i) * history_size : nullptr;
-      double scratch[1] = {0.0};
-      p_.law.apply(c, m.coefficients(type[i], p_.type), hi ? hi : scratch);
-      p[field::fx][i] += c.force_i.x;
-      p[field::fy][i] += c.force_i.y;
-      p[field::fz][i] += c.force_i.z;
-      p[field::tx][i] += c.torque_i.x;
-      p[field::ty][i] += c.torque_i.y;
-      p[field::tz][i] += c.torque_i.z;
+      touch_[std::size_t(q)] = gap <= 0;
+      if (gap <= 0) ++touching;
+      else for (std::size_t c = 0; c < H; ++c) hist_[c][std::size_t(q)] = 0.0;
     }
+    contacts_.clear();
+    for (std::size_t q = 0; q < near_.size(); ++q)
+      if (touch_[q]) contacts_.push_back(std::uint32_t(q));
     touching_ = touching;
+
+    const long batches = long((contacts_.size() + W - 1) / W);
+    const std::int64_t spare = std::int64_t(near_.size());
+    const pair_coefficients<>* coefficients = nullptr;
+    const bool one_type = ctx.materials.type_count() == 1;
+    if (one_type) coefficients = &ctx.materials.coefficients(1, p_.type);
+    GRAINDEM_OMP(parallel for num_threads(nthreads) schedule(static))
+    for (long bb = 0; bb < batches; ++bb) {
+      const std::size_t c0 = std::size_t(bb) * W, used = std::min(W, contacts_.size() - c0);
+      alignas(storage_alignment) std::array<std::int64_t, W> ke{}, ks{}, ki{};
+      for (std::size_t l = 0; l < W; ++l) {
+        const std::uint32_t e = contacts_[c0 + std::min(l, used - 1)];
+        ke[l] = e;
+        ks[l] = l < used ? std::int64_t(e) : spare;
+        ki[l] = near_[e];
+      }
+      const I ii = I::load_aligned(ki.data()), e = I::load_aligned(ke.data()), store = I::load_aligned(ks.data());
+      auto g = [&](field f) { return detail::gather<B>(p[f], ii); };
+      contact<B, particle_wall> c;
+      c.dt = ctx.dt;
+      c.update_history = ctx.update_history;
+      const B pos = g(static_cast<field>(a)), ri = g(field::radius);
+      const B wall_b(wall);
+      const B gap = lanes::select(pos > wall_b, pos - wall_b - ri, wall_b - pos - ri);
+      c.deltan = -gap;
+      const B zero(0.0);
+      const B along = -(wall_b - pos);
+      c.delta = {a == 0 ? along : zero, a == 1 ? along : zero, a == 2 ? along : zero};
+      c.radi = ri;
+      c.r = ri - c.deltan;
+      c.rinv = B(1.0) / c.r;
+      c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
+      c.reff = ri;
+      c.mi = g(field::mass);
+      c.meff = c.mi;
+      c.omega_i = {g(field::wx), g(field::wy), g(field::wz)};
+      contact_kinematics(c, vec3<B>{g(field::vx), g(field::vy), g(field::vz)}, vec3<B>{zero, zero, zero});
+      std::array<B, H == 0 ? 1 : H> h{};
+      for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist_[q].data(), e);
+      if (one_type) {
+        const pair_coefficients<B> k{B(coefficients->youngs_effective), B(coefficients->shear_effective),
+                                     B(coefficients->beta), B(coefficients->friction),
+                                     B(coefficients->rolling_friction), B(coefficients->rolling_damping),
+                                     B(coefficients->cohesion_energy_density)};
+        p_.law.apply(c, k, h.data());
+      } else {
+        alignas(storage_alignment) std::array<std::array<double, W>, 7> v;
+        for (std::size_t l = 0; l < W; ++l) {
+          const pair_coefficients<>& k = ctx.materials.coefficients(p.type()[ki[l]], p_.type);
+          v[0][l] = k.youngs_effective;
+          v[1][l] = k.shear_effective;
+          v[2][l] = k.beta;
+          v[3][l] = k.friction;
+          v[4][l] = k.rolling_friction;
+          v[5][l] = k.rolling_damping;
+          v[6][l] = k.cohesion_energy_density;
+        }
+        const pair_coefficients<B> k{B::load_aligned(v[0].data()), B::load_aligned(v[1].data()),
+                                     B::load_aligned(v[2].data()), B::load_aligned(v[3].data()),
+                                     B::load_aligned(v[4].data()), B::load_aligned(v[5].data()),
+                                     B::load_aligned(v[6].data())};
+        p_.law.apply(c, k, h.data());
+      }
+      for (std::size_t q = 0; q < H; ++q) detail::scatter(h[q], hist_[q].data(), store);
+      // each lane is a different particle: add the results lane by lane
+      const B* out[6] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y, &c.torque_i.z};
+      const field targets[6] = {field::fx, field::fy, field::fz, field::tx, field::ty, field::tz};
+      for (int q = 0; q < 6; ++q) {
+        alignas(storage_alignment) std::array<double, W> vals;
+        out[q]->store_aligned(vals.data());
+        double* f = p[targets[q]];
+        for (std::size_t l = 0; l < used; ++l) f[ki[l]] += vals[l];
+      }
+    }
     return touching;
   }
 
   const std::vector<std::uint32_t>& near_particles() const { return near_; }
   std::size_t touching() const { return touching_; }
-  const std::string& history_name() const { return name_; }
+  // The history record of particle `id` with this wall, if it is near it.
+  std::optional<std::array<double, history_size>> record(std::int64_t id) const {
+    for (std::size_t e = 0; e < near_id_.size(); ++e)
+      if (near_id_[e] == id) {
+        std::array<double, history_size> r{};
+        for (std::size_t c = 0; c < history_size; ++c) r[c] = hist_[c][e];
+        return r;
+      }
+    return std::nullopt;
+  }
 
  private:
   params p_{};
-  std::string name_;
-  std::size_t handle_ = 0;
   std::vector<std::uint32_t> near_;
+  std::vector<std::int64_t> near_id_;
+  std::array<aligned_vector<double>, history_size> hist_;
+  std::vector<std::uint8_t> touch_;
+  std::vector<std::uint32_t> contacts_;
   std::size_t touching_ = 0;
 };
 
@@ -150,10 +224,6 @@ class plane_walls {
   plane_walls() = default;
   explicit plane_walls(std::vector<plane_wall<Law>> walls) : walls_(std::move(walls)) {}
 
-  void attach(particles& p, std::size_t index) {
-    for (std::size_t k = 0; k < walls_.size(); ++k)
-      walls_[k].attach(p, "plane_walls." + std::to_string(index) + "." + std::to_string(k) + ".history");
-  }
   void rebuild(particles& p, const material_table& m, double skin) {
     for (auto& w : walls_) w.rebuild(p, m, skin);
   }

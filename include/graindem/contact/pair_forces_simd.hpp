@@ -25,6 +25,7 @@
 #include <graindem/contact/contact_law.hpp>
 #include <graindem/contact/kinematics.hpp>
 #include <graindem/contact/pair_forces.hpp>
+#include <graindem/core/gather.hpp>
 #include <graindem/core/lanes.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/neighbor/pair_history.hpp>
@@ -64,30 +65,6 @@ class pair_workspace {
   std::vector<std::size_t> count_;
 };
 
-namespace detail {
-
-// Gather and scatter of doubles through 64-bit lane indices, element by
-// element: on the cores measured (AMD Zen 4) this is faster than the AVX-512
-// gather and scatter instructions, which are microcoded there.
-template <class B, class I>
-B gather(const double* base, const I& index) {
-  alignas(storage_alignment) std::array<std::int64_t, B::size> k;
-  alignas(storage_alignment) std::array<double, B::size> v;
-  index.store_aligned(k.data());
-  for (std::size_t l = 0; l < B::size; ++l) v[l] = base[k[l]];
-  return B::load_aligned(v.data());
-}
-
-template <class B, class I>
-void scatter(const B& value, double* base, const I& index) {
-  alignas(storage_alignment) std::array<std::int64_t, B::size> k;
-  alignas(storage_alignment) std::array<double, B::size> v;
-  index.store_aligned(k.data());
-  value.store_aligned(v.data());
-  for (std::size_t l = 0; l < B::size; ++l) base[k[l]] = v[l];
-}
-
-}  // namespace detail
 
 // Sets every particle's force and torque to the sum of its pair contacts
 // (unlike compute_pair_forces, which adds to them).

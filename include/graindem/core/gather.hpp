@@ -1,0 +1,30 @@
+#pragma once
+// Gather and scatter of doubles through 64-bit lane indices, element by
+// element: on the cores measured (AMD Zen 4) this is faster than the AVX-512
+// gather and scatter instructions, which are microcoded there.
+#include <array>
+#include <cstdint>
+
+#include <graindem/core/aligned_vector.hpp>
+
+namespace graindem::detail {
+
+template <class B, class I>
+B gather(const double* base, const I& index) {
+  alignas(storage_alignment) std::array<std::int64_t, B::size> k;
+  alignas(storage_alignment) std::array<double, B::size> v;
+  index.store_aligned(k.data());
+  for (std::size_t l = 0; l < B::size; ++l) v[l] = base[k[l]];
+  return B::load_aligned(v.data());
+}
+
+template <class B, class I>
+void scatter(const B& value, double* base, const I& index) {
+  alignas(storage_alignment) std::array<std::int64_t, B::size> k;
+  alignas(storage_alignment) std::array<double, B::size> v;
+  index.store_aligned(k.data());
+  value.store_aligned(v.data());
+  for (std::size_t l = 0; l < B::size; ++l) base[k[l]] = v[l];
+}
+
+}  // namespace graindem::detail
