@@ -77,13 +77,6 @@ int main(int argc, char** argv) {
     const double total = replicate * length;
     gd::domain d = gd::domain::channel(frame.hi[0] - frame.lo[0], total);
     d.axes[0] = {gd::axis_kind::periodic, frame.lo[0], frame.hi[0]};
-    auto make = [&](gd::force_loop l) {
-      return gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{},
-                                 {.dt = 1e-6, .skin = 5e-4, .sort_every = sort_every, .loop = l, .threads = threads},
-                                 gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
-                                 gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
-                                 gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
-    };
     if (check) {
       // one step with each loop, without sorting so the particles stay in the same order
       auto a = gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = 5e-4, .loop = gd::force_loop::reference},
@@ -107,7 +100,11 @@ int main(int argc, char** argv) {
       std::printf("bench_run --check: after one step the vectorized and reference forces differ by at most %.3g "
                   "of the particle's force (%.3g of the largest force)\n", worst, worst_abs);
     }
-    auto sim = make(loop);
+    auto sim = gd::make_simulation(std::move(p), d, m, law{}, gd::velocity_verlet{},
+                                   {.dt = 1e-6, .skin = 5e-4, .sort_every = sort_every, .loop = loop, .threads = threads},
+                                   gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
+                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
+                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
     sim.run(0);
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps);

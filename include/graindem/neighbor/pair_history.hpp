@@ -6,7 +6,8 @@
 // History is owned by pairs of particle ids, not by list positions or storage
 // indices: before a rebuild it is saved per particle id, and after the rebuild
 // (and any reordering or removal of particles in between) it is handed back to
-// the pairs that still qualify. A pair's record is antisymmetric: seen from
+// the pairs that still qualify, whichever of the two particles' rows they are
+// now listed in. A pair's record is antisymmetric: seen from
 // the partner, every component changes sign (LIGGGHTS' convention for shear
 // displacement and rolling torque).
 #include <algorithm>
@@ -39,8 +40,8 @@ class pair_history {
   }
 
   // History saved across a rebuild: for each particle (by storage index at
-  // save time), the ids of the partners it touched and the records as seen
-  // from that particle.
+  // save time), the ids of the partners it touched in its own row and the
+  // records as seen from that particle.
   struct saved {
     std::vector<std::int64_t> ids;        // particle id of each row
     std::vector<std::uint32_t> offset;    // CSR rows
@@ -48,34 +49,28 @@ class pair_history {
     std::vector<double> values;           // components() values per entry
   };
 
-  // Saves the records of all pairs flagged as touched, in both directions.
+  // Saves the records of all pairs flagged as touched.
   saved save(const verlet_list& list, const particles& p) const {
     saved s;
     const std::size_t n = list.rows();
     s.ids.assign(p.id(), p.id() + n);
-    std::vector<std::uint32_t> count(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
-        if (touched_[k]) {
-          ++count[i + 1];
-          ++count[list.partner(k) + 1];
-        }
-    for (std::size_t i = 0; i < n; ++i) count[i + 1] += count[i];
-    s.offset = count;
-    s.partner.resize(count[n]);
-    s.values.resize(std::size_t(count[n]) * components_);
-    std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
+    s.offset.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t c = 0;
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) c += touched_[k];
+      s.offset[i + 1] = s.offset[i] + c;
+    }
+    s.partner.resize(s.offset[n]);
+    s.values.resize(std::size_t(s.offset[n]) * components_);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t a = s.offset[i];
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         if (!touched_[k]) continue;
-        const std::size_t j = list.partner(k);
-        const std::uint32_t a = fill[i]++;
-        s.partner[a] = p.id()[j];
+        s.partner[a] = p.id()[list.partner(k)];
         for (std::size_t c = 0; c < components_; ++c) s.values[a * components_ + c] = values_[c][k];
-        const std::uint32_t b = fill[j]++;
-        s.partner[b] = p.id()[i];
-        for (std::size_t c = 0; c < components_; ++c) s.values[b * components_ + c] = -values_[c][k];
+        ++a;
       }
+    }
     return s;
   }
 
@@ -124,11 +119,19 @@ class pair_history {
     const double* y = p[field::y];
     const double* z = p[field::z];
     const double* rad = p[field::radius];
+    // the record of (i, j) was saved in the old row of either particle
+    auto find = [&](std::size_t from, std::int64_t other, std::size_t k, double sign) {
+      if (row[from] < 0) return false;
+      const std::uint32_t first = s.offset[std::size_t(row[from])], last = s.offset[std::size_t(row[from]) + 1];
+      for (std::uint32_t e = first; e < last; ++e)
+        if (s.partner[e] == other) {
+          for (std::size_t c = 0; c < components_; ++c) values_[c][k] = sign * s.values[e * components_ + c];
+          touched_[k] = 1;
+          return true;
+        }
+      return false;
+    };
     for (std::size_t i = 0; i < n; ++i) {
-      if (row[i] < 0) continue;
-      const std::uint32_t first = s.offset[std::size_t(row[i])];
-      const std::uint32_t last = s.offset[std::size_t(row[i]) + 1];
-      if (first == last) continue;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::size_t j = list.partner(k);
         const vec3d& sh = shifts.shift[list.image(k)];
@@ -138,13 +141,7 @@ class pair_history {
         const double rsq = dx * dx + dy * dy + dz * dz;
         const double radsum = rad[i] + rad[j];
         if (!(rsq < radsum * radsum)) continue;
-        const std::int64_t jid = p.id()[j];
-        for (std::uint32_t e = first; e < last; ++e)
-          if (s.partner[e] == jid) {
-            for (std::size_t c = 0; c < components_; ++c) values_[c][k] = s.values[e * components_ + c];
-            touched_[k] = 1;
-            break;
-          }
+        if (!find(i, p.id()[j], k, 1.0)) find(j, p.id()[i], k, -1.0);
       }
     }
   }
