@@ -11,6 +11,7 @@
 // history record, in slot order (normal, tangential, cohesion, rolling).
 #include <cstddef>
 
+#include <graindem/core/lanes.hpp>
 #include <graindem/contact/hertz.hpp>
 #include <graindem/contact/rolling_epsd.hpp>
 #include <graindem/contact/sjkr.hpp>
@@ -72,7 +73,7 @@ struct contact_law {
   Rolling rolling{};
 
   template <class T, class K>
-  void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* history) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* history) const {
     normal.apply(c, k, history + normal_offset);
     cohesion.apply(c, k, history + cohesion_offset);
     tangential.apply(c, k, history + tangential_offset);

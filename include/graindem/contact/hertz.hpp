@@ -25,7 +25,7 @@ struct hertz {
   params p{};
 
   template <class T, class K>
-  void apply(contact<T, K>& c, const pair_coefficients<T>& k, T*) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T*) const {
     constexpr double sqrt_five_over_six = 0.91287092917527685576161630466800355658790782499663875;
     const T sqrtval = lanes::sqrt(c.reff * c.deltan);
     const T Sn = 2. * k.youngs_effective * sqrtval;

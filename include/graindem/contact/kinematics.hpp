@@ -5,12 +5,13 @@
 //   u = v_t - wr x delta   (= v_t - (c_i w_i + c_j w_j) x n)
 // At a wall LIGGGHTS uses c = R - d/2 with d the overlap it measured, and then
 // recomputes the overlap as R - r; both are kept exactly.
+#include <graindem/core/lanes.hpp>
 #include <graindem/contact/contact.hpp>
 
 namespace graindem {
 
 template <class T, class K>
-void contact_kinematics(contact<T, K>& c, const vec3<T>& vi, const vec3<T>& vj) {
+GRAINDEM_INLINE void contact_kinematics(contact<T, K>& c, const vec3<T>& vi, const vec3<T>& vj) {
   const vec3<T> vr = vi - vj;
   const T vn = vr.x * c.en.x + vr.y * c.en.y + vr.z * c.en.z;
   const vec3<T> vt{vr.x - vn * c.en.x, vr.y - vn * c.en.y, vr.z - vn * c.en.z};

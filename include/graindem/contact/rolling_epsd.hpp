@@ -39,7 +39,7 @@ struct rolling_spring_dashpot {
   params p{};
 
   template <class T, class K>
-  void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* hist) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* hist) const {
     T r_inertia;
     vec3<T> w;
     if constexpr (contact<T, K>::is_wall) {

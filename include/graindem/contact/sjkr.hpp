@@ -21,7 +21,7 @@ struct sjkr {
   params p{};
 
   template <class T, class K>
-  void apply(contact<T, K>& c, const pair_coefficients<T>& k, T*) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T*) const {
     constexpr double pi = 3.14159265358979323846;
     const T r = c.r, ri = c.radi;
     T area;

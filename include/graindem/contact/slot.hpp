@@ -7,6 +7,7 @@
 #include <concepts>
 #include <cstddef>
 
+#include <graindem/core/lanes.hpp>
 #include <graindem/contact/contact.hpp>
 #include <graindem/material/material_table.hpp>
 
@@ -41,7 +42,7 @@ struct none {
   struct params {};
   params p{};
   template <class T, class K>
-  void apply(contact<T, K>&, const pair_coefficients<T>&, T*) const {}
+  GRAINDEM_INLINE void apply(contact<T, K>&, const pair_coefficients<T>&, T*) const {}
 };
 
 }  // namespace graindem

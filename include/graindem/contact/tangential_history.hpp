@@ -36,7 +36,7 @@ struct tangential_history {
   params p{};
 
   template <class T, class K>
-  void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* shear) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* shear) const {
     const vec3<T> en = c.en;
     if (c.update_history) {
       shear[0] += c.vtr.x * c.dt;

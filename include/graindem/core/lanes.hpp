@@ -9,6 +9,14 @@
 
 #include <xsimd/xsimd.hpp>
 
+// Contact slots are small and called once per contact (or batch) from the
+// force loops; inlining them keeps a batch's state in registers.
+#if defined(__GNUC__)
+#define GRAINDEM_INLINE inline __attribute__((always_inline))
+#else
+#define GRAINDEM_INLINE inline
+#endif
+
 namespace graindem::lanes {
 
 template <class T>
