@@ -51,3 +51,7 @@ graindem_test(test_lanes)
 
 graindem_test(test_chain1d LABELS physics)
 graindem_test(test_threads)
+
+graindem_test(test_prepare)
+graindem_test(test_packing)
+graindem_test(test_checkpoint)

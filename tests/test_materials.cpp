@@ -41,8 +41,10 @@ TEST_CASE("invalid materials are refused with a message naming the value") {
   CHECK(contains(error_of([&] { gd::material_table({{NAN, 0.2}}, ok); }), "Young's modulus nan"));
   CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.6}}, ok); }), "Poisson ratio 0.6 is outside [0, 0.5]"));
   CHECK(contains(error_of([&] { gd::material_table({{5e6, -0.1}}, ok); }), "Poisson ratio -0.1"));
-  CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.2}}, {.restitution = 0.0}); }),
-                 "coefficient of restitution 0 is outside (0, 1]"));
+  // e = 0 is the limit beta = -1 (the paper pours with it); below 0 is refused
+  CHECK(gd::material_table({{5e6, 0.2}}, {.restitution = 0.0}).coefficients(1, 1).beta == -1.0);
+  CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.2}}, {.restitution = -0.1}); }),
+                 "coefficient of restitution -0.1 is outside [0, 1]"));
   CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.2}}, {.restitution = 1.2}); }),
                  "coefficient of restitution 1.2"));
   CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.2}}, {.friction = -1}); }), "friction coefficient -1"));

@@ -12,6 +12,7 @@
 #include <graindem/storage/particles.hpp>
 
 #include <graindem/material/material_table.hpp>
+#include <graindem/material/paper_material.hpp>
 #include <graindem/material/time_step.hpp>
 
 #include <graindem/contact/contact.hpp>
@@ -40,11 +41,19 @@
 
 #include <graindem/drive/group_motion.hpp>
 
+#include <graindem/io/binary_archive.hpp>
+#include <graindem/io/checkpoint.hpp>
 #include <graindem/io/data_file.hpp>
 #include <graindem/io/dump.hpp>
 
 #include <graindem/system.hpp>
 
+#include <graindem/prepare/settle.hpp>
+#include <graindem/prepare/sheets.hpp>
+#include <graindem/prepare/size_distribution.hpp>
+#include <graindem/prepare/stream_insertion.hpp>
+
 #include <graindem/analyze/linear_fit.hpp>
+#include <graindem/analyze/packing.hpp>
 #include <graindem/analyze/theory.hpp>
 #include <graindem/validation/chain_impact.hpp>

@@ -16,11 +16,17 @@
 // given; final integration. The first step of a run is preceded by a setup
 // evaluation of the forces that does not advance contact history, as
 // LIGGGHTS' `run` does.
+//
+// Particles may be added and removed between steps (insertion, trimming,
+// lost particles): contact history is saved by particle id before the change
+// and handed back at the rebuild that follows on the next step, as LIGGGHTS
+// does for atoms created or deleted by a fix within a run.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <optional>
+#include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -31,6 +37,7 @@
 #include <graindem/core/force_context.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
+#include <graindem/io/binary_archive.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/material/time_step.hpp>
 #include <graindem/neighbor/pair_history.hpp>
@@ -118,6 +125,14 @@ class simulation {
     if (const auto* t = std::get_if<prescribed_trajectory>(&m))
       if (!t->displacement || !t->velocity)
         throw configuration_error(detail::message("prescribed_trajectory needs both a displacement and a velocity function"));
+    if (const auto* o = std::get_if<oscillation>(&m)) {
+      const vec3d a = o->amplitude;
+      if (!(o->frequency > 0) || !std::isfinite(o->frequency) || !std::isfinite(a.x) || !std::isfinite(a.y) ||
+          !std::isfinite(a.z) || !(o->duration >= 0))
+        throw configuration_error(detail::message("oscillation: frequency ", o->frequency, " Hz must be positive, amplitude (",
+                                                  a.x, ", ", a.y, ", ", a.z, ") m finite, duration ", o->duration,
+                                                  " s non-negative"));
+    }
     if (origin_ == std::size_t(-1)) origin_ = p_.attach("drive.origin", 3);
     std::size_t n = 0;
     double* o = p_.attached(origin_);
@@ -137,6 +152,57 @@ class simulation {
     apply_driver(drivers_.back(), time());
     return n;
   }
+  // Takes the particles of group(s) `mask` for which pred(index) holds out of
+  // the group and, unless another motion drives them, back to the integrator
+  // (a stream's particles crossing its insertion face). Returns how many.
+  template <class Pred>
+  std::size_t release_if(std::uint32_t mask, Pred pred) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      if (!(p_.groups()[i] & mask) || !pred(i)) continue;
+      p_.groups()[i] &= ~mask;
+      if (!driven_by_any(i)) p_.set_motion(i, motion::integrated);
+      ++n;
+    }
+    return n;
+  }
+
+  // ---- adding and removing particles -----------------------------------------
+  // Adds particles between steps; returns their ids. Their forces are zero
+  // until the next step evaluates them.
+  std::vector<std::int64_t> add_particles(const std::vector<particle>& batch) {
+    begin_structural_change();
+    std::vector<std::int64_t> ids;
+    ids.reserve(batch.size());
+    p_.reserve(p_.size() + batch.size());
+    for (const particle& q : batch) {
+      m_.check_range(q.type);
+      ids.push_back(p_.id()[p_.add(q)]);
+    }
+    return ids;
+  }
+  // Removes every particle for which pred(index) holds; returns them.
+  template <class Pred>
+  std::vector<particle> remove_particles(Pred pred) {
+    begin_structural_change();
+    return p_.remove_if(pred);
+  }
+
+  // Replaces the material table (e.g. restitution and rolling damping after
+  // pouring); every particle's type must be in the new table.
+  void set_materials(material_table m) {
+    for (std::size_t i = 0; i < p_.size(); ++i) m.check_range(p_.type()[i]);
+    m_ = std::move(m);
+  }
+
+  // Defines a named group (or returns its bit), without touching any particle.
+  std::uint32_t define_group(const std::string& name) { return p_.define_group(name); }
+  // Adds the particles for which pred(index) holds to the group(s) `mask`.
+  template <class Pred>
+  std::size_t add_to_group(std::uint32_t mask, Pred pred) {
+    return p_.add_to_group(mask, pred);
+  }
+
   // Returns the group(s) `mask` to the integrator.
   void release(std::uint32_t mask) {
     drivers_.erase(std::remove_if(drivers_.begin(), drivers_.end(),
@@ -148,7 +214,9 @@ class simulation {
 
   // ---- state ----------------------------------------------------------------
   const particles& state() const { return p_; }
+  // Any change, structural ones included; the next run starts with a setup.
   particles& modify() {
+    begin_structural_change();
     ready_ = false;
     return p_;
   }
@@ -209,12 +277,176 @@ class simulation {
     return e;
   }
 
+  // ---- checkpoints ----------------------------------------------------------
  private:
   struct driver {
     std::uint32_t mask;
     group_motion m;
     double t0;
   };
+
+ public:
+  // The whole dynamic state: particles with every field, group and attached
+  // value, the neighbour list with the positions it was built from, pair and
+  // wall history, prescribed motions, lost particles, materials and the
+  // clock. A simulation of the same composition that loads it continues
+  // exactly as this one would (see io/checkpoint.hpp).
+  void save_state(io::binary_writer& w) const {
+    w.tag("simulation");
+    w.put(std::uint64_t(Law::history_size));
+    w.put(std::uint64_t(sizeof...(Externals)));
+    w.put(o_.dt);
+    w.put(o_.skin);
+    w.put(std::uint64_t(o_.sort_every));
+    w.put(std::int32_t(o_.loop));
+    save_materials(w);
+    p_.save_state(w);
+    list_.save_state(w);
+    history_.save_state(w);
+    w.put(std::uint8_t(pending_.has_value()));
+    if (pending_) pending_->save_state(w);
+    w.put(std::uint8_t(rebuild_due_));
+    w.put(std::uint64_t(drivers_.size()));
+    for (const driver& d : drivers_) save_driver(w, d);
+    w.put_array(lost_);
+    w.put(std::uint64_t(origin_));
+    w.put(std::uint64_t(contacts_));
+    w.put(step_);
+    w.put(step0_);
+    w.put(time0_);
+    w.put(std::uint8_t(ready_));
+    std::apply([&](const auto&... e) { (save_external(w, e), ...); }, ext_);
+    if constexpr (requires { integ_.save_state(w); }) integ_.save_state(w);
+  }
+
+  void load_state(io::binary_reader& r) {
+    r.expect_tag("simulation");
+    const auto hs = r.get<std::uint64_t>("history size");
+    const auto ne = r.get<std::uint64_t>("external count");
+    if (hs != Law::history_size || ne != sizeof...(Externals))
+      r.fail(detail::concat("the file was written by a simulation whose pair law keeps ", hs,
+                            " history values and which has ", ne, " external interactions; this one keeps ",
+                            Law::history_size, " and has ", sizeof...(Externals)));
+    const double dt = r.get<double>("time step"), skin = r.get<double>("skin");
+    const auto sort_every = r.get<std::uint64_t>("sort interval");
+    const auto loop = r.get<std::int32_t>("force loop");
+    if (dt != o_.dt || skin != o_.skin || sort_every != o_.sort_every || loop != std::int32_t(o_.loop))
+      r.fail(detail::concat("the file's run used dt = ", dt, " s, skin = ", skin, " m, sort_every = ", sort_every,
+                            ", force loop ", loop, "; this simulation has dt = ", o_.dt, " s, skin = ", o_.skin,
+                            " m, sort_every = ", o_.sort_every, ", force loop ", std::int32_t(o_.loop),
+                            ": construct it with the file's options to continue the run exactly"));
+    load_materials(r);
+    p_.load_state(r);
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (p_.type()[i] > m_.type_count()) r.fail(detail::concat("particle ", p_.id()[i], " has an undefined type"));
+    list_.load_state(r, p_.size());
+    history_.load_state(r, list_.pair_count());
+    pending_.reset();
+    if (r.get<std::uint8_t>("pending history flag")) {
+      pending_.emplace();
+      pending_->load_state(r, Law::history_size);
+    }
+    rebuild_due_ = r.get<std::uint8_t>("rebuild flag") != 0;
+    if (!rebuild_due_ && list_.rows() != p_.size()) r.fail("the neighbour list does not cover the particles");
+    const auto nd = r.get<std::uint64_t>("driver count");
+    if (nd > 64) r.fail(detail::concat(nd, " prescribed motions is not plausible"));
+    drivers_.clear();
+    for (std::uint64_t k = 0; k < nd; ++k) drivers_.push_back(load_driver(r));
+    r.get_array(lost_, "lost particles");
+    origin_ = std::size_t(r.get<std::uint64_t>("drive origin field"));
+    if (origin_ != std::size_t(-1) && (origin_ >= 1024 || p_.find_attached("drive.origin") != std::ptrdiff_t(origin_)))
+      r.fail("the drive origin field is missing");
+    if (!drivers_.empty() && origin_ == std::size_t(-1)) r.fail("prescribed motions without their origin field");
+    contacts_ = std::size_t(r.get<std::uint64_t>("contact count"));
+    step_ = r.get<std::int64_t>("step");
+    step0_ = r.get<std::int64_t>("clock step");
+    time0_ = r.get<double>("clock time");
+    ready_ = r.get<std::uint8_t>("ready flag") != 0;
+    std::apply([&](auto&... e) { (load_external(r, e), ...); }, ext_);
+    if constexpr (requires { integ_.load_state(r); }) integ_.load_state(r);
+  }
+
+ private:
+  void save_materials(io::binary_writer& w) const {
+    const int n = m_.type_count();
+    w.put(std::int32_t(n));
+    for (int t = 1; t <= n; ++t) w.put(m_.type(t));
+    for (int i = 1; i <= n; ++i)
+      for (int j = 1; j <= n; ++j) w.put(m_.interaction(i, j));
+  }
+  void load_materials(io::binary_reader& r) {
+    const auto n = r.get<std::int32_t>("material type count");
+    if (n < 1 || n > 4096) r.fail(detail::concat(n, " material types is not plausible"));
+    std::vector<type_properties> types(static_cast<std::size_t>(n));
+    for (auto& t : types) t = r.get<type_properties>("material type");
+    std::vector<interaction_properties> inter(std::size_t(n) * std::size_t(n));
+    for (auto& q : inter) q = r.get<interaction_properties>("material interaction");
+    try {
+      material_table m(types, inter[0]);
+      for (int i = 1; i <= n; ++i)
+        for (int j = 1; j <= n; ++j) m.set_interaction(i, j, inter[std::size_t(i - 1) * std::size_t(n) + std::size_t(j - 1)]);
+      m_ = std::move(m);
+    } catch (const configuration_error& e) {
+      r.fail(detail::concat("the file's material table is invalid: ", e.what()));
+    }
+  }
+
+  void save_driver(io::binary_writer& w, const driver& d) const {
+    w.put(d.mask);
+    w.put(d.t0);
+    w.put(std::uint32_t(d.m.index()));
+    std::visit(
+        [&](const auto& m) {
+          using M = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<M, prescribed_velocity>) {
+            w.put(m.velocity);
+            w.put(m.angular_velocity);
+          } else if constexpr (std::is_same_v<M, oscillation>) {
+            w.put(m.amplitude);
+            w.put(m.frequency);
+            w.put(m.duration);
+          } else if constexpr (std::is_same_v<M, prescribed_trajectory>) {
+            throw configuration_error(detail::message(
+                "a prescribed_trajectory (a user function) cannot be stored in a checkpoint; use "
+                "oscillation or prescribed_velocity, or release the group before saving"));
+          }
+        },
+        d.m);
+  }
+  driver load_driver(io::binary_reader& r) {
+    const auto mask = r.get<std::uint32_t>("driver group");
+    const double t0 = r.get<double>("driver start");
+    const auto kind = r.get<std::uint32_t>("driver kind");
+    switch (kind) {
+      case 0: return {mask, frozen{}, t0};
+      case 1: {
+        prescribed_velocity v;
+        v.velocity = r.get<vec3d>("driver velocity");
+        v.angular_velocity = r.get<vec3d>("driver angular velocity");
+        return {mask, v, t0};
+      }
+      case 2: {
+        oscillation o;
+        o.amplitude = r.get<vec3d>("oscillation amplitude");
+        o.frequency = r.get<double>("oscillation frequency");
+        o.duration = r.get<double>("oscillation duration");
+        return {mask, o, t0};
+      }
+      default: r.fail(detail::concat("unknown prescribed motion kind ", kind));
+    }
+  }
+
+  template <class E>
+  static void save_external(io::binary_writer& w, const E& e) {
+    w.tag("external");
+    if constexpr (requires { e.save_state(w); }) e.save_state(w);
+  }
+  template <class E>
+  void load_external(io::binary_reader& r, E& e) {
+    r.expect_tag("external");
+    if constexpr (requires { e.load_state(r, p_); }) e.load_state(r, p_);
+  }
+
 
   template <class E>
   void attach_one(E& e, std::size_t& k) {
@@ -233,7 +465,7 @@ class simulation {
     initial_integrate();
     ++step_;
     for (const driver& dr : drivers_) apply_driver(dr, time());
-    if (list_.needs_rebuild(p_, o_.threads)) rebuild();
+    if (rebuild_due_ || list_.needs_rebuild(p_, o_.threads)) rebuild();
     compute_forces(true);
     final_integrate();
   }
@@ -264,8 +496,17 @@ class simulation {
     std::apply([&](auto&... e) { (e.add_forces(ctx), ...); }, ext_);
   }
 
+  // Saves the contact history by id while the list still describes the
+  // storage; the next step rebuilds.
+  void begin_structural_change() {
+    if (!pending_ && list_.rows() == p_.size() && list_.pair_count() > 0) pending_ = history_.save(list_, p_);
+    rebuild_due_ = true;
+  }
+
   void rebuild() {
-    pair_history::saved saved = history_.save(list_, p_);
+    pair_history::saved saved = pending_ ? std::move(*pending_) : history_.save(list_, p_);
+    pending_.reset();
+    rebuild_due_ = false;
     check_finite();
     wrap_and_collect_lost();
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
@@ -350,6 +591,15 @@ class simulation {
               if (t > dr.t0) detail::drift(p_, i, o_.dt);
               p_.set_velocity(i, m.velocity);
               p_.set_angular_velocity(i, m.angular_velocity);
+            } else if constexpr (std::is_same_v<M, oscillation>) {
+              const double tau = std::min(t - dr.t0, m.duration);
+              const double phase = 2 * 3.14159265358979323846 * m.frequency * tau;
+              const double s = std::sin(phase), c = t - dr.t0 < m.duration ? std::cos(phase) : 0.0;
+              const double w = 2 * 3.14159265358979323846 * m.frequency;
+              p_.set_position(i, {o[3 * i] + m.amplitude.x * s, o[3 * i + 1] + m.amplitude.y * s,
+                                  o[3 * i + 2] + m.amplitude.z * s});
+              p_.set_velocity(i, {w * m.amplitude.x * c, w * m.amplitude.y * c, w * m.amplitude.z * c});
+              p_.set_angular_velocity(i, {});
             } else {
               const vec3d d = m.displacement(t - dr.t0);
               p_.set_position(i, {o[3 * i] + d.x, o[3 * i + 1] + d.y, o[3 * i + 2] + d.z});
@@ -379,6 +629,8 @@ class simulation {
   pair_workspace work_;
   std::vector<driver> drivers_;
   std::vector<lost_particle> lost_;
+  std::optional<pair_history::saved> pending_;
+  bool rebuild_due_ = false;
   std::size_t origin_ = std::size_t(-1);
   std::size_t contacts_ = 0;
   std::int64_t step_ = 0, step0_ = 0;

@@ -194,6 +194,34 @@ class plane_wall {
 
   const std::vector<std::uint32_t>& near_particles() const { return near_; }
   std::size_t touching() const { return touching_; }
+
+  // The near list and its history, for checkpoints (particle indices are
+  // those of the restored storage, which keeps the order it was saved in).
+  void save_state(io::binary_writer& w) const {
+    w.tag("plane_wall");
+    w.put(p_.position);
+    w.put(std::int32_t(p_.normal));
+    w.put_array(near_);
+    w.put_array(near_id_);
+    for (const auto& h : hist_) w.put_array(h);
+  }
+  void load_state(io::binary_reader& r, const particles& p) {
+    r.expect_tag("plane_wall");
+    const double pos = r.get<double>("wall position");
+    const auto nrm = r.get<std::int32_t>("wall normal");
+    if (pos != p_.position || nrm != std::int32_t(p_.normal))
+      r.fail(detail::concat("the file's wall is at ", "xyz"[std::clamp(nrm, 0, 2)], " = ", pos,
+                            ", this simulation's at ", "xyz"[axis_index()], " = ", p_.position));
+    r.get_array(near_, "wall near list");
+    r.get_array(near_id_, "wall near ids");
+    if (near_id_.size() != near_.size()) r.fail("wall near list and ids differ in length");
+    for (std::size_t e = 0; e < near_.size(); ++e)
+      if (near_[e] >= p.size() || p.id()[near_[e]] != near_id_[e]) r.fail("wall near list does not match the particles");
+    for (auto& h : hist_) {
+      r.get_array(h, "wall history");
+      if (h.size() != near_.size() + 1 && !(h.empty() && near_.empty())) r.fail("wall history does not match its near list");
+    }
+  }
   // The history record of particle `id` with this wall, if it is near it.
   std::optional<std::array<double, history_size>> record(std::int64_t id) const {
     for (std::size_t e = 0; e < near_id_.size(); ++e)
@@ -234,6 +262,16 @@ class plane_walls {
   }
   std::size_t size() const { return walls_.size(); }
   const plane_wall<Law>& operator[](std::size_t k) const { return walls_[k]; }
+
+  void save_state(io::binary_writer& w) const {
+    w.put(std::uint64_t(walls_.size()));
+    for (const auto& x : walls_) x.save_state(w);
+  }
+  void load_state(io::binary_reader& r, const particles& p) {
+    const auto n = r.get<std::uint64_t>("wall count");
+    if (n != walls_.size()) r.fail(detail::concat("the file has ", n, " walls, this simulation ", walls_.size()));
+    for (auto& x : walls_) x.load_state(r, p);
+  }
 
  private:
   std::vector<plane_wall<Law>> walls_;

@@ -3,7 +3,11 @@
 // compiler (std::uniform_real_distribution is not), so a run is reproduced
 // from its seed alone. xoshiro256** (Blackman & Vigna), seeded by splitmix64.
 // Each object is an independent stream; there is no global state.
+#include <array>
+#include <cmath>
 #include <cstdint>
+
+#include <graindem/core/error.hpp>
 
 namespace graindem {
 
@@ -29,6 +33,21 @@ class random_stream {
     s_[2] ^= t;
     s_[3] = rotl(s_[3], 45);
     return result;
+  }
+
+  // The generator state, for checkpoints.
+  std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void set_state(const std::array<std::uint64_t, 4>& s) {
+    if ((s[0] | s[1] | s[2] | s[3]) == 0)
+      throw configuration_error(detail::message("random stream state of all zeros is invalid for xoshiro256**"));
+    for (int k = 0; k < 4; ++k) s_[k] = s[std::size_t(k)];
+  }
+
+  // Standard normal deviate (Box-Muller from two uniforms; portable).
+  double normal() {
+    const double u1 = 1.0 - uniform();  // (0, 1]
+    const double u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * 3.14159265358979323846 * u2);
   }
 
   // Uniform in [0, 1), 53 random bits.

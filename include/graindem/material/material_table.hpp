@@ -22,7 +22,7 @@ struct type_properties {
 
 // Properties of the interaction of two types.
 struct interaction_properties {
-  double restitution = 0.5;              // e, in (0, 1]
+  double restitution = 0.5;              // e, in [0, 1]; 0 is the limit beta = -1
   double friction = 0.0;                 // mu_s, Coulomb sliding friction
   double rolling_friction = 0.0;         // mu_r
   double rolling_damping = 0.0;          // eta_r, fraction of critical rolling damping
@@ -51,10 +51,10 @@ inline void check_type(const type_properties& t, int type) {
                                       t.poisson_ratio, " is outside [0, 0.5]"));
 }
 inline void check_interaction(const interaction_properties& p, int ti, int tj) {
-  if (!(p.restitution > 0 && p.restitution <= 1))
+  if (!(p.restitution >= 0 && p.restitution <= 1))
     throw configuration_error(message("interaction of types ", ti, " and ", tj,
                                       ": coefficient of restitution ", p.restitution,
-                                      " is outside (0, 1]"));
+                                      " is outside [0, 1]"));
   auto non_negative = [&](double v, const char* what) {
     if (!(v >= 0) || !std::isfinite(v))
       throw configuration_error(message("interaction of types ", ti, " and ", tj, ": ", what, " ",
@@ -129,7 +129,8 @@ class material_table {
         pair_coefficients<>& c = mixed_[i * n + j];
         c.youngs_effective = 1. / ((1. - std::pow(vi, 2.)) / Yi + (1. - std::pow(vj, 2.)) / Yj);
         c.shear_effective = 1. / (2. * (2. - vi) * (1. + vi) / Yi + 2. * (2. - vj) * (1. + vj) / Yj);
-        c.beta = log_e / std::sqrt(std::pow(log_e, 2.) + std::pow(pi, 2.));
+        // e = 0 (the paper's pouring) is the limit of ln e / sqrt(ln^2 e + pi^2)
+        c.beta = p.restitution == 0 ? -1.0 : log_e / std::sqrt(std::pow(log_e, 2.) + std::pow(pi, 2.));
         c.friction = p.friction;
         c.rolling_friction = p.rolling_friction;
         c.rolling_damping = p.rolling_damping;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <graindem/core/aligned_vector.hpp>
+#include <graindem/io/binary_archive.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -47,7 +48,45 @@ class pair_history {
     std::vector<std::uint32_t> offset;    // CSR rows
     std::vector<std::int64_t> partner;    // partner id of each entry
     std::vector<double> values;           // components() values per entry
+
+    void save_state(io::binary_writer& w) const {
+      w.tag("saved_history");
+      w.put_array(ids);
+      w.put_array(offset);
+      w.put_array(partner);
+      w.put_array(values);
+    }
+    void load_state(io::binary_reader& r, std::size_t components) {
+      r.expect_tag("saved_history");
+      r.get_array(ids, "saved history rows");
+      r.get_array(offset, "saved history offsets");
+      r.get_array(partner, "saved history partners");
+      r.get_array(values, "saved history values");
+      bool ok = offset.size() == ids.size() + 1 && offset.front() == 0 && offset.back() == partner.size() &&
+                values.size() == partner.size() * components;
+      for (std::size_t i = 0; ok && i < ids.size(); ++i) ok = offset[i] <= offset[i + 1];
+      if (!ok) r.fail("saved contact history is inconsistent");
+    }
   };
+
+  void save_state(io::binary_writer& w) const {
+    w.tag("pair_history");
+    w.put(std::uint64_t(components_));
+    for (const auto& v : values_) w.put_array(v);
+    w.put_array(touched_);
+  }
+  void load_state(io::binary_reader& r, std::size_t pair_count) {
+    r.expect_tag("pair_history");
+    const auto c = r.get<std::uint64_t>("history components");
+    if (c != components_)
+      r.fail(detail::concat("the file's contact law keeps ", c, " history values per pair, this one ", components_));
+    for (auto& v : values_) {
+      r.get_array(v, "pair history values");
+      if (v.size() != pair_count + 1 && !(v.empty() && pair_count == 0)) r.fail("pair history does not match the neighbour list");
+    }
+    r.get_array(touched_, "pair touch flags");
+    if (touched_.size() != pair_count) r.fail("pair touch flags do not match the neighbour list");
+  }
 
   // Saves the records of all pairs flagged as touched.
   saved save(const verlet_list& list, const particles& p) const {

@@ -11,6 +11,7 @@
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/core/parallel.hpp>
+#include <graindem/io/binary_archive.hpp>
 #include <graindem/neighbor/cell_grid.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -218,6 +219,39 @@ class verlet_list {
   double cutoff() const { return cutoff_; }
   std::size_t build_count() const { return builds_; }
   const cell_grid& grid() const { return grid_; }
+
+  // The list itself and the positions it was built from, so a restored
+  // simulation continues with exactly the list (and the rebuild schedule) it
+  // had; the cell grid is scratch space of the build and is not kept.
+  void save_state(io::binary_writer& w) const {
+    w.tag("verlet_list");
+    w.put(skin_);
+    w.put(cutoff_);
+    w.put(std::uint64_t(builds_));
+    w.put_array(offset_);
+    w.put_array(partner_);
+    w.put_array(image_);
+    w.put_array(hold_);
+  }
+  void load_state(io::binary_reader& r, std::size_t particle_count) {
+    r.expect_tag("verlet_list");
+    skin_ = r.get<double>("neighbour skin");
+    cutoff_ = r.get<double>("neighbour cutoff");
+    builds_ = std::size_t(r.get<std::uint64_t>("build count"));
+    r.get_array(offset_, "list offsets");
+    r.get_array(partner_, "list partners");
+    r.get_array(image_, "list images");
+    r.get_array(hold_, "positions at the last build");
+    if (offset_.empty()) {
+      if (!partner_.empty() || !image_.empty()) r.fail("a neighbour list without rows has entries");
+      return;
+    }
+    bool ok = offset_.front() == 0 && offset_.back() == partner_.size() && image_.size() == partner_.size() &&
+              offset_.size() - 1 <= particle_count && hold_.size() == 3 * (offset_.size() - 1);
+    for (std::size_t i = 0; ok && i + 1 < offset_.size(); ++i) ok = offset_[i] <= offset_[i + 1];
+    for (std::size_t k = 0; ok && k < partner_.size(); ++k) ok = partner_[k] < offset_.size() - 1 && image_[k] < 27;
+    if (!ok) r.fail("the neighbour list is inconsistent with itself or with the particles");
+  }
 
  private:
   struct found_pair {

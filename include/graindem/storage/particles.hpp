@@ -25,6 +25,7 @@
 #include <graindem/core/aligned_vector.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/vec3.hpp>
+#include <graindem/io/binary_archive.hpp>
 
 namespace graindem {
 
@@ -249,6 +250,69 @@ class particles {
     const std::size_t np = padded_size();
     for (field f : {field::fx, field::fy, field::fz, field::tx, field::ty, field::tz})
       std::fill_n((*this)[f], np, 0.0);
+  }
+
+  // Every array (padding included), the attached fields, the group names and
+  // the next free id: a restored storage is indistinguishable from this one.
+  void save_state(io::binary_writer& w) const {
+    w.tag("particles");
+    w.put(std::uint64_t(n_));
+    w.put(next_id_);
+    for (const auto& f : fields_) w.put_array(f);
+    w.put_array(type_);
+    w.put_array(id_);
+    w.put_array(groups_);
+    w.put_array(motion_);
+    w.put(std::uint64_t(attached_.size()));
+    for (const auto& a : attached_) {
+      w.put_string(a.name);
+      w.put(std::uint64_t(a.components));
+      w.put_array(a.values);
+    }
+    for (const auto& g : group_names_) w.put_string(g);
+  }
+  void load_state(io::binary_reader& r) {
+    r.expect_tag("particles");
+    const auto n = r.get<std::uint64_t>("particle count");
+    next_id_ = r.get<std::int64_t>("next particle id");
+    const std::size_t p = round_up(std::size_t(n));
+    auto check = [&](std::size_t size, std::size_t per, const char* what) {
+      if (size != p * per) r.fail(detail::concat(what, " has ", size, " entries, expected ", p * per));
+    };
+    for (auto& f : fields_) {
+      r.get_array(f, "particle field");
+      check(f.size(), 1, "a particle field");
+    }
+    r.get_array(type_, "particle types");
+    check(type_.size(), 1, "the type array");
+    r.get_array(id_, "particle ids");
+    check(id_.size(), 1, "the id array");
+    r.get_array(groups_, "particle groups");
+    check(groups_.size(), 1, "the group array");
+    r.get_array(motion_, "particle motion flags");
+    check(motion_.size(), 1, "the motion array");
+    const auto na = r.get<std::uint64_t>("attached field count");
+    if (na > 1024) r.fail(detail::concat(na, " attached fields is not plausible"));
+    attached_.clear();
+    for (std::uint64_t k = 0; k < na; ++k) {
+      attached_field a;
+      a.name = r.get_string("attached field name");
+      a.components = std::size_t(r.get<std::uint64_t>("attached field components"));
+      r.get_array(a.values, "attached field values");
+      check(a.values.size(), a.components, "an attached field");
+      attached_.push_back(std::move(a));
+    }
+    for (auto& g : group_names_) g = r.get_string("group name");
+    n_ = std::size_t(n);
+    index_valid_ = false;
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (id_[i] < 0 || id_[i] >= next_id_) r.fail(detail::concat("particle id ", id_[i], " is out of range"));
+      if (!(radius(i) > 0) || !(mass(i) > 0) || type_[i] < 1)
+        r.fail(detail::concat("particle ", id_[i], " has radius ", radius(i), ", mass ", mass(i), ", type ", type_[i]));
+      if (static_cast<std::uint8_t>(motion_[i]) > 1) r.fail(detail::concat("particle ", id_[i], " has an unknown motion flag"));
+    }
+    ensure_index();
+    if (index_.size() != n_) r.fail("particle ids are not unique");
   }
 
   double max_radius() const {
