@@ -160,23 +160,27 @@ TEST_CASE("polydisperse streams: discrete mass fractions and a truncated log-nor
 }
 
 TEST_CASE("settling stops on the mean-force criterion, and at the time limit otherwise") {
-  auto sim = channel_sim();
-  gd::stream_params p = small_stream(21);
-  p.total = 250;
-  gd::stream_insertion pour(p, gd::monodisperse(R));
-  sim.run(40000, [&](auto& s) { pour.step(s); });  // poured and mostly landed
+  // a layer of spheres dropped from just above the floor: they ring on their
+  // wall contacts until damping and the zeroing bring them to rest
+  gd::particles layer;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 12; ++j)
+      layer.add({.radius = R, .mass = gd::sphere_mass(R, gd::paper::density),
+                 .position = {(i + 0.5) * width / 6, (j + 0.5) * length / 12, 1.02 * R}});
+  auto sim = channel_sim(std::move(layer));
   sim.set_materials(gd::paper::materials());
-  const gd::settle_result quick = gd::settle(sim, {.zero_every = 0.005, .threshold = 2e-6, .time_limit = 2.0});
+  const gd::settle_result quick = gd::settle(sim, {.zero_every = 0.001, .threshold = 1e-9, .time_limit = 0.5});
   CHECK(quick.settled);
   REQUIRE(quick.history.size() >= 2);
-  CHECK(quick.history.back().mean_force < 2e-6);
-  CHECK(quick.history.front().mean_force >= 2e-6);
-  CHECK(quick.elapsed < 2.0);
-  const gd::settle_result limited = gd::settle(sim, {.zero_every = 0.005, .threshold = 1e-30, .time_limit = 0.02});
+  CHECK(quick.history.back().mean_force < 1e-9);
+  for (std::size_t k = 0; k + 1 < quick.history.size(); ++k) CHECK(quick.history[k].mean_force >= 1e-9);
+  CHECK(quick.elapsed < 0.5);
+  CHECK(quick.elapsed == doctest::Approx(0.001 * double(quick.history.size())));
+  // a criterion it cannot meet ends at the time limit, sampled at each zeroing
+  const gd::settle_result limited = gd::settle(sim, {.zero_every = 0.001, .threshold = 1e-300, .time_limit = 0.004});
   CHECK_FALSE(limited.settled);
   CHECK(limited.history.size() == 4);
-  CHECK(limited.elapsed == doctest::Approx(0.02));
-  // zeroing leaves every integrated particle at rest at the sample
+  CHECK(limited.elapsed == doctest::Approx(0.004));
   CHECK(error_of([&] { gd::settle(sim, {.zero_every = 0}); }).find("must be positive") != std::string::npos);
 }
 

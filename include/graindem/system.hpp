@@ -339,7 +339,7 @@ class simulation {
     p_.load_state(r);
     for (std::size_t i = 0; i < p_.size(); ++i)
       if (p_.type()[i] > m_.type_count()) r.fail(detail::concat("particle ", p_.id()[i], " has an undefined type"));
-    list_.load_state(r, p_.size());
+    list_.load_state(r);
     history_.load_state(r, list_.pair_count());
     pending_.reset();
     if (r.get<std::uint8_t>("pending history flag")) {
@@ -444,7 +444,7 @@ class simulation {
   template <class E>
   void load_external(io::binary_reader& r, E& e) {
     r.expect_tag("external");
-    if constexpr (requires { e.load_state(r, p_); }) e.load_state(r, p_);
+    if constexpr (requires { e.load_state(r, p_, !rebuild_due_); }) e.load_state(r, p_, !rebuild_due_);
   }
 
 

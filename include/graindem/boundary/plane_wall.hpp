@@ -205,7 +205,9 @@ class plane_wall {
     w.put_array(near_id_);
     for (const auto& h : hist_) w.put_array(h);
   }
-  void load_state(io::binary_reader& r, const particles& p) {
+  // `list_current`: false when particles were added or removed since the
+  // last rebuild (the near list is then rebuilt, by id, before it is used).
+  void load_state(io::binary_reader& r, const particles& p, bool list_current) {
     r.expect_tag("plane_wall");
     const double pos = r.get<double>("wall position");
     const auto nrm = r.get<std::int32_t>("wall normal");
@@ -215,7 +217,7 @@ class plane_wall {
     r.get_array(near_, "wall near list");
     r.get_array(near_id_, "wall near ids");
     if (near_id_.size() != near_.size()) r.fail("wall near list and ids differ in length");
-    for (std::size_t e = 0; e < near_.size(); ++e)
+    for (std::size_t e = 0; list_current && e < near_.size(); ++e)
       if (near_[e] >= p.size() || p.id()[near_[e]] != near_id_[e]) r.fail("wall near list does not match the particles");
     for (auto& h : hist_) {
       r.get_array(h, "wall history");
@@ -267,10 +269,10 @@ class plane_walls {
     w.put(std::uint64_t(walls_.size()));
     for (const auto& x : walls_) x.save_state(w);
   }
-  void load_state(io::binary_reader& r, const particles& p) {
+  void load_state(io::binary_reader& r, const particles& p, bool list_current) {
     const auto n = r.get<std::uint64_t>("wall count");
     if (n != walls_.size()) r.fail(detail::concat("the file has ", n, " walls, this simulation ", walls_.size()));
-    for (auto& x : walls_) x.load_state(r, p);
+    for (auto& x : walls_) x.load_state(r, p, list_current);
   }
 
  private:

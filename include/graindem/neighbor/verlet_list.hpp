@@ -233,7 +233,9 @@ class verlet_list {
     w.put_array(image_);
     w.put_array(hold_);
   }
-  void load_state(io::binary_reader& r, std::size_t particle_count) {
+  // (The list may describe more or fewer particles than there are now, if
+  // particles were added or removed since the build; the owner checks.)
+  void load_state(io::binary_reader& r) {
     r.expect_tag("verlet_list");
     skin_ = r.get<double>("neighbour skin");
     cutoff_ = r.get<double>("neighbour cutoff");
@@ -247,7 +249,7 @@ class verlet_list {
       return;
     }
     bool ok = offset_.front() == 0 && offset_.back() == partner_.size() && image_.size() == partner_.size() &&
-              offset_.size() - 1 <= particle_count && hold_.size() == 3 * (offset_.size() - 1);
+              hold_.size() == 3 * (offset_.size() - 1);
     for (std::size_t i = 0; ok && i + 1 < offset_.size(); ++i) ok = offset_[i] <= offset_[i + 1];
     for (std::size_t k = 0; ok && k < partner_.size(); ++k) ok = partner_[k] < offset_.size() - 1 && image_[k] < 27;
     if (!ok) r.fail("the neighbour list is inconsistent with itself or with the particles");
