@@ -9,6 +9,8 @@ graindem_example(continue_dump continue_dump/continue_dump.cpp)
 graindem_example(compare_dumps continue_dump/compare_dumps.cpp)
 graindem_example(settle_channel settle_channel/settle_channel.cpp)
 graindem_example(chain1d chain1d/chain1d.cpp)
+graindem_example(prepare channel/prepare.cpp)
+target_compile_definitions(prepare PRIVATE GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 target_compile_definitions(chain1d PRIVATE GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 if(GRAINDEM_BUILD_TESTS)
@@ -24,6 +26,28 @@ if(GRAINDEM_BUILD_TESTS)
                    --tolerance 1e-9)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
+
+  # The whole preparation chain on a tiny bed with a coarse time step (a
+  # smoke test of the program: pour, stop and resume, trim, tap, settle, files).
+  set(_smoke ${CMAKE_CURRENT_BINARY_DIR}/prepare_smoke)
+  set(_smoke_args --length 0.06 --height 0.015 --dt 4e-6 --settle-limit 0.05 --no-plot)
+  add_test(NAME example_prepare_stop COMMAND prepare --out ${_smoke} ${_smoke_args} --stop-after 1)
+  add_test(NAME example_prepare_resume COMMAND prepare --out ${_smoke} ${_smoke_args} --resume ${_smoke}/partial.gdck)
+  add_test(NAME example_prepare_tap COMMAND prepare --out ${_smoke}_tapped ${_smoke_args} --from ${_smoke}/poured.gdck
+                   --tap 0.05)
+  set_tests_properties(example_prepare_resume PROPERTIES DEPENDS example_prepare_stop)
+  set_tests_properties(example_prepare_tap PROPERTIES DEPENDS example_prepare_resume)
+  set_tests_properties(example_prepare_stop example_prepare_resume example_prepare_tap PROPERTIES LABELS example)
+
+  # The paper's packing presets in a short channel: interior phi within 1.5
+  # points of the paper's (loose about 25 min, medium about 40 min on 2 cores).
+  add_test(NAME example_prepare_loose
+           COMMAND prepare --out ${CMAKE_CURRENT_BINARY_DIR}/prepare_loose --length 0.2 --height 0.05 --preset loose
+                   --settle-limit 0.1 --expect-phi 54.72 --tolerance 1.5 --no-plot)
+  add_test(NAME example_prepare_medium
+           COMMAND prepare --out ${CMAKE_CURRENT_BINARY_DIR}/prepare_medium --length 0.1 --height 0.05 --preset medium
+                   --settle-limit 0.1 --expect-phi 58.65 --tolerance 1.5 --no-plot)
+  set_tests_properties(example_prepare_loose example_prepare_medium PROPERTIES LABELS "example;slow" TIMEOUT 7200)
 
   # The paper's full sweep at its own time steps (steel 1e-10 s): a few minutes.
   add_test(NAME example_chain1d_full_sweep COMMAND chain1d --out ${CMAKE_CURRENT_BINARY_DIR}/chain1d --no-plot)

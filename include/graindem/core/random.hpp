@@ -43,7 +43,9 @@ class random_stream {
     for (int k = 0; k < 4; ++k) s_[k] = s[std::size_t(k)];
   }
 
-  // Standard normal deviate (Box-Muller from two uniforms; portable).
+  // Standard normal deviate (Box-Muller from two uniforms; it uses the C
+  // library's log and cos, so it is reproducible on one platform, not
+  // guaranteed across C libraries).
   double normal() {
     const double u1 = 1.0 - uniform();  // (0, 1]
     const double u2 = uniform();

@@ -1,0 +1,349 @@
+// prepare: a granular bed made as in the seed paper. Spheres are poured
+// through an insertion plane 10 cm above the fill height (LIGGGHTS
+// insert/stream semantics, e = 0 and no rolling damping while pouring), the
+// surface is trimmed to the fill height, the bed is optionally tapped by its
+// floor sheet (z0 + A sin(2 pi f t)) and trimmed again, and it settles under
+// lunar gravity with all velocities zeroed every 25 ms until the mean net
+// force per particle falls below the threshold (or a time limit).
+//
+// Presets are the paper's loose / medium / compact insertion rates for its
+// 2 m x 2 cm channel, scaled by the floor area (rate per unit floor area is
+// what sets the packing); the particle count is the paper's for that preset
+// scaled by volume, plus a margin the trimming removes.
+//
+// usage: prepare [--out DIR] [--length 0.2] [--width 0.02] [--height 0.05]
+//                [--preset loose|medium|compact | --rate N] [--particles N]
+//                [--seed S] [--tap SECONDS] [--tap-height H] [--settle-limit S]
+//                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT]
+//                [--stop-after WALL_SECONDS] [--resume CHECKPOINT]
+//                [--expect-phi PERCENT --tolerance POINTS] [--no-plot]
+// --from starts from a poured and trimmed bed (poured.gdck) and skips the
+// pouring; --stop-after ends the pouring after that much wall time with a
+// checkpoint (partial.gdck) that --resume continues, and prints the
+// throughput and the projected time of the whole pour; --expect-phi makes the
+// exit status report whether the interior packing fraction is within
+// --tolerance points of PERCENT (for tests).
+// writes DIR/bed.gdck (checkpoint), DIR/poured.gdck (after pouring and the
+// first trim, for --from), DIR/bed.dump (LAMMPS dump for OVITO),
+// DIR/packing.csv (per depth), DIR/packing_grid.csv (every bin),
+// DIR/settle.csv (the settling criterion), DIR/report.txt, DIR/packing.png
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <graindem/graindem.hpp>
+#include <graindem/io/progress.hpp>
+#include <graindem/prepare/channel.hpp>
+
+namespace gd = graindem;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The paper's table "insertion parameters" for its 2 m x 2 cm x 20 cm beds.
+struct preset {
+  const char* name;
+  double rate;            // [particles/s] for the 2 m x 2 cm floor
+  double particles;       // for 2 m x 2 cm x 20 cm
+  double phi_paper;       // [%]
+};
+constexpr preset presets[] = {{"loose", 600000, 536180, 54.72}, {"medium", 200000, 575410, 58.65},
+                              {"compact", 18900, 607953, 61.96}};
+constexpr double paper_floor = 2.0 * 0.02, paper_volume = 2.0 * 0.02 * 0.20;
+
+struct options {
+  std::string out = "out/prepare", preset = "loose", from, resume;
+  double length = 0.2, width = 0.02, height = 0.05, rate = 0, particles = 0, margin = 0.03;
+  double tap = 0, tap_height = 0, settle_limit = 1.0, threshold = 1e-11, dt = 1e-6;
+  double stop_after = 0, expect_phi = 0, tolerance = 1.5;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  bool plot = true;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "prepare: %s\n(see the comment at the top of examples/channel/prepare.cpp)\n", why.c_str());
+  std::exit(2);
+}
+
+options parse(int argc, char** argv) {
+  options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto text = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    auto number = [&] {
+      const std::string t = text();
+      char* end = nullptr;
+      const double v = std::strtod(t.c_str(), &end);
+      if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
+      return v;
+    };
+    if (a == "--out") o.out = text();
+    else if (a == "--length") o.length = number();
+    else if (a == "--width") o.width = number();
+    else if (a == "--height") o.height = number();
+    else if (a == "--preset") o.preset = text();
+    else if (a == "--rate") o.rate = number();
+    else if (a == "--particles") o.particles = number();
+    else if (a == "--margin") o.margin = number();
+    else if (a == "--seed") o.seed = std::uint64_t(number());
+    else if (a == "--tap") o.tap = number();
+    else if (a == "--tap-height") o.tap_height = number();
+    else if (a == "--settle-limit") o.settle_limit = number();
+    else if (a == "--threshold") o.threshold = number();
+    else if (a == "--threads") o.threads = int(number());
+    else if (a == "--dt") o.dt = number();
+    else if (a == "--from") o.from = text();
+    else if (a == "--no-plot") o.plot = false;
+    else if (a == "--stop-after") o.stop_after = number();
+    else if (a == "--resume") o.resume = text();
+    else if (a == "--expect-phi") o.expect_phi = number();
+    else if (a == "--tolerance") o.tolerance = number();
+    else usage("unknown option " + a);
+  }
+  if (!(o.length > 0.05) || !(o.width > 0.005) || !(o.height > 0.005)) usage("length, width and height are too small");
+  if (o.tap < 0) usage("--tap must be non-negative");
+  if (o.tap_height == 0) o.tap_height = 0.75 * o.height;  // the paper trims tapped 20 cm beds to 15 cm
+  return o;
+}
+
+const preset& find_preset(const std::string& name) {
+  for (const preset& p : presets)
+    if (name == p.name) return p;
+  usage("unknown preset '" + name + "' (loose, medium or compact)");
+}
+
+// Particle-steps counted as the run goes, for the throughput.
+struct counter {
+  double work = 0;
+  template <class Sim>
+  void operator()(const Sim& s) {
+    work += double(s.state().size());
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const options o = parse(argc, argv);
+  fs::create_directories(o.out);
+  const preset& pre = find_preset(o.preset);
+  const double floor_area = o.length * o.width;
+  const double rate = o.rate > 0 ? o.rate : pre.rate * floor_area / paper_floor;
+  const std::size_t total = o.particles > 0 ? std::size_t(o.particles)
+                                            : std::size_t(std::ceil(pre.particles * floor_area * o.height / paper_volume *
+                                                                    (1 + o.margin)));
+  const gd::channel::geometry geo{.length = o.length, .width = o.width};
+  const gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+  auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(), so);
+  std::map<std::string, std::string> meta;
+  std::ostringstream report;
+  report << "graindem prepare: " << o.length << " m x " << o.width << " m channel, fill height " << o.height
+         << " m, seed " << o.seed << "\n";
+  counter work;
+  const double R = gd::paper::radius;
+
+  gd::stream_insertion<gd::monodisperse> pour(
+      {.x_lo = 0, .x_hi = o.width, .y_lo = 0, .y_hi = o.length, .z_face = o.height + 0.10, .extrude = 0.20,
+       .velocity = {0, 0, -2}, .total = total, .rate = rate, .density = gd::paper::density, .seed = o.seed},
+      gd::monodisperse(R));
+
+  if (!o.resume.empty()) {
+    gd::io::checkpoint_reader r(o.resume);
+    auto s = r.section("simulation");
+    sim.load_state(s);
+    auto i = r.section("insertion");
+    pour.load_state(i);
+    report << "resumed pouring from " << o.resume << " at t = " << sim.time() << " s, " << pour.inserted()
+           << " particles inserted\n";
+  }
+  if (o.from.empty()) {
+    report << "pouring: " << total << " particles at " << rate << " particles/s (preset " << pre.name
+           << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s\n";
+    // pour until every batch is in and the bed has come to rest (e = 0 stops it quickly)
+    gd::io::progress_bar bar("pouring");
+    // time for a particle crossing the insertion face to reach the floor
+    const double z_top = o.height + 0.10, v0 = 2.0, g = gd::paper::lunar_gravity;
+    const double fall_time = (-v0 + std::sqrt(v0 * v0 + 2 * g * z_top)) / g;
+    const double expected = pour.end_time() + fall_time + 0.05;
+    const std::int64_t check = std::llround(0.005 / o.dt);
+    double t_rest = -1;
+    while (true) {
+      sim.run(check, [&](auto& s) {
+        pour.step(s);
+        work(s);
+      });
+      bar.update(std::min(1.0, sim.time() / expected), sim.time(), work.work);
+      if (o.stop_after > 0 && bar.elapsed() > o.stop_after) {
+        gd::io::checkpoint_writer w;
+        sim.save_state(w.section("simulation"));
+        pour.save_state(w.section("insertion"));
+        const std::string path = (fs::path(o.out) / "partial.gdck").string();
+        w.write(path);
+        const double rate_now = work.work / bar.elapsed();
+        const double pour_steps = expected / o.dt, settle_steps = o.settle_limit / o.dt;
+        std::printf("\nstopped after %.0f s of wall time at t = %.4f s with %zu particles (%zu inserted of %zu): %.2f M "
+                    "particle-steps/s.\nProjected at this throughput with all %zu particles: pouring ~%.1f h, settling "
+                    "%.2f s ~%.1f h. Continue with --resume %s\n",
+                    bar.elapsed(), sim.time(), sim.state().size(), pour.inserted(), total, rate_now / 1e6, total,
+                    double(total) * (pour_steps - sim.time() / o.dt) / rate_now / 3600, o.settle_limit,
+                    double(total) * settle_steps / rate_now / 3600, path.c_str());
+        return 0;
+      }
+      if (!pour.done()) continue;
+      // landed: the last batch has had time to fall to the floor and the
+      // bed's mean speed is below 5 mm/s (a few particles still rolling on
+      // the surface do not hold the preparation up)
+      double vsum = 0, vmax = 0;
+      const gd::particles& p = sim.state();
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double v = gd::norm(p.velocity(i));
+        vsum += v;
+        vmax = std::max(vmax, v);
+      }
+      const double vmean = p.size() ? vsum / double(p.size()) : 0;
+      if (sim.time() > pour.end_time() + fall_time && vmean < 0.005) {
+        t_rest = sim.time();
+        report << "  landed: mean speed " << vmean << " m/s, max " << vmax << " m/s\n";
+        break;
+      }
+      if (sim.time() > pour.end_time() + fall_time + 1.0) {
+        t_rest = sim.time();
+        report << "  (the bed was still moving, mean speed " << vmean << " m/s, max " << vmax
+               << " m/s, 1 s after the last particles landed)\n";
+        break;
+      }
+    }
+    bar.finish(sim.time(), work.work);
+    report << "  poured in " << t_rest << " s of simulated time, " << bar.elapsed() << " s of wall time, "
+           << work.work / bar.elapsed() / 1e6 << " M particle-steps/s\n";
+    sim.set_materials(gd::paper::materials());
+    const auto trimmed = gd::trim_above(sim, o.height);
+    report << "trim to " << o.height << " m: " << trimmed.size() << " particles removed, " << sim.state().size()
+           << " remain\n";
+    gd::io::checkpoint_writer w;
+    sim.save_state(w.section("simulation"));
+    pour.save_state(w.section("insertion"));
+    w.write((fs::path(o.out) / "poured.gdck").string());
+  } else {
+    gd::io::checkpoint_reader r(o.from);
+    auto s = r.section("simulation");
+    sim.load_state(s);
+    report << "start: " << o.from << " (" << sim.state().size() << " particles at t = " << sim.time() << " s)\n";
+  }
+
+  double final_height = o.height;
+  if (o.tap > 0) {
+    const gd::sheet floor = gd::select_sheet(sim, "tap_floor", 2, 0.0, 2 * R);
+    gd::io::progress_bar bar("tapping");
+    const double t0 = sim.time();
+    counter tw;
+    gd::tap(sim, floor.mask, {.amplitude = 5e-4, .frequency = 30, .duration = o.tap}, [&](const auto& s) {
+      tw(s);
+      bar.update((s.time() - t0) / o.tap, s.time(), tw.work);
+    });
+    bar.finish(sim.time(), tw.work);
+    const auto trimmed = gd::trim_above(sim, o.tap_height);
+    final_height = o.tap_height;
+    report << "tapping: floor sheet of " << floor.members << " particles, A = 0.5 mm, f = 30 Hz, " << o.tap
+           << " s; trim to " << o.tap_height << " m: " << trimmed.size() << " removed, " << sim.state().size()
+           << " remain (" << tw.work / bar.elapsed() / 1e6 << " M particle-steps/s)\n";
+  }
+
+  // settle: zero velocities every 25 ms until the mean force criterion
+  gd::io::progress_bar bar("settling");
+  const double t_settle = sim.time();
+  counter sw;
+  std::ofstream settle_csv(fs::path(o.out) / "settle.csv");
+  settle_csv << "time_s,mean_force_N,max_force_N,kinetic_energy_J\n";
+  const gd::settle_result sr = gd::settle(
+      sim, {.zero_every = 0.025, .threshold = o.threshold, .time_limit = o.settle_limit},
+      [&](const auto& s, const gd::settle_sample& x) {
+        sw.work += double(s.state().size()) * 0.025 / s.dt();
+        settle_csv << x.time << ',' << x.mean_force << ',' << x.max_force << ',' << x.kinetic_energy << '\n';
+        bar.update((s.time() - t_settle) / o.settle_limit, s.time(), sw.work);
+        return true;
+      });
+  bar.finish(sim.time(), sw.work);
+  settle_csv.close();
+  report << "settling: " << (sr.settled ? "reached" : "did not reach") << " mean |f| < " << o.threshold << " N after "
+         << sr.elapsed << " s; last mean |f| " << sr.history.back().mean_force << " N, max "
+         << sr.history.back().max_force << " N\n";
+
+  // the prepared bed
+  {
+    gd::io::checkpoint_writer w;
+    sim.save_state(w.section("simulation"));
+    std::ostringstream m;
+    m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
+      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap << "\n";
+    w.section("meta").put_string(m.str());
+    w.write((fs::path(o.out) / "bed.gdck").string());
+    gd::io::dump_writer dump((fs::path(o.out) / "bed.dump").string());
+    dump.write(sim.state(), sim.box(), sim.step_count());
+  }
+
+  // packing fraction on the 0.5 cm yz grid and delta0 against depth
+  namespace ga = gd::analyze;
+  const ga::packing_report all = ga::packing_fraction(sim.state(), {.y_lo = 0, .y_hi = o.length, .z_lo = 0,
+                                                                    .z_hi = final_height, .bin = 0.005, .width = o.width});
+  const ga::packing_report inner = ga::packing_fraction(
+      sim.state(), {.y_lo = 0, .y_hi = o.length, .z_lo = 0, .z_hi = final_height, .bin = 0.005, .width = o.width}, 2);
+  const ga::overlap_profile ov = ga::overlap_by_depth(sim.state(), sim.box(), 0.0, final_height, 0.005,
+                                                      gd::paper::youngs_modulus, gd::paper::poisson_ratio,
+                                                      gd::paper::density, inner.mean, gd::paper::lunar_gravity);
+  {
+    std::ofstream csv(fs::path(o.out) / "packing.csv");
+    csv << "depth_m,z_m,phi_mean,phi_sigma,phi_interior_mean,delta0_mean_m,delta0_coste_m,contacts,coordination\n";
+    for (std::size_t k = all.nz; k-- > 0;)
+      csv << final_height - all.z_center[k] << ',' << all.z_center[k] << ',' << all.row_mean[k] << ','
+          << all.row_sigma[k] << ',' << inner.row_mean[k] << ',' << ov.mean_overlap[k] << ',' << ov.coste[k] << ','
+          << ov.contacts[k] << ',' << ov.coordination[k] << '\n';
+    std::ofstream grid(fs::path(o.out) / "packing_grid.csv");
+    grid << "y_m,z_m,phi\n";
+    for (std::size_t k = 0; k < all.nz; ++k)
+      for (std::size_t j = 0; j < all.ny; ++j) grid << (j + 0.5) * 0.005 << ',' << all.z_center[k] << ',' << all.at(j, k) << '\n';
+  }
+  double dsum = 0;
+  std::size_t dn = 0;
+  for (std::size_t k = 0; k + 1 < ov.contacts.size(); ++k) {
+    dsum += ov.mean_overlap[k] * double(ov.contacts[k]);
+    dn += ov.contacts[k];
+  }
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "packing fraction (0.5 cm bins, surface row excluded): %.2f +- %.2f %% over all bins, %.2f +- %.2f %% "
+                "away from the end walls (paper, %s: %.2f %%)\nmean overlap delta0: %.3f um over %zu contacts\n",
+                100 * all.mean, 100 * all.sigma, 100 * inner.mean, 100 * inner.sigma, pre.name, pre.phi_paper,
+                dn ? 1e6 * dsum / double(dn) : 0.0, dn);
+  report << line << "particles: " << sim.state().size() << ", lost: " << sim.lost().size() << "\n"
+         << "files: " << o.out << "/{bed.gdck,poured.gdck,bed.dump,packing.csv,packing_grid.csv,settle.csv,report.txt"
+         << (o.plot ? ",packing.png" : "") << "}\n";
+  std::ofstream(fs::path(o.out) / "report.txt") << report.str();
+  std::fputs(report.str().c_str(), stdout);
+
+  int status = 0;
+  if (o.expect_phi > 0) {
+    const double off = 100 * inner.mean - o.expect_phi;
+    std::printf("interior packing fraction %.2f %% against the expected %.2f %%: %+.2f points (tolerance %.2f)\n",
+                100 * inner.mean, o.expect_phi, off, o.tolerance);
+    status = std::fabs(off) <= o.tolerance ? 0 : 3;
+  }
+  if (o.plot) {
+    const fs::path script = fs::path(GRAINDEM_EXAMPLES_DIR) / "channel" / "plot_packing.gp";
+    const std::string cmd = "gnuplot -e \"dir='" + o.out + "'\" '" + script.string() + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "prepare: gnuplot failed; the CSV files are written\n");
+  }
+  return status;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "%s\n", e.what());
+  return 1;
+}

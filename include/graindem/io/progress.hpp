@@ -1,0 +1,53 @@
+#pragma once
+// A terminal progress line for long runs: stage, bar, simulated time, the
+// throughput in particle-steps per second and the estimated time left.
+// Redrawn at most twice a second; writes to the stream it is given.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace graindem::io {
+
+class progress_bar {
+ public:
+  explicit progress_bar(std::string stage, std::FILE* out = stderr)
+      : stage_(std::move(stage)), out_(out), start_(clock::now()), last_(start_ - std::chrono::seconds(1)) {}
+
+  // fraction in [0, 1]; work = particle-steps done so far in this stage.
+  void update(double fraction, double sim_time, double work, bool force = false) {
+    const auto now = clock::now();
+    if (!force && now - last_ < std::chrono::milliseconds(500)) return;
+    last_ = now;
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    const double f = fraction < 0 ? 0 : (fraction > 1 ? 1 : fraction);
+    const int width = 30, filled = int(f * width + 0.5);
+    std::string bar(std::size_t(filled), '#');
+    bar.append(std::size_t(width - filled), '.');
+    const double eta = f > 1e-6 ? wall * (1 - f) / f : 0;
+    std::fprintf(out_, "\r%-10s [%s] %5.1f%%  t = %.4f s  %6.2f M particle-steps/s  elapsed %s  left %s   ",
+                 stage_.c_str(), bar.c_str(), 100 * f, sim_time, wall > 0 ? work / wall / 1e6 : 0.0,
+                 hms(wall).c_str(), f > 1e-6 ? hms(eta).c_str() : "?");
+    std::fflush(out_);
+  }
+  void finish(double sim_time, double work) {
+    update(1, sim_time, work, true);
+    std::fprintf(out_, "\n");
+  }
+  double elapsed() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
+
+  static std::string hms(double s) {
+    char b[32];
+    const long t = long(s + 0.5);
+    if (t >= 3600) std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+    else std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+    return b;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  std::string stage_;
+  std::FILE* out_;
+  clock::time_point start_, last_;
+};
+
+}  // namespace graindem::io

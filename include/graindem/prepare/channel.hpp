@@ -1,0 +1,42 @@
+#pragma once
+// The seed paper's channel as one composition: periodic in x over the width,
+// plane end walls at y = 0 and y = length, a plane floor at z = 0, an open
+// top, lunar gravity, the paper's contact stack for particle pairs and walls.
+// Preparation and shock programs share this type, so a checkpoint written by
+// one is restored by the other.
+//
+//   auto sim = graindem::channel::make(graindem::particles{}, {.length = 0.2}, graindem::paper::materials());
+#include <vector>
+
+#include <graindem/boundary/domain.hpp>
+#include <graindem/boundary/gravity.hpp>
+#include <graindem/boundary/plane_wall.hpp>
+#include <graindem/contact/contact_law.hpp>
+#include <graindem/integrate/velocity_verlet.hpp>
+#include <graindem/material/paper_material.hpp>
+#include <graindem/system.hpp>
+
+namespace graindem::channel {
+
+// LIGGGHTS' Coulomb limit (the paper ran LIGGGHTS 3.8.0).
+using law = paper_law<coulomb::spring_only>;
+
+struct geometry {
+  double length = 2.0;                   // [m] along y, between the end walls
+  double width = paper::channel_width;   // [m] periodic x
+  double gravity = paper::lunar_gravity; // [m/s^2] along -z
+};
+
+inline auto make(particles p, const geometry& g, material_table m, simulation_options o = {}) {
+  if (!(g.length > 0) || !(g.width > 0))
+    throw configuration_error(detail::message("channel: length ", g.length, " m and width ", g.width, " m must be positive"));
+  std::vector<plane_wall<law>> walls{plane_wall<law>({.normal = axis::z, .position = 0}),
+                                     plane_wall<law>({.normal = axis::y, .position = 0}),
+                                     plane_wall<law>({.normal = axis::y, .position = g.length})};
+  return make_simulation(std::move(p), domain::channel(g.width, g.length), std::move(m), law{}, velocity_verlet{}, o,
+                         plane_walls<law>(std::move(walls)), gravity::from_direction(g.gravity, {0.0, 0.0, -1.0}));
+}
+
+using simulation_type = decltype(make(particles{}, geometry{}, material_table{}));
+
+}  // namespace graindem::channel
