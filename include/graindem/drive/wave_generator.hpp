@@ -1,0 +1,153 @@
+#pragma once
+// The seed paper's wave sources, as policies a shock run starts with:
+//   virtual_piston  the sheet 0 <= y < 2R is given v_p in +y at t = 0 and is
+//                   then integrated like every other particle (a single P wave)
+//   virtual_bender  the sheet follows z0 + A sin(2 pi f t) for one period,
+//                   A = v_p / (2 pi f), f = 50 kHz, and then stays where it
+//                   ended, at rest (a single S wave)
+// and the paper's variants, by the sheet's extent: the whole end sheet, a thin
+// strip (x within 2R of the origin), the top half (within `half_depth` of the
+// surface) or the bottom half (within `half_depth` of the floor); with or
+// without the frozen floor sheet (0 <= z < 2R); one source or two at opposite
+// ends (colliding waves; the far sheet L - 2R < y <= L moves in -y).
+//
+// A generator is applied once, at the start of the shock:
+//   wave::virtual_piston gen({.speed = 10});
+//   const wave::started s = gen.start(sim, {.length = L, .surface = H, .radius = R});
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <string>
+
+#include <graindem/core/error.hpp>
+#include <graindem/drive/group_motion.hpp>
+#include <graindem/storage/particles.hpp>
+
+namespace graindem::wave {
+
+// Which part of the end sheet moves.
+enum class extent { full, thin_strip, top_half, bottom_half };
+
+// Where the source sits.
+enum class ends { one, both };
+
+struct channel_frame {
+  double length = 0;   // [m] y of the far end wall
+  double surface = 0;  // [m] fill height
+  double radius = 0;   // [m] particle radius R (sheets are 2R thick)
+  double x_origin = 0; // [m] the thin strip is |x - x_origin| < 2R (periodic)
+  double width = 0;    // [m] periodic x length (for the strip's wrap), 0: none
+};
+
+struct source_params {
+  double speed = 10;              // [m/s] v_p (for the bender: the peak v_z)
+  extent sheet = extent::full;
+  ends where = ends::one;
+  bool freeze_floor = true;       // the paper fixes 0 <= z < 2R before the shock
+  double half_depth = 0.10;       // [m] the paper's top/bottom halves: 10 cm
+};
+
+struct started {
+  std::uint32_t source_mask = 0, far_source_mask = 0, floor_mask = 0;
+  std::size_t source_particles = 0, far_source_particles = 0, floor_particles = 0;
+};
+
+namespace detail {
+inline bool in_extent(const vec3d& x, const channel_frame& f, const source_params& s) {
+  switch (s.sheet) {
+    case extent::full: return true;
+    case extent::thin_strip: {
+      double dx = x.x - f.x_origin;
+      if (f.width > 0) dx -= f.width * std::round(dx / f.width);
+      return std::fabs(dx) < 2 * f.radius;
+    }
+    case extent::top_half: return x.z > f.surface - s.half_depth;
+    case extent::bottom_half: return x.z < s.half_depth;
+  }
+  return false;
+}
+
+template <class Sim>
+void check(const Sim&, const channel_frame& f, const source_params& s, const char* who) {
+  if (!(f.length > 0) || !(f.radius > 0) || !(f.surface > 0))
+    throw configuration_error(graindem::detail::message(who, ": the channel frame needs length ", f.length,
+                                                        " m, surface ", f.surface, " m and radius ", f.radius,
+                                                        " m, all positive"));
+  if (!std::isfinite(s.speed) || !(s.half_depth > 0))
+    throw configuration_error(graindem::detail::message(who, ": speed ", s.speed, " m/s must be finite, half depth ",
+                                                        s.half_depth, " m positive"));
+}
+
+// Selects the near sheet (y < 2R), the far one (y > L - 2R) if asked, and
+// freezes the floor sheet; the floor sheet's particles are not part of a source.
+template <class Sim>
+started select(Sim& sim, const channel_frame& f, const source_params& s, const std::string& name) {
+  started r;
+  const particles& p = sim.state();
+  const double R2 = 2 * f.radius;
+  auto on_floor = [&](std::size_t i) { return s.freeze_floor && p.position(i).z < R2; };
+  if (s.freeze_floor) {
+    r.floor_mask = sim.define_group("floor");
+    r.floor_particles = sim.add_to_group(r.floor_mask, [&](std::size_t i) { return p.position(i).z < R2; });
+  }
+  r.source_mask = sim.define_group(name);
+  r.source_particles = sim.add_to_group(r.source_mask, [&](std::size_t i) {
+    return p.position(i).y < R2 && !on_floor(i) && in_extent(p.position(i), f, s);
+  });
+  if (s.where == ends::both) {
+    r.far_source_mask = sim.define_group(name + "_far");
+    r.far_source_particles = sim.add_to_group(r.far_source_mask, [&](std::size_t i) {
+      return p.position(i).y > f.length - R2 && !on_floor(i) && in_extent(p.position(i), f, s);
+    });
+  }
+  if (r.source_particles == 0)
+    throw configuration_error(graindem::detail::message(name, ": no particle lies in the source sheet (y < ", R2,
+                                                        " m with the chosen extent)"));
+  if (s.freeze_floor) sim.drive(r.floor_mask, frozen{});
+  return r;
+}
+}  // namespace detail
+
+// A single P wave: the sheet's particles get v_p along +y (the far sheet -y).
+struct virtual_piston {
+  source_params params;
+
+  template <class Sim>
+  started start(Sim& sim, const channel_frame& f) const {
+    detail::check(sim, f, params, "virtual_piston");
+    const started r = detail::select(sim, f, params, "piston");
+    particles& p = sim.modify();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.groups()[i] & r.source_mask) p.set_velocity(i, {0, params.speed, 0});
+      if (p.groups()[i] & r.far_source_mask) p.set_velocity(i, {0, -params.speed, 0});
+    }
+    return r;
+  }
+};
+
+// A single-period S wave: the sheet oscillates along z.
+struct virtual_bender {
+  source_params params;
+  double frequency = 50e3;  // [Hz]
+
+  double amplitude() const { return params.speed / (2 * 3.14159265358979323846 * frequency); }
+
+  template <class Sim>
+  started start(Sim& sim, const channel_frame& f) const {
+    detail::check(sim, f, params, "virtual_bender");
+    if (!(frequency > 0) || !std::isfinite(frequency))
+      throw configuration_error(graindem::detail::message("virtual_bender: frequency ", frequency, " Hz must be positive"));
+    const started r = detail::select(sim, f, params, "bender");
+    const oscillation one_period{{0, 0, amplitude()}, frequency, 1 / frequency};
+    sim.drive(r.source_mask, one_period);
+    if (r.far_source_mask) sim.drive(r.far_source_mask, one_period);
+    return r;
+  }
+};
+
+template <class G, class Sim>
+concept wave_generator = requires(const G& g, Sim& sim, const channel_frame& f) {
+  { g.start(sim, f) } -> std::same_as<started>;
+};
+
+}  // namespace graindem::wave
