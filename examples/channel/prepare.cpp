@@ -56,6 +56,22 @@ constexpr preset presets[] = {{"loose", 600000, 536180, 54.72}, {"medium", 20000
                               {"compact", 18900, 607953, 61.96}};
 constexpr double paper_floor = 2.0 * 0.02, paper_volume = 2.0 * 0.02 * 0.20;
 
+// The paper's table "tapping duration" for its loose bed (A = 0.5 mm, f = 30 Hz).
+struct tapped {
+  double duration, phi;  // [s], [%]
+};
+constexpr tapped tapping_loose[] = {{0.25, 56.14}, {0.5, 56.90}, {1, 58.21}, {2.5, 59.84},
+                                    {5, 61.04},    {7.5, 61.54}, {10, 61.83}};
+
+// The paper's value for this preparation, and what it is.
+std::pair<double, std::string> paper_phi(const preset& p, double tap) {
+  if (tap <= 0) return {p.phi_paper, std::string(p.name) + ", poured"};
+  if (std::string(p.name) == "loose")
+    for (const tapped& t : tapping_loose)
+      if (std::fabs(t.duration - tap) < 1e-9) return {t.phi, "loose, tapped " + std::to_string(t.duration).substr(0, 4) + " s"};
+  return {0, ""};
+}
+
 struct options {
   std::string out = "out/prepare", preset = "loose", from, resume;
   double length = 0.2, width = 0.02, height = 0.05, rate = 0, particles = 0, margin = 0.03;
@@ -318,12 +334,15 @@ int main(int argc, char** argv) try {
     dsum += ov.mean_overlap[k] * double(ov.contacts[k]);
     dn += ov.contacts[k];
   }
-  char line[512];
+  const auto [phi_ref, ref_what] = paper_phi(pre, o.tap);
+  char ref[128] = "";
+  if (phi_ref > 0 && o.rate <= 0) std::snprintf(ref, sizeof ref, " (paper, %s: %.2f %%)", ref_what.c_str(), phi_ref);
+  char line[640];
   std::snprintf(line, sizeof line,
                 "packing fraction (0.5 cm bins, surface row excluded): %.2f +- %.2f %% over all bins, %.2f +- %.2f %% "
-                "away from the end walls (paper, %s: %.2f %%)\nmean overlap delta0: %.3f um over %zu contacts\n",
-                100 * all.mean, 100 * all.sigma, 100 * inner.mean, 100 * inner.sigma, pre.name, pre.phi_paper,
-                dn ? 1e6 * dsum / double(dn) : 0.0, dn);
+                "away from the end walls%s\nmean overlap delta0: %.3f um over %zu contacts\n",
+                100 * all.mean, 100 * all.sigma, 100 * inner.mean, 100 * inner.sigma, ref, dn ? 1e6 * dsum / double(dn) : 0.0,
+                dn);
   report << line << "particles: " << sim.state().size() << ", lost: " << sim.lost().size() << "\n"
          << "files: " << o.out << "/{bed.gdck,poured.gdck,bed.dump,packing.csv,packing_grid.csv,settle.csv,report.txt"
          << (o.plot ? ",packing.png" : "") << "}\n";

@@ -260,6 +260,18 @@ class simulation {
     return std::nullopt;
   }
 
+  // Evaluates the current contacts again without changing any history and
+  // calls visit(i, j, k, contact) for each (sensors: per-contact overlap,
+  // force and virial between steps). The forces equal those of the last
+  // step's evaluation up to that step's history increment.
+  template <class Visit>
+  std::size_t visit_contacts(Visit&& visit) const {
+    if (list_.rows() != p_.size() || rebuild_due_)
+      throw configuration_error(detail::message("visit_contacts at step ", step_,
+                                                ": particles changed since the last step; run a step first"));
+    return visit_pair_contacts<false>(p_, list_, history_, m_, law_, d_, o_.dt, false, std::forward<Visit>(visit));
+  }
+
   double translational_kinetic_energy() const {
     double e = 0;
     for (std::size_t i = 0; i < p_.size(); ++i) {

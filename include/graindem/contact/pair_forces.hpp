@@ -18,10 +18,16 @@ struct pair_force_stats {
   std::size_t contacts = 0;  // overlapping pairs this evaluation
 };
 
-template <contact_law_type Law>
-pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair_history& history,
-                                     const material_table& materials, const Law& law,
-                                     const domain& d, double dt, bool update_history) {
+// Evaluates every overlapping listed pair and calls visit(i, j, k, c) with
+// the evaluated contact (k: the list entry). History records are read from
+// `history`; with StoreHistory they are written back and flagged as
+// touched (the force loop), otherwise left as they were (sensors measuring
+// contact forces between steps).
+template <bool StoreHistory, contact_law_type Law, class History, class Visit>
+std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, History& history,
+                                const material_table& materials, const Law& law, const domain& d, double dt,
+                                bool update_history, Visit&& visit) {
+  static_assert(!StoreHistory || !std::is_const_v<History>, "storing history needs a mutable pair_history");
   constexpr std::size_t H = Law::history_size;
   const image_shifts shifts(d);
   const double* x = p[field::x];
@@ -35,19 +41,14 @@ pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair
   const double* wz = p[field::wz];
   const double* rad = p[field::radius];
   const double* mass = p[field::mass];
-  double* fx = p[field::fx];
-  double* fy = p[field::fy];
-  double* fz = p[field::fz];
-  double* tx = p[field::tx];
-  double* ty = p[field::ty];
-  double* tz = p[field::tz];
   const int* type = p.type();
   const motion* mo = p.motion_of();
-  std::array<double*, H == 0 ? 1 : H> hist{};
+  using value_ptr = decltype(history.component(0));
+  std::array<value_ptr, H == 0 ? 1 : H> hist{};
   for (std::size_t c = 0; c < H; ++c) hist[c] = history.component(c);
-  std::uint8_t* touched = history.touched();
+  auto* touched = history.touched();
 
-  pair_force_stats stats;
+  std::size_t contacts = 0;
   const std::size_t n = list.rows();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
@@ -60,10 +61,11 @@ pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair
       const double radsum = rad[i] + rad[j];
       if (!(rsq < radsum * radsum)) {
         if constexpr (std::is_same_v<typename Law::lifetime, reset_on_separation>) {
-          if (touched[k]) {
-            for (std::size_t c = 0; c < H; ++c) hist[c][k] = 0.0;
-            touched[k] = 0;
-          }
+          if constexpr (StoreHistory)
+            if (touched[k]) {
+              for (std::size_t c = 0; c < H; ++c) hist[c][k] = 0.0;
+              touched[k] = 0;
+            }
         }
         continue;
       }
@@ -90,24 +92,44 @@ pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair
       std::array<double, H == 0 ? 1 : H> h{};
       for (std::size_t q = 0; q < H; ++q) h[q] = hist[q][k];
       law.apply(c, materials.coefficients(type[i], type[j]), h.data());
-      for (std::size_t q = 0; q < H; ++q) hist[q][k] = h[q];
-      touched[k] = 1;
-      ++stats.contacts;
-
-      fx[i] += c.force_i.x;
-      fy[i] += c.force_i.y;
-      fz[i] += c.force_i.z;
-      fx[j] -= c.force_i.x;
-      fy[j] -= c.force_i.y;
-      fz[j] -= c.force_i.z;
-      tx[i] += c.torque_i.x;
-      ty[i] += c.torque_i.y;
-      tz[i] += c.torque_i.z;
-      tx[j] += c.torque_j.x;
-      ty[j] += c.torque_j.y;
-      tz[j] += c.torque_j.z;
+      if constexpr (StoreHistory) {
+        for (std::size_t q = 0; q < H; ++q) hist[q][k] = h[q];
+        touched[k] = 1;
+      }
+      ++contacts;
+      visit(i, j, std::size_t(k), c);
     }
   }
+  return contacts;
+}
+
+template <contact_law_type Law>
+pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair_history& history,
+                                     const material_table& materials, const Law& law,
+                                     const domain& d, double dt, bool update_history) {
+  double* fx = p[field::fx];
+  double* fy = p[field::fy];
+  double* fz = p[field::fz];
+  double* tx = p[field::tx];
+  double* ty = p[field::ty];
+  double* tz = p[field::tz];
+  pair_force_stats stats;
+  stats.contacts = visit_pair_contacts<true>(
+      p, list, history, materials, law, d, dt, update_history,
+      [&](std::size_t i, std::size_t j, std::size_t, const contact<double, particle_pair>& c) {
+        fx[i] += c.force_i.x;
+        fy[i] += c.force_i.y;
+        fz[i] += c.force_i.z;
+        fx[j] -= c.force_i.x;
+        fy[j] -= c.force_i.y;
+        fz[j] -= c.force_i.z;
+        tx[i] += c.torque_i.x;
+        ty[i] += c.torque_i.y;
+        tz[i] += c.torque_i.z;
+        tx[j] += c.torque_j.x;
+        ty[j] += c.torque_j.y;
+        tz[j] += c.torque_j.z;
+      });
   return stats;
 }
 

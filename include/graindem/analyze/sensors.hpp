@@ -1,0 +1,227 @@
+#pragma once
+// In-situ sensors of the seed paper, sampled from a running simulation so no
+// full dumps are needed:
+//   sensor_grid     0.5 cm x 0.5 cm yz bins over the channel's whole width;
+//                   per bin, over the particles whose centre lies in it: count,
+//                   mean net force magnitude and y component (LIGGGHTS' f:
+//                   contacts + walls + gravity), mean overlap of their
+//                   contacts, mean velocity components and speed, mean
+//                   per-particle virial stress (LIGGGHTS compute stress/atom:
+//                   -(m v_a v_b + 1/2 sum_j r_ij,a F_ij,b), pressure x volume,
+//                   pair contributions only), and optionally the packing
+//                   fraction with volumes split exactly across bins
+//   sensor_columns  0.5 cm columns along y: mean height of the top N_h
+//                   particle centres, N_h = column area / particle cross-section
+//                   = w * 0.5 cm / (pi R^2) by default
+//   tracers         chosen particles' own positions, velocities and forces
+//   sampling        every 1 ms for the first 0.25 s, every 10 ms after
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <graindem/analyze/packing.hpp>
+#include <graindem/contact/contact.hpp>
+#include <graindem/core/error.hpp>
+#include <graindem/storage/particles.hpp>
+
+namespace graindem::analyze {
+
+struct sampling {
+  double fine_every = 1e-3, fine_until = 0.25, coarse_every = 1e-2;  // [s]
+  // True when a sample is due at time t (measured from t0), to within dt/2.
+  bool due(double t, double dt) const {
+    const double every = t < fine_until - 0.5 * dt ? fine_every : coarse_every;
+    const double base = t < fine_until - 0.5 * dt ? 0.0 : fine_until;
+    const double k = std::round((t - base) / every);
+    return std::fabs(t - base - k * every) < 0.5 * dt;
+  }
+};
+
+struct grid_spec {
+  double y_lo = 0, y_hi = 0, z_lo = 0, z_hi = 0;  // [m]
+  double bin = 0.005;                            // [m]
+  double width = 0;                              // [m] periodic x extent
+  bool packing = false;                          // also the exact packing fraction (costly)
+};
+
+// One sample of every bin; arrays are [ny * nz], index k * ny + j.
+struct grid_sample {
+  double time = 0;
+  std::vector<std::uint32_t> count;
+  std::vector<double> force, force_y, overlap, vx, vy, vz, speed;
+  std::array<std::vector<double>, 6> stress;  // xx yy zz xy xz yz [N m]
+  std::vector<double> phi;                    // empty unless grid_spec::packing
+};
+
+class sensor_grid {
+ public:
+  explicit sensor_grid(grid_spec g) : g_(g) {
+    if (!(g_.bin > 0) || !(g_.y_hi > g_.y_lo) || !(g_.z_hi > g_.z_lo) || !(g_.width > 0))
+      throw configuration_error(graindem::detail::message("sensor grid: bin ", g_.bin, " m over y [", g_.y_lo, ", ",
+                                                          g_.y_hi, "], z [", g_.z_lo, ", ", g_.z_hi, "], width ",
+                                                          g_.width, " m"));
+    ny_ = std::size_t(std::ceil((g_.y_hi - g_.y_lo) / g_.bin - 1e-9));
+    nz_ = std::size_t(std::ceil((g_.z_hi - g_.z_lo) / g_.bin - 1e-9));
+  }
+  std::size_t ny() const { return ny_; }
+  std::size_t nz() const { return nz_; }
+  const grid_spec& spec() const { return g_; }
+
+  // The bin of a particle centre, or -1 outside the grid.
+  std::ptrdiff_t bin_of(const vec3d& x) const {
+    const double fy = (x.y - g_.y_lo) / g_.bin, fz = (x.z - g_.z_lo) / g_.bin;
+    if (!(fy >= 0) || !(fz >= 0) || x.y >= g_.y_hi || x.z >= g_.z_hi) return -1;
+    const std::size_t j = std::min(ny_ - 1, std::size_t(fy)), k = std::min(nz_ - 1, std::size_t(fz));
+    return std::ptrdiff_t(k * ny_ + j);
+  }
+
+  // A sample of the simulation's current state (after a step).
+  template <class Sim>
+  grid_sample sample(const Sim& sim) const {
+    const particles& p = sim.state();
+    const std::size_t nb = ny_ * nz_;
+    grid_sample s;
+    s.time = sim.time();
+    s.count.assign(nb, 0);
+    for (auto* v : {&s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed}) v->assign(nb, 0.0);
+    for (auto& v : s.stress) v.assign(nb, 0.0);
+    // per particle: contact overlap sums and counts, pair virial
+    std::vector<double> osum(p.size(), 0.0), ocount(p.size(), 0.0);
+    std::vector<std::array<double, 6>> w(p.size(), std::array<double, 6>{});
+    sim.visit_contacts([&](std::size_t i, std::size_t j, std::size_t, const contact<double, particle_pair>& c) {
+      osum[i] += c.deltan;
+      osum[j] += c.deltan;
+      ocount[i] += 1;
+      ocount[j] += 1;
+      const vec3d d = c.delta, f = c.force_i;  // r_i - r_j and the force on i; j: (-d) and (-f)
+      const std::array<double, 6> v{d.x * f.x, d.y * f.y, d.z * f.z, d.x * f.y, d.x * f.z, d.y * f.z};
+      for (int q = 0; q < 6; ++q) {
+        w[i][std::size_t(q)] += 0.5 * v[std::size_t(q)];
+        w[j][std::size_t(q)] += 0.5 * v[std::size_t(q)];
+      }
+    });
+    std::vector<double> ocnt(nb, 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::ptrdiff_t b = bin_of(p.position(i));
+      if (b < 0) continue;
+      const std::size_t q = std::size_t(b);
+      const vec3d f = p.force(i), v = p.velocity(i);
+      const double m = p.mass(i);
+      ++s.count[q];
+      s.force[q] += std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+      s.force_y[q] += f.y;
+      s.overlap[q] += osum[i];
+      ocnt[q] += ocount[i];
+      s.vx[q] += v.x;
+      s.vy[q] += v.y;
+      s.vz[q] += v.z;
+      s.speed[q] += std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+      const std::array<double, 6> kin{m * v.x * v.x, m * v.y * v.y, m * v.z * v.z,
+                                      m * v.x * v.y, m * v.x * v.z, m * v.y * v.z};
+      for (std::size_t c = 0; c < 6; ++c) s.stress[c][q] -= kin[c] + w[i][c];
+    }
+    for (std::size_t q = 0; q < nb; ++q) {
+      if (ocnt[q] > 0) s.overlap[q] /= ocnt[q];
+      if (s.count[q] == 0) continue;
+      const double n = double(s.count[q]);
+      for (auto* v : {&s.force, &s.force_y, &s.vx, &s.vy, &s.vz, &s.speed}) (*v)[q] /= n;
+      for (auto& v : s.stress) v[q] /= n;
+    }
+    if (g_.packing) {
+      const packing_report r =
+          packing_fraction(p, {.y_lo = g_.y_lo, .y_hi = g_.y_hi, .z_lo = g_.z_lo, .z_hi = g_.z_hi, .bin = g_.bin,
+                               .width = g_.width});
+      s.phi = r.phi;
+    }
+    return s;
+  }
+
+ private:
+  grid_spec g_;
+  std::size_t ny_ = 0, nz_ = 0;
+};
+
+struct column_spec {
+  double y_lo = 0, y_hi = 0;  // [m]
+  double bin = 0.005;         // [m]
+  std::size_t top = 0;        // N_h; 0: w * bin / (pi R^2) rounded, R the mean radius
+  double width = 0;           // [m]
+};
+
+// Mean height of the top N_h particle centres in each column.
+class sensor_columns {
+ public:
+  explicit sensor_columns(column_spec c) : c_(c) {
+    if (!(c_.bin > 0) || !(c_.y_hi > c_.y_lo) || !(c_.width > 0))
+      throw configuration_error(graindem::detail::message("sensor columns: bin ", c_.bin, " m over y [", c_.y_lo, ", ",
+                                                          c_.y_hi, "], width ", c_.width, " m"));
+    n_ = std::size_t(std::ceil((c_.y_hi - c_.y_lo) / c_.bin - 1e-9));
+  }
+  std::size_t columns() const { return n_; }
+
+  // N_h for particles of radius R.
+  std::size_t top_count(double R) const {
+    if (c_.top) return c_.top;
+    return std::max<std::size_t>(1, std::size_t(std::llround(c_.width * c_.bin / (3.14159265358979323846 * R * R))));
+  }
+
+  // Heights [m] per column (NaN for a column with no particle), and N_h used.
+  std::vector<double> sample(const particles& p, std::size_t* used = nullptr) const {
+    double rsum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) rsum += p.radius(i);
+    const std::size_t nh = top_count(p.size() ? rsum / double(p.size()) : 1.0);
+    if (used) *used = nh;
+    std::vector<std::vector<double>> z(n_);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const vec3d x = p.position(i);
+      const double f = (x.y - c_.y_lo) / c_.bin;
+      if (!(f >= 0) || x.y >= c_.y_hi) continue;
+      z[std::min(n_ - 1, std::size_t(f))].push_back(x.z);
+    }
+    std::vector<double> h(n_, std::nan(""));
+    for (std::size_t c = 0; c < n_; ++c) {
+      auto& v = z[c];
+      if (v.empty()) continue;
+      const std::size_t k = std::min(nh, v.size());
+      std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k - 1), v.end(), std::greater<>());
+      double s = 0;
+      for (std::size_t q = 0; q < k; ++q) s += v[q];
+      h[c] = s / double(k);
+    }
+    return h;
+  }
+
+ private:
+  column_spec c_;
+  std::size_t n_ = 0;
+};
+
+struct tracer_sample {
+  std::int64_t id;
+  vec3d position, velocity, force;
+  bool present;  // false once the particle has left the simulation
+};
+
+// Chosen particles, followed by id.
+class tracers {
+ public:
+  explicit tracers(std::vector<std::int64_t> ids) : ids_(std::move(ids)) {}
+  const std::vector<std::int64_t>& ids() const { return ids_; }
+  std::vector<tracer_sample> sample(const particles& p) const {
+    std::vector<tracer_sample> out;
+    out.reserve(ids_.size());
+    for (std::int64_t id : ids_) {
+      const std::ptrdiff_t i = p.index_of(id);
+      if (i < 0) out.push_back({id, {}, {}, {}, false});
+      else out.push_back({id, p.position(std::size_t(i)), p.velocity(std::size_t(i)), p.force(std::size_t(i)), true});
+    }
+    return out;
+  }
+
+ private:
+  std::vector<std::int64_t> ids_;
+};
+
+}  // namespace graindem::analyze

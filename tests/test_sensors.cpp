@@ -1,0 +1,131 @@
+// In-situ sensors against brute-force recomputation and closed-form values.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include <graindem/analyze/sensors.hpp>
+#include <graindem/graindem.hpp>
+#include <graindem/prepare/channel.hpp>
+
+namespace gd = graindem;
+namespace ga = graindem::analyze;
+
+namespace {
+constexpr double R = gd::paper::radius, W = 0.02, L = 0.04;
+constexpr double eps = 4e-6;            // overlap of every lattice neighbour
+constexpr double s = 2 * R - eps;       // lattice spacing
+constexpr int nx = 7, ny = 14, nz = 8;  // x spacing W / 7 = 2.86 mm > 2R: no contact along x
+
+// A simple cubic lattice compressed along y and z (spacing s < 2R) and
+// apart along x, no gravity: every contact is a y or z neighbour with
+// overlap eps.
+gd::particles lattice() {
+  gd::particles p;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k)
+        p.add({.radius = R, .mass = gd::sphere_mass(R, 2500), .position = {(i + 0.5) * W / nx, 0.003 + j * s, 0.002 + k * s}});
+  return p;
+}
+auto make(gd::particles p) {
+  return gd::channel::make(std::move(p), {.length = L, .width = W, .gravity = 1e-300}, gd::paper::materials(), {.threads = 1});
+}
+}  // namespace
+
+TEST_CASE("grid means equal a brute-force recomputation from the particle data") {
+  gd::particles p = lattice();
+  gd::random_stream rng(2);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.set_velocity(i, {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)});
+  auto sim = make(std::move(p));
+  sim.run(3);
+  const ga::sensor_grid grid({.y_lo = 0, .y_hi = L, .z_lo = 0, .z_hi = 0.03, .bin = 0.005, .width = W});
+  const ga::grid_sample g = grid.sample(sim);
+  const gd::particles& q = sim.state();
+  const std::size_t nb = grid.ny() * grid.nz();
+  std::vector<double> n(nb), f(nb), fy(nb), vy(nb), sp(nb);
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const gd::vec3d x = q.position(i), F = q.force(i), v = q.velocity(i);
+    const long j = long(std::floor(x.y / 0.005)), k = long(std::floor(x.z / 0.005));
+    if (j < 0 || k < 0 || j >= long(grid.ny()) || k >= long(grid.nz())) continue;
+    const std::size_t b = std::size_t(k) * grid.ny() + std::size_t(j);
+    n[b] += 1;
+    f[b] += std::sqrt(F.x * F.x + F.y * F.y + F.z * F.z);
+    fy[b] += F.y;
+    vy[b] += v.y;
+    sp[b] += std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+  }
+  std::size_t used = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    CHECK(double(g.count[b]) == n[b]);
+    if (n[b] == 0) continue;
+    ++used;
+    CHECK(g.force[b] == doctest::Approx(f[b] / n[b]).epsilon(1e-12));
+    CHECK(g.force_y[b] == doctest::Approx(fy[b] / n[b]).epsilon(1e-9).scale(g.force[b]));
+    CHECK(g.vy[b] == doctest::Approx(vy[b] / n[b]).epsilon(1e-12).scale(0.1));
+    CHECK(g.speed[b] == doctest::Approx(sp[b] / n[b]).epsilon(1e-12));
+  }
+  CHECK(used > 20);
+}
+
+TEST_CASE("overlap and virial stress of a compressed lattice at rest have their closed-form values") {
+  // the force of one contact with overlap eps, from a two-sphere run
+  gd::particles two;
+  two.add({.radius = R, .mass = gd::sphere_mass(R, 2500), .position = {0.01, 0.01, 0.01}});
+  two.add({.radius = R, .mass = gd::sphere_mass(R, 2500), .position = {0.01, 0.01 + s, 0.01}});
+  auto pair = make(std::move(two));
+  pair.run(0);
+  const double F = pair.state().force(0).y;  // on the lower-y sphere: pushed to -y
+  REQUIRE(F < 0);
+
+  auto sim = make(lattice());
+  sim.run(0);  // forces and list at the initial state, nothing moves
+  const ga::sensor_grid grid({.y_lo = 0, .y_hi = L, .z_lo = 0, .z_hi = 0.03, .bin = 0.005, .width = W});
+  const ga::grid_sample g = grid.sample(sim);
+  const gd::particles& p = sim.state();
+  // interior particles (both y and z neighbours present) in interior bins
+  for (std::size_t k = 1; k + 3 < grid.nz(); ++k)
+    for (std::size_t j = 1; j + 2 < grid.ny(); ++j) {
+      const std::size_t b = k * grid.ny() + j;
+      if (g.count[b] == 0) continue;
+      // every particle of the bin is interior here: two y and two z contacts
+      CHECK(g.overlap[b] == doctest::Approx(eps).epsilon(1e-9));
+      // -(1/2) sum_j d_a f_a over two neighbours along y: -(s |F|) each axis
+      CHECK(g.stress[1][b] == doctest::Approx(-s * std::fabs(F)).epsilon(1e-9));
+      CHECK(g.stress[2][b] == doctest::Approx(-s * std::fabs(F)).epsilon(1e-9));
+      CHECK(std::fabs(g.stress[0][b]) < 1e-12 * s * std::fabs(F));
+      CHECK(std::fabs(g.stress[3][b]) < 1e-9 * s * std::fabs(F));
+    }
+  CHECK(p.size() == std::size_t(nx * ny * nz));
+}
+
+TEST_CASE("columns: mean height of the top N_h centres; N_h = w * bin / (pi R^2)") {
+  auto sim = make(lattice());
+  const ga::sensor_columns cols({.y_lo = 0, .y_hi = L, .bin = 0.005, .width = W});
+  CHECK(cols.top_count(R) == std::size_t(std::llround(W * 0.005 / (3.14159265358979323846 * R * R))));
+  const double ztop = 0.002 + (nz - 1) * s, znext = ztop - s;
+  // with N_h equal to the top layer's members in a column (7 across, 2 along), the top layer exactly
+  const ga::sensor_columns sixteen({.y_lo = 0.003 - s / 2, .y_hi = 0.003 + 13.5 * s, .bin = 2 * s, .top = 14, .width = W});
+  std::size_t used = 0;
+  const std::vector<double> h = sixteen.sample(sim.state(), &used);
+  CHECK(used == 14);
+  for (double x : h) CHECK(x == doctest::Approx(ztop).epsilon(1e-14));
+  // the default mixes in the next layer
+  const ga::sensor_columns deflt({.y_lo = 0.003 - s / 2, .y_hi = 0.003 + 13.5 * s, .bin = 2 * s, .width = W});
+  const std::vector<double> hd = deflt.sample(sim.state(), &used);
+  CHECK(used == 20);
+  for (double x : hd) CHECK(x == doctest::Approx((14 * ztop + 6 * znext) / 20).epsilon(1e-14));
+}
+
+TEST_CASE("sampling every 1 ms to 0.25 s, then every 10 ms; tracers by id") {
+  const ga::sampling sc;
+  std::size_t n = 0;
+  for (long step = 0; step <= 1500000; ++step) n += sc.due(double(step) * 1e-6, 1e-6);
+  CHECK(n == 251 + 125);
+  auto sim = make(lattice());
+  const ga::tracers tr({5, 77, 99999});
+  const auto t = tr.sample(sim.state());
+  CHECK(t[0].present);
+  CHECK(t[0].position.x == sim.state().position(std::size_t(sim.state().index_of(5))).x);
+  CHECK_FALSE(t[2].present);
+}
