@@ -40,14 +40,17 @@
 #include <graindem/integrate/velocity_verlet.hpp>
 
 #include <graindem/drive/group_motion.hpp>
+#include <graindem/drive/wave_generator.hpp>
 
 #include <graindem/io/binary_archive.hpp>
 #include <graindem/io/checkpoint.hpp>
 #include <graindem/io/data_file.hpp>
 #include <graindem/io/dump.hpp>
+#include <graindem/io/progress.hpp>
 
 #include <graindem/system.hpp>
 
+#include <graindem/prepare/channel.hpp>
 #include <graindem/prepare/settle.hpp>
 #include <graindem/prepare/sheets.hpp>
 #include <graindem/prepare/size_distribution.hpp>
@@ -55,5 +58,6 @@
 
 #include <graindem/analyze/linear_fit.hpp>
 #include <graindem/analyze/packing.hpp>
+#include <graindem/analyze/sensors.hpp>
 #include <graindem/analyze/theory.hpp>
 #include <graindem/validation/chain_impact.hpp>

@@ -1,0 +1,125 @@
+#pragma once
+// The seed paper's wave analysis on sensor time series:
+//   arrival_time      first local maximum of a bin's mean force that is at
+//                     least `factor` (10) times the bin's initial value
+//   wave_speed        c from a straight-line fit of arrival time against
+//                     position over a window ([0, 15] cm for c_w, [30, 50] cm
+//                     for c_p in a 2 m channel) with 2-sigma outlier rejection
+//   peak              the largest value of a series after the arrival (delta_m, v_m)
+//   surface_dilation  Delta z per column: the mean over the last `tail`
+//                     seconds minus the initial height; mean and sigma over
+//                     the measurement region; Delta rho = 100 Delta z / H
+//   acoustic_speed    (sqrt(3)/2) c0 from Nesterenko's chain formula at the
+//                     measured delta0, the paper's 3D prediction
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <graindem/analyze/linear_fit.hpp>
+#include <graindem/analyze/theory.hpp>
+#include <graindem/core/error.hpp>
+
+namespace graindem::analyze {
+
+inline constexpr double no_arrival = std::numeric_limits<double>::quiet_NaN();
+
+// Time of the first local maximum of `series` that reaches factor x its first
+// value; NaN if none (the wave never got there, or the bin was empty).
+inline double arrival_time(const std::vector<double>& times, const std::vector<double>& series, double factor = 10) {
+  if (times.size() != series.size())
+    throw configuration_error(graindem::detail::message("arrival_time: ", times.size(), " times for ", series.size(),
+                                                        " values"));
+  if (series.size() < 3 || !(series[0] > 0)) return no_arrival;
+  const double level = factor * series[0];
+  for (std::size_t k = 1; k + 1 < series.size(); ++k)
+    if (series[k] >= level && series[k] >= series[k - 1] && series[k] >= series[k + 1]) return times[k];
+  return no_arrival;
+}
+
+struct speed_fit {
+  double speed = std::numeric_limits<double>::quiet_NaN();  // [m/s]
+  double speed_error = std::numeric_limits<double>::quiet_NaN();
+  std::size_t points = 0, rejected = 0;
+};
+
+// Speed from arrival times t(y) for y in [y_lo, y_hi], fitting t = y / c + t0.
+inline speed_fit wave_speed(const std::vector<double>& y, const std::vector<double>& t, double y_lo, double y_hi) {
+  if (y.size() != t.size())
+    throw configuration_error(graindem::detail::message("wave_speed: ", y.size(), " positions for ", t.size(), " times"));
+  std::vector<double> ys, ts;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (y[i] >= y_lo && y[i] <= y_hi && std::isfinite(t[i])) {
+      ys.push_back(y[i]);
+      ts.push_back(t[i]);
+    }
+  speed_fit s;
+  if (ys.size() < 3) return s;
+  const line_fit f = fit_line_rejecting_outliers(ys, ts, 2.0);
+  s.points = f.points;
+  s.rejected = ys.size() - f.points;
+  if (!(f.slope > 0)) return s;
+  s.speed = 1 / f.slope;
+  s.speed_error = f.slope_error / (f.slope * f.slope);
+  return s;
+}
+
+// Largest value of the series at or after time t0.
+inline double peak(const std::vector<double>& times, const std::vector<double>& series, double t0 = -1e300) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < series.size() && k < times.size(); ++k)
+    if (times[k] >= t0 && std::isfinite(series[k])) m = std::max(m, series[k]);
+  return std::isfinite(m) ? m : std::numeric_limits<double>::quiet_NaN();
+}
+
+struct dilation {
+  std::vector<double> dz;        // [m] per column, NaN where undefined
+  double mean = 0, sigma = 0;    // [m] over the measurement region
+  double density_change = 0;     // [%] 100 mean / H
+  std::size_t columns = 0;
+};
+
+// heights[c][k]: column c at times[k]; columns centred at y[c]; the region
+// excludes `margin` from each end of [0, length].
+inline dilation surface_dilation(const std::vector<double>& times, const std::vector<std::vector<double>>& heights,
+                                 const std::vector<double>& y, double length, double margin, double fill_height,
+                                 double tail = 0.2) {
+  if (heights.size() != y.size())
+    throw configuration_error(graindem::detail::message("surface_dilation: ", heights.size(), " columns for ", y.size(),
+                                                        " positions"));
+  if (times.empty()) throw configuration_error(graindem::detail::message("surface_dilation: no samples"));
+  dilation d;
+  d.dz.assign(heights.size(), std::numeric_limits<double>::quiet_NaN());
+  const double t_end = times.back();
+  double s = 0, s2 = 0;
+  for (std::size_t c = 0; c < heights.size(); ++c) {
+    const auto& h = heights[c];
+    if (h.size() != times.size() || !std::isfinite(h[0])) continue;
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < h.size(); ++k)
+      if (times[k] >= t_end - tail - 1e-12 && std::isfinite(h[k])) {
+        sum += h[k];
+        ++n;
+      }
+    if (!n) continue;
+    d.dz[c] = sum / double(n) - h[0];
+    if (y[c] < margin || y[c] > length - margin) continue;
+    s += d.dz[c];
+    s2 += d.dz[c] * d.dz[c];
+    ++d.columns;
+  }
+  if (d.columns) {
+    d.mean = s / double(d.columns);
+    d.sigma = std::sqrt(std::max(0.0, s2 / double(d.columns) - d.mean * d.mean));
+    d.density_change = fill_height > 0 ? 100 * d.mean / fill_height : 0;
+  }
+  return d;
+}
+
+// The paper's acoustic prediction for the 3D bed: (sqrt(3)/2) c0(delta0).
+inline double acoustic_speed(double E, double nu, double R, double m, double delta0) {
+  return std::sqrt(3.0) / 2 * theory::chain_sound_speed(E, nu, R, m, delta0);
+}
+
+}  // namespace graindem::analyze
