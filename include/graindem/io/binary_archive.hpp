@@ -65,21 +65,21 @@ class binary_reader {
     using T = typename Vec::value_type;
     const std::uint64_t n = get<std::uint64_t>(what);
     if (n > (size_ - pos_) / sizeof(T))
-      fail(detail::concat(what, ": ", n, " entries announced, but only ", size_ - pos_, " bytes remain"));
+      fail(graindem::detail::concat(what, ": ", n, " entries announced, but only ", size_ - pos_, " bytes remain"));
     v.resize(std::size_t(n));
     std::memcpy(v.data(), data_ + pos_, std::size_t(n) * sizeof(T));
     pos_ += std::size_t(n) * sizeof(T);
   }
   std::string get_string(const char* what) {
     const std::uint64_t n = get<std::uint64_t>(what);
-    if (n > size_ - pos_) fail(detail::concat(what, ": a text of ", n, " bytes announced, ", size_ - pos_, " remain"));
+    if (n > size_ - pos_) fail(graindem::detail::concat(what, ": a text of ", n, " bytes announced, ", size_ - pos_, " remain"));
     std::string s(reinterpret_cast<const char*>(data_ + pos_), std::size_t(n));
     pos_ += std::size_t(n);
     return s;
   }
   void expect_tag(std::string_view name) {
     const std::string t = get_string("block tag");
-    if (t != name) fail(detail::concat("expected block '", name, "', found '", t.substr(0, 40), "'"));
+    if (t != name) fail(graindem::detail::concat("expected block '", name, "', found '", t.substr(0, 40), "'"));
   }
   void skip(std::size_t n, const char* what) {
     need(n, what);
@@ -89,12 +89,12 @@ class binary_reader {
   std::size_t position() const { return pos_; }
 
   [[noreturn]] void fail(const std::string& why) const {
-    throw io_error(detail::message(source_, ": ", why, " (at byte ", pos_, " of ", size_, ")"));
+    throw io_error(graindem::detail::message(source_, ": ", why, " (at byte ", pos_, " of ", size_, ")"));
   }
 
  private:
   void need(std::size_t n, const char* what) const {
-    if (n > size_ - pos_) fail(detail::concat("truncated while reading ", what));
+    if (n > size_ - pos_) fail(graindem::detail::concat("truncated while reading ", what));
   }
 
   const unsigned char* data_;

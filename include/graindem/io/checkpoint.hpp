@@ -63,15 +63,15 @@ class checkpoint_writer {
     const std::string partial = path + ".partial";
     {
       std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-      if (!out) throw io_error(detail::message("cannot create checkpoint file ", partial));
+      if (!out) throw io_error(graindem::detail::message("cannot create checkpoint file ", partial));
       out.write(reinterpret_cast<const char*>(head.bytes().data()), std::streamsize(head.bytes().size()));
       out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
       out.flush();
-      if (!out) throw io_error(detail::message("writing checkpoint file ", partial, " failed (disk full?)"));
+      if (!out) throw io_error(graindem::detail::message("writing checkpoint file ", partial, " failed (disk full?)"));
     }
     std::error_code ec;
     std::filesystem::rename(partial, path, ec);
-    if (ec) throw io_error(detail::message("cannot move ", partial, " to ", path, ": ", ec.message()));
+    if (ec) throw io_error(graindem::detail::message("cannot move ", partial, " to ", path, ": ", ec.message()));
   }
 
  private:
@@ -82,17 +82,17 @@ class checkpoint_reader {
  public:
   explicit checkpoint_reader(std::string path) : path_(std::move(path)) {
     std::ifstream in(path_, std::ios::binary);
-    if (!in) throw io_error(detail::message("cannot open checkpoint file ", path_));
+    if (!in) throw io_error(graindem::detail::message("cannot open checkpoint file ", path_));
     in.seekg(0, std::ios::end);
     const std::streamoff size = in.tellg();
     in.seekg(0);
     constexpr std::size_t head_size = 32;
     if (size < std::streamoff(head_size))
-      throw io_error(detail::message(path_, ": ", size, " bytes is too short for a checkpoint header (truncated?)"));
+      throw io_error(graindem::detail::message(path_, ": ", size, " bytes is too short for a checkpoint header (truncated?)"));
     unsigned char head[head_size];
     in.read(reinterpret_cast<char*>(head), head_size);
     if (std::memcmp(head, checkpoint_magic, 8) != 0)
-      throw io_error(detail::message(path_, " is not a graindem checkpoint (wrong magic bytes)"));
+      throw io_error(graindem::detail::message(path_, " is not a graindem checkpoint (wrong magic bytes)"));
     std::uint32_t version, order;
     std::uint64_t payload_size, checksum;
     std::memcpy(&version, head + 8, 4);
@@ -100,27 +100,27 @@ class checkpoint_reader {
     std::memcpy(&payload_size, head + 16, 8);
     std::memcpy(&checksum, head + 24, 8);
     if (order != checkpoint_byte_order)
-      throw io_error(detail::message(path_, " was written on a machine of the other byte order; "
+      throw io_error(graindem::detail::message(path_, " was written on a machine of the other byte order; "
                                      "convert it there (e.g. to a LAMMPS dump) to move it"));
     if (version != checkpoint_version)
-      throw io_error(detail::message(path_, " has checkpoint format version ", version, "; this graindem reads version ",
+      throw io_error(graindem::detail::message(path_, " has checkpoint format version ", version, "; this graindem reads version ",
                                      checkpoint_version));
     if (payload_size != std::uint64_t(size) - head_size)
-      throw io_error(detail::message(path_, ": the header announces ", payload_size, " bytes of content, the file holds ",
+      throw io_error(graindem::detail::message(path_, ": the header announces ", payload_size, " bytes of content, the file holds ",
                                      std::uint64_t(size) - head_size, " (truncated or appended to)"));
     payload_.resize(std::size_t(payload_size));
     in.read(reinterpret_cast<char*>(payload_.data()), std::streamsize(payload_size));
-    if (!in) throw io_error(detail::message(path_, ": reading the content failed"));
+    if (!in) throw io_error(graindem::detail::message(path_, ": reading the content failed"));
     if (fnv1a64(payload_.data(), payload_.size()) != checksum)
-      throw io_error(detail::message(path_, ": checksum mismatch, the file is corrupted"));
+      throw io_error(graindem::detail::message(path_, ": checksum mismatch, the file is corrupted"));
     binary_reader r(payload_.data(), payload_.size(), path_);
     const auto n = r.get<std::uint64_t>("section count");
-    if (n > 4096) r.fail(detail::concat(n, " sections is not plausible"));
+    if (n > 4096) r.fail(graindem::detail::concat(n, " sections is not plausible"));
     for (std::uint64_t k = 0; k < n; ++k) {
       std::string name = r.get_string("section name");
       const auto len = r.get<std::uint64_t>("section size");
       if (len > payload_.size() - r.position()) r.fail("a section runs past the end of the file");
-      if (sections_.count(name)) r.fail(detail::concat("section '", name.substr(0, 40), "' appears twice"));
+      if (sections_.count(name)) r.fail(graindem::detail::concat("section '", name.substr(0, 40), "' appears twice"));
       sections_[name] = {r.position(), std::size_t(len)};
       r.skip(std::size_t(len), "section bytes");
     }
@@ -133,7 +133,7 @@ class checkpoint_reader {
   binary_reader section(const std::string& name) const {
     const auto it = sections_.find(name);
     if (it == sections_.end())
-      throw io_error(detail::message(path_, " has no section '", name, "'"));
+      throw io_error(graindem::detail::message(path_, " has no section '", name, "'"));
     return binary_reader(payload_.data() + it->second.first, it->second.second, path_ + " [" + name + "]");
   }
 
