@@ -58,3 +58,9 @@ graindem_test(test_checkpoint)
 graindem_test(test_waves)
 graindem_test(test_sensors)
 graindem_test(test_wave_analysis)
+
+# Every header is immune to include order.
+add_test(NAME headers_include_order
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DINCLUDES=${_gd_includes}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.cmake)
+set_tests_properties(headers_include_order PROPERTIES LABELS headers)

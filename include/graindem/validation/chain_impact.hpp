@@ -58,7 +58,7 @@ struct chain_reference {
 // Reads the seed paper's 1D property table (data/paper/chain1d_properties.csv).
 inline std::vector<chain_reference> read_chain_references(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw io_error(detail::message("cannot open chain property table '", path, "'"));
+  if (!in) throw io_error(graindem::detail::message("cannot open chain property table '", path, "'"));
   std::vector<chain_reference> out;
   std::string line;
   bool header = true;
@@ -74,12 +74,12 @@ inline std::vector<chain_reference> read_chain_references(const std::string& pat
     std::stringstream s(line);
     for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
     if (cells.size() != 10)
-      throw io_error(detail::message(path, ":", number, ": expected 10 columns, found ", cells.size()));
+      throw io_error(graindem::detail::message(path, ":", number, ": expected 10 columns, found ", cells.size()));
     auto num = [&](std::size_t k) {
       try {
         return std::stod(cells[k]);
       } catch (const std::exception&) {
-        throw io_error(detail::message(path, ":", number, ": '", cells[k], "' is not a number"));
+        throw io_error(graindem::detail::message(path, ":", number, ": '", cells[k], "' is not a number"));
       }
     };
     chain_reference r;
