@@ -47,7 +47,12 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME example_prepare_medium
            COMMAND prepare --out ${CMAKE_CURRENT_BINARY_DIR}/prepare_medium --length 0.1 --height 0.05 --preset medium
                    --settle-limit 0.1 --expect-phi 58.65 --tolerance 1.5 --no-plot)
-  set_tests_properties(example_prepare_loose example_prepare_medium PROPERTIES LABELS "example;slow" TIMEOUT 7200)
+  # compact: 83 batches of 94 particles over 8.3 s of pouring (about 1.5 h on 2 cores)
+  add_test(NAME example_prepare_compact
+           COMMAND prepare --out ${CMAKE_CURRENT_BINARY_DIR}/prepare_compact --length 0.1 --height 0.05 --preset compact
+                   --settle-limit 0.1 --expect-phi 61.96 --tolerance 1.5 --no-plot)
+  set_tests_properties(example_prepare_loose example_prepare_medium example_prepare_compact
+                       PROPERTIES LABELS "example;slow" TIMEOUT 14400)
 
   # The paper's full sweep at its own time steps (steel 1e-10 s): a few minutes.
   add_test(NAME example_chain1d_full_sweep COMMAND chain1d --out ${CMAKE_CURRENT_BINARY_DIR}/chain1d --no-plot)
