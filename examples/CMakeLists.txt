@@ -40,7 +40,8 @@ if(GRAINDEM_BUILD_TESTS)
   set_tests_properties(example_prepare_stop example_prepare_resume example_prepare_tap PROPERTIES LABELS example)
 
   # The paper's packing presets in a short channel: interior phi within 1.5
-  # points of the paper's (loose about 25 min, medium about 40 min on 2 cores).
+  # points of the paper's (the same runs with 0.5 s / 0.25 s of settling took
+  # 17 and 10 minutes on 2 cores).
   add_test(NAME example_prepare_loose
            COMMAND prepare --out ${CMAKE_CURRENT_BINARY_DIR}/prepare_loose --length 0.2 --height 0.05 --preset loose
                    --settle-limit 0.1 --expect-phi 54.72 --tolerance 1.5 --no-plot)

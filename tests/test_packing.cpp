@@ -44,9 +44,11 @@ double slab_volume(double r, double c, double lo, double hi) {
 TEST_CASE("ball volume in a quadrant: exact special cases and an independent integration") {
   CHECK(ga::ball_quadrant_volume(R, 0, 0) == doctest::Approx(V / 4).epsilon(1e-13));
   CHECK(ga::ball_quadrant_volume(R, -2 * R, 0) == doctest::Approx(V / 2).epsilon(1e-13));
-  CHECK(ga::ball_quadrant_volume(R, -0.3 * R, -0.4 * R) + ga::ball_quadrant_volume(R, 0.3 * R, -0.4 * R) -
-            ga::ball_quadrant_volume(R, -0.3 * R, -0.4 * R) ==
-        doctest::Approx(ga::ball_quadrant_volume(R, 0.3 * R, -0.4 * R)));
+  // y and z play the same role, though the integration runs along y only
+  CHECK(ga::ball_quadrant_volume(R, -0.3 * R, -0.4 * R) ==
+        doctest::Approx(ga::ball_quadrant_volume(R, -0.4 * R, -0.3 * R)).epsilon(1e-12));
+  CHECK(ga::ball_quadrant_volume(R, 0.5 * R, 0.2 * R) ==
+        doctest::Approx(ga::ball_quadrant_volume(R, 0.2 * R, 0.5 * R)).epsilon(1e-12));
   for (double a : {-0.9, -0.5, -0.1, 0.0, 0.2, 0.6})
     for (double b : {-0.7, -0.2, 0.1, 0.5}) {
       const double exact = ga::ball_quadrant_volume(R, a * R, b * R);

@@ -20,7 +20,7 @@
 namespace graindem::analyze {
 
 namespace detail {
-inline constexpr double pi = 3.14159265358979323846;
+using theory::pi;
 
 // Volume of the ball of radius r (centred at 0) with y > h.
 inline double cap_above(double r, double h) {

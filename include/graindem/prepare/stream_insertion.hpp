@@ -163,6 +163,16 @@ class stream_insertion {
       put(per_x ? detail::wrap_periodic(q.x, d.axes[0].lo, d.axes[0].hi) : q.x,
           per_y ? detail::wrap_periodic(q.y, d.axes[1].lo, d.axes[1].hi) : q.y, q.z, r);
     }
+    // a neighbour cell index along an axis, wrapped with its image shift on a
+    // periodic one; false if it lies outside a bounded one
+    auto neighbour = [](long& c, long n, bool periodic, double length, double& shift) {
+      shift = 0;
+      if (c >= 0 && c < n) return true;
+      if (!periodic) return false;
+      shift = c < 0 ? -length : length;
+      c += c < 0 ? n : -n;
+      return true;
+    };
     auto overlaps = [&](double x, double y, double z, double r) {
       const auto c = cell_of(x, y, z);
       for (long dk = -1; dk <= 1; ++dk) {
@@ -170,18 +180,12 @@ class stream_insertion {
         if (k < 0 || k >= nz) continue;
         for (long dj = -1; dj <= 1; ++dj) {
           long j = c[1] + dj;
-          double sy = 0;
-          if (j < 0 || j >= ny) {
-            if (!per_y) continue;
-            if (j < 0) { j += ny; sy = -ly; } else { j -= ny; sy = ly; }
-          }
+          double sy;
+          if (!neighbour(j, ny, per_y, ly, sy)) continue;
           for (long di = -1; di <= 1; ++di) {
             long i = c[0] + di;
-            double sx = 0;
-            if (i < 0 || i >= nx) {
-              if (!per_x) continue;
-              if (i < 0) { i += nx; sx = -lx; } else { i -= nx; sx = lx; }
-            }
+            double sx;
+            if (!neighbour(i, nx, per_x, lx, sx)) continue;
             for (const auto& o : grid[index(i, j, k)]) {
               const double dx = x - (o[0] + sx), dy = y - (o[1] + sy), dz = z - o[2];
               const double reach = r + o[3];
