@@ -55,6 +55,53 @@ struct grid_sample {
   std::vector<double> phi;                    // empty unless grid_spec::packing
 };
 
+// Per-particle sums over a particle's contacts: overlap, contact count and the
+// pair virial 1/2 sum_j r_ij,a F_ij,b (xx yy zz xy xz yz) [N m].
+struct particle_measures {
+  std::vector<double> overlap_sum, contacts;
+  std::vector<std::array<double, 6>> virial;
+  void resize(std::size_t n) {
+    overlap_sum.assign(n, 0.0);
+    contacts.assign(n, 0.0);
+    virial.assign(n, std::array<double, 6>{});
+  }
+  // One contact between i and j: r_i - r_j = d, force f on i (-f on j).
+  void add(std::size_t i, std::size_t j, double overlap, const vec3d& d, const vec3d& f) {
+    overlap_sum[i] += overlap;
+    overlap_sum[j] += overlap;
+    contacts[i] += 1;
+    contacts[j] += 1;
+    const std::array<double, 6> v{d.x * f.x, d.y * f.y, d.z * f.z, d.x * f.y, d.x * f.z, d.y * f.z};
+    for (std::size_t q = 0; q < 6; ++q) {
+      virial[i][q] += 0.5 * v[q];
+      virial[j][q] += 0.5 * v[q];
+    }
+  }
+};
+
+// The measures of a simulation's particle-particle contacts (walls excluded,
+// as in LIGGGHTS' stress/atom pair term).
+template <class Sim>
+particle_measures contact_measures(const Sim& sim) {
+  particle_measures pm;
+  pm.resize(sim.state().size());
+  sim.visit_contacts([&](std::size_t i, std::size_t j, std::size_t, const contact<double, particle_pair>& c) {
+    pm.add(i, j, c.deltan, c.delta, c.force_i);
+  });
+  return pm;
+}
+
+// The per-particle virial stress of LIGGGHTS compute stress/atom (pressure x
+// volume, [N m]): -(m v_a v_b + virial_ab), xx yy zz xy xz yz.
+inline std::array<double, 6> particle_stress(const particles& p, std::size_t i, const particle_measures& pm) {
+  const vec3d v = p.velocity(i);
+  const double m = p.mass(i);
+  const std::array<double, 6> kin{m * v.x * v.x, m * v.y * v.y, m * v.z * v.z, m * v.x * v.y, m * v.x * v.z, m * v.y * v.z};
+  std::array<double, 6> s{};
+  for (std::size_t c = 0; c < 6; ++c) s[c] = -(kin[c] + pm.virial[i][c]);
+  return s;
+}
+
 class sensor_grid {
  public:
   explicit sensor_grid(grid_spec g) : g_(g) {
@@ -80,35 +127,29 @@ class sensor_grid {
   // A sample of the simulation's current state (after a step).
   template <class Sim>
   grid_sample sample(const Sim& sim) const {
-    const particles& p = sim.state();
+    return sample(sim.state(), contact_measures(sim), sim.time());
+  }
+
+  // A sample from particle data and per-particle contact measures (from a
+  // simulation, or from a dump: see analyze/dump_series.hpp).
+  grid_sample sample(const particles& p, const particle_measures& pm, double time) const {
+    if (pm.overlap_sum.size() != p.size() || pm.contacts.size() != p.size() || pm.virial.size() != p.size())
+      throw configuration_error(graindem::detail::message("sensor grid: contact measures for ", pm.overlap_sum.size(),
+                                                          " particles, the particle data has ", p.size()));
     const std::size_t nb = ny_ * nz_;
     grid_sample s;
-    s.time = sim.time();
+    s.time = time;
     s.count.assign(nb, 0);
     for (auto* v : {&s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed}) v->assign(nb, 0.0);
     for (auto& v : s.stress) v.assign(nb, 0.0);
-    // per particle: contact overlap sums and counts, pair virial
-    std::vector<double> osum(p.size(), 0.0), ocount(p.size(), 0.0);
-    std::vector<std::array<double, 6>> w(p.size(), std::array<double, 6>{});
-    sim.visit_contacts([&](std::size_t i, std::size_t j, std::size_t, const contact<double, particle_pair>& c) {
-      osum[i] += c.deltan;
-      osum[j] += c.deltan;
-      ocount[i] += 1;
-      ocount[j] += 1;
-      const vec3d d = c.delta, f = c.force_i;  // r_i - r_j and the force on i; j: (-d) and (-f)
-      const std::array<double, 6> v{d.x * f.x, d.y * f.y, d.z * f.z, d.x * f.y, d.x * f.z, d.y * f.z};
-      for (int q = 0; q < 6; ++q) {
-        w[i][std::size_t(q)] += 0.5 * v[std::size_t(q)];
-        w[j][std::size_t(q)] += 0.5 * v[std::size_t(q)];
-      }
-    });
+    const auto& osum = pm.overlap_sum;
+    const auto& ocount = pm.contacts;
     std::vector<double> ocnt(nb, 0.0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       const std::ptrdiff_t b = bin_of(p.position(i));
       if (b < 0) continue;
       const std::size_t q = std::size_t(b);
       const vec3d f = p.force(i), v = p.velocity(i);
-      const double m = p.mass(i);
       ++s.count[q];
       s.force[q] += std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
       s.force_y[q] += f.y;
@@ -118,9 +159,8 @@ class sensor_grid {
       s.vy[q] += v.y;
       s.vz[q] += v.z;
       s.speed[q] += std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-      const std::array<double, 6> kin{m * v.x * v.x, m * v.y * v.y, m * v.z * v.z,
-                                      m * v.x * v.y, m * v.x * v.z, m * v.y * v.z};
-      for (std::size_t c = 0; c < 6; ++c) s.stress[c][q] -= kin[c] + w[i][c];
+      const std::array<double, 6> sigma = particle_stress(p, i, pm);
+      for (std::size_t c = 0; c < 6; ++c) s.stress[c][q] += sigma[c];
     }
     for (std::size_t q = 0; q < nb; ++q) {
       if (ocnt[q] > 0) s.overlap[q] /= ocnt[q];

@@ -1,6 +1,7 @@
 #pragma once
 // Closed-form results for Hertzian contacts and chains of equal spheres, used
 // to check simulations against theory.
+#include <algorithm>
 #include <cmath>
 
 namespace graindem::theory {
@@ -51,5 +52,44 @@ inline double soliton_speed(double E, double nu, double rho, double v_m) {
 // cos^4(sqrt(10) x / (5 d)), so the width is sqrt(10) arccos(level^(1/4));
 // its full support (level -> 0) is sqrt(10) pi/2 = 4.97 diameters.
 inline double soliton_width(double level) { return std::sqrt(10.0) * std::acos(std::pow(level, 0.25)); }
+
+// Inputs of the seed paper's lofting-depth estimate (its eqs. for F_grav,
+// F_WF and z_loft), for equal spheres of the bed's material.
+struct lofting_inputs {
+  double youngs_modulus = 0, poisson_ratio = 0, radius = 0, density = 0;  // E [Pa], nu, R [m], rho [kg/m^3]
+  double restitution = 0.5;          // e (the normal dashpot)
+  double cohesion_energy_density = 0; // k_c [J/m^3]
+  double packing_fraction = 0;       // phi of the bed, as a fraction
+  double delta_m = 0, delta0 = 0;    // [m] peak overlap in the wave front, initial overlap
+  double normal_speed = 0.1;         // [m/s] v_n in the dashpot (the paper's static limit)
+  double gravity = 1.625;            // [m/s^2]
+  double angle = pi / 180;           // theta, the wave front's tilt at the lofting cutoff (1 degree)
+};
+
+// The wave-front force F_WF = | -k_n (delta_m - delta0)^(3/2) - gamma_n v_n + k_c A_c |
+// with LIGGGHTS' Hertz stiffness and dashpot and SJKR's overlap area, both at delta_m.
+inline double wave_front_force(const lofting_inputs& in) {
+  const double R = in.radius, E = in.youngs_modulus, nu = in.poisson_ratio;
+  const double Ystar = E / (2 * (1 - nu * nu)), Rstar = R / 2;
+  const double mstar = 4.0 / 3.0 * pi * R * R * R * in.density / 2;
+  const double excess = std::max(0.0, in.delta_m - in.delta0);
+  const double spring = 4.0 / 3.0 * Ystar * std::sqrt(Rstar) * std::pow(excess, 1.5);
+  const double log_e = std::log(in.restitution);
+  const double beta = in.restitution > 0 ? log_e / std::sqrt(log_e * log_e + pi * pi) : -1.0;
+  const double Sn = 2 * Ystar * std::sqrt(Rstar * in.delta_m);
+  const double damping = 2 * std::sqrt(5.0 / 6.0) * std::fabs(beta) * std::sqrt(Sn * mstar) * in.normal_speed;
+  const double area = pi * (R * in.delta_m - in.delta_m * in.delta_m / 4);
+  return std::fabs(-spring - damping + in.cohesion_energy_density * area);
+}
+
+// Depth [m] down to which the wave front's vertical share sin(theta) F_WF
+// exceeds the weight of the overburden column and the particle:
+//   z_loft = (sin(theta) F_WF - 4/3 pi R^3 rho g) / (phi pi rho g R^2)
+// (negative: no lofting at all).
+inline double lofting_depth(const lofting_inputs& in) {
+  const double R = in.radius, w = in.density * in.gravity;
+  return (std::sin(in.angle) * wave_front_force(in) - 4.0 / 3.0 * pi * R * R * R * w) /
+         (in.packing_fraction * pi * w * R * R);
+}
 
 }  // namespace graindem::theory

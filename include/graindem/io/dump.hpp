@@ -211,6 +211,13 @@ inline particles to_particles(const dump_frame& f, const particle_import& opt = 
 }
 
 // Writes frames in `dump custom` format with full double precision by default.
+// A per-particle column a program computes (force magnitude, virial stress,
+// displacement), written after the standard ones.
+struct extra_column {
+  std::string name;
+  const std::vector<double>* values;  // one per particle, in storage order
+};
+
 class dump_writer {
  public:
   static std::vector<std::string> default_columns() {
@@ -237,7 +244,12 @@ class dump_writer {
     if (out_) std::fclose(out_);
   }
 
-  void write(const particles& p, const domain& d, std::int64_t step) {
+  void write(const particles& p, const domain& d, std::int64_t step, const std::vector<extra_column>& extra = {}) {
+    for (const extra_column& e : extra)
+      if (!e.values || e.values->size() != p.size())
+        throw configuration_error(graindem::detail::message("dump column '", e.name, "' has ",
+                                                            e.values ? e.values->size() : 0, " values for ", p.size(),
+                                                            " particles"));
     std::fprintf(out_, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\nITEM: BOX BOUNDS",
                  static_cast<long long>(step), p.size());
     double lo[3], hi[3];
@@ -257,15 +269,18 @@ class dump_writer {
     for (int a = 0; a < 3; ++a) std::fprintf(out_, "%.*g %.*g\n", precision_, lo[a], precision_, hi[a]);
     std::fprintf(out_, "ITEM: ATOMS");
     for (const std::string& c : columns_) std::fprintf(out_, " %s", c.c_str());
+    for (const extra_column& e : extra) std::fprintf(out_, " %s", e.name.c_str());
     std::fprintf(out_, "\n");
     for (std::size_t i = 0; i < p.size(); ++i) {
       for (std::size_t k = 0; k < columns_.size(); ++k) {
         const std::string& c = columns_[k];
-        const char* sep = k + 1 < columns_.size() ? " " : "\n";
+        const char* sep = k + 1 < columns_.size() || !extra.empty() ? " " : "\n";
         if (c == "id") std::fprintf(out_, "%lld%s", static_cast<long long>(p.id()[i]), sep);
         else if (c == "type") std::fprintf(out_, "%d%s", p.type()[i], sep);
         else std::fprintf(out_, "%.*g%s", precision_, value(p, i, c), sep);
       }
+      for (std::size_t k = 0; k < extra.size(); ++k)
+        std::fprintf(out_, "%.*g%s", precision_, (*extra[k].values)[i], k + 1 < extra.size() ? " " : "\n");
     }
     std::fflush(out_);
     if (std::ferror(out_)) throw io_error(graindem::detail::message("writing '", path_, "' failed"));

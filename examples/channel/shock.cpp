@@ -1,0 +1,140 @@
+// shock: a single P or S wave through a prepared bed, as in the seed paper.
+// The bed's end sheet 0 <= y < 2R is given v_p along +y (P, virtual piston)
+// or follows z0 + A sin(2 pi f t) for one period, A = v_p / (2 pi f) (S,
+// virtual bender); the floor sheet 0 <= z < 2R is frozen first. In-situ
+// sensors (0.5 cm yz bins, 0.5 cm surface columns) record the run, which is
+// then analysed: arrival times, c_w and c_p per depth, delta_m, v_m, the
+// at-rest surface dilation Delta z, and the theory beside them.
+//
+// usage: shock --bed BED.gdck|BED.dump [--out DIR] [--wave P|S] [--speed V]
+//              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor]
+//              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S]
+//              [--length M] [--width M] [--height M] [--threads T]
+//              [--fine-every S --fine-until S --coarse-every S]
+//              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
+//              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
+// A dump (no contact history) is settled for --resettle seconds first. The
+// sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
+// to the channel length (give --fine-every to set it yourself).
+// writes DIR/sensors.gdsn (the sensor record, docs/sensors.md), arrivals.csv,
+// depth.csv, profile.csv, dilation.csv, summary.csv, report.txt, final.gdck,
+// shock.png, and dump_T.dump (.vtk) at the --dump-at times.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "shock_run.hpp"
+
+namespace {
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "shock: %s\n(see the comment at the top of examples/channel/shock.cpp)\n", why.c_str());
+  std::exit(2);
+}
+
+double to_number(const std::string& a, const std::string& t) {
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
+  return v;
+}
+
+std::vector<double> to_list(const std::string& a, const std::string& t) {
+  std::vector<double> v;
+  std::size_t s = 0;
+  while (s <= t.size()) {
+    const std::size_t e = t.find(',', s);
+    v.push_back(to_number(a, t.substr(s, e == std::string::npos ? std::string::npos : e - s)));
+    if (e == std::string::npos) break;
+    s = e + 1;
+  }
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  shock_example::shock_options o;
+  bool plot = true, sampling_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto text = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    auto number = [&] { return to_number(a, text()); };
+    auto window = [&] {
+      const auto v = to_list(a, text());
+      if (v.size() != 2) usage(a + " takes two numbers, A,B");
+      return std::array<double, 2>{v[0], v[1]};
+    };
+    if (a == "--bed") o.bed = text();
+    else if (a == "--out") o.out = text();
+    else if (a == "--wave") {
+      const std::string w = text();
+      if (w != "P" && w != "S") usage("--wave is P or S, not '" + w + "'");
+      o.wave = w[0];
+    } else if (a == "--speed") o.source.speed = number();
+    else if (a == "--variant") {
+      const std::string v = text();
+      namespace w = graindem::wave;
+      if (v == "full") o.source.sheet = w::extent::full;
+      else if (v == "strip") o.source.sheet = w::extent::thin_strip;
+      else if (v == "top") o.source.sheet = w::extent::top_half;
+      else if (v == "bottom") o.source.sheet = w::extent::bottom_half;
+      else usage("--variant is full, strip, top or bottom, not '" + v + "'");
+    } else if (a == "--both-ends") o.source.where = graindem::wave::ends::both;
+    else if (a == "--no-frozen-floor") o.source.freeze_floor = false;
+    else if (a == "--half-depth") o.source.half_depth = number();
+    else if (a == "--frequency") o.frequency = number();
+    else if (a == "--duration") o.duration = number();
+    else if (a == "--resettle") o.resettle = number();
+    else if (a == "--length") o.length = number();
+    else if (a == "--width") o.width = number();
+    else if (a == "--height") o.height = number();
+    else if (a == "--threads") o.threads = int(number());
+    else if (a == "--fine-every") o.when.fine_every = number(), sampling_given = true;
+    else if (a == "--fine-until") o.when.fine_until = number(), sampling_given = true;
+    else if (a == "--coarse-every") o.when.coarse_every = number(), sampling_given = true;
+    else if (a == "--cw-window") o.analysis.cw_window = window();
+    else if (a == "--cp-window") o.analysis.cp_window = window();
+    else if (a == "--margin") o.analysis.margin = number();
+    else if (a == "--c0") o.analysis.c0 = number();
+    else if (a == "--dump-at") o.dump_at = to_list(a, text());
+    else if (a == "--vtk") o.vtk = true;
+    else if (a == "--tracers") {
+      for (double id : to_list(a, text())) o.tracer_ids.push_back(std::int64_t(id));
+    } else if (a == "--no-plot") plot = false;
+    else usage("unknown option " + a);
+  }
+  if (o.bed.empty()) usage("--bed is required (a prepare checkpoint bed.gdck or a dump of a settled bed)");
+  if (!(o.source.speed > 0)) usage("--speed must be positive");
+  o.scale_sampling = !sampling_given;
+  if (sampling_given && !(o.when.fine_every > 0 && o.when.coarse_every > 0 && o.when.fine_until >= 0))
+    usage("--fine-every and --coarse-every must be positive, --fine-until non-negative");
+
+  const shock_example::shock_outcome r = shock_example::run_shock(o);
+  const std::string report = shock_example::write_results(r, o, o.out);
+  std::fputs(report.c_str(), stdout);
+  std::printf("  files: %s/{sensors.gdsn,arrivals.csv,depth.csv,profile.csv,dilation.csv,summary.csv,report.txt,"
+              "final.gdck%s}\n",
+              o.out.c_str(), plot ? ",shock.png" : "");
+  if (plot) {
+    const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_shock.gp";
+    char title[160];
+    std::snprintf(title, sizeof title, "%c wave, v_p = %g m/s, phi0 = %.1f %%", o.wave, o.source.speed,
+                  100 * r.bed.phi);
+    const std::string cmd = "gnuplot -e \"dir='" + o.out + "'; title='" + title + "'; margin=" +
+                            std::to_string(r.result.params.margin) + "; length=" + std::to_string(r.bed.length) +
+                            "\" '" + script + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "shock: gnuplot failed; the CSV files are written\n");
+  }
+  if (r.lost > 0) {
+    std::fprintf(stderr, "shock: %zu particles left the channel during the run (see final.gdck)\n", r.lost);
+    return 4;
+  }
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "%s\n", e.what());
+  return 1;
+}

@@ -1,0 +1,389 @@
+#pragma once
+// One shock run of the seed paper, shared by the shock and sweep programs:
+// load a prepared bed (a prepare checkpoint, or a LAMMPS/LIGGGHTS dump of a
+// settled bed), start a P wave (virtual piston) or an S wave (virtual
+// bender) at y = 0, record the in-situ sensors as the wave crosses the
+// channel and the bed comes to rest, and analyse the record.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <graindem/analyze/sensor_record.hpp>
+#include <graindem/analyze/shock_analysis.hpp>
+#include <graindem/drive/wave_generator.hpp>
+#include <graindem/graindem.hpp>
+#include <graindem/io/progress.hpp>
+#include <graindem/io/vtk.hpp>
+#include <graindem/prepare/channel.hpp>
+#include <graindem/prepare/settle.hpp>
+
+namespace shock_example {
+
+namespace gd = graindem;
+namespace ga = graindem::analyze;
+namespace fs = std::filesystem;
+
+struct shock_options {
+  std::string bed;                 // .gdck (prepare) or a dump
+  std::string out = "out/shock";
+  char wave = 'P';                 // P: virtual piston, S: virtual bender
+  gd::wave::source_params source{.speed = 10};
+  double frequency = 50e3;         // [Hz] bender
+  double duration = 0.3;           // [s] after the shock starts
+  double resettle = 0.02;          // [s] for a dump (no contact history): settle this long first
+  double length = 0, width = 0, height = 0;  // [m] 0: from the bed
+  ga::sampling when{};             // fine_every <= 0: scaled from the paper's for the channel length
+  bool scale_sampling = true;
+  ga::shock_analysis_params analysis{};
+  std::vector<double> dump_at;     // [s] after the start: full dumps (LAMMPS text, and VTK if vtk)
+  bool vtk = false;
+  int threads = 0;
+  bool progress = true;
+  std::vector<std::int64_t> tracer_ids;
+};
+
+struct bed_info {
+  double length = 0, width = 0, height = 0;
+  std::size_t particles = 0;
+  double phi = 0;  // interior packing fraction at the start
+  std::string source;
+};
+
+struct shock_outcome {
+  bed_info bed;
+  ga::sensor_record record;
+  ga::shock_result result;
+  gd::wave::started started;
+  std::size_t lost = 0;
+  double wall = 0, work = 0;  // [s], particle-steps
+  std::string record_path;
+};
+
+inline bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// "key value" lines of a prepare checkpoint's meta section.
+inline std::map<std::string, std::string> read_meta(const gd::io::checkpoint_reader& r) {
+  std::map<std::string, std::string> m;
+  if (!r.has("meta")) return m;
+  auto s = r.section("meta");
+  std::istringstream in(s.get_string("meta"));
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto sp = line.find(' ');
+    if (sp != std::string::npos) m[line.substr(0, sp)] = line.substr(sp + 1);
+  }
+  return m;
+}
+
+// Per-particle columns for the full dumps: |f|, LIGGGHTS stress/atom
+// (c_stress[1..6], pressure x volume) and displacement since the start.
+struct dump_fields {
+  std::vector<double> fmag, dx, dy, dz;
+  std::array<std::vector<double>, 6> stress;
+  std::vector<gd::io::extra_column> columns() const {
+    std::vector<gd::io::extra_column> c{{"f_mag", &fmag}};
+    for (int k = 0; k < 6; ++k) c.push_back({"c_stress[" + std::to_string(k + 1) + "]", &stress[std::size_t(k)]});
+    for (const auto& [n, v] : {std::pair{"dx", &dx}, {"dy", &dy}, {"dz", &dz}}) c.push_back({n, v});
+    return c;
+  }
+};
+
+template <class Sim>
+dump_fields fields_of(const Sim& sim, const std::map<std::int64_t, gd::vec3d>& start, double width) {
+  const gd::particles& p = sim.state();
+  const ga::particle_measures pm = ga::contact_measures(sim);
+  dump_fields d;
+  for (auto* v : {&d.fmag, &d.dx, &d.dy, &d.dz}) v->assign(p.size(), 0.0);
+  for (auto& v : d.stress) v.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    d.fmag[i] = gd::norm(p.force(i));
+    const auto s = ga::particle_stress(p, i, pm);
+    for (std::size_t k = 0; k < 6; ++k) d.stress[k][i] = s[k];
+    const auto it = start.find(p.id()[i]);
+    if (it == start.end()) continue;
+    gd::vec3d u = p.position(i) - it->second;
+    u.x -= width * std::round(u.x / width);  // periodic x: the shortest image
+    d.dx[i] = u.x;
+    d.dy[i] = u.y;
+    d.dz[i] = u.z;
+  }
+  return d;
+}
+
+inline shock_outcome run_shock(shock_options o) {
+  if (o.wave != 'P' && o.wave != 'S')
+    throw gd::configuration_error(gd::detail::message("shock: wave '", o.wave, "' is not P or S"));
+  if (!(o.duration > 0)) throw gd::configuration_error(gd::detail::message("shock: duration ", o.duration, " s"));
+  fs::create_directories(o.out);
+  shock_outcome out;
+  bed_info& bed = out.bed;
+  bed.source = o.bed;
+  const gd::simulation_options so{.dt = gd::paper::time_step, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+  const double R = gd::paper::radius;
+
+  // the bed and its geometry
+  std::optional<gd::io::checkpoint_reader> ck;
+  std::optional<gd::io::dump_frame> frame;
+  if (ends_with(o.bed, ".gdck")) {
+    ck.emplace(o.bed);
+    const auto meta = read_meta(*ck);
+    auto from_meta = [&](const char* key, double given) {
+      if (given > 0) return given;
+      const auto it = meta.find(key);
+      if (it == meta.end())
+        throw gd::configuration_error(gd::detail::message("shock: ", o.bed, " does not record the channel's ", key,
+                                                          "; give it with --", key));
+      return std::stod(it->second);
+    };
+    bed.length = from_meta("length", o.length);
+    bed.width = from_meta("width", o.width);
+    bed.height = from_meta("height", o.height);
+  } else {
+    frame = gd::io::read_last_frame(o.bed);
+    bed.width = o.width > 0 ? o.width : frame->hi[0] - frame->lo[0];
+    bed.length = o.length > 0 ? o.length : frame->hi[1] - frame->lo[1];
+    if (frame->lo[0] != 0 || frame->lo[1] != 0)
+      throw gd::configuration_error(gd::detail::message("shock: the dump's box starts at x = ", frame->lo[0], ", y = ",
+                                                        frame->lo[1], "; the channel runs from 0"));
+  }
+  auto sim = gd::channel::make(frame ? gd::io::to_particles(*frame) : gd::particles{},
+                               {.length = bed.length, .width = bed.width}, gd::paper::materials(), so);
+  if (ck) {
+    auto s = ck->section("simulation");
+    sim.load_state(s);
+  } else {
+    // no contact history in a dump: let the tangential springs load again
+    gd::settle(sim, {.zero_every = std::min(0.005, std::max(o.resettle, 1e-5)), .threshold = 1e-11, .time_limit = std::max(o.resettle, 1e-5)});
+  }
+  bed.particles = sim.state().size();
+  if (!(o.height > 0) && !ck) {
+    // fill height: the mean top-layer height of the columns, plus R
+    const ga::sensor_columns cols({.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width});
+    const auto h = cols.sample(sim.state());
+    double s = 0;
+    std::size_t n = 0;
+    for (double v : h)
+      if (std::isfinite(v)) s += v, ++n;
+    bed.height = n ? s / double(n) + R : 0;
+  } else if (o.height > 0) {
+    bed.height = o.height;
+  }
+  {
+    const ga::packing_report inner = ga::packing_fraction(
+        sim.state(), {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = bed.height, .bin = 0.005, .width = bed.width},
+        2);
+    bed.phi = inner.mean;
+  }
+
+  // sensors: the paper's 1 ms / 10 ms schedule for 2 m, finer in proportion
+  // for a shorter channel so the front is resolved the same per bin
+  ga::sampling when = o.when;
+  if (o.scale_sampling) {
+    const double s = std::min(1.0, bed.length / 2.0);
+    when.fine_every = 1e-3 * s;
+    when.fine_until = std::max(0.25 * s, 20 * when.fine_every);
+  }
+  std::ostringstream meta;
+  meta << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nlength " << bed.length
+       << "\nwidth " << bed.width << "\nheight " << bed.height << "\nphi " << bed.phi << "\nparticles "
+       << bed.particles << "\nduration " << o.duration << "\n";
+  ga::record_layout layout{
+      .grid = {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = std::ceil(bed.height / 0.005 - 1e-9) * 0.005,
+               .bin = 0.005, .width = bed.width},
+      .columns = {.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width},
+      .tracer_ids = o.tracer_ids,
+      .meta = meta.str()};
+  out.record_path = (fs::path(o.out) / "sensors.gdsn").string();
+  ga::sensor_set sensors(layout, sim.state(), when, out.record_path);
+
+  std::map<std::int64_t, gd::vec3d> start;
+  for (std::size_t i = 0; i < sim.state().size(); ++i) start[sim.state().id()[i]] = sim.state().position(i);
+  const double t0 = sim.time();
+  sensors.take(sim, t0);  // t = 0: the settled bed before the source moves
+
+  const gd::wave::channel_frame cf{.length = bed.length, .surface = bed.height, .radius = R, .x_origin = 0,
+                                   .width = bed.width};
+  if (o.wave == 'P') out.started = gd::wave::virtual_piston{o.source}.start(sim, cf);
+  else out.started = gd::wave::virtual_bender{o.source, o.frequency}.start(sim, cf);
+
+  std::vector<double> dumps = o.dump_at;
+  std::sort(dumps.begin(), dumps.end());
+  std::size_t next_dump = 0;
+  auto write_dump = [&](const auto& s) {
+    const dump_fields f = fields_of(s, start, bed.width);
+    char name[64];
+    std::snprintf(name, sizeof name, "dump_%.6f", s.time() - t0);
+    gd::io::dump_writer w((fs::path(o.out) / (std::string(name) + ".dump")).string(),
+                          {"id", "type", "radius", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"});
+    w.write(s.state(), s.box(), s.step_count(), f.columns());
+    if (o.vtk) gd::io::write_vtk((fs::path(o.out) / (std::string(name) + ".vtk")).string(), s.state(), s.time() - t0,
+                                 f.columns());
+  };
+
+  const std::int64_t steps = std::llround(o.duration / sim.dt());
+  gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave");
+  const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt()));
+  for (std::int64_t done = 0; done < steps;) {
+    const std::int64_t n = std::min(chunk, steps - done);
+    sim.run(n, [&](auto& s) {
+      sensors.observe(s, t0);
+      out.work += double(s.state().size());
+      while (next_dump < dumps.size() && s.time() - t0 >= dumps[next_dump] - 0.5 * s.dt()) {
+        write_dump(s);
+        ++next_dump;
+      }
+    });
+    done += n;
+    if (o.progress) bar.update(double(done) / double(steps), sim.time() - t0, out.work);
+  }
+  if (o.progress) bar.finish(sim.time() - t0, out.work);
+  out.wall = bar.elapsed();
+  out.lost = sim.lost().size();
+  {
+    gd::io::checkpoint_writer w;
+    sim.save_state(w.section("simulation"));
+    w.section("meta").put_string(layout.meta);
+    w.write((fs::path(o.out) / "final.gdck").string());
+  }
+
+  out.record = sensors.record();
+  ga::shock_analysis_params ap = o.analysis;
+  ap.length = bed.length;
+  ap.fill_height = bed.height;
+  ap.packing_fraction = bed.phi;
+  ap.material = {.youngs_modulus = gd::paper::youngs_modulus,
+                 .poisson_ratio = gd::paper::poisson_ratio,
+                 .radius = R,
+                 .density = gd::paper::density,
+                 .restitution = 0.5,
+                 .cohesion_energy_density = 1000,
+                 .gravity = gd::paper::lunar_gravity};
+  out.result = ga::analyze_shock(out.record, ap);
+  return out;
+}
+
+// The paper's wave-sweep table columns (wave_sweep.csv), then the theory.
+inline const char* summary_header() {
+  return "wave,v_p_m_s,phi0_pct,delta0_um,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,"
+         "delta_m_sigma,vm_over_cp_e3,dz_mm,dz_sigma_mm,drho_pct,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,"
+         "particles,lost";
+}
+inline std::string summary_row(const shock_outcome& o, char wave, double speed) {
+  const ga::shock_result& r = o.result;
+  char line[1024];
+  std::snprintf(line, sizeof line,
+                "%c,%.6g,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu",
+                wave, speed, 100 * o.bed.phi, 1e6 * r.delta0.mean, r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma,
+                1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma,
+                1e3 * r.v_m_mean.mean / r.cp.mean, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.density_change,
+                r.c0_predicted, r.mach, r.soliton, r.z_loft, o.bed.particles, o.lost);
+  return line;
+}
+
+// CSVs and the report of one run, in dir.
+inline std::string write_results(const shock_outcome& o, const shock_options& opt, const std::string& dir) {
+  const ga::shock_result& r = o.result;
+  const ga::sensor_record& rec = o.record;
+  const std::size_t ny = rec.ny();
+  const std::size_t q_overlap = rec.quantity("overlap"), q_count = rec.quantity("count");
+  {
+    std::ofstream f(fs::path(dir) / "arrivals.csv");
+    f << "y_m,z_m,depth_m,count0,arrival_s,delta0_m,delta_m_m,v_m_m_s\n";
+    for (std::size_t k = 0; k < rec.nz(); ++k)
+      for (std::size_t j = 0; j < ny; ++j) {
+        const std::size_t b = k * ny + j;
+        f << rec.y_center(j) << ',' << rec.z_center(k) << ',' << o.bed.height - rec.z_center(k) << ','
+          << rec.value(0, q_count, b) << ',' << r.arrival[b] << ',' << rec.value(0, q_overlap, b) << ','
+          << r.delta_m[b] << ',' << r.v_m[b] << '\n';
+      }
+  }
+  {
+    std::ofstream f(fs::path(dir) / "depth.csv");
+    f << "depth_m,z_m,count0,arrivals,cw_m_s,cw_error_m_s,cw_points,cw_rejected,cp_m_s,cp_error_m_s,cp_points,"
+         "cp_rejected,delta0_m,delta_m_m,v_m_m_s,delta_m_over_delta0\n";
+    for (const ga::depth_row& d : r.rows)
+      f << d.depth << ',' << d.z << ',' << d.count << ',' << d.arrivals << ',' << d.cw.speed << ',' << d.cw.speed_error
+        << ',' << d.cw.points << ',' << d.cw.rejected << ',' << d.cp.speed << ',' << d.cp.speed_error << ','
+        << d.cp.points << ',' << d.cp.rejected << ',' << d.delta0 << ',' << d.delta_m << ',' << d.v_m << ','
+        << d.delta_m / d.delta0 << '\n';
+  }
+  {
+    // along y: mean delta_m over the rows used against their mean delta0
+    // (a ratio of means: a near-empty bin's tiny delta0 does not dominate)
+    std::ofstream f(fs::path(dir) / "profile.csv");
+    f << "y_m,delta0_m,delta_m_m,delta_m_over_delta0,v_m_m_s,dz_m\n";
+    for (std::size_t j = 0; j < ny; ++j) {
+      double d0 = 0, dm = 0, v = 0;
+      std::size_t n = 0;
+      for (const ga::depth_row& d : r.rows) {
+        const std::size_t b = d.k * ny + j;
+        if (!std::isfinite(r.delta_m[b])) continue;
+        d0 += rec.value(0, q_overlap, b);
+        dm += r.delta_m[b];
+        v += r.v_m[b];
+        ++n;
+      }
+      const double nan = std::nan("");
+      f << rec.y_center(j) << ',' << (n ? d0 / double(n) : nan) << ',' << (n ? dm / double(n) : nan) << ','
+        << (n && d0 > 0 ? dm / d0 : nan) << ',' << (n ? v / double(n) : nan) << ','
+        << (j < r.dz.dz.size() ? r.dz.dz[j] : nan) << '\n';
+    }
+  }
+  {
+    std::ofstream f(fs::path(dir) / "dilation.csv");
+    f << "y_m,h0_m,h_end_m,dz_m,in_region\n";
+    for (std::size_t c = 0; c < rec.columns(); ++c) {
+      const double y = rec.column_center(c);
+      f << y << ',' << rec.height(0, c) << ',' << rec.height(rec.samples() - 1, c) << ',' << r.dz.dz[c] << ','
+        << (y >= r.params.margin && y <= r.params.length - r.params.margin) << '\n';
+    }
+  }
+  {
+    std::ofstream f(fs::path(dir) / "summary.csv");
+    f << summary_header() << '\n' << summary_row(o, opt.wave, opt.source.speed) << '\n';
+  }
+  std::ostringstream t;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "graindem shock: %c wave, v_p = %g m/s, bed %s\n  channel %.3g m x %.3g m, fill height %.4g m, %zu "
+                "particles, phi0 %.2f %% (interior)\n",
+                opt.wave, opt.source.speed, o.bed.source.c_str(), o.bed.length, o.bed.width, o.bed.height,
+                o.bed.particles, 100 * o.bed.phi);
+  t << line;
+  std::snprintf(line, sizeof line,
+                "  source: %zu particles (floor sheet of %zu frozen: %s); %.3g s simulated in %.0f s of wall time, %.2f "
+                "M particle-steps/s; %zu samples; %zu particles lost\n",
+                o.started.source_particles, o.started.floor_particles, opt.source.freeze_floor ? "yes" : "no",
+                opt.duration, o.wall, o.work / std::max(o.wall, 1e-9) / 1e6, rec.samples(), o.lost);
+  t << line;
+  std::snprintf(line, sizeof line,
+                "  windows: c_w over y in [%.3g, %.3g] m, c_p over [%.3g, %.3g] m; measurement region %.3g m from each "
+                "end; %zu depth rows\n",
+                r.params.cw_window[0], r.params.cw_window[1], r.params.cp_window[0], r.params.cp_window[1],
+                r.params.margin, r.rows.size());
+  t << line;
+  std::snprintf(line, sizeof line,
+                "  c_w = %.3f +- %.3f m/s   c_p = %.3f +- %.3f m/s   (over %zu and %zu depths)\n"
+                "  delta0 = %.3f um   delta_m = %.3f +- %.3f um (delta_m/delta0 %.2f)   v_m = %.3f +- %.3f mm/s\n"
+                "  Delta z = %.4f +- %.4f mm over %zu columns   Delta rho = %.4f %%\n"
+                "  theory: (sqrt(3)/2) c0(delta0) = %.3f m/s, Mach c_p/c0 = %.3f, soliton speed at v_m %.3f m/s, "
+                "z_loft %.4g m\n",
+                r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma, r.cw.n, r.cp.n, 1e6 * r.delta0.mean,
+                1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma, r.delta_m_mean.mean / r.delta0.mean,
+                1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.columns,
+                r.dz.density_change, r.c0_predicted, r.mach, r.soliton, r.z_loft);
+  t << line;
+  std::ofstream(fs::path(dir) / "report.txt") << t.str();
+  return t.str();
+}
+
+}  // namespace shock_example

@@ -1,0 +1,348 @@
+#pragma once
+// The time series of a shock run's in-situ sensors, in memory and on disk.
+//
+// A record holds, per sample, the time, every grid quantity of every bin,
+// the column heights and the tracers. Grid values and heights are stored as
+// float32: the paper's 1.5 s run (2 m x 20 cm, 16,000 bins, 376 samples,
+// 14 quantities) is 337 MB, where text would be over a gigabyte.
+//
+// File (.gdsn), written as the run goes so a stopped run keeps its samples:
+//   "GDSENSOR"  u32 version  u32 byte-order mark 0x01020304
+//   u64 n  header payload (n bytes)  u64 FNV-1a checksum
+//   per sample: u64 n  record payload (n bytes)  u64 FNV-1a checksum
+// The header names the grid, columns, tracers, the quantities in order and a
+// free text of "key value" lines (the run's parameters). A reader refuses a
+// wrong magic, version or byte order, a checksum mismatch and a truncated
+// record, naming the sample and byte offset; it can keep the complete
+// samples before a truncated tail (a run that stopped while writing).
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <graindem/analyze/sensors.hpp>
+#include <graindem/core/error.hpp>
+#include <graindem/io/binary_archive.hpp>
+#include <graindem/io/checkpoint.hpp>
+
+namespace graindem::analyze {
+
+inline constexpr char sensor_magic[8] = {'G', 'D', 'S', 'E', 'N', 'S', 'O', 'R'};
+inline constexpr std::uint32_t sensor_version = 1;
+
+// The grid quantities a record holds, in order (units in docs/sensors.md).
+inline std::vector<std::string> grid_quantity_names(bool packing) {
+  std::vector<std::string> q{"count", "force", "force_y", "overlap", "vx",  "vy",  "vz",
+                             "speed", "sxx",   "syy",     "szz",     "sxy", "sxz", "syz"};
+  if (packing) q.push_back("phi");
+  return q;
+}
+
+struct record_layout {
+  grid_spec grid{};
+  column_spec columns{};
+  std::size_t top = 0;                 // N_h used by the columns
+  std::vector<std::int64_t> tracer_ids{};
+  std::string meta{};                  // "key value" lines
+  std::size_t ny() const { return sensor_grid(grid).ny(); }
+  std::size_t nz() const { return sensor_grid(grid).nz(); }
+  std::size_t column_count() const { return sensor_columns(columns).columns(); }
+  std::vector<std::string> quantities() const { return grid_quantity_names(grid.packing); }
+};
+
+class sensor_record {
+ public:
+  sensor_record() = default;
+  explicit sensor_record(record_layout l)
+      : layout_(std::move(l)), ny_(layout_.ny()), nz_(layout_.nz()), nc_(layout_.column_count()),
+        names_(layout_.quantities()) {}
+
+  const record_layout& layout() const { return layout_; }
+  std::size_t ny() const { return ny_; }
+  std::size_t nz() const { return nz_; }
+  std::size_t bins() const { return ny_ * nz_; }
+  std::size_t columns() const { return nc_; }
+  std::size_t samples() const { return times_.size(); }
+  const std::vector<double>& times() const { return times_; }
+  const std::vector<std::string>& quantity_names() const { return names_; }
+
+  // Index of a grid quantity; an unknown name is an error that lists the known.
+  std::size_t quantity(const std::string& name) const {
+    for (std::size_t q = 0; q < names_.size(); ++q)
+      if (names_[q] == name) return q;
+    std::string known;
+    for (const auto& n : names_) known += " " + n;
+    throw configuration_error(graindem::detail::message("sensor record: no quantity '", name, "'; it has", known));
+  }
+  double y_center(std::size_t j) const { return layout_.grid.y_lo + (double(j) + 0.5) * layout_.grid.bin; }
+  double z_center(std::size_t k) const { return layout_.grid.z_lo + (double(k) + 0.5) * layout_.grid.bin; }
+  double column_center(std::size_t c) const {
+    return layout_.columns.y_lo + (double(c) + 0.5) * layout_.columns.bin;
+  }
+
+  double value(std::size_t sample, std::size_t q, std::size_t bin) const {
+    return double(grid_[(sample * names_.size() + q) * bins() + bin]);
+  }
+  // One bin's quantity over time.
+  std::vector<double> series(std::size_t q, std::size_t bin) const {
+    std::vector<double> s(samples());
+    for (std::size_t k = 0; k < s.size(); ++k) s[k] = value(k, q, bin);
+    return s;
+  }
+  double height(std::size_t sample, std::size_t c) const { return double(heights_[sample * nc_ + c]); }
+  std::vector<double> height_series(std::size_t c) const {
+    std::vector<double> s(samples());
+    for (std::size_t k = 0; k < s.size(); ++k) s[k] = height(k, c);
+    return s;
+  }
+  const tracer_sample& tracer(std::size_t sample, std::size_t t) const {
+    return tracers_[sample * layout_.tracer_ids.size() + t];
+  }
+
+  void append(const grid_sample& g, const std::vector<double>& heights, const std::vector<tracer_sample>& tr) {
+    if (g.count.size() != bins() || heights.size() != nc_ || tr.size() != layout_.tracer_ids.size() ||
+        (layout_.grid.packing && g.phi.size() != bins()))
+      throw configuration_error(graindem::detail::message("sensor record: a sample of ", g.count.size(), " bins, ",
+                                                          heights.size(), " columns and ", tr.size(),
+                                                          " tracers does not fit the record's ", bins(), ", ", nc_,
+                                                          " and ", layout_.tracer_ids.size()));
+    times_.push_back(g.time);
+    const std::size_t nb = bins();
+    auto put = [&](const std::vector<double>& v) {
+      for (std::size_t b = 0; b < nb; ++b) grid_.push_back(float(v[b]));
+    };
+    for (std::size_t b = 0; b < nb; ++b) grid_.push_back(float(g.count[b]));
+    for (const auto* v : {&g.force, &g.force_y, &g.overlap, &g.vx, &g.vy, &g.vz, &g.speed}) put(*v);
+    for (const auto& v : g.stress) put(v);
+    if (layout_.grid.packing) put(g.phi);
+    for (double h : heights) heights_.push_back(float(h));
+    tracers_.insert(tracers_.end(), tr.begin(), tr.end());
+  }
+
+  // ---- file ------------------------------------------------------------------
+  io::binary_writer header_bytes() const {
+    io::binary_writer w;
+    const grid_spec& g = layout_.grid;
+    for (double v : {g.y_lo, g.y_hi, g.z_lo, g.z_hi, g.bin, g.width}) w.put(v);
+    w.put(std::uint8_t(g.packing));
+    const column_spec& c = layout_.columns;
+    for (double v : {c.y_lo, c.y_hi, c.bin, c.width}) w.put(v);
+    w.put(std::uint64_t(c.top));
+    w.put(std::uint64_t(layout_.top));
+    w.put_array(layout_.tracer_ids);
+    w.put(std::uint64_t(names_.size()));
+    for (const auto& n : names_) w.put_string(n);
+    w.put_string(layout_.meta);
+    return w;
+  }
+  io::binary_writer sample_bytes(std::size_t k) const {
+    io::binary_writer w;
+    w.put(times_[k]);
+    const std::size_t per = names_.size() * bins();
+    const auto* g = grid_.data() + k * per;
+    w.put_array(std::vector<float>(g, g + per));
+    const auto* h = heights_.data() + k * nc_;
+    w.put_array(std::vector<float>(h, h + nc_));
+    for (std::size_t t = 0; t < layout_.tracer_ids.size(); ++t) {
+      const tracer_sample& s = tracer(k, t);
+      w.put(s.id);
+      for (const vec3d& v : {s.position, s.velocity, s.force}) w.put(v);
+      w.put(std::uint8_t(s.present));
+    }
+    return w;
+  }
+
+  void write(const std::string& path) const {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) throw io_error(graindem::detail::message("cannot open '", path, "' for writing"));
+    write_header(out);
+    for (std::size_t k = 0; k < samples(); ++k) write_block(out, sample_bytes(k));
+    if (!out.flush()) throw io_error(graindem::detail::message("writing '", path, "' failed"));
+  }
+  void write_header(std::ostream& out) const {
+    out.write(sensor_magic, 8);
+    const std::uint32_t version = sensor_version, bom = io::checkpoint_byte_order;
+    out.write(reinterpret_cast<const char*>(&version), 4);
+    out.write(reinterpret_cast<const char*>(&bom), 4);
+    write_block(out, header_bytes());
+  }
+  static void write_block(std::ostream& out, const io::binary_writer& w) {
+    const std::uint64_t n = w.bytes().size(), sum = io::fnv1a64(w.bytes().data(), w.bytes().size());
+    out.write(reinterpret_cast<const char*>(&n), 8);
+    out.write(reinterpret_cast<const char*>(w.bytes().data()), std::streamsize(n));
+    out.write(reinterpret_cast<const char*>(&sum), 8);
+  }
+
+  // Reads a record file. keep_complete: a truncated last sample (a run that
+  // stopped while writing) is dropped instead of refused; corruption is
+  // always refused.
+  static sensor_record read(const std::string& path, bool keep_complete = false, std::size_t* dropped = nullptr) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw io_error(graindem::detail::message("cannot open sensor record '", path, "'"));
+    const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    auto fail = [&](const std::string& why) -> void { throw io_error(graindem::detail::message(path, ": ", why)); };
+    if (bytes.size() < 16 || std::memcmp(bytes.data(), sensor_magic, 8) != 0)
+      fail("not a graindem sensor record (no GDSENSOR header)");
+    std::uint32_t version, bom;
+    std::memcpy(&version, bytes.data() + 8, 4);
+    std::memcpy(&bom, bytes.data() + 12, 4);
+    if (bom != io::checkpoint_byte_order) fail("written on a machine of the other byte order");
+    if (version != sensor_version)
+      fail(graindem::detail::concat("format version ", version, ", this build reads version ", sensor_version));
+    std::size_t pos = 16;
+    // One block: size, payload, checksum; false at a truncated block.
+    auto block = [&](const char* what, std::size_t index, const unsigned char*& data, std::uint64_t& n) {
+      if (bytes.size() - pos < 8) return false;
+      std::memcpy(&n, bytes.data() + pos, 8);
+      if (n > bytes.size() - pos - 8 || bytes.size() - pos - 8 - n < 8) return false;
+      data = bytes.data() + pos + 8;
+      std::uint64_t sum;
+      std::memcpy(&sum, data + n, 8);
+      if (io::fnv1a64(data, std::size_t(n)) != sum)
+        fail(graindem::detail::concat(what, " ", index, " at byte ", pos, ": checksum mismatch, the file is corrupted"));
+      pos += std::size_t(n) + 16;
+      return true;
+    };
+    const unsigned char* data = nullptr;
+    std::uint64_t n = 0;
+    if (!block("header", 0, data, n)) fail("the header is truncated");
+    io::binary_reader h(data, std::size_t(n), path);
+    record_layout l;
+    for (double* v : {&l.grid.y_lo, &l.grid.y_hi, &l.grid.z_lo, &l.grid.z_hi, &l.grid.bin, &l.grid.width})
+      *v = h.get<double>("grid");
+    l.grid.packing = h.get<std::uint8_t>("grid packing") != 0;
+    for (double* v : {&l.columns.y_lo, &l.columns.y_hi, &l.columns.bin, &l.columns.width})
+      *v = h.get<double>("columns");
+    l.columns.top = std::size_t(h.get<std::uint64_t>("column top"));
+    l.top = std::size_t(h.get<std::uint64_t>("N_h"));
+    h.get_array(l.tracer_ids, "tracer ids");
+    const std::uint64_t nq = h.get<std::uint64_t>("quantity count");
+    std::vector<std::string> names;
+    for (std::uint64_t q = 0; q < nq && q < 64; ++q) names.push_back(h.get_string("quantity name"));
+    l.meta = h.get_string("meta");
+    sensor_record r(l);
+    if (names != r.names_) fail("the quantities in the header are not this version's");
+    const std::size_t nb = r.bins(), nt = l.tracer_ids.size();
+    std::size_t k = 0;
+    while (pos < bytes.size()) {
+      const std::size_t at = pos;
+      if (!block("sample", k, data, n)) {
+        if (!keep_complete)
+          fail(graindem::detail::concat("sample ", k, " at byte ", at, " is truncated (the file ends at byte ",
+                                        bytes.size(), "); the ", k,
+                                        " samples before it are complete: read with keep_complete to use them"));
+        if (dropped) *dropped = bytes.size() - at;
+        break;
+      }
+      io::binary_reader s(data, std::size_t(n), path);
+      r.times_.push_back(s.get<double>("sample time"));
+      std::vector<float> g, hh;
+      s.get_array(g, "grid values");
+      s.get_array(hh, "column heights");
+      if (g.size() != nq * nb || hh.size() != r.nc_)
+        fail(graindem::detail::concat("sample ", k, " holds ", g.size(), " grid values and ", hh.size(),
+                                      " heights, the header announces ", nq * nb, " and ", r.nc_));
+      r.grid_.insert(r.grid_.end(), g.begin(), g.end());
+      r.heights_.insert(r.heights_.end(), hh.begin(), hh.end());
+      for (std::size_t t = 0; t < nt; ++t) {
+        tracer_sample ts{};
+        ts.id = s.get<std::int64_t>("tracer id");
+        ts.position = s.get<vec3d>("tracer position");
+        ts.velocity = s.get<vec3d>("tracer velocity");
+        ts.force = s.get<vec3d>("tracer force");
+        ts.present = s.get<std::uint8_t>("tracer present") != 0;
+        r.tracers_.push_back(ts);
+      }
+      ++k;
+    }
+    return r;
+  }
+
+  // The meta text as a map ("key value" per line).
+  std::map<std::string, std::string> meta() const {
+    std::map<std::string, std::string> m;
+    std::istringstream in(layout_.meta);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto sp = line.find(' ');
+      if (sp != std::string::npos) m[line.substr(0, sp)] = line.substr(sp + 1);
+    }
+    return m;
+  }
+
+ private:
+  record_layout layout_;
+  std::size_t ny_ = 0, nz_ = 0, nc_ = 0;
+  std::vector<std::string> names_;
+  std::vector<double> times_;
+  std::vector<float> grid_, heights_;
+  std::vector<tracer_sample> tracers_;
+};
+
+// The sensors of a run: grid, columns and tracers sampled on a schedule into
+// a record, streamed to a file as they are taken when a path is given.
+class sensor_set {
+ public:
+  // N_h is fixed here from the particles' mean radius (unless the layout's
+  // columns name it), so it stays the same for the whole run.
+  sensor_set(record_layout l, const particles& p, sampling when, std::string path = {})
+      : grid_(l.grid), columns_(fixed_top(l, p)), tracers_(l.tracer_ids), when_(when), record_(l),
+        path_(std::move(path)) {
+    if (!path_.empty()) {
+      out_ = std::make_unique<std::ofstream>(path_, std::ios::binary | std::ios::trunc);
+      if (!*out_) throw io_error(graindem::detail::message("cannot open '", path_, "' for writing"));
+      record_.write_header(*out_);
+      out_->flush();
+    }
+  }
+
+  // Samples when due. Times in the record are measured from t0, the shock's
+  // start (simulation time t0 is sample time 0).
+  template <class Sim>
+  bool observe(const Sim& sim, double t0) {
+    if (!when_.due(sim.time() - t0, sim.dt())) return false;
+    take(sim, t0);
+    return true;
+  }
+  template <class Sim>
+  void take(const Sim& sim, double t0) {
+    grid_sample g = grid_.sample(sim);
+    g.time = sim.time() - t0;
+    std::size_t used = 0;
+    const std::vector<double> h = columns_.sample(sim.state(), &used);
+    record_.append(g, h, tracers_.sample(sim.state()));
+    if (out_) {
+      sensor_record::write_block(*out_, record_.sample_bytes(record_.samples() - 1));
+      if (!out_->flush()) throw io_error(graindem::detail::message("writing sensor record '", path_, "' failed"));
+    }
+  }
+  const sensor_record& record() const { return record_; }
+  const sensor_grid& grid() const { return grid_; }
+  const sensor_columns& columns() const { return columns_; }
+
+ private:
+  static column_spec fixed_top(record_layout& l, const particles& p) {
+    double r = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) r += p.radius(i);
+    l.top = sensor_columns(l.columns).top_count(p.size() ? r / double(p.size()) : 1.0);
+    l.columns.top = l.top;
+    return l.columns;
+  }
+
+  sensor_grid grid_;
+  sensor_columns columns_;
+  tracers tracers_;
+  sampling when_;
+  sensor_record record_;
+  std::string path_;
+  std::unique_ptr<std::ofstream> out_;
+};
+
+}  // namespace graindem::analyze

@@ -1,0 +1,214 @@
+#pragma once
+// The seed paper's analysis of a shock run, applied to a sensor record:
+//   per bin    arrival time (first maximum of the mean force >= 10x its value
+//              at t = 0), delta_m and v_m (the largest mean overlap and mean
+//              speed from the arrival on)
+//   per depth  c_w and c_p from straight-line fits of arrival time against y
+//              over their windows with 2-sigma outlier rejection; the mean
+//              delta0 (t = 0), delta_m and v_m over the measurement region
+//   averages   over the depth rows: mean and sigma of c_w, c_p, delta_m, v_m
+//   surface    Delta z per column (mean over the last 0.2 s minus the initial
+//              height), its mean and sigma over the measurement region,
+//              Delta rho = 100 Delta z / H
+//   theory     the acoustic prediction (sqrt(3)/2) c0(delta0), Mach c_p/c0,
+//              Nesterenko's soliton speed at v_m, the lofting depth z_loft
+// Windows default to the paper's for a 2 m channel ([0, 15] cm for c_w,
+// [30, 50] cm for c_p, 0.5 m margins) scaled by length / 2 m, each at least
+// four bins wide.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <graindem/analyze/sensor_record.hpp>
+#include <graindem/analyze/theory.hpp>
+#include <graindem/analyze/wave_analysis.hpp>
+#include <graindem/core/error.hpp>
+
+namespace graindem::analyze {
+
+struct bed_material {
+  double youngs_modulus = 0, poisson_ratio = 0, radius = 0, density = 0;
+  double restitution = 0.5, cohesion_energy_density = 0;
+  double gravity = 1.625;
+};
+
+struct shock_analysis_params {
+  double length = 0;        // [m] channel length (y of the far wall)
+  double fill_height = 0;   // [m] H
+  bed_material material{};
+  double packing_fraction = 0;  // phi0 as a fraction, for z_loft (0: 0.6)
+  std::array<double, 2> cw_window{std::nan(""), std::nan("")};  // [m] NaN: scaled from the paper's
+  std::array<double, 2> cp_window{std::nan(""), std::nan("")};
+  double margin = std::nan("");  // [m] near each end wall; NaN: 0.25 x length
+  double arrival_factor = 10;
+  double tail = 0.2;             // [s] at-rest average of the heights
+  double min_fill = 0.5;         // rows used: mean count at t = 0 at least this x the fullest row's
+  double c0 = 0;                 // [m/s] reference acoustic speed for Mach (0: the prediction)
+  double lofting_angle = theory::pi / 180;
+};
+
+struct mean_sigma {
+  double mean = std::nan(""), sigma = std::nan("");
+  std::size_t n = 0;
+};
+
+inline mean_sigma mean_and_sigma(const std::vector<double>& v) {
+  mean_sigma m;
+  double s = 0, s2 = 0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      s += x;
+      s2 += x * x;
+      ++m.n;
+    }
+  if (!m.n) return m;
+  m.mean = s / double(m.n);
+  m.sigma = std::sqrt(std::max(0.0, s2 / double(m.n) - m.mean * m.mean));
+  return m;
+}
+
+struct depth_row {
+  std::size_t k = 0;          // grid row
+  double z = 0, depth = 0;    // [m] centre height, depth below H
+  double count = 0;           // mean particles per bin at t = 0
+  std::size_t arrivals = 0;   // bins with an arrival
+  speed_fit cw, cp;
+  double delta0 = 0, delta_m = 0, v_m = 0;  // [m], [m], [m/s] means over the measurement region
+};
+
+struct shock_result {
+  shock_analysis_params params;  // with the windows and margin resolved
+  std::vector<double> arrival, delta_m, v_m;  // per bin (k * ny + j); NaN where none
+  std::vector<depth_row> rows;                // the rows used, floor first
+  mean_sigma cw, cp, delta_m_mean, v_m_mean, delta0;
+  dilation dz;
+  double c0_predicted = std::nan(""), mach = std::nan(""), soliton = std::nan(""), z_loft = std::nan("");
+};
+
+// The windows and margin for a channel of this length, unless given.
+inline shock_analysis_params resolve(shock_analysis_params p, double bin) {
+  if (!(p.length > 0) || !(p.fill_height > 0))
+    throw configuration_error(graindem::detail::message("shock analysis: length ", p.length, " m and fill height ",
+                                                        p.fill_height, " m must be positive"));
+  const double s = p.length / 2.0, min_width = 4 * bin;
+  if (!std::isfinite(p.cw_window[0])) p.cw_window = {0.0, std::max(0.15 * s, min_width)};
+  if (!std::isfinite(p.cp_window[0])) {
+    const double lo = std::max(0.30 * s, p.cw_window[1]);
+    p.cp_window = {lo, lo + std::max(0.20 * s, min_width)};
+  }
+  if (!std::isfinite(p.margin)) p.margin = 0.25 * p.length;
+  for (const auto& w : {p.cw_window, p.cp_window})
+    if (!(w[1] > w[0]) || w[0] < 0 || w[1] > p.length + 1e-12)
+      throw configuration_error(graindem::detail::message("shock analysis: window [", w[0], ", ", w[1],
+                                                          "] m must be increasing and inside the channel of length ",
+                                                          p.length, " m"));
+  if (!(p.margin >= 0) || 2 * p.margin >= p.length)
+    throw configuration_error(graindem::detail::message("shock analysis: margin ", p.margin,
+                                                        " m leaves no measurement region in a channel of ", p.length,
+                                                        " m"));
+  return p;
+}
+
+inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params params) {
+  if (r.samples() < 3)
+    throw configuration_error(graindem::detail::message("shock analysis: the record has ", r.samples(),
+                                                        " samples; at least 3 are needed"));
+  shock_result out;
+  out.params = params = resolve(params, r.layout().grid.bin);
+  const std::size_t ny = r.ny(), nz = r.nz(), nb = r.bins();
+  const std::size_t q_count = r.quantity("count"), q_force = r.quantity("force"), q_overlap = r.quantity("overlap"),
+                    q_speed = r.quantity("speed");
+  const std::vector<double>& t = r.times();
+  out.arrival.assign(nb, std::nan(""));
+  out.delta_m.assign(nb, std::nan(""));
+  out.v_m.assign(nb, std::nan(""));
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (!(r.value(0, q_count, b) > 0)) continue;
+    const double a = arrival_time(t, r.series(q_force, b), params.arrival_factor);
+    out.arrival[b] = a;
+    if (!std::isfinite(a)) continue;
+    out.delta_m[b] = peak(t, r.series(q_overlap, b), a);
+    out.v_m[b] = peak(t, r.series(q_speed, b), a);
+  }
+  // rows: full enough at t = 0
+  std::vector<double> row_count(nz, 0.0);
+  for (std::size_t k = 0; k < nz; ++k) {
+    for (std::size_t j = 0; j < ny; ++j) row_count[k] += r.value(0, q_count, k * ny + j);
+    row_count[k] /= double(ny);
+  }
+  const double fullest = *std::max_element(row_count.begin(), row_count.end());
+  auto in_region = [&](double y) { return y >= params.margin && y <= params.length - params.margin; };
+  std::vector<double> cws, cps, dms, vms, d0s;
+  for (std::size_t k = 0; k < nz; ++k) {
+    if (!(row_count[k] >= params.min_fill * fullest) || !(fullest > 0)) continue;
+    depth_row row;
+    row.k = k;
+    row.z = r.z_center(k);
+    row.depth = params.fill_height - row.z;
+    row.count = row_count[k];
+    std::vector<double> y(ny), ta(ny), d0, dm, vm;
+    for (std::size_t j = 0; j < ny; ++j) {
+      const std::size_t b = k * ny + j;
+      y[j] = r.y_center(j);
+      ta[j] = out.arrival[b];
+      row.arrivals += std::isfinite(ta[j]);
+      if (!in_region(y[j]) || !(r.value(0, q_count, b) > 0)) continue;
+      d0.push_back(r.value(0, q_overlap, b));
+      dm.push_back(out.delta_m[b]);
+      vm.push_back(out.v_m[b]);
+    }
+    row.cw = wave_speed(y, ta, params.cw_window[0], params.cw_window[1]);
+    row.cp = wave_speed(y, ta, params.cp_window[0], params.cp_window[1]);
+    row.delta0 = mean_and_sigma(d0).mean;
+    row.delta_m = mean_and_sigma(dm).mean;
+    row.v_m = mean_and_sigma(vm).mean;
+    cws.push_back(row.cw.speed);
+    cps.push_back(row.cp.speed);
+    dms.push_back(row.delta_m);
+    vms.push_back(row.v_m);
+    d0s.push_back(row.delta0);
+    out.rows.push_back(row);
+  }
+  out.cw = mean_and_sigma(cws);
+  out.cp = mean_and_sigma(cps);
+  out.delta_m_mean = mean_and_sigma(dms);
+  out.v_m_mean = mean_and_sigma(vms);
+  out.delta0 = mean_and_sigma(d0s);
+
+  std::vector<std::vector<double>> heights(r.columns());
+  std::vector<double> yc(r.columns());
+  for (std::size_t c = 0; c < r.columns(); ++c) {
+    heights[c] = r.height_series(c);
+    yc[c] = r.column_center(c);
+  }
+  out.dz = surface_dilation(t, heights, yc, params.length, params.margin, params.fill_height,
+                            std::min(params.tail, t.back() - t.front()));
+
+  const bed_material& m = params.material;
+  if (m.youngs_modulus > 0 && m.radius > 0 && m.density > 0 && std::isfinite(out.delta0.mean)) {
+    const double mass = 4.0 / 3.0 * theory::pi * m.radius * m.radius * m.radius * m.density;
+    out.c0_predicted = acoustic_speed(m.youngs_modulus, m.poisson_ratio, m.radius, mass, out.delta0.mean);
+    const double c0 = params.c0 > 0 ? params.c0 : out.c0_predicted;
+    out.mach = out.cp.mean / c0;
+    if (out.v_m_mean.mean > 0)
+      out.soliton = theory::soliton_speed(m.youngs_modulus, m.poisson_ratio, m.density, out.v_m_mean.mean);
+    if (std::isfinite(out.delta_m_mean.mean))
+      out.z_loft = theory::lofting_depth({.youngs_modulus = m.youngs_modulus,
+                                          .poisson_ratio = m.poisson_ratio,
+                                          .radius = m.radius,
+                                          .density = m.density,
+                                          .restitution = m.restitution,
+                                          .cohesion_energy_density = m.cohesion_energy_density,
+                                          .packing_fraction = params.packing_fraction > 0 ? params.packing_fraction : 0.6,
+                                          .delta_m = out.delta_m_mean.mean,
+                                          .delta0 = out.delta0.mean,
+                                          .normal_speed = 0.1,
+                                          .gravity = m.gravity,
+                                          .angle = params.lofting_angle});
+  }
+  return out;
+}
+
+}  // namespace graindem::analyze
