@@ -11,10 +11,14 @@ graindem_example(settle_channel settle_channel/settle_channel.cpp)
 graindem_example(chain1d chain1d/chain1d.cpp)
 graindem_example(prepare channel/prepare.cpp)
 graindem_example(shock channel/shock.cpp)
-foreach(_t prepare shock)
+graindem_example(sweep channel/sweep.cpp)
+graindem_example(minimal channel/minimal.cpp)
+foreach(_t prepare shock sweep)
   target_compile_definitions(${_t} PRIVATE GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endforeach()
-target_compile_definitions(chain1d PRIVATE GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+foreach(_t chain1d sweep)
+  target_compile_definitions(${_t} PRIVATE GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endforeach()
 
 if(GRAINDEM_BUILD_TESTS)
   # The LIGGGHTS packing reference continued from its first frame: graindem's
@@ -41,6 +45,22 @@ if(GRAINDEM_BUILD_TESTS)
   set_tests_properties(example_prepare_resume PROPERTIES DEPENDS example_prepare_stop)
   set_tests_properties(example_prepare_tap PROPERTIES DEPENDS example_prepare_resume)
   set_tests_properties(example_prepare_stop example_prepare_resume example_prepare_tap PROPERTIES LABELS example)
+
+  # Shock, sweep and the minimal composition on those tiny beds: a checkpoint
+  # and a dump (re-settled: no contact history), full dumps and VTK, tracers.
+  add_test(NAME example_shock_checkpoint
+           COMMAND shock --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.01 --dump-at 0.002,0.004 --vtk
+                   --tracers 1,2,3 --out ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke --no-plot)
+  add_test(NAME example_shock_dump
+           COMMAND shock --bed ${_smoke}/bed.dump --dt 4e-6 --wave S --speed 1 --duration 0.005 --resettle 0.002
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke_dump --no-plot)
+  add_test(NAME example_sweep
+           COMMAND sweep --beds ${_smoke}/bed.gdck,${_smoke}_tapped/bed.gdck --speeds 0.5,2 --dt 4e-6 --duration 0.005
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke --no-plot)
+  set_tests_properties(example_shock_checkpoint example_shock_dump PROPERTIES DEPENDS example_prepare_resume)
+  set_tests_properties(example_sweep PROPERTIES DEPENDS example_prepare_tap)
+  add_test(NAME example_minimal COMMAND minimal)
+  set_tests_properties(example_shock_checkpoint example_shock_dump example_sweep example_minimal PROPERTIES LABELS example)
 
   # The paper's packing presets in a short channel: interior phi within 1.5
   # points of the paper's (the same runs with 0.5 s / 0.25 s of settling took

@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include <graindem/graindem.hpp>
@@ -148,4 +150,43 @@ TEST_CASE("malformed data files give an error naming the file and line") {
                  "velocity for unknown atom id 3"));
   CHECK(contains(read("title\n\n1 1 xlo xhi\n"), "does not give the number of atoms"));
   CHECK(contains(read(head + "Atoms\n\n1 1 -0.002 2500 0 0 0\n2 1 0.002 2500 0 0 0\n"), "radius -0.001"));
+}
+
+TEST_CASE("dump extra columns, the channel's declared extent, and VTK output") {
+  gd::test::temp_dir tmp;
+  gd::particles p;
+  for (int i = 0; i < 5; ++i)
+    p.add({.id = i + 1, .radius = 1e-3, .mass = 1e-5, .position = {0.001 * i, 0.01 * i, 0.002 + 0.001 * i},
+           .velocity = {0, 0.5 * i, 0}});
+  const gd::domain d = gd::domain::channel(0.02, 0.3);
+  const std::vector<double> fmag{1, 2, 3, 4, 5}, sxx{-1e-9, -2e-9, -3e-9, -4e-9, -5e-9};
+  const std::vector<gd::io::extra_column> extra{{"f_mag", &fmag}, {"c_stress[1]", &sxx}};
+  {
+    gd::io::dump_writer w(tmp.file("x.dump"), {"id", "x", "y", "z"});
+    w.write(p, d, 7, extra);
+  }
+  const gd::io::dump_frame f = gd::io::read_last_frame(tmp.file("x.dump"));
+  // y between the end walls is the channel, whatever the particles do
+  CHECK(f.boundary[1] == "ff");
+  CHECK(f.lo[1] == 0);
+  CHECK(f.hi[1] == 0.3);
+  CHECK(f.boundary[2] == "ss");
+  REQUIRE(f.column("c_stress[1]") == 5);
+  for (std::size_t i = 0; i < 5; ++i) {
+    CHECK(f.at(i, std::size_t(f.column("f_mag"))) == fmag[i]);
+    CHECK(f.at(i, 5) == sxx[i]);
+  }
+  const std::vector<double> short_column{1, 2};
+  CHECK_THROWS_WITH_AS(gd::io::dump_writer(tmp.file("y.dump")).write(p, d, 0, {{"short", &short_column}}),
+                       doctest::Contains("'short' has 2 values for 5 particles"), gd::configuration_error);
+
+  gd::io::write_vtk(tmp.file("x.vtk"), p, 0.25, extra);
+  std::ifstream in(tmp.file("x.vtk"));
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  CHECK(text.find("DATASET POLYDATA\n") != std::string::npos);
+  CHECK(text.find("POINTS 5 double\n") != std::string::npos);
+  CHECK(text.find("VERTICES 5 10\n") != std::string::npos);
+  CHECK(text.find("VECTORS velocity double\n0 0 0\n0 0.5 0\n") != std::string::npos);
+  CHECK(text.find("SCALARS c_stress_1_ double 1\nLOOKUP_TABLE default\n-1e-09\n") != std::string::npos);
+  CHECK(text.find("TIME 1 1 double\n0.25\n") != std::string::npos);
 }

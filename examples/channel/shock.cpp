@@ -9,11 +9,11 @@
 // usage: shock --bed BED.gdck|BED.dump [--out DIR] [--wave P|S] [--speed V]
 //              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor]
 //              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S]
-//              [--length M] [--width M] [--height M] [--threads T]
+//              [--length M] [--width M] [--height M] [--threads T] [--dt S]
 //              [--fine-every S --fine-until S --coarse-every S]
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
-// A dump (no contact history) is settled for --resettle seconds first. The
+// --dt must be the checkpoint's (the paper's 1e-6 s by default). A dump (no contact history) is settled for --resettle seconds first. The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
 // to the channel length (give --fine-every to set it yourself).
 // writes DIR/sensors.gdsn (the sensor record, docs/sensors.md), arrivals.csv,
@@ -93,6 +93,7 @@ int main(int argc, char** argv) try {
     else if (a == "--width") o.width = number();
     else if (a == "--height") o.height = number();
     else if (a == "--threads") o.threads = int(number());
+    else if (a == "--dt") o.dt = number();
     else if (a == "--fine-every") o.when.fine_every = number(), sampling_given = true;
     else if (a == "--fine-until") o.when.fine_until = number(), sampling_given = true;
     else if (a == "--coarse-every") o.when.coarse_every = number(), sampling_given = true;

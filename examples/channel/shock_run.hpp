@@ -45,6 +45,7 @@ struct shock_options {
   std::vector<double> dump_at;     // [s] after the start: full dumps (LAMMPS text, and VTK if vtk)
   bool vtk = false;
   int threads = 0;
+  double dt = graindem::paper::time_step;  // [s] must match a checkpoint's
   bool progress = true;
   std::vector<std::int64_t> tracer_ids;
 };
@@ -127,7 +128,7 @@ inline shock_outcome run_shock(shock_options o) {
   shock_outcome out;
   bed_info& bed = out.bed;
   bed.source = o.bed;
-  const gd::simulation_options so{.dt = gd::paper::time_step, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+  const gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
   const double R = gd::paper::radius;
 
   // the bed and its geometry

@@ -47,6 +47,7 @@
 #include <graindem/io/data_file.hpp>
 #include <graindem/io/dump.hpp>
 #include <graindem/io/progress.hpp>
+#include <graindem/io/vtk.hpp>
 
 #include <graindem/system.hpp>
 
@@ -58,6 +59,9 @@
 
 #include <graindem/analyze/linear_fit.hpp>
 #include <graindem/analyze/packing.hpp>
+#include <graindem/analyze/sensor_record.hpp>
 #include <graindem/analyze/sensors.hpp>
+#include <graindem/analyze/shock_analysis.hpp>
 #include <graindem/analyze/theory.hpp>
+#include <graindem/analyze/wave_analysis.hpp>
 #include <graindem/validation/chain_impact.hpp>

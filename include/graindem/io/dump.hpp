@@ -255,11 +255,14 @@ class dump_writer {
     double lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       const axis_bounds& b = d.axes[std::size_t(a)];
-      const char* flag = b.kind == axis_kind::periodic ? "pp" : b.kind == axis_kind::bounded ? "ff" : "ss";
+      // an open axis with a declared extent (the channel's y between its end
+      // walls) is written as that fixed extent, so a reader gets the channel
+      const bool declared = b.kind == axis_kind::open && b.hi > b.lo;
+      const char* flag = b.kind == axis_kind::periodic ? "pp" : (b.kind == axis_kind::bounded || declared) ? "ff" : "ss";
       std::fprintf(out_, " %s", flag);
       lo[a] = b.lo;
       hi[a] = b.hi;
-      if (b.kind == axis_kind::open && p.size() > 0) {
+      if (b.kind == axis_kind::open && !declared && p.size() > 0) {
         const double* x = p[static_cast<field>(a)];
         lo[a] = *std::min_element(x, x + p.size()) - p.max_radius();
         hi[a] = *std::max_element(x, x + p.size()) + p.max_radius();

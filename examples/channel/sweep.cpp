@@ -1,0 +1,157 @@
+// sweep: a v_p sweep of single P (or S) waves over one or more prepared beds,
+// writing the columns of the seed paper's wave-sweep table. With several beds
+// (the same preparation with different seeds) each row also carries the
+// spread across beds, the paper's "random seed error".
+//
+// usage: sweep --beds A.gdck[,B.gdck,...] [--out DIR] [--exponents -2,-1,...]
+//              [--speeds V1,V2,...] [--wave P|S] [--duration S] [--threads T] [--dt S]
+//              [--label NAME] [--no-plot]   (and shock's --fine-every etc.)
+// v_p = 10^n m/s for the exponents (default the paper's: -2 -1 -0.5 -0.25 0
+// 0.25 0.5 0.75 1), or the speeds given.
+// writes DIR/runs.csv (one row per bed and v_p, shock's summary columns),
+// DIR/sweep.csv (per v_p: means over the beds' depth-averaged values; sigma
+// = the depth sigma of one bed, or the spread across beds with several),
+// DIR/sweep.png, and each run's files under DIR/<bed>_<v_p>/.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "shock_run.hpp"
+
+namespace {
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "sweep: %s\n(see the comment at the top of examples/channel/sweep.cpp)\n", why.c_str());
+  std::exit(2);
+}
+
+std::vector<std::string> split(const std::string& t) {
+  std::vector<std::string> v;
+  std::size_t s = 0;
+  while (true) {
+    const std::size_t e = t.find(',', s);
+    v.push_back(t.substr(s, e == std::string::npos ? std::string::npos : e - s));
+    if (e == std::string::npos) break;
+    s = e + 1;
+  }
+  return v;
+}
+
+double to_number(const std::string& a, const std::string& t) {
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
+  return v;
+}
+
+struct row {
+  double cw, cp, vm, dm, vm_cp, dz, dzs, cws, cps, vms, dms, c0, mach, soliton, zloft, delta0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  shock_example::shock_options base;
+  base.progress = true;
+  std::vector<std::string> beds;
+  std::vector<double> speeds, exponents{-2, -1, -0.5, -0.25, 0, 0.25, 0.5, 0.75, 1};
+  std::string out = "out/sweep", label = "bed";
+  bool plot = true, sampling_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto text = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    auto number = [&] { return to_number(a, text()); };
+    auto list = [&] {
+      std::vector<double> v;
+      for (const std::string& s : split(text())) v.push_back(to_number(a, s));
+      return v;
+    };
+    if (a == "--beds") beds = split(text());
+    else if (a == "--out") out = text();
+    else if (a == "--exponents") exponents = list(), speeds.clear();
+    else if (a == "--speeds") speeds = list();
+    else if (a == "--wave") {
+      const std::string w = text();
+      if (w != "P" && w != "S") usage("--wave is P or S");
+      base.wave = w[0];
+    } else if (a == "--duration") base.duration = number();
+    else if (a == "--threads") base.threads = int(number());
+    else if (a == "--dt") base.dt = number();
+    else if (a == "--label") label = text();
+    else if (a == "--fine-every") base.when.fine_every = number(), sampling_given = true;
+    else if (a == "--fine-until") base.when.fine_until = number(), sampling_given = true;
+    else if (a == "--coarse-every") base.when.coarse_every = number(), sampling_given = true;
+    else if (a == "--margin") base.analysis.margin = number();
+    else if (a == "--no-plot") plot = false;
+    else usage("unknown option " + a);
+  }
+  if (beds.empty()) usage("--beds is required");
+  base.scale_sampling = !sampling_given;
+  if (speeds.empty())
+    for (double n : exponents) speeds.push_back(std::pow(10.0, n));
+  std::filesystem::create_directories(out);
+  std::ofstream runs(std::filesystem::path(out) / "runs.csv");
+  runs << "bed," << shock_example::summary_header() << '\n';
+  std::ofstream sweep(std::filesystem::path(out) / "sweep.csv");
+  sweep << "bed,n,v_p_m_s,beds,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,delta_m_sigma,"
+           "vm_over_cp_e3,dz_mm,dz_sigma_mm,delta0_um,c0_predicted_m_s,mach,soliton_m_s,z_loft_m\n";
+  int status = 0;
+  for (double v : speeds) {
+    std::vector<row> rows;
+    for (std::size_t b = 0; b < beds.size(); ++b) {
+      shock_example::shock_options o = base;
+      o.bed = beds[b];
+      o.source.speed = v;
+      char dir[64];
+      std::snprintf(dir, sizeof dir, "bed%zu_vp%.4g", b, v);
+      o.out = (std::filesystem::path(out) / dir).string();
+      std::fprintf(stderr, "sweep: v_p = %g m/s on %s\n", v, o.bed.c_str());
+      const shock_example::shock_outcome r = shock_example::run_shock(o);
+      shock_example::write_results(r, o, o.out);
+      runs << beds[b] << ',' << shock_example::summary_row(r, o.wave, v) << '\n';
+      runs.flush();
+      if (r.lost) status = 4;
+      const auto& s = r.result;
+      rows.push_back({s.cw.mean, s.cp.mean, s.v_m_mean.mean, s.delta_m_mean.mean, s.v_m_mean.mean / s.cp.mean,
+                      s.dz.mean, s.dz.sigma, s.cw.sigma, s.cp.sigma, s.v_m_mean.sigma, s.delta_m_mean.sigma,
+                      s.c0_predicted, s.mach, s.soliton, s.z_loft, s.delta0.mean});
+    }
+    // one bed: its own sigmas (over depths, over columns); several: the spread across beds
+    auto stat = [&](double row::*m, double row::*own) {
+      std::vector<double> x;
+      for (const row& r : rows) x.push_back(r.*m);
+      graindem::analyze::mean_sigma ms = graindem::analyze::mean_and_sigma(x);
+      if (rows.size() == 1) ms.sigma = rows[0].*own;
+      return ms;
+    };
+    const auto cw = stat(&row::cw, &row::cws), cp = stat(&row::cp, &row::cps), vm = stat(&row::vm, &row::vms),
+               dm = stat(&row::dm, &row::dms), dz = stat(&row::dz, &row::dzs);
+    auto mean = [&](double row::*m) { return stat(m, m).mean; };
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "%s,%.4g,%.6g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g",
+                  label.c_str(), std::log10(v), v, rows.size(), cw.mean, cw.sigma, cp.mean, cp.sigma, 1e3 * vm.mean,
+                  1e3 * vm.sigma, 1e6 * dm.mean, 1e6 * dm.sigma, 1e3 * mean(&row::vm_cp), 1e3 * dz.mean,
+                  1e3 * dz.sigma, 1e6 * mean(&row::delta0), mean(&row::c0), mean(&row::mach), mean(&row::soliton),
+                  mean(&row::zloft));
+    sweep << line << '\n';
+    sweep.flush();
+    std::printf("%s\n", line);
+  }
+  sweep.close();
+  std::printf("files: %s/{runs.csv,sweep.csv%s} and one folder per run\n", out.c_str(), plot ? ",sweep.png" : "");
+  if (plot) {
+    const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_sweep.gp";
+    const std::string cmd = "gnuplot -e \"dir='" + out + "'; paper='" + GRAINDEM_DATA_DIR +
+                            "/paper/wave_sweep.csv'\" '" + script + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "sweep: gnuplot failed; the CSV files are written\n");
+  }
+  return status;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "%s\n", e.what());
+  return 1;
+}
