@@ -12,8 +12,9 @@ graindem_example(chain1d chain1d/chain1d.cpp)
 graindem_example(prepare channel/prepare.cpp)
 graindem_example(shock channel/shock.cpp)
 graindem_example(sweep channel/sweep.cpp)
+graindem_example(analyze channel/analyze.cpp)
 graindem_example(minimal channel/minimal.cpp)
-foreach(_t prepare shock sweep)
+foreach(_t prepare shock sweep analyze)
   target_compile_definitions(${_t} PRIVATE GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endforeach()
 foreach(_t chain1d sweep)
@@ -49,7 +50,7 @@ if(GRAINDEM_BUILD_TESTS)
   # Shock, sweep and the minimal composition on those tiny beds: a checkpoint
   # and a dump (re-settled: no contact history), full dumps and VTK, tracers.
   add_test(NAME example_shock_checkpoint
-           COMMAND shock --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.01 --dump-at 0.002,0.004 --vtk
+           COMMAND shock --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.01 --dump-at 0,0.002,0.004 --vtk
                    --tracers 1,2,3 --out ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke --no-plot)
   add_test(NAME example_shock_dump
            COMMAND shock --bed ${_smoke}/bed.dump --dt 4e-6 --wave S --speed 1 --duration 0.005 --resettle 0.002
@@ -59,6 +60,15 @@ if(GRAINDEM_BUILD_TESTS)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke --no-plot)
   set_tests_properties(example_shock_checkpoint example_shock_dump PROPERTIES DEPENDS example_prepare_resume)
   set_tests_properties(example_sweep PROPERTIES DEPENDS example_prepare_tap)
+  set(_shock ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke)
+  add_test(NAME example_analyze_record
+           COMMAND analyze --record ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke/sensors.gdsn --margin 0.01
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/analyze_smoke --no-plot)
+  add_test(NAME example_analyze_dumps
+           COMMAND analyze --dumps ${_shock}/dump_0.000000.dump,${_shock}/dump_0.002000.dump,${_shock}/dump_0.004000.dump
+                   --dt 4e-6 --margin 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/analyze_smoke_dumps --no-plot)
+  set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES DEPENDS example_shock_checkpoint
+                       LABELS example)
   add_test(NAME example_minimal COMMAND minimal)
   set_tests_properties(example_shock_checkpoint example_shock_dump example_sweep example_minimal PROPERTIES LABELS example)
 

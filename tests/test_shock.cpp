@@ -231,10 +231,29 @@ TEST_CASE("a small shocked channel loses no particle and its front arrives later
   const double t0 = sim.time();
   sensors.take(sim, t0);
   const std::size_t n0 = sim.state().size();
+  // the same run as a LIGGGHTS user would dump it, at every fortieth sample
+  const fs::path dumps = scratch("small.dump");
+  gd::io::dump_writer dw(dumps.string(), {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"});
+  auto dump_frame = [&](const auto& s) {
+    const ga::particle_measures pm = ga::contact_measures(s);
+    std::array<std::vector<double>, 6> st;
+    for (auto& v : st) v.resize(s.state().size());
+    for (std::size_t i = 0; i < s.state().size(); ++i) {
+      const auto x = ga::particle_stress(s.state(), i, pm);
+      for (std::size_t c = 0; c < 6; ++c) st[c][i] = x[c];
+    }
+    std::vector<gd::io::extra_column> extra;
+    for (std::size_t c = 0; c < 6; ++c) extra.push_back({"c_stress[" + std::to_string(c + 1) + "]", &st[c]});
+    dw.write(s.state(), s.box(), s.step_count(), extra);
+  };
+  dump_frame(sim);  // t = 0, before the source moves
   const gd::wave::started st = gd::wave::virtual_piston{{.speed = 1.0}}.start(
       sim, {.length = L, .surface = H, .radius = R, .x_origin = 0, .width = 0.02});
   CHECK(st.source_particles == 8 * 7);  // the first y layer above the frozen floor layer
-  sim.run(8000, [&](auto& s) { sensors.observe(s, t0); });
+  std::size_t taken = 0;
+  sim.run(8000, [&](auto& s) {
+    if (sensors.observe(s, t0) && ++taken % 40 == 0) dump_frame(s);
+  });
   CHECK(sim.state().size() == n0);
   CHECK(sim.lost().empty());
   const ga::sensor_record& rec = sensors.record();
@@ -247,6 +266,23 @@ TEST_CASE("a small shocked channel loses no particle and its front arrives later
   CHECK(back.value(150, rec.quantity("force"), 17) == rec.value(150, rec.quantity("force"), 17));
   CHECK(back.tracer(100, 0).id == sim.state().id()[sim.state().index_of(back.tracer(100, 0).id)]);
 
+  SUBCASE("the dumps give the same record: overlaps from positions, stress from c_stress columns") {
+    const ga::sensor_record fromdump = ga::record_from_dumps({dumps.string()}, l, {.dt = sim.dt()});
+    REQUIRE(fromdump.samples() == 11);
+    CHECK(fromdump.layout().top == rec.layout().top);
+    for (std::size_t k = 0; k < fromdump.samples(); ++k) {
+      const std::size_t s = 40 * k;  // the same sample in the simulation's record
+      CHECK(fromdump.times()[k] == doctest::Approx(rec.times()[s]).epsilon(1e-12));
+      for (const char* q : {"count", "force", "force_y", "overlap", "vy", "speed", "syy", "szz", "sxy"})
+        for (std::size_t b = 0; b < rec.bins(); ++b) {
+          const double a = fromdump.value(k, fromdump.quantity(q), b), e = rec.value(s, rec.quantity(q), b);
+          CHECK_MESSAGE(a == doctest::Approx(e).epsilon(1e-6).scale(1e-30), q, " sample ", k, " bin ", b);
+        }
+      for (std::size_t c = 0; c < rec.columns(); ++c) CHECK(fromdump.height(k, c) == rec.height(s, c));
+      CHECK(fromdump.tracer(k, 0).position.y == rec.tracer(s, 0).position.y);
+    }
+  }
+  fs::remove(dumps);
   const ga::shock_result r = ga::analyze_shock(rec, {.length = L, .fill_height = H, .margin = 0.0});
   REQUIRE(!r.rows.empty());
   for (const ga::depth_row& row : r.rows) {

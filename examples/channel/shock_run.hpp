@@ -120,6 +120,18 @@ dump_fields fields_of(const Sim& sim, const std::map<std::int64_t, gd::vec3d>& s
   return d;
 }
 
+// The paper's material, for the theory beside the measurements.
+inline ga::bed_material paper_bed_material() {
+  const gd::interaction_properties in = gd::paper::interaction();
+  return {.youngs_modulus = gd::paper::youngs_modulus,
+          .poisson_ratio = gd::paper::poisson_ratio,
+          .radius = gd::paper::radius,
+          .density = gd::paper::density,
+          .restitution = in.restitution,
+          .cohesion_energy_density = in.cohesion_energy_density,
+          .gravity = gd::paper::lunar_gravity};
+}
+
 inline shock_outcome run_shock(shock_options o) {
   if (o.wave != 'P' && o.wave != 'S')
     throw gd::configuration_error(gd::detail::message("shock: wave '", o.wave, "' is not P or S"));
@@ -211,11 +223,6 @@ inline shock_outcome run_shock(shock_options o) {
   const double t0 = sim.time();
   sensors.take(sim, t0);  // t = 0: the settled bed before the source moves
 
-  const gd::wave::channel_frame cf{.length = bed.length, .surface = bed.height, .radius = R, .x_origin = 0,
-                                   .width = bed.width};
-  if (o.wave == 'P') out.started = gd::wave::virtual_piston{o.source}.start(sim, cf);
-  else out.started = gd::wave::virtual_bender{o.source, o.frequency}.start(sim, cf);
-
   std::vector<double> dumps = o.dump_at;
   std::sort(dumps.begin(), dumps.end());
   std::size_t next_dump = 0;
@@ -224,11 +231,21 @@ inline shock_outcome run_shock(shock_options o) {
     char name[64];
     std::snprintf(name, sizeof name, "dump_%.6f", s.time() - t0);
     gd::io::dump_writer w((fs::path(o.out) / (std::string(name) + ".dump")).string(),
-                          {"id", "type", "radius", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"});
+                          {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"});
     w.write(s.state(), s.box(), s.step_count(), f.columns());
     if (o.vtk) gd::io::write_vtk((fs::path(o.out) / (std::string(name) + ".vtk")).string(), s.state(), s.time() - t0,
                                  f.columns());
   };
+
+  // a dump at t = 0 shows the bed before the source moves
+  while (next_dump < dumps.size() && dumps[next_dump] <= 0.5 * sim.dt()) {
+    write_dump(sim);
+    ++next_dump;
+  }
+  const gd::wave::channel_frame cf{.length = bed.length, .surface = bed.height, .radius = R, .x_origin = 0,
+                                   .width = bed.width};
+  if (o.wave == 'P') out.started = gd::wave::virtual_piston{o.source}.start(sim, cf);
+  else out.started = gd::wave::virtual_bender{o.source, o.frequency}.start(sim, cf);
 
   const std::int64_t steps = std::llround(o.duration / sim.dt());
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave");
@@ -261,13 +278,7 @@ inline shock_outcome run_shock(shock_options o) {
   ap.length = bed.length;
   ap.fill_height = bed.height;
   ap.packing_fraction = bed.phi;
-  ap.material = {.youngs_modulus = gd::paper::youngs_modulus,
-                 .poisson_ratio = gd::paper::poisson_ratio,
-                 .radius = R,
-                 .density = gd::paper::density,
-                 .restitution = 0.5,
-                 .cohesion_energy_density = 1000,
-                 .gravity = gd::paper::lunar_gravity};
+  ap.material = paper_bed_material();
   out.result = ga::analyze_shock(out.record, ap);
   return out;
 }
@@ -360,12 +371,17 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                 opt.wave, opt.source.speed, o.bed.source.c_str(), o.bed.length, o.bed.width, o.bed.height,
                 o.bed.particles, 100 * o.bed.phi);
   t << line;
-  std::snprintf(line, sizeof line,
+  if (o.wall > 0) {
+    std::snprintf(line, sizeof line,
                 "  source: %zu particles (floor sheet of %zu frozen: %s); %.3g s simulated in %.0f s of wall time, %.2f "
                 "M particle-steps/s; %zu samples; %zu particles lost\n",
                 o.started.source_particles, o.started.floor_particles, opt.source.freeze_floor ? "yes" : "no",
                 opt.duration, o.wall, o.work / std::max(o.wall, 1e-9) / 1e6, rec.samples(), o.lost);
-  t << line;
+    t << line;
+  } else {
+    std::snprintf(line, sizeof line, "  %zu samples over %.4g s\n", rec.samples(), rec.times().back());
+    t << line;
+  }
   std::snprintf(line, sizeof line,
                 "  windows: c_w over y in [%.3g, %.3g] m, c_p over [%.3g, %.3g] m; measurement region %.3g m from each "
                 "end; %zu depth rows\n",

@@ -57,6 +57,7 @@
 #include <graindem/prepare/size_distribution.hpp>
 #include <graindem/prepare/stream_insertion.hpp>
 
+#include <graindem/analyze/dump_series.hpp>
 #include <graindem/analyze/linear_fit.hpp>
 #include <graindem/analyze/packing.hpp>
 #include <graindem/analyze/sensor_record.hpp>

@@ -140,6 +140,8 @@ class particles {
   void set_position(std::size_t i, const vec3d& v) { set3(field::x, i, v); }
   void set_velocity(std::size_t i, const vec3d& v) { set3(field::vx, i, v); }
   void set_angular_velocity(std::size_t i, const vec3d& v) { set3(field::wx, i, v); }
+  // Forces are the integrator's to set; this is for data read from elsewhere (a dump).
+  void set_force(std::size_t i, const vec3d& v) { set3(field::fx, i, v); }
   double radius(std::size_t i) const { return (*this)[field::radius][i]; }
   double mass(std::size_t i) const { return (*this)[field::mass][i]; }
 

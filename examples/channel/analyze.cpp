@@ -1,0 +1,163 @@
+// analyze: the shock analysis of a recorded run, graindem's or LIGGGHTS'.
+// Reads a sensor record (shock's sensors.gdsn) or a series of LAMMPS/
+// LIGGGHTS dump files of a shock run (frames with id radius mass x y z vx vy
+// vz fx fy fz, and c_stress[1..6] for the stress), and writes the same CSVs,
+// report and plot as shock. Analysis options change what shock computed.
+//
+// usage: analyze --record sensors.gdsn | --dumps a.dump[,b.dump,...]
+//                [--out DIR] [--length M] [--width M] [--height M] [--dt S] [--start-step N]
+//                [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V] [--phi PERCENT]
+//                [--wave P|S] [--speed V] [--density RHO] [--keep-complete] [--no-plot]
+// For dumps: the channel length and width come from the box (y and x), the
+// fill height from the surface columns unless given; --dt is the run's time
+// step (1e-6 s), --start-step the step at which the source moved (default:
+// the first frame's); --density is for frames without mass or density
+// columns. --keep-complete reads a record whose last sample was
+// cut short (a run that stopped while writing).
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "shock_run.hpp"
+
+namespace {
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "analyze: %s\n(see the comment at the top of examples/channel/analyze.cpp)\n", why.c_str());
+  std::exit(2);
+}
+
+double to_number(const std::string& a, const std::string& t) {
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
+  return v;
+}
+
+std::vector<std::string> split(const std::string& t) {
+  std::vector<std::string> v;
+  std::size_t s = 0;
+  while (true) {
+    const std::size_t e = t.find(',', s);
+    v.push_back(t.substr(s, e == std::string::npos ? std::string::npos : e - s));
+    if (e == std::string::npos) break;
+    s = e + 1;
+  }
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  namespace ga = graindem::analyze;
+  std::string record, out = "out/analyze";
+  std::vector<std::string> dumps;
+  double length = 0, width = 0, height = 0, dt = 1e-6, phi = 0, density = 0;
+  std::int64_t start_step = -1;
+  bool plot = true, keep = false;
+  shock_example::shock_options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto text = [&]() -> std::string {
+      if (i + 1 >= argc) usage(a + " needs a value");
+      return argv[++i];
+    };
+    auto number = [&] { return to_number(a, text()); };
+    auto window = [&] {
+      const auto v = split(text());
+      if (v.size() != 2) usage(a + " takes two numbers, A,B");
+      return std::array<double, 2>{to_number(a, v[0]), to_number(a, v[1])};
+    };
+    if (a == "--record") record = text();
+    else if (a == "--dumps") dumps = split(text());
+    else if (a == "--out") out = text();
+    else if (a == "--length") length = number();
+    else if (a == "--width") width = number();
+    else if (a == "--height") height = number();
+    else if (a == "--dt") dt = number();
+    else if (a == "--start-step") start_step = std::int64_t(number());
+    else if (a == "--cw-window") o.analysis.cw_window = window();
+    else if (a == "--cp-window") o.analysis.cp_window = window();
+    else if (a == "--margin") o.analysis.margin = number();
+    else if (a == "--c0") o.analysis.c0 = number();
+    else if (a == "--phi") phi = number() / 100;
+    else if (a == "--density") density = number();
+    else if (a == "--wave") o.wave = text()[0];
+    else if (a == "--speed") o.source.speed = number();
+    else if (a == "--keep-complete") keep = true;
+    else if (a == "--no-plot") plot = false;
+    else usage("unknown option " + a);
+  }
+  if (record.empty() == dumps.empty()) usage("give either --record or --dumps");
+  std::filesystem::create_directories(out);
+
+  shock_example::shock_outcome r;
+  if (!record.empty()) {
+    std::size_t dropped = 0;
+    r.record = ga::sensor_record::read(record, keep, &dropped);
+    if (dropped) std::fprintf(stderr, "analyze: the last %zu bytes (an incomplete sample) were left out\n", dropped);
+    const auto meta = r.record.meta();
+    auto get = [&](const char* k, double given) {
+      if (given > 0) return given;
+      const auto it = meta.find(k);
+      return it == meta.end() ? 0.0 : std::stod(it->second);
+    };
+    length = get("length", length);
+    width = get("width", width);
+    height = get("height", height);
+    phi = get("phi", phi);
+    if (meta.count("wave")) o.wave = meta.at("wave")[0];
+    if (meta.count("speed") && o.source.speed == 10) o.source.speed = std::stod(meta.at("speed"));
+    r.bed.source = record;
+  } else {
+    graindem::io::particle_import import;
+    if (density > 0) import.density = density;
+    const graindem::io::dump_frame first = graindem::io::read_last_frame(dumps.front());
+    if (!(width > 0)) width = first.hi[0] - first.lo[0];
+    if (!(length > 0)) length = first.hi[1] - first.lo[1];
+    const ga::record_layout layout{
+        .grid = {.y_lo = 0, .y_hi = length, .z_lo = 0, .z_hi = 1.0, .bin = 0.005, .width = width},
+        .columns = {.y_lo = 0, .y_hi = length, .bin = 0.005, .width = width}};
+    ga::record_layout l = layout;
+    if (!(height > 0)) {
+      // the fill height: the first frame's mean top-layer height, plus a radius
+      const graindem::particles p = ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import);
+      const auto h = ga::sensor_columns(layout.columns).sample(p);
+      double s = 0;
+      std::size_t n = 0;
+      for (double v : h)
+        if (std::isfinite(v)) s += v, ++n;
+      height = n ? s / double(n) + p.max_radius() : 0;
+    }
+    l.grid.z_hi = std::ceil(height / 0.005 - 1e-9) * 0.005;
+    r.record = ga::record_from_dumps(dumps, l, {.dt = dt, .start_step = start_step, .import = import});
+    r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
+  }
+  if (!(length > 0) || !(height > 0))
+    usage("the channel length and fill height are not known; give --length and --height");
+  r.bed.length = length;
+  r.bed.width = width;
+  r.bed.height = height;
+  r.bed.phi = phi;
+  for (std::size_t b = 0; b < r.record.bins(); ++b) r.bed.particles += std::size_t(r.record.value(0, 0, b));
+  ga::shock_analysis_params ap = o.analysis;
+  ap.length = length;
+  ap.fill_height = height;
+  ap.packing_fraction = phi;
+  ap.material = shock_example::paper_bed_material();
+  r.result = ga::analyze_shock(r.record, ap);
+  o.duration = r.record.times().back();
+  const std::string report = shock_example::write_results(r, o, out);
+  std::fputs(report.c_str(), stdout);
+  if (plot) {
+    const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_shock.gp";
+    const std::string cmd = "gnuplot -e \"dir='" + out + "'; title='" + r.bed.source + "'; margin=" +
+                            std::to_string(r.result.params.margin) + "; length=" + std::to_string(length) + "\" '" +
+                            script + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "analyze: gnuplot failed; the CSV files are written\n");
+  }
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "%s\n", e.what());
+  return 1;
+}
