@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages graindem builds with, if any are missing.
 set -euo pipefail
 packages=(g++ cmake make libeigen3-dev libxsimd-dev xtl-dev libnanoflann-dev doctest-dev
-          libbenchmark-dev gnuplot-nox)
+          libbenchmark-dev gnuplot-nox xz-utils)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -301,3 +301,25 @@ TEST_CASE("a small shocked channel loses no particle and its front arrives later
   }
   fs::remove(path);
 }
+
+TEST_CASE("the sensor record of a paper-scale 1.5 s run is under 1 GB") {
+  // 2 m x 20 cm at 0.5 cm: 400 x 40 bins, 400 columns; the paper's schedule
+  const ga::record_layout l{.grid = {.y_lo = 0, .y_hi = 2.0, .z_lo = 0, .z_hi = 0.2, .bin = 0.005, .width = 0.02},
+                            .columns = {.y_lo = 0, .y_hi = 2.0, .bin = 0.005, .width = 0.02},
+                            .top = 45};
+  ga::sensor_record rec(l);
+  REQUIRE(rec.bins() == 16000);
+  const ga::sampling when{};
+  std::size_t samples = 0;
+  for (long step = 0; step <= 1500000; ++step) samples += when.due(step * 1e-6, 1e-6);
+  CHECK(samples == 376);
+  ga::grid_sample g;
+  g.count.assign(rec.bins(), 0);
+  for (auto* v : {&g.force, &g.force_y, &g.overlap, &g.vx, &g.vy, &g.vz, &g.speed}) v->assign(rec.bins(), 0.0);
+  for (auto& v : g.stress) v.assign(rec.bins(), 0.0);
+  rec.append(g, std::vector<double>(rec.columns(), 0.1), {});
+  const double bytes = double(rec.header_bytes().bytes().size() + 32) + double(samples) * double(rec.sample_bytes(0).bytes().size() + 16);
+  MESSAGE("paper-scale record: ", bytes / 1e6, " MB");
+  CHECK(bytes < 1e9);
+  CHECK(bytes == doctest::Approx(376.0 * 16000 * 14 * 4).epsilon(0.01));
+}

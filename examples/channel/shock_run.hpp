@@ -37,7 +37,7 @@ struct shock_options {
   gd::wave::source_params source{.speed = 10};
   double frequency = 50e3;         // [Hz] bender
   double duration = 0.3;           // [s] after the shock starts
-  double resettle = 0.02;          // [s] for a dump (no contact history): settle this long first
+  double resettle = 0.02;          // [s] for a dump (no contact history): settle this long first (0: one step)
   double length = 0, width = 0, height = 0;  // [m] 0: from the bed
   ga::sampling when{};             // fine_every <= 0: scaled from the paper's for the channel length
   bool scale_sampling = true;
@@ -173,9 +173,11 @@ inline shock_outcome run_shock(shock_options o) {
   if (ck) {
     auto s = ck->section("simulation");
     sim.load_state(s);
-  } else {
+  } else if (o.resettle > 0) {
     // no contact history in a dump: let the tangential springs load again
-    gd::settle(sim, {.zero_every = std::min(0.005, std::max(o.resettle, 1e-5)), .threshold = 1e-11, .time_limit = std::max(o.resettle, 1e-5)});
+    gd::settle(sim, {.zero_every = std::min(0.005, o.resettle), .threshold = 1e-11, .time_limit = o.resettle});
+  } else {
+    sim.run(1);  // forces and contacts of the dump's state (as LIGGGHTS' setup computes them)
   }
   bed.particles = sim.state().size();
   if (!(o.height > 0) && !ck) {

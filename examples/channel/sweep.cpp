@@ -5,13 +5,14 @@
 //
 // usage: sweep --beds A.gdck[,B.gdck,...] [--out DIR] [--exponents -2,-1,...]
 //              [--speeds V1,V2,...] [--wave P|S] [--duration S] [--threads T] [--dt S]
-//              [--label NAME] [--no-plot]   (and shock's --fine-every etc.)
+//              [--label NAME] [--strong-from V] [--no-plot]   (and shock's --fine-every etc.)
 // v_p = 10^n m/s for the exponents (default the paper's: -2 -1 -0.5 -0.25 0
 // 0.25 0.5 0.75 1), or the speeds given.
 // writes DIR/runs.csv (one row per bed and v_p, shock's summary columns),
 // DIR/sweep.csv (per v_p: means over the beds' depth-averaged values; sigma
 // = the depth sigma of one bed, or the spread across beds with several),
-// DIR/sweep.png, and each run's files under DIR/<bed>_<v_p>/.
+// DIR/sweep.png, DIR/exponent.txt (a in c_w ~ v_p^a over v_p >= --strong-from,
+// 1 m/s by default), and each run's files under DIR/bed<i>_vp<v_p>/.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -57,6 +58,7 @@ int main(int argc, char** argv) try {
   std::vector<std::string> beds;
   std::vector<double> speeds, exponents{-2, -1, -0.5, -0.25, 0, 0.25, 0.5, 0.75, 1};
   std::string out = "out/sweep", label = "bed";
+  double strong = 1.0;  // [m/s] the v_p from which impacts count as strong for the exponent fit
   bool plot = true, sampling_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -82,6 +84,7 @@ int main(int argc, char** argv) try {
     else if (a == "--threads") base.threads = int(number());
     else if (a == "--dt") base.dt = number();
     else if (a == "--label") label = text();
+    else if (a == "--strong-from") strong = number();
     else if (a == "--fine-every") base.when.fine_every = number(), sampling_given = true;
     else if (a == "--fine-until") base.when.fine_until = number(), sampling_given = true;
     else if (a == "--coarse-every") base.when.coarse_every = number(), sampling_given = true;
@@ -100,6 +103,7 @@ int main(int argc, char** argv) try {
   sweep << "bed,n,v_p_m_s,beds,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,delta_m_sigma,"
            "vm_over_cp_e3,dz_mm,dz_sigma_mm,delta0_um,c0_predicted_m_s,mach,soliton_m_s,z_loft_m\n";
   int status = 0;
+  std::vector<double> log_v, log_cw;  // for c_w ~ v_p^a over the strong impacts
   for (double v : speeds) {
     std::vector<row> rows;
     for (std::size_t b = 0; b < beds.size(); ++b) {
@@ -140,9 +144,21 @@ int main(int argc, char** argv) try {
                   mean(&row::zloft));
     sweep << line << '\n';
     sweep.flush();
+    if (v >= strong && cw.mean > 0) {
+      log_v.push_back(std::log(v));
+      log_cw.push_back(std::log(cw.mean));
+    }
     std::printf("%s\n", line);
   }
   sweep.close();
+  if (log_v.size() >= 2) {
+    const graindem::analyze::line_fit f = graindem::analyze::fit_line(log_v, log_cw);
+    std::printf("c_w ~ v_p^a over v_p >= %g m/s (%zu speeds): a = %.3f +- %.3f (Nesterenko's solitary wave: 1/5)\n",
+                strong, log_v.size(), f.slope, f.slope_error);
+    std::ofstream(std::filesystem::path(out) / "exponent.txt")
+        << "v_p_min " << strong << "\nspeeds " << log_v.size() << "\nexponent " << f.slope << "\nerror "
+        << f.slope_error << "\n";
+  }
   std::printf("files: %s/{runs.csv,sweep.csv%s} and one folder per run\n", out.c_str(), plot ? ",sweep.png" : "");
   if (plot) {
     const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_sweep.gp";
