@@ -205,7 +205,8 @@ inline shock_outcome run_shock(shock_options o) {
   if (o.scale_sampling) {
     const double s = std::min(1.0, bed.length / 2.0);
     when.fine_every = 1e-3 * s;
-    when.fine_until = std::max(0.25 * s, 20 * when.fine_every);
+    // and fine until even a 4 m/s wave has crossed a short channel
+    when.fine_until = s < 1 ? bed.length / 4.0 : 0.25;
   }
   std::ostringstream meta;
   meta << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nlength " << bed.length
