@@ -18,34 +18,13 @@
 #include <cstdlib>
 #include <string>
 
+#include "cli.hpp"
 #include "shock_run.hpp"
 
 namespace {
-
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "analyze: %s\n(see the comment at the top of examples/channel/analyze.cpp)\n", why.c_str());
-  std::exit(2);
-}
-
-double to_number(const std::string& a, const std::string& t) {
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
-  return v;
-}
-
-std::vector<std::string> split(const std::string& t) {
-  std::vector<std::string> v;
-  std::size_t s = 0;
-  while (true) {
-    const std::size_t e = t.find(',', s);
-    v.push_back(t.substr(s, e == std::string::npos ? std::string::npos : e - s));
-    if (e == std::string::npos) break;
-    s = e + 1;
-  }
-  return v;
-}
-
+const char* const program = "analyze";
+[[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
+using channel_cli::split;
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -56,34 +35,25 @@ int main(int argc, char** argv) try {
   std::int64_t start_step = -1;
   bool plot = true, keep = false;
   shock_example::shock_options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto text = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    auto number = [&] { return to_number(a, text()); };
-    auto window = [&] {
-      const auto v = split(text());
-      if (v.size() != 2) usage(a + " takes two numbers, A,B");
-      return std::array<double, 2>{to_number(a, v[0]), to_number(a, v[1])};
-    };
-    if (a == "--record") record = text();
-    else if (a == "--dumps") dumps = split(text());
-    else if (a == "--out") out = text();
-    else if (a == "--length") length = number();
-    else if (a == "--width") width = number();
-    else if (a == "--height") height = number();
-    else if (a == "--dt") dt = number();
-    else if (a == "--start-step") start_step = std::int64_t(number());
-    else if (a == "--cw-window") o.analysis.cw_window = window();
-    else if (a == "--cp-window") o.analysis.cp_window = window();
-    else if (a == "--margin") o.analysis.margin = number();
-    else if (a == "--c0") o.analysis.c0 = number();
-    else if (a == "--phi") phi = number() / 100;
-    else if (a == "--density") density = number();
-    else if (a == "--wave") o.wave = text()[0];
-    else if (a == "--speed") o.source.speed = number();
+  channel_cli::arguments args(program, argc, argv);
+  while (args.next()) {
+    const std::string& a = args.option();
+    if (a == "--record") record = args.text();
+    else if (a == "--dumps") dumps = split(args.text());
+    else if (a == "--out") out = args.text();
+    else if (a == "--length") length = args.number();
+    else if (a == "--width") width = args.number();
+    else if (a == "--height") height = args.number();
+    else if (a == "--dt") dt = args.number();
+    else if (a == "--start-step") start_step = std::int64_t(args.number());
+    else if (a == "--cw-window") o.analysis.cw_window = args.window();
+    else if (a == "--cp-window") o.analysis.cp_window = args.window();
+    else if (a == "--margin") o.analysis.margin = args.number();
+    else if (a == "--c0") o.analysis.c0 = args.number();
+    else if (a == "--phi") phi = args.number() / 100;
+    else if (a == "--density") density = args.number();
+    else if (a == "--wave") o.wave = args.text()[0];
+    else if (a == "--speed") o.source.speed = args.number();
     else if (a == "--keep-complete") keep = true;
     else if (a == "--no-plot") plot = false;
     else usage("unknown option " + a);

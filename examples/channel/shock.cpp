@@ -23,60 +23,29 @@
 #include <cstdlib>
 #include <string>
 
+#include "cli.hpp"
 #include "shock_run.hpp"
 
 namespace {
-
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "shock: %s\n(see the comment at the top of examples/channel/shock.cpp)\n", why.c_str());
-  std::exit(2);
-}
-
-double to_number(const std::string& a, const std::string& t) {
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
-  return v;
-}
-
-std::vector<double> to_list(const std::string& a, const std::string& t) {
-  std::vector<double> v;
-  std::size_t s = 0;
-  while (s <= t.size()) {
-    const std::size_t e = t.find(',', s);
-    v.push_back(to_number(a, t.substr(s, e == std::string::npos ? std::string::npos : e - s)));
-    if (e == std::string::npos) break;
-    s = e + 1;
-  }
-  return v;
-}
-
+const char* const program = "shock";
+[[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
 }  // namespace
 
 int main(int argc, char** argv) try {
   shock_example::shock_options o;
   bool plot = true, sampling_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto text = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    auto number = [&] { return to_number(a, text()); };
-    auto window = [&] {
-      const auto v = to_list(a, text());
-      if (v.size() != 2) usage(a + " takes two numbers, A,B");
-      return std::array<double, 2>{v[0], v[1]};
-    };
-    if (a == "--bed") o.bed = text();
-    else if (a == "--out") o.out = text();
+  channel_cli::arguments args(program, argc, argv);
+  while (args.next()) {
+    const std::string& a = args.option();
+    if (a == "--bed") o.bed = args.text();
+    else if (a == "--out") o.out = args.text();
     else if (a == "--wave") {
-      const std::string w = text();
+      const std::string w = args.text();
       if (w != "P" && w != "S") usage("--wave is P or S, not '" + w + "'");
       o.wave = w[0];
-    } else if (a == "--speed") o.source.speed = number();
+    } else if (a == "--speed") o.source.speed = args.number();
     else if (a == "--variant") {
-      const std::string v = text();
+      const std::string v = args.text();
       namespace w = graindem::wave;
       if (v == "full") o.source.sheet = w::extent::full;
       else if (v == "strip") o.source.sheet = w::extent::thin_strip;
@@ -85,26 +54,26 @@ int main(int argc, char** argv) try {
       else usage("--variant is full, strip, top or bottom, not '" + v + "'");
     } else if (a == "--both-ends") o.source.where = graindem::wave::ends::both;
     else if (a == "--no-frozen-floor") o.source.freeze_floor = false;
-    else if (a == "--half-depth") o.source.half_depth = number();
-    else if (a == "--frequency") o.frequency = number();
-    else if (a == "--duration") o.duration = number();
-    else if (a == "--resettle") o.resettle = number();
-    else if (a == "--length") o.length = number();
-    else if (a == "--width") o.width = number();
-    else if (a == "--height") o.height = number();
-    else if (a == "--threads") o.threads = int(number());
-    else if (a == "--dt") o.dt = number();
-    else if (a == "--fine-every") o.when.fine_every = number(), sampling_given = true;
-    else if (a == "--fine-until") o.when.fine_until = number(), sampling_given = true;
-    else if (a == "--coarse-every") o.when.coarse_every = number(), sampling_given = true;
-    else if (a == "--cw-window") o.analysis.cw_window = window();
-    else if (a == "--cp-window") o.analysis.cp_window = window();
-    else if (a == "--margin") o.analysis.margin = number();
-    else if (a == "--c0") o.analysis.c0 = number();
-    else if (a == "--dump-at") o.dump_at = to_list(a, text());
+    else if (a == "--half-depth") o.source.half_depth = args.number();
+    else if (a == "--frequency") o.frequency = args.number();
+    else if (a == "--duration") o.duration = args.number();
+    else if (a == "--resettle") o.resettle = args.number();
+    else if (a == "--length") o.length = args.number();
+    else if (a == "--width") o.width = args.number();
+    else if (a == "--height") o.height = args.number();
+    else if (a == "--threads") o.threads = int(args.number());
+    else if (a == "--dt") o.dt = args.number();
+    else if (a == "--fine-every") o.when.fine_every = args.number(), sampling_given = true;
+    else if (a == "--fine-until") o.when.fine_until = args.number(), sampling_given = true;
+    else if (a == "--coarse-every") o.when.coarse_every = args.number(), sampling_given = true;
+    else if (a == "--cw-window") o.analysis.cw_window = args.window();
+    else if (a == "--cp-window") o.analysis.cp_window = args.window();
+    else if (a == "--margin") o.analysis.margin = args.number();
+    else if (a == "--c0") o.analysis.c0 = args.number();
+    else if (a == "--dump-at") o.dump_at = args.list();
     else if (a == "--vtk") o.vtk = true;
     else if (a == "--tracers") {
-      for (double id : to_list(a, text())) o.tracer_ids.push_back(std::int64_t(id));
+      for (double id : args.list()) o.tracer_ids.push_back(std::int64_t(id));
     } else if (a == "--no-plot") plot = false;
     else usage("unknown option " + a);
   }

@@ -18,33 +18,14 @@
 #include <fstream>
 #include <string>
 
+#include "cli.hpp"
 #include "shock_run.hpp"
 
 namespace {
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "sweep: %s\n(see the comment at the top of examples/channel/sweep.cpp)\n", why.c_str());
-  std::exit(2);
-}
-
-std::vector<std::string> split(const std::string& t) {
-  std::vector<std::string> v;
-  std::size_t s = 0;
-  while (true) {
-    const std::size_t e = t.find(',', s);
-    v.push_back(t.substr(s, e == std::string::npos ? std::string::npos : e - s));
-    if (e == std::string::npos) break;
-    s = e + 1;
-  }
-  return v;
-}
-
-double to_number(const std::string& a, const std::string& t) {
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
-  return v;
-}
+const char* const program = "sweep";
+[[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
+using channel_cli::split;
 
 struct row {
   double cw, cp, vm, dm, vm_cp, dz, dzs, cws, cps, vms, dms, c0, mach, soliton, zloft, delta0;
@@ -60,35 +41,26 @@ int main(int argc, char** argv) try {
   std::string out = "out/sweep", label = "bed";
   double strong = 1.0;  // [m/s] the v_p from which impacts count as strong for the exponent fit
   bool plot = true, sampling_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto text = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    auto number = [&] { return to_number(a, text()); };
-    auto list = [&] {
-      std::vector<double> v;
-      for (const std::string& s : split(text())) v.push_back(to_number(a, s));
-      return v;
-    };
-    if (a == "--beds") beds = split(text());
-    else if (a == "--out") out = text();
-    else if (a == "--exponents") exponents = list(), speeds.clear();
-    else if (a == "--speeds") speeds = list();
+  channel_cli::arguments args(program, argc, argv);
+  while (args.next()) {
+    const std::string& a = args.option();
+    if (a == "--beds") beds = split(args.text());
+    else if (a == "--out") out = args.text();
+    else if (a == "--exponents") exponents = args.list(), speeds.clear();
+    else if (a == "--speeds") speeds = args.list();
     else if (a == "--wave") {
-      const std::string w = text();
+      const std::string w = args.text();
       if (w != "P" && w != "S") usage("--wave is P or S");
       base.wave = w[0];
-    } else if (a == "--duration") base.duration = number();
-    else if (a == "--threads") base.threads = int(number());
-    else if (a == "--dt") base.dt = number();
-    else if (a == "--label") label = text();
-    else if (a == "--strong-from") strong = number();
-    else if (a == "--fine-every") base.when.fine_every = number(), sampling_given = true;
-    else if (a == "--fine-until") base.when.fine_until = number(), sampling_given = true;
-    else if (a == "--coarse-every") base.when.coarse_every = number(), sampling_given = true;
-    else if (a == "--margin") base.analysis.margin = number();
+    } else if (a == "--duration") base.duration = args.number();
+    else if (a == "--threads") base.threads = int(args.number());
+    else if (a == "--dt") base.dt = args.number();
+    else if (a == "--label") label = args.text();
+    else if (a == "--strong-from") strong = args.number();
+    else if (a == "--fine-every") base.when.fine_every = args.number(), sampling_given = true;
+    else if (a == "--fine-until") base.when.fine_until = args.number(), sampling_given = true;
+    else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
+    else if (a == "--margin") base.analysis.margin = args.number();
     else if (a == "--no-plot") plot = false;
     else usage("unknown option " + a);
   }
