@@ -13,12 +13,16 @@
 //              [--fine-every S --fine-until S --coarse-every S]
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
+//              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
 // --dt must be the checkpoint's (the paper's 1e-6 s by default). A dump (no contact history) is settled for --resettle seconds first. The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
 // to the channel length (give --fine-every to set it yourself).
 // writes DIR/sensors.gdsn (the sensor record, docs/sensors.md), arrivals.csv,
 // depth.csv, profile.csv, dilation.csv, summary.csv, report.txt, final.gdck,
 // shock.png, and dump_T.dump (.vtk) at the --dump-at times.
+// The --expect options make the exit status 3 (for tests) unless c_w is
+// within TOL (a fraction) of the acoustic prediction (sqrt(3)/2) c0(delta0),
+// or Delta z, two standard errors to the safe side, is above / below MM.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -34,6 +38,7 @@ const char* const program = "shock";
 int main(int argc, char** argv) try {
   shock_example::shock_options o;
   bool plot = true, sampling_given = false;
+  double expect_acoustic = 0, expect_dz_above = std::nan(""), expect_dz_below = std::nan("");
   channel_cli::arguments args(program, argc, argv);
   while (args.next()) {
     const std::string& a = args.option();
@@ -75,6 +80,9 @@ int main(int argc, char** argv) try {
     else if (a == "--tracers") {
       for (double id : args.list()) o.tracer_ids.push_back(std::int64_t(id));
     } else if (a == "--no-plot") plot = false;
+    else if (a == "--expect-acoustic") expect_acoustic = args.number();
+    else if (a == "--expect-dz-above") expect_dz_above = args.number();
+    else if (a == "--expect-dz-below") expect_dz_below = args.number();
     else usage("unknown option " + a);
   }
   if (o.bed.empty()) usage("--bed is required (a prepare checkpoint bed.gdck or a dump of a settled bed)");
@@ -99,11 +107,29 @@ int main(int argc, char** argv) try {
                             "\" '" + script + "'";
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "shock: gnuplot failed; the CSV files are written\n");
   }
+  int status = 0;
+  const graindem::analyze::shock_result& res = r.result;
+  if (expect_acoustic > 0) {
+    const double off = res.cw.mean / res.c0_predicted - 1;
+    std::printf("c_w = %.3f m/s against (sqrt(3)/2) c0(delta0) = %.3f m/s: %+.1f %% (tolerance %.1f %%)\n", res.cw.mean,
+                res.c0_predicted, 100 * off, 100 * expect_acoustic);
+    if (!(std::fabs(off) <= expect_acoustic)) status = 3;
+  }
+  // Delta z against a bound, with its standard error over the columns
+  const double dz_mm = 1e3 * res.dz.mean, se_mm = 1e3 * res.dz.sigma / std::sqrt(double(std::max<std::size_t>(1, res.dz.columns)));
+  if (std::isfinite(expect_dz_above)) {
+    std::printf("Delta z = %.4f +- %.4f mm (standard error) against > %.4f mm\n", dz_mm, se_mm, expect_dz_above);
+    if (!(dz_mm - 2 * se_mm > expect_dz_above)) status = 3;
+  }
+  if (std::isfinite(expect_dz_below)) {
+    std::printf("Delta z = %.4f +- %.4f mm (standard error) against < %.4f mm\n", dz_mm, se_mm, expect_dz_below);
+    if (!(dz_mm + 2 * se_mm < expect_dz_below)) status = 3;
+  }
   if (r.lost > 0) {
     std::fprintf(stderr, "shock: %zu particles left the channel during the run (see final.gdck)\n", r.lost);
     return 4;
   }
-  return 0;
+  return status;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "%s\n", e.what());
   return 1;
