@@ -172,8 +172,9 @@ TEST_CASE("shock analysis: windows scale with the channel; impossible windows ar
   CHECK(p.cp_window[1] == doctest::Approx(0.50));
   CHECK(p.margin == doctest::Approx(0.5));
   const ga::shock_analysis_params q = ga::resolve({.length = 0.1, .fill_height = 0.05}, 0.005);
-  CHECK(q.cw_window[1] == doctest::Approx(0.02));  // at least four bins
-  CHECK(q.cp_window[1] - q.cp_window[0] == doctest::Approx(0.02));
+  CHECK(q.cw_window[1] == doctest::Approx(0.04));  // at least eight bins
+  CHECK(q.cp_window[0] == doctest::Approx(0.04));
+  CHECK(q.cp_window[1] - q.cp_window[0] == doctest::Approx(0.03));  // and six
   CHECK_THROWS_WITH_AS(ga::resolve({.length = 0.1, .fill_height = 0.05, .cp_window = {0.05, 0.3}}, 0.005),
                        doctest::Contains("inside the channel"), gd::configuration_error);
   CHECK_THROWS_WITH_AS(ga::resolve({.length = 0.1, .fill_height = 0.05, .margin = 0.05}, 0.005),

@@ -13,8 +13,8 @@
 //   theory     the acoustic prediction (sqrt(3)/2) c0(delta0), Mach c_p/c0,
 //              Nesterenko's soliton speed at v_m, the lofting depth z_loft
 // Windows default to the paper's for a 2 m channel ([0, 15] cm for c_w,
-// [30, 50] cm for c_p, 0.5 m margins) scaled by length / 2 m, each at least
-// four bins wide.
+// [30, 50] cm for c_p, 0.5 m margins) scaled by length / 2 m, at least eight
+// (c_w) and six (c_p) bins wide.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -92,11 +92,16 @@ inline shock_analysis_params resolve(shock_analysis_params p, double bin) {
   if (!(p.length > 0) || !(p.fill_height > 0))
     throw configuration_error(graindem::detail::message("shock analysis: length ", p.length, " m and fill height ",
                                                         p.fill_height, " m must be positive"));
-  const double s = p.length / 2.0, min_width = 4 * bin;
-  if (!std::isfinite(p.cw_window[0])) p.cw_window = {0.0, std::max(0.15 * s, min_width)};
+  // at least 8 bins for c_w and 6 for c_p: fewer points cannot reject an
+  // outlier at 2 sigma, and the front's speed-up next to the source weighs
+  // too much in a short window
+  // too much in a short window; in a very short channel c_w takes the first
+  // half and c_p the rest
+  const double s = p.length / 2.0;
+  if (!std::isfinite(p.cw_window[0])) p.cw_window = {0.0, std::min(std::max(0.15 * s, 8 * bin), 0.5 * p.length)};
   if (!std::isfinite(p.cp_window[0])) {
     const double lo = std::max(0.30 * s, p.cw_window[1]);
-    p.cp_window = {lo, lo + std::max(0.20 * s, min_width)};
+    p.cp_window = {lo, std::min(lo + std::max(0.20 * s, 6 * bin), p.length)};
   }
   if (!std::isfinite(p.margin)) p.margin = 0.25 * p.length;
   for (const auto& w : {p.cw_window, p.cp_window})
