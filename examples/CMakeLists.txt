@@ -70,6 +70,32 @@ if(GRAINDEM_BUILD_TESTS)
   set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES DEPENDS example_shock_checkpoint
                        LABELS example)
   add_test(NAME example_minimal COMMAND minimal)
+
+  # The bundled compact bed (data/beds): the acoustic limit in the default
+  # suite (about half a minute), the paper's wave targets as slow tests.
+  set(_bed ${CMAKE_CURRENT_BINARY_DIR}/compact_10cm)
+  file(MAKE_DIRECTORY ${_bed})
+  add_test(NAME example_unpack_compact_bed
+           COMMAND ${CMAKE_COMMAND} -E chdir ${_bed} ${CMAKE_COMMAND} -E tar xf ${PROJECT_SOURCE_DIR}/data/beds/compact_10cm.tar.xz)
+  set_tests_properties(example_unpack_compact_bed PROPERTIES FIXTURES_SETUP compact_bed LABELS example)
+  # v_p = 0.01 m/s: c_w within 10 % of (sqrt(3)/2) c0(delta0)
+  add_test(NAME example_shock_acoustic
+           COMMAND shock --bed ${_bed}/bed.gdck --speed 0.01 --duration 0.03 --expect-acoustic 0.10
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/shock_acoustic --no-plot)
+  set_tests_properties(example_shock_acoustic PROPERTIES FIXTURES_REQUIRED compact_bed LABELS "example;physics")
+  # P and S waves at 10 m/s: the P wave dilates the surface, the S wave does not
+  add_test(NAME example_shock_p10
+           COMMAND shock --bed ${_bed}/bed.gdck --wave P --speed 10 --duration 0.4 --expect-dz-above 1.0
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/shock_p10 --no-plot)
+  add_test(NAME example_shock_s10
+           COMMAND shock --bed ${_bed}/bed.gdck --wave S --speed 10 --duration 0.4 --expect-dz-below 0.05
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/shock_s10 --no-plot)
+  # the paper's v_p sweep: c_w ~ v_p^a for v_p >= 1 m/s with a near 1/5
+  add_test(NAME example_sweep_compact
+           COMMAND sweep --beds ${_bed}/bed.gdck --duration 0.03 --expect-exponent 0.1,0.3
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_compact --no-plot)
+  set_tests_properties(example_shock_p10 example_shock_s10 example_sweep_compact
+                       PROPERTIES FIXTURES_REQUIRED compact_bed LABELS "example;physics;slow")
   set_tests_properties(example_shock_checkpoint example_shock_dump example_sweep example_minimal PROPERTIES LABELS example)
 
   # The paper's packing presets in a short channel: interior phi within 1.5

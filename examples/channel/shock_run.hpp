@@ -290,17 +290,18 @@ inline shock_outcome run_shock(shock_options o) {
 inline const char* summary_header() {
   return "wave,v_p_m_s,phi0_pct,delta0_um,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,"
          "delta_m_sigma,vm_over_cp_e3,dz_mm,dz_sigma_mm,drho_pct,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,"
-         "particles,lost";
+         "particles,lost,dz_drift_mm,at_rest";
 }
 inline std::string summary_row(const shock_outcome& o, char wave, double speed) {
   const ga::shock_result& r = o.result;
   char line[1024];
   std::snprintf(line, sizeof line,
-                "%c,%.6g,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu",
+                "%c,%.6g,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu,"
+                "%.4f,%d",
                 wave, speed, 100 * o.bed.phi, 1e6 * r.delta0.mean, r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma,
                 1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma,
                 1e3 * r.v_m_mean.mean / r.cp.mean, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.density_change,
-                r.c0_predicted, r.mach, r.soliton, r.z_loft, o.bed.particles, o.lost);
+                r.c0_predicted, r.mach, r.soliton, r.z_loft, o.bed.particles, o.lost, 1e3 * r.dz.drift, int(r.dz.at_rest));
   return line;
 }
 
@@ -367,7 +368,7 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
     f << summary_header() << '\n' << summary_row(o, opt.wave, opt.source.speed) << '\n';
   }
   std::ostringstream t;
-  char line[512];
+  char line[1024];
   std::snprintf(line, sizeof line,
                 "graindem shock: %c wave, v_p = %g m/s, bed %s\n  channel %.3g m x %.3g m, fill height %.4g m, %zu "
                 "particles, phi0 %.2f %% (interior)\n",
@@ -394,13 +395,15 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   std::snprintf(line, sizeof line,
                 "  c_w = %.3f +- %.3f m/s   c_p = %.3f +- %.3f m/s   (over %zu and %zu depths)\n"
                 "  delta0 = %.3f um   delta_m = %.3f +- %.3f um (delta_m/delta0 %.2f)   v_m = %.3f +- %.3f mm/s\n"
-                "  Delta z = %.4f +- %.4f mm over %zu columns   Delta rho = %.4f %%\n"
+                "  Delta z = %.4f +- %.4f mm over %zu columns   Delta rho = %.4f %%   (%s: the surface moved %.4f mm over "
+                "the last %.3g s)\n"
                 "  theory: (sqrt(3)/2) c0(delta0) = %.3f m/s, Mach c_p/c0 = %.3f, soliton speed at v_m %.3f m/s, "
                 "z_loft %.4g m\n",
                 r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma, r.cw.n, r.cp.n, 1e6 * r.delta0.mean,
                 1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma, r.delta_m_mean.mean / r.delta0.mean,
                 1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.columns,
-                r.dz.density_change, r.c0_predicted, r.mach, r.soliton, r.z_loft);
+                r.dz.density_change, r.dz.at_rest ? "at rest" : "NOT at rest, run longer", 1e3 * r.dz.drift,
+                std::min(r.params.tail, rec.times().back()), r.c0_predicted, r.mach, r.soliton, r.z_loft);
   t << line;
   std::ofstream(fs::path(dir) / "report.txt") << t.str();
   return t.str();

@@ -5,7 +5,8 @@
 //
 // usage: sweep --beds A.gdck[,B.gdck,...] [--out DIR] [--exponents -2,-1,...]
 //              [--speeds V1,V2,...] [--wave P|S] [--duration S] [--threads T] [--dt S]
-//              [--label NAME] [--strong-from V] [--no-plot]   (and shock's --fine-every etc.)
+//              [--label NAME] [--strong-from V] [--expect-exponent LO,HI] [--no-plot]
+//              (and shock's --fine-every etc.)
 // v_p = 10^n m/s for the exponents (default the paper's: -2 -1 -0.5 -0.25 0
 // 0.25 0.5 0.75 1), or the speeds given.
 // writes DIR/runs.csv (one row per bed and v_p, shock's summary columns),
@@ -13,6 +14,7 @@
 // = the depth sigma of one bed, or the spread across beds with several),
 // DIR/sweep.png, DIR/exponent.txt (a in c_w ~ v_p^a over v_p >= --strong-from,
 // 1 m/s by default), and each run's files under DIR/bed<i>_vp<v_p>/.
+// --expect-exponent makes the exit status 3 unless a lies in [LO, HI] (tests).
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -40,6 +42,7 @@ int main(int argc, char** argv) try {
   std::vector<double> speeds, exponents{-2, -1, -0.5, -0.25, 0, 0.25, 0.5, 0.75, 1};
   std::string out = "out/sweep", label = "bed";
   double strong = 1.0;  // [m/s] the v_p from which impacts count as strong for the exponent fit
+  std::array<double, 2> expect{std::nan(""), std::nan("")};
   bool plot = true, sampling_given = false;
   channel_cli::arguments args(program, argc, argv);
   while (args.next()) {
@@ -57,6 +60,7 @@ int main(int argc, char** argv) try {
     else if (a == "--dt") base.dt = args.number();
     else if (a == "--label") label = args.text();
     else if (a == "--strong-from") strong = args.number();
+    else if (a == "--expect-exponent") expect = args.window();
     else if (a == "--fine-every") base.when.fine_every = args.number(), sampling_given = true;
     else if (a == "--fine-until") base.when.fine_until = args.number(), sampling_given = true;
     else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
@@ -130,6 +134,14 @@ int main(int argc, char** argv) try {
     std::ofstream(std::filesystem::path(out) / "exponent.txt")
         << "v_p_min " << strong << "\nspeeds " << log_v.size() << "\nexponent " << f.slope << "\nerror "
         << f.slope_error << "\n";
+
+    if (std::isfinite(expect[0]) && !(f.slope >= expect[0] && f.slope <= expect[1])) {
+      std::printf("the exponent %.3f is outside the expected [%g, %g]\n", f.slope, expect[0], expect[1]);
+      status = 3;
+    }
+  } else if (std::isfinite(expect[0])) {
+    std::printf("fewer than two speeds at or above %g m/s: no exponent to check\n", strong);
+    status = 3;
   }
   std::printf("files: %s/{runs.csv,sweep.csv%s} and one folder per run\n", out.c_str(), plot ? ",sweep.png" : "");
   if (plot) {

@@ -189,7 +189,8 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
     yc[c] = r.column_center(c);
   }
   out.dz = surface_dilation(t, heights, yc, params.length, params.margin, params.fill_height,
-                            std::min(params.tail, t.back() - t.front()));
+                            std::min(params.tail, t.back() - t.front()),
+                            params.material.radius > 0 ? params.material.radius : 1.25e-3);
 
   const bed_material& m = params.material;
   if (m.youngs_modulus > 0 && m.radius > 0 && m.density > 0 && std::isfinite(out.delta0.mean)) {

@@ -77,13 +77,19 @@ struct dilation {
   double mean = 0, sigma = 0;    // [m] over the measurement region
   double density_change = 0;     // [%] 100 mean / H
   std::size_t columns = 0;
+  // How far the surface still moved over the tail (mean over the region of
+  // the last height minus the height at the tail's start) [m]; the bed is at
+  // rest when that is within 5 % of |mean| or 0.02 particle radii, whichever
+  // is larger (lofted particles still in flight are not).
+  double drift = 0;
+  bool at_rest = true;
 };
 
 // heights[c][k]: column c at times[k]; columns centred at y[c]; the region
 // excludes `margin` from each end of [0, length].
 inline dilation surface_dilation(const std::vector<double>& times, const std::vector<std::vector<double>>& heights,
                                  const std::vector<double>& y, double length, double margin, double fill_height,
-                                 double tail = 0.2) {
+                                 double tail = 0.2, double radius = 1.25e-3) {
   if (heights.size() != y.size())
     throw configuration_error(graindem::detail::message("surface_dilation: ", heights.size(), " columns for ", y.size(),
                                                         " positions"));
@@ -91,14 +97,15 @@ inline dilation surface_dilation(const std::vector<double>& times, const std::ve
   dilation d;
   d.dz.assign(heights.size(), std::numeric_limits<double>::quiet_NaN());
   const double t_end = times.back();
-  double s = 0, s2 = 0;
+  double s = 0, s2 = 0, drift = 0;
   for (std::size_t c = 0; c < heights.size(); ++c) {
     const auto& h = heights[c];
     if (h.size() != times.size() || !std::isfinite(h[0])) continue;
-    double sum = 0;
+    double sum = 0, first = std::nan("");
     std::size_t n = 0;
     for (std::size_t k = 0; k < h.size(); ++k)
       if (times[k] >= t_end - tail - 1e-12 && std::isfinite(h[k])) {
+        if (!n) first = h[k];
         sum += h[k];
         ++n;
       }
@@ -107,12 +114,15 @@ inline dilation surface_dilation(const std::vector<double>& times, const std::ve
     if (y[c] < margin || y[c] > length - margin) continue;
     s += d.dz[c];
     s2 += d.dz[c] * d.dz[c];
+    if (std::isfinite(h.back())) drift += h.back() - first;
     ++d.columns;
   }
   if (d.columns) {
     d.mean = s / double(d.columns);
     d.sigma = std::sqrt(std::max(0.0, s2 / double(d.columns) - d.mean * d.mean));
     d.density_change = fill_height > 0 ? 100 * d.mean / fill_height : 0;
+    d.drift = drift / double(d.columns);
+    d.at_rest = std::fabs(d.drift) <= std::max(0.05 * std::fabs(d.mean), 0.02 * radius);
   }
   return d;
 }
