@@ -29,7 +29,7 @@ plot dir."/sweep.csv" using 3:9 with linespoints pt 7 lc rgb "#1f77b4" title "v_
      paper using (10**$2):(strcol(1) eq "C" ? $7 : NaN) with linespoints pt 6 lc rgb "#aec7e8" title "paper v_m (C)", \
      paper using (10**$2):(strcol(1) eq "C" ? $9 : NaN) with linespoints pt 4 lc rgb "#c5b0d5" title "paper {/Symbol d}_m (C)"
 unset logscale y
-set ylabel "{/Symbol D}z at rest [mm]"
+set ylabel "{/Symbol D}z at the end of the run [mm]"
 plot dir."/sweep.csv" using 3:14:15 with yerrorbars pt 7 lc rgb "#8c564b" title "{/Symbol D}z", \
      paper using (10**$2):(strcol(1) eq "C" ? $12 : NaN) with linespoints pt 6 lc rgb "#c49c94" title "paper (C)", \
      0 with lines lc rgb "#333333" notitle
