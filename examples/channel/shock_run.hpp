@@ -368,12 +368,13 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
     f << summary_header() << '\n' << summary_row(o, opt.wave, opt.source.speed) << '\n';
   }
   std::ostringstream t;
-  char line[1024];
+  char line[1024], phi_text[64] = "phi0 not known (give --phi)";
+  if (o.bed.phi > 0) std::snprintf(phi_text, sizeof phi_text, "phi0 %.2f %% (interior)", 100 * o.bed.phi);
   std::snprintf(line, sizeof line,
                 "graindem shock: %c wave, v_p = %g m/s, bed %s\n  channel %.3g m x %.3g m, fill height %.4g m, %zu "
-                "particles, phi0 %.2f %% (interior)\n",
+                "particles, %s\n",
                 opt.wave, opt.source.speed, o.bed.source.c_str(), o.bed.length, o.bed.width, o.bed.height,
-                o.bed.particles, 100 * o.bed.phi);
+                o.bed.particles, phi_text);
   t << line;
   if (o.wall > 0) {
     std::snprintf(line, sizeof line,
