@@ -59,6 +59,7 @@ graindem_test(test_waves)
 graindem_test(test_sensors)
 graindem_test(test_wave_analysis)
 graindem_test(test_shock)
+graindem_test(test_stability)
 
 # Every header is immune to include order.
 add_test(NAME headers_include_order

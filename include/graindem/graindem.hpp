@@ -37,6 +37,7 @@
 #include <graindem/boundary/group_force.hpp>
 #include <graindem/boundary/plane_wall.hpp>
 
+#include <graindem/integrate/stability_guard.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
 
 #include <graindem/drive/group_motion.hpp>

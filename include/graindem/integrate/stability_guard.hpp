@@ -1,0 +1,91 @@
+#pragma once
+// Loud failure for long runs. The simulation itself stops on a non-finite
+// particle state and on a particle leaving a bounded axis (or removes and
+// counts it, as the domain says); the guard adds an overlap limit, checked
+// every `every` steps, and `run_guarded` writes a final checkpoint of the
+// state it stopped in before passing the error on, with the file named in
+// the message.
+//
+//   graindem::stability_guard guard({.max_overlap = 0.05, .every = 100});
+//   graindem::run_guarded(sim, steps, guard, "stopped.gdck");
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include <graindem/contact/contact.hpp>
+#include <graindem/core/error.hpp>
+#include <graindem/io/checkpoint.hpp>
+#include <graindem/material/time_step.hpp>
+
+namespace graindem {
+
+struct stability_limits {
+  double max_overlap = 0.05;  // overlap / smaller radius that counts as a blow-up
+  std::int64_t every = 100;   // steps between checks
+};
+
+class stability_guard {
+ public:
+  explicit stability_guard(stability_limits l = {}) : l_(l) {
+    if (!(l_.max_overlap > 0) || l_.every < 1)
+      throw configuration_error(detail::message("stability guard: max_overlap ", l_.max_overlap,
+                                                " must be positive and every ", l_.every, " at least 1"));
+  }
+  const stability_limits& limits() const { return l_; }
+
+  // Throws instability_error naming the pair, step, time, positions and the
+  // time step against the Rayleigh and Hertz times if a contact overlaps too much.
+  template <class Sim>
+  void check(const Sim& sim) const {
+    const particles& p = sim.state();
+    sim.visit_contacts([&](std::size_t i, std::size_t j, std::size_t, const contact<double, particle_pair>& c) {
+      const double r = std::min(p.radius(i), p.radius(j));
+      if (!(c.deltan > l_.max_overlap * r)) return;
+      const time_step_estimate e = estimate_time_step(p, sim.materials());
+      const vec3d xi = p.position(i), xj = p.position(j);
+      throw instability_error(detail::message(
+          "particles ", p.id()[i], " and ", p.id()[j], " overlap by ", c.deltan, " m (", c.deltan / r,
+          " of the smaller radius, limit ", l_.max_overlap, ") at step ", sim.step_count(), " (t = ", sim.time(),
+          " s), at (", xi.x, ", ", xi.y, ", ", xi.z, ") and (", xj.x, ", ", xj.y, ", ", xj.z, "); dt = ", sim.dt(),
+          " s against the Rayleigh time ", e.rayleigh, " s and the Hertz time ", e.hertz, " s at ", e.relative_speed,
+          " m/s: a time step above about a fifth of either, or a driven body pushing too fast, is the likely cause"));
+    });
+  }
+
+  // As a per-step observer.
+  template <class Sim>
+  void operator()(const Sim& sim) const {
+    if (sim.step_count() % l_.every == 0) check(sim);
+  }
+
+ private:
+  stability_limits l_;
+};
+
+// Runs steps under the guard; on an instability writes the state it stopped
+// in to `checkpoint` and rethrows with the file named.
+template <class Sim, class Observer>
+void run_guarded(Sim& sim, std::int64_t steps, const stability_guard& guard, const std::string& checkpoint,
+                 Observer&& observe) {
+  try {
+    sim.run(steps, [&](auto& s) {
+      guard(s);
+      observe(s);
+    });
+  } catch (const instability_error& e) {
+    try {
+      io::save_checkpoint(checkpoint, sim);
+    } catch (const error& w) {
+      throw instability_error(detail::message(std::string(e.what()).substr(11), "; the final checkpoint could not be written: ",
+                                              std::string(w.what()).substr(11)));
+    }
+    throw instability_error(detail::message(std::string(e.what()).substr(11), "; the state at the stop is in ", checkpoint));
+  }
+}
+
+template <class Sim>
+void run_guarded(Sim& sim, std::int64_t steps, const stability_guard& guard, const std::string& checkpoint) {
+  run_guarded(sim, steps, guard, checkpoint, [](const auto&) {});
+}
+
+}  // namespace graindem

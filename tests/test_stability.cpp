@@ -1,0 +1,64 @@
+// The stability guard stops a run whose contacts overlap too much, names the
+// pair and the likely cause, and leaves a checkpoint of the state it stopped in.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <graindem/graindem.hpp>
+#include <graindem/integrate/stability_guard.hpp>
+#include <graindem/prepare/channel.hpp>
+
+namespace gd = graindem;
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double R = gd::paper::radius;
+
+// Two spheres 1 um apart along y; the second driven into the first.
+auto colliding(double speed) {
+  gd::particles p;
+  p.add({.id = 7, .radius = R, .mass = gd::sphere_mass(R, 2500), .position = {0.01, 0.02, 0.01}});
+  p.add({.id = 9, .radius = R, .mass = gd::sphere_mass(R, 2500), .position = {0.01, 0.02 + 2 * R + 1e-6, 0.01}});
+  auto sim = gd::channel::make(std::move(p), {.length = 0.05, .width = 0.02, .gravity = 0}, gd::paper::materials());
+  const std::uint32_t g = sim.define_group("ram");
+  sim.add_to_group(g, [&](std::size_t i) { return sim.state().id()[i] == 9; });
+  sim.drive(g, gd::prescribed_velocity{.velocity = {0, -speed, 0}});
+  return sim;
+}
+}  // namespace
+
+TEST_CASE("stability guard: an overlap beyond the limit stops the run, named, with a final checkpoint") {
+  auto sim = colliding(5.0);
+  const gd::stability_guard guard({.max_overlap = 0.05, .every = 1});
+  const fs::path stop = fs::temp_directory_path() / "graindem_test_stability_stop.gdck";
+  fs::remove(stop);
+  std::string what;
+  try {
+    gd::run_guarded(sim, 1000, guard, stop.string());
+  } catch (const gd::instability_error& e) {
+    what = e.what();
+  }
+  REQUIRE(!what.empty());
+  CHECK(what.find("particles 7 and 9 overlap by") != std::string::npos);
+  CHECK(what.find("limit 0.05") != std::string::npos);
+  CHECK(what.find("Rayleigh time") != std::string::npos);
+  CHECK(what.find("the state at the stop is in " + stop.string()) != std::string::npos);
+  // 5 m/s closes 5 um a step: the limit (62.5 um) is passed within 14 steps of touching
+  CHECK(sim.step_count() < 16);
+  REQUIRE(fs::exists(stop));
+  auto back = colliding(5.0);
+  gd::io::load_checkpoint(stop.string(), back);
+  CHECK(back.step_count() == sim.step_count());
+  CHECK(back.state().position(1).y == sim.state().position(1).y);
+  fs::remove(stop);
+}
+
+TEST_CASE("stability guard: gentle contacts pass; nonsense limits are refused") {
+  auto sim = colliding(0.01);
+  const gd::stability_guard guard({.max_overlap = 0.05, .every = 10});
+  CHECK_NOTHROW(gd::run_guarded(sim, 500, guard, (fs::temp_directory_path() / "graindem_never.gdck").string()));
+  CHECK_FALSE(fs::exists(fs::temp_directory_path() / "graindem_never.gdck"));
+  CHECK_THROWS_AS(gd::stability_guard({.max_overlap = 0}), gd::configuration_error);
+  CHECK_THROWS_AS(gd::stability_guard({.max_overlap = 0.1, .every = 0}), gd::configuration_error);
+}
