@@ -106,14 +106,13 @@ TEST_CASE("columns: mean height of the top N_h centres; N_h = w * bin / (pi R^2)
   const double ztop = 0.002 + (nz - 1) * s, znext = ztop - s;
   // with N_h equal to the top layer's members in a column (7 across, 2 along), the top layer exactly
   const ga::sensor_columns sixteen({.y_lo = 0.003 - s / 2, .y_hi = 0.003 + 13.5 * s, .bin = 2 * s, .top = 14, .width = W});
-  std::size_t used = 0;
-  const std::vector<double> h = sixteen.sample(sim.state(), &used);
-  CHECK(used == 14);
+  const std::vector<double> h = sixteen.sample(sim.state());
+  CHECK(sixteen.top_count(sim.state()) == 14);
   for (double x : h) CHECK(x == doctest::Approx(ztop).epsilon(1e-14));
   // the default mixes in the next layer
   const ga::sensor_columns deflt({.y_lo = 0.003 - s / 2, .y_hi = 0.003 + 13.5 * s, .bin = 2 * s, .width = W});
-  const std::vector<double> hd = deflt.sample(sim.state(), &used);
-  CHECK(used == 20);
+  const std::vector<double> hd = deflt.sample(sim.state());
+  CHECK(deflt.top_count(sim.state()) == 20);
   for (double x : hd) CHECK(x == doctest::Approx((14 * ztop + 6 * znext) / 20).epsilon(1e-14));
 }
 

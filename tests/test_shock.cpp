@@ -307,7 +307,7 @@ TEST_CASE("the sensor record of a paper-scale 1.5 s run is under 1 GB") {
   // 2 m x 20 cm at 0.5 cm: 400 x 40 bins, 400 columns; the paper's schedule
   const ga::record_layout l{.grid = {.y_lo = 0, .y_hi = 2.0, .z_lo = 0, .z_hi = 0.2, .bin = 0.005, .width = 0.02},
                             .columns = {.y_lo = 0, .y_hi = 2.0, .bin = 0.005, .width = 0.02},
-                            .top = 45};
+                            .top = 20};
   ga::sensor_record rec(l);
   REQUIRE(rec.bins() == 16000);
   const ga::sampling when{};

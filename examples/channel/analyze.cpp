@@ -85,20 +85,11 @@ int main(int argc, char** argv) try {
     const graindem::io::dump_frame first = graindem::io::read_last_frame(dumps.front());
     if (!(width > 0)) width = first.hi[0] - first.lo[0];
     if (!(length > 0)) length = first.hi[1] - first.lo[1];
-    const ga::record_layout layout{
-        .grid = {.y_lo = 0, .y_hi = length, .z_lo = 0, .z_hi = 1.0, .bin = 0.005, .width = width},
-        .columns = {.y_lo = 0, .y_hi = length, .bin = 0.005, .width = width}};
-    ga::record_layout l = layout;
-    if (!(height > 0)) {
-      // the fill height: the first frame's mean top-layer height, plus a radius
-      const graindem::particles p = ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import);
-      const auto h = ga::sensor_columns(layout.columns).sample(p);
-      double s = 0;
-      std::size_t n = 0;
-      for (double v : h)
-        if (std::isfinite(v)) s += v, ++n;
-      height = n ? s / double(n) + p.max_radius() : 0;
-    }
+    ga::record_layout l{.grid = {.y_lo = 0, .y_hi = length, .z_lo = 0, .z_hi = 1.0, .bin = 0.005, .width = width},
+                        .columns = {.y_lo = 0, .y_hi = length, .bin = 0.005, .width = width}};
+    if (!(height > 0))  // the first frame's surface
+      height = ga::sensor_columns(l.columns).surface_height(
+          ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import));
     l.grid.z_hi = std::ceil(height / 0.005 - 1e-9) * 0.005;
     r.record = ga::record_from_dumps(dumps, l, {.dt = dt, .start_step = start_step, .import = import});
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");

@@ -73,16 +73,9 @@ inline bool ends_with(const std::string& s, const std::string& tail) {
 
 // "key value" lines of a prepare checkpoint's meta section.
 inline std::map<std::string, std::string> read_meta(const gd::io::checkpoint_reader& r) {
-  std::map<std::string, std::string> m;
-  if (!r.has("meta")) return m;
+  if (!r.has("meta")) return {};
   auto s = r.section("meta");
-  std::istringstream in(s.get_string("meta"));
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto sp = line.find(' ');
-    if (sp != std::string::npos) m[line.substr(0, sp)] = line.substr(sp + 1);
-  }
-  return m;
+  return ga::parse_meta(s.get_string("meta"));
 }
 
 // Per-particle columns for the full dumps: |f|, LIGGGHTS stress/atom
@@ -180,18 +173,10 @@ inline shock_outcome run_shock(shock_options o) {
     sim.run(1);  // forces and contacts of the dump's state (as LIGGGHTS' setup computes them)
   }
   bed.particles = sim.state().size();
-  if (!(o.height > 0) && !ck) {
-    // fill height: the mean top-layer height of the columns, plus R
-    const ga::sensor_columns cols({.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width});
-    const auto h = cols.sample(sim.state());
-    double s = 0;
-    std::size_t n = 0;
-    for (double v : h)
-      if (std::isfinite(v)) s += v, ++n;
-    bed.height = n ? s / double(n) + R : 0;
-  } else if (o.height > 0) {
-    bed.height = o.height;
-  }
+  if (!ck)
+    bed.height = o.height > 0 ? o.height
+                              : ga::sensor_columns({.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width})
+                                    .surface_height(sim.state());
   {
     const ga::packing_report inner = ga::packing_fraction(
         sim.state(), {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = bed.height, .bin = 0.005, .width = bed.width},

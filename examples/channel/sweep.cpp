@@ -37,7 +37,6 @@ struct row {
 
 int main(int argc, char** argv) try {
   shock_example::shock_options base;
-  base.progress = true;
   std::vector<std::string> beds;
   std::vector<double> speeds, exponents{-2, -1, -0.5, -0.25, 0, 0.25, 0.5, 0.75, 1};
   std::string out = "out/sweep", label = "bed";

@@ -40,11 +40,7 @@ inline particle_measures frame_measures(const particles& p, const domain& d, con
       const std::size_t j = list.partner(k);
       const vec3d dij = p.position(i) - (p.position(j) + shifts.shift[list.image(k)]);
       const double r = norm(dij), overlap = p.radius(i) + p.radius(j) - r;
-      if (!(overlap > 0)) continue;
-      pm.overlap_sum[i] += overlap;
-      pm.overlap_sum[j] += overlap;
-      pm.contacts[i] += 1;
-      pm.contacts[j] += 1;
+      if (overlap > 0) pm.add_overlap(i, j, overlap);
     }
   std::array<std::ptrdiff_t, 6> cs{};
   bool stress = true;
@@ -106,9 +102,7 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
       const domain d = f->box();
       if (!grid) {
         if (start < 0) start = f->timestep;
-        double r = 0;
-        for (std::size_t i = 0; i < p.size(); ++i) r += p.radius(i);
-        layout.top = sensor_columns(layout.columns).top_count(p.size() ? r / double(p.size()) : 1.0);
+        layout.top = sensor_columns(layout.columns).top_count(p);
         layout.columns.top = layout.top;
         grid = std::make_unique<sensor_grid>(layout.grid);
         columns = std::make_unique<sensor_columns>(layout.columns);

@@ -34,6 +34,18 @@
 
 namespace graindem::analyze {
 
+// "key value" lines as a map (the meta text of records and prepared beds).
+inline std::map<std::string, std::string> parse_meta(const std::string& text) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto sp = line.find(' ');
+    if (sp != std::string::npos) m[line.substr(0, sp)] = line.substr(sp + 1);
+  }
+  return m;
+}
+
 inline constexpr char sensor_magic[8] = {'G', 'D', 'S', 'E', 'N', 'S', 'O', 'R'};
 inline constexpr std::uint32_t sensor_version = 1;
 
@@ -266,16 +278,7 @@ class sensor_record {
   }
 
   // The meta text as a map ("key value" per line).
-  std::map<std::string, std::string> meta() const {
-    std::map<std::string, std::string> m;
-    std::istringstream in(layout_.meta);
-    std::string line;
-    while (std::getline(in, line)) {
-      const auto sp = line.find(' ');
-      if (sp != std::string::npos) m[line.substr(0, sp)] = line.substr(sp + 1);
-    }
-    return m;
-  }
+  std::map<std::string, std::string> meta() const { return parse_meta(layout_.meta); }
 
  private:
   record_layout layout_;
@@ -315,9 +318,7 @@ class sensor_set {
   void take(const Sim& sim, double t0) {
     grid_sample g = grid_.sample(sim);
     g.time = sim.time() - t0;
-    std::size_t used = 0;
-    const std::vector<double> h = columns_.sample(sim.state(), &used);
-    record_.append(g, h, tracers_.sample(sim.state()));
+    record_.append(g, columns_.sample(sim.state()), tracers_.sample(sim.state()));
     if (out_) {
       sensor_record::write_block(*out_, record_.sample_bytes(record_.samples() - 1));
       if (!out_->flush()) throw io_error(graindem::detail::message("writing sensor record '", path_, "' failed"));
@@ -329,9 +330,7 @@ class sensor_set {
 
  private:
   static column_spec fixed_top(record_layout& l, const particles& p) {
-    double r = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) r += p.radius(i);
-    l.top = sensor_columns(l.columns).top_count(p.size() ? r / double(p.size()) : 1.0);
+    l.top = sensor_columns(l.columns).top_count(p);
     l.columns.top = l.top;
     return l.columns;
   }

@@ -65,12 +65,16 @@ struct particle_measures {
     contacts.assign(n, 0.0);
     virial.assign(n, std::array<double, 6>{});
   }
-  // One contact between i and j: r_i - r_j = d, force f on i (-f on j).
-  void add(std::size_t i, std::size_t j, double overlap, const vec3d& d, const vec3d& f) {
+  // A contact's overlap, counted for both particles.
+  void add_overlap(std::size_t i, std::size_t j, double overlap) {
     overlap_sum[i] += overlap;
     overlap_sum[j] += overlap;
     contacts[i] += 1;
     contacts[j] += 1;
+  }
+  // One contact between i and j: r_i - r_j = d, force f on i (-f on j).
+  void add(std::size_t i, std::size_t j, double overlap, const vec3d& d, const vec3d& f) {
+    add_overlap(i, j, overlap);
     const std::array<double, 6> v{d.x * f.x, d.y * f.y, d.z * f.z, d.x * f.y, d.x * f.z, d.y * f.z};
     for (std::size_t q = 0; q < 6; ++q) {
       virial[i][q] += 0.5 * v[q];
@@ -207,12 +211,17 @@ class sensor_columns {
     return std::max<std::size_t>(1, std::size_t(std::llround(c_.width * c_.bin / (3.14159265358979323846 * R * R))));
   }
 
-  // Heights [m] per column (NaN for a column with no particle), and N_h used.
-  std::vector<double> sample(const particles& p, std::size_t* used = nullptr) const {
+  // N_h for these particles: the spec's, or from their mean radius.
+  std::size_t top_count(const particles& p) const {
+    if (c_.top || p.empty()) return top_count(1.0);
     double rsum = 0;
     for (std::size_t i = 0; i < p.size(); ++i) rsum += p.radius(i);
-    const std::size_t nh = top_count(p.size() ? rsum / double(p.size()) : 1.0);
-    if (used) *used = nh;
+    return top_count(rsum / double(p.size()));
+  }
+
+  // Heights [m] per column (NaN for a column with no particle).
+  std::vector<double> sample(const particles& p) const {
+    const std::size_t nh = top_count(p);
     std::vector<std::vector<double>> z(n_);
     for (std::size_t i = 0; i < p.size(); ++i) {
       const vec3d x = p.position(i);
@@ -231,6 +240,16 @@ class sensor_columns {
       h[c] = s / double(k);
     }
     return h;
+  }
+
+  // The fill height of a resting bed: the mean over the columns of their
+  // top-layer centre height, plus the largest radius (0 without particles).
+  double surface_height(const particles& p) const {
+    double s = 0;
+    std::size_t n = 0;
+    for (double v : sample(p))
+      if (std::isfinite(v)) s += v, ++n;
+    return n ? s / double(n) + p.max_radius() : 0.0;
   }
 
  private:

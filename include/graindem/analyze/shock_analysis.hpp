@@ -49,26 +49,6 @@ struct shock_analysis_params {
   double lofting_angle = theory::pi / 180;
 };
 
-struct mean_sigma {
-  double mean = std::nan(""), sigma = std::nan("");
-  std::size_t n = 0;
-};
-
-inline mean_sigma mean_and_sigma(const std::vector<double>& v) {
-  mean_sigma m;
-  double s = 0, s2 = 0;
-  for (double x : v)
-    if (std::isfinite(x)) {
-      s += x;
-      s2 += x * x;
-      ++m.n;
-    }
-  if (!m.n) return m;
-  m.mean = s / double(m.n);
-  m.sigma = std::sqrt(std::max(0.0, s2 / double(m.n) - m.mean * m.mean));
-  return m;
-}
-
 struct depth_row {
   std::size_t k = 0;          // grid row
   double z = 0, depth = 0;    // [m] centre height, depth below H

@@ -72,6 +72,26 @@ inline double peak(const std::vector<double>& times, const std::vector<double>& 
   return std::isfinite(m) ? m : std::numeric_limits<double>::quiet_NaN();
 }
 
+struct mean_sigma {
+  double mean = std::nan(""), sigma = std::nan("");
+  std::size_t n = 0;
+};
+
+inline mean_sigma mean_and_sigma(const std::vector<double>& v) {
+  mean_sigma m;
+  double s = 0, s2 = 0;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      s += x;
+      s2 += x * x;
+      ++m.n;
+    }
+  if (!m.n) return m;
+  m.mean = s / double(m.n);
+  m.sigma = std::sqrt(std::max(0.0, s2 / double(m.n) - m.mean * m.mean));
+  return m;
+}
+
 struct dilation {
   std::vector<double> dz;        // [m] per column, NaN where undefined
   double mean = 0, sigma = 0;    // [m] over the measurement region
@@ -97,7 +117,8 @@ inline dilation surface_dilation(const std::vector<double>& times, const std::ve
   dilation d;
   d.dz.assign(heights.size(), std::numeric_limits<double>::quiet_NaN());
   const double t_end = times.back();
-  double s = 0, s2 = 0, drift = 0;
+  std::vector<double> region;
+  double drift = 0;
   for (std::size_t c = 0; c < heights.size(); ++c) {
     const auto& h = heights[c];
     if (h.size() != times.size() || !std::isfinite(h[0])) continue;
@@ -112,14 +133,14 @@ inline dilation surface_dilation(const std::vector<double>& times, const std::ve
     if (!n) continue;
     d.dz[c] = sum / double(n) - h[0];
     if (y[c] < margin || y[c] > length - margin) continue;
-    s += d.dz[c];
-    s2 += d.dz[c] * d.dz[c];
+    region.push_back(d.dz[c]);
     if (std::isfinite(h.back())) drift += h.back() - first;
-    ++d.columns;
   }
+  const mean_sigma m = mean_and_sigma(region);
+  d.columns = m.n;
   if (d.columns) {
-    d.mean = s / double(d.columns);
-    d.sigma = std::sqrt(std::max(0.0, s2 / double(d.columns) - d.mean * d.mean));
+    d.mean = m.mean;
+    d.sigma = m.sigma;
     d.density_change = fill_height > 0 ? 100 * d.mean / fill_height : 0;
     d.drift = drift / double(d.columns);
     d.at_rest = std::fabs(d.drift) <= std::max(0.05 * std::fabs(d.mean), 0.02 * radius);
