@@ -22,6 +22,7 @@ endfunction()
 
 graindem_test(test_liggghts LABELS physics)
 graindem_test(test_analytic LABELS physics)
+graindem_test(test_invariants LABELS physics)
 graindem_test(test_slots)
 graindem_test(test_materials)
 graindem_test(test_neighbors)
