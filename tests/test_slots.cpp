@@ -125,8 +125,12 @@ TEST_CASE("tangential history: stick, slip and the two Coulomb limits") {
     auto d = prepare(-1.0);
     gd::tangential_history<gd::coulomb::total_force>{}.apply(d, k, g);
     CHECK(std::fabs(d.force_i.y) == doctest::Approx(k.friction * std::fabs(d.Fn)));
-    // xi is reset so that spring plus dashpot give the capped force
-    CHECK(-d.kt * g[1] - d.gammat * d.vtr.y == doctest::Approx(d.force_i.y));
+    // xi (after this step's increment) is rescaled by the ratio that capped the force
+    const double advanced = xi + d.vtr.y * d.dt;
+    const double ratio = k.friction * std::fabs(d.Fn) / std::fabs(-d.kt * advanced - d.gammat * d.vtr.y);
+    CHECK(ratio < 1);
+    CHECK(g[1] == doctest::Approx(advanced * ratio));
+    CHECK(std::fabs(g[1]) < std::fabs(advanced));  // a reset never loads the spring
   }
   SUBCASE("the torque is -c n x F_t on each particle") {
     double h[3] = {0, 1e-9, 0};

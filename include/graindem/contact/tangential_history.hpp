@@ -9,7 +9,7 @@
 //                         mu |F_n|; the dashpot is added, uncapped, while sticking.
 //   coulomb::total_force  the seed paper's corrected model: spring plus dashpot,
 //                         F_t = -k_t xi - gamma_t u, is capped at mu |F_n|, and xi
-//                         is set so that spring plus dashpot equal the capped force.
+//                         is rescaled by the same ratio (so it only shrinks).
 #include <graindem/core/lanes.hpp>
 #include <graindem/contact/slot.hpp>
 
@@ -78,10 +78,16 @@ struct tangential_history {
       const T ratio = lanes::select(magnitude > T(0.0), friction_limit / magnitude, T(0.0));
       const vec3<T> capped{total.x * ratio, total.y * ratio, total.z * ratio};
       if (c.update_history) {
-        // Spring plus dashpot must reproduce the capped force next step.
-        shear[0] = lanes::select(sliding, -(capped.x + damp.x) / kt, shear[0]);
-        shear[1] = lanes::select(sliding, -(capped.y + damp.y) / kt, shear[1]);
-        shear[2] = lanes::select(sliding, -(capped.z + damp.z) / kt, shear[2]);
+        // xi is rescaled by the ratio that capped the force (LIGGGHTS' rule
+        // for its spring-only limit, applied to the total force), so a reset
+        // can only take energy out of the spring. Setting xi so that spring
+        // plus dashpot give the capped force next step (the rule of LAMMPS'
+        // granular pair style) would load the spring with up to
+        // (gamma_t u)^2 / (2 k_t) of energy no force supplied whenever
+        // gamma_t |u| exceeds mu |F_n|, as early in an oblique impact.
+        shear[0] = lanes::select(sliding, shear[0] * ratio, shear[0]);
+        shear[1] = lanes::select(sliding, shear[1] * ratio, shear[1]);
+        shear[2] = lanes::select(sliding, shear[2] * ratio, shear[2]);
       }
       Ft = {lanes::select(sliding, capped.x, total.x), lanes::select(sliding, capped.y, total.y),
             lanes::select(sliding, capped.z, total.z)};
