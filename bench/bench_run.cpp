@@ -22,21 +22,21 @@ namespace gd = graindem;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference] "
+    std::fprintf(stderr, "usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference] [--skin S] [--profile] "
                          "[--length L] [--density RHO]\n");
     return 2;
   }
   const std::string path = argv[1];
   const long steps = std::atol(argv[2]);
-  double length = 0.2, density = 2500;
+  double length = 0.2, density = 2500, skin = 5e-4;
   int threads = 1, replicate = 1;
-  bool check = false;
+  bool check = false, profile = false;
   std::size_t sort_every = 1;
   gd::force_loop loop = gd::force_loop::vectorized;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--check") {
-      check = true;
+    if (a == "--check" || a == "--profile") {
+      (a == "--check" ? check : profile) = true;
       continue;
     }
     if (i + 1 >= argc) {
@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
     const std::string v = argv[++i];
     if (a == "--length") length = std::atof(v.c_str());
     else if (a == "--density") density = std::atof(v.c_str());
+    else if (a == "--skin") skin = std::atof(v.c_str());
     else if (a == "--threads") threads = std::atoi(v.c_str());
     else if (a == "--sort-every") sort_every = std::size_t(std::atol(v.c_str()));
     else if (a == "--replicate") replicate = std::max(1, std::atoi(v.c_str()));
@@ -79,11 +80,11 @@ int main(int argc, char** argv) {
     d.axes[0] = {gd::axis_kind::periodic, frame.lo[0], frame.hi[0]};
     if (check) {
       // one step with each loop, without sorting so the particles stay in the same order
-      auto a = gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = 5e-4, .loop = gd::force_loop::reference},
+      auto a = gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = skin, .loop = gd::force_loop::reference},
                                    gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
-      auto b = gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = 5e-4, .loop = gd::force_loop::vectorized, .threads = threads},
+      auto b = gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = skin, .loop = gd::force_loop::vectorized, .threads = threads},
                                    gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
@@ -101,11 +102,12 @@ int main(int argc, char** argv) {
                   "of the particle's force (%.3g of the largest force)\n", worst, worst_abs);
     }
     auto sim = gd::make_simulation(std::move(p), d, m, law{}, gd::velocity_verlet{},
-                                   {.dt = 1e-6, .skin = 5e-4, .sort_every = sort_every, .loop = loop, .threads = threads},
+                                   {.dt = 1e-6, .skin = skin, .sort_every = sort_every, .loop = loop, .threads = threads},
                                    gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
                                    gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
     sim.run(0);
+    sim.set_profiling(profile);
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -115,6 +117,15 @@ int main(int argc, char** argv) {
                 n, steps, gd::thread_count(threads), gd::thread_count(threads) == 1 ? "" : "s",
                 loop == gd::force_loop::vectorized ? "vectorized" : "reference", xsimd::batch<double>::size, wall,
                 n * double(steps) / wall / 1e6, sim.contact_count(), sim.rebuild_count());
+    if (profile) {
+      const gd::step_profile pr = sim.profile();
+      const double per = 1e3 / double(pr.steps);
+      std::printf("  per step (ms): integration %.3f, rebuild check %.3f, rebuild %.3f, pair forces %.3f "
+                  "(search %.3f, evaluation %.3f, sums %.3f), walls and gravity %.3f; total %.3f\n",
+                  pr.integration * per, pr.rebuild_check * per, pr.rebuild * per, pr.pair_forces * per,
+                  pr.contact_search * per, pr.contact_evaluation * per, pr.contact_sums * per,
+                  pr.external_forces * per, pr.total() * per);
+    }
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     std::printf("  %zu neighbour pairs listed; peak memory %.0f MiB, %.0f bytes per particle\n",

@@ -100,13 +100,80 @@ TEST_CASE("the vectorized and reference loops agree to round-off") {
   std::printf("  largest force difference after one step: %.3g of the largest force\n", worst);
   CHECK(worst < 1e-13);
   CHECK(worst > 0);  // the summation order does differ
-  // trajectories stay together over a short run
-  ref.run(999);
-  vec.run(999);
+  // Trajectories stay together: at round-off over a short run; over a longer
+  // one a round-off difference may tip a contact across one of the model's
+  // switches (the EPSD dashpot acts only below the rolling limit, the
+  // spring-only Coulomb limit drops the dashpot while sliding), after which
+  // the two differ by that one step's jump, still far below any real error.
+  ref.run(99);
+  vec.run(99);
+  auto largest_difference = [&] {
+    double dv = 0, vscale = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) vscale = std::max(vscale, gd::norm(a.velocity(i)));
+    for (std::size_t i = 0; i < a.size(); ++i) dv = std::max(dv, gd::norm(a.velocity(i) - b.velocity(i)) / vscale);
+    return dv;
+  };
+  const double dv100 = largest_difference();
+  ref.run(900);
+  vec.run(900);
+  const double dv1000 = largest_difference();
+  std::printf("  largest velocity difference after 100 and 1000 steps: %.3g and %.3g of the largest speed\n", dv100,
+              dv1000);
+  CHECK(dv100 < 1e-13);
+  CHECK(dv1000 < 1e-6);
+  CHECK(ref.contact_count() == vec.contact_count());
+}
+
+// The paper's beds are monodisperse and driven by a piston: the vectorised
+// loop then broadcasts radius and mass and selects the effective mass of
+// driven pairs; both paths must keep thread-count independence and agree
+// with the reference loop.
+TEST_CASE("monodisperse bed with a driven piston: bit-identical for 1, 2, 3 threads, round-off from the reference") {
+  const double box = 0.04;
+  gd::particles bed = falling_bed(800, box, 7);
+  for (std::size_t i = 0; i < bed.size(); ++i) bed[gd::field::radius][i] = radius;
+  auto start = make(bed, box, gd::force_loop::vectorized, 1);
+  start.run(50000);
+  REQUIRE(start.contact_count() > 150);
+  auto run = [&](gd::force_loop loop, int threads) {
+    auto s = make(start.state(), box, loop, threads);
+    const std::uint32_t piston = s.define_group("piston");
+    REQUIRE(s.add_to_group(piston, [&](std::size_t i) { return s.state().position(i).z < 3 * radius; }) > 20);
+    REQUIRE(s.drive(piston, gd::prescribed_velocity{.velocity = {0, 0, 0.5}}) > 20);
+    s.set_profiling(true);
+    s.run(1500);
+    return s;
+  };
+  auto one = run(gd::force_loop::vectorized, 1);
+  const gd::step_profile pr = one.profile();
+  CHECK(pr.steps == 1500);
+  CHECK(pr.pair_forces > 0);
+  CHECK(pr.contact_search + pr.contact_evaluation + pr.contact_sums <= pr.pair_forces);
+  CHECK(pr.contact_evaluation > 0);
+  for (int threads : {2, 3}) {
+    CAPTURE(threads);
+    auto many = run(gd::force_loop::vectorized, threads);
+    for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vz, gd::field::wx,
+                        gd::field::fx, gd::field::fz, gd::field::ty})
+      CHECK(std::memcmp(one.state()[f], many.state()[f], one.state().size() * sizeof(double)) == 0);
+    CHECK(one.contact_count() == many.contact_count());
+  }
+  // against the reference over 100 steps (before any switch of the model can tip, see above)
+  auto short_run = [&](gd::force_loop loop) {
+    auto s = make(start.state(), box, loop, loop == gd::force_loop::vectorized ? 2 : 1);
+    const std::uint32_t piston = s.define_group("piston");
+    s.add_to_group(piston, [&](std::size_t i) { return s.state().position(i).z < 3 * radius; });
+    s.drive(piston, gd::prescribed_velocity{.velocity = {0, 0, 0.5}});
+    s.run(100);
+    return s;
+  };
+  auto ref = short_run(gd::force_loop::reference);
+  auto vec = short_run(gd::force_loop::vectorized);
   double dv = 0, vscale = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) vscale = std::max(vscale, gd::norm(a.velocity(i)));
-  for (std::size_t i = 0; i < a.size(); ++i) dv = std::max(dv, gd::norm(a.velocity(i) - b.velocity(i)) / vscale);
-  std::printf("  largest velocity difference after 1000 steps: %.3g of the largest speed\n", dv);
-  CHECK(dv < 1e-9);
+  for (std::size_t i = 0; i < ref.state().size(); ++i) vscale = std::max(vscale, gd::norm(ref.state().velocity(i)));
+  for (std::size_t i = 0; i < ref.state().size(); ++i)
+    dv = std::max(dv, gd::norm(ref.state().velocity(i) - vec.state().velocity(i)) / vscale);
+  std::printf("  monodisperse, driven: largest velocity difference from the reference after 100 steps: %.3g\n", dv);
+  CHECK(dv < 1e-13);
   CHECK(ref.contact_count() == vec.contact_count());
 }

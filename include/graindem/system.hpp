@@ -22,6 +22,7 @@
 // and handed back at the rebuild that follows on the next step, as LIGGGHTS
 // does for atoms created or deleted by a fix within a run.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -53,6 +54,17 @@ namespace graindem {
 //              so its trajectories match LIGGGHTS bit for bit.
 // Both use the same half neighbour list and contact history.
 enum class force_loop { vectorized, reference };
+
+// Where a run's time went, in seconds of wall time (simulation::profile()).
+// The three contact_* parts are thread 0's share of pair_forces in the
+// vectorised loop (finding the overlapping listed pairs, evaluating them,
+// summing them per particle).
+struct step_profile {
+  std::int64_t steps = 0;
+  double integration = 0, rebuild_check = 0, rebuild = 0, pair_forces = 0, external_forces = 0;
+  double contact_search = 0, contact_evaluation = 0, contact_sums = 0;
+  double total() const { return integration + rebuild_check + rebuild + pair_forces + external_forces; }
+};
 
 struct simulation_options {
   double dt = 1e-6;             // [s]
@@ -239,6 +251,20 @@ class simulation {
 
   std::size_t rebuild_count() const { return list_.build_count(); }
   std::size_t contact_count() const { return contacts_; }
+
+  // Wall time per part of the step, accumulated while profiling is on
+  // (off by default; it costs a few clock reads per step).
+  void set_profiling(bool on) {
+    profiling_ = on;
+    work_.profile = on;
+  }
+  step_profile profile() const {
+    step_profile r = profile_;
+    r.contact_search = work_.phase_seconds[0];
+    r.contact_evaluation = work_.phase_seconds[1];
+    r.contact_sums = work_.phase_seconds[2];
+    return r;
+  }
   const std::vector<lost_particle>& lost() const { return lost_; }
   const verlet_list& neighbors() const { return list_; }
   const pair_history& history() const { return history_; }
@@ -474,12 +500,37 @@ class simulation {
   }
 
   void advance() {
+    if (profiling_) return advance_profiled();
     initial_integrate();
     ++step_;
     for (const driver& dr : drivers_) apply_driver(dr, time());
     if (rebuild_due_ || list_.needs_rebuild(p_, o_.threads)) rebuild();
     compute_forces(true);
     final_integrate();
+  }
+  void advance_profiled() {
+    using clock = std::chrono::steady_clock;
+    clock::time_point mark = clock::now();
+    auto lap = [&](double& into) {
+      const clock::time_point now = clock::now();
+      into += std::chrono::duration<double>(now - mark).count();
+      mark = now;
+    };
+    initial_integrate();
+    ++step_;
+    for (const driver& dr : drivers_) apply_driver(dr, time());
+    lap(profile_.integration);
+    const bool due = rebuild_due_ || list_.needs_rebuild(p_, o_.threads);
+    lap(profile_.rebuild_check);
+    if (due) rebuild();
+    lap(profile_.rebuild);
+    compute_pair_forces_now(true);
+    lap(profile_.pair_forces);
+    compute_external_forces(true);
+    lap(profile_.external_forces);
+    final_integrate();
+    lap(profile_.integration);
+    ++profile_.steps;
   }
 
   // Integrators may take a thread count as a third argument.
@@ -497,6 +548,10 @@ class simulation {
   }
 
   void compute_forces(bool update_history) {
+    compute_pair_forces_now(update_history);
+    compute_external_forces(update_history);
+  }
+  void compute_pair_forces_now(bool update_history) {
     if (o_.loop == force_loop::vectorized) {
       // sets the forces and torques
       contacts_ = compute_pair_forces_simd(p_, list_, history_, m_, law_, d_, o_.dt, update_history, work_, o_.threads).contacts;
@@ -504,6 +559,8 @@ class simulation {
       p_.zero_forces();
       contacts_ = compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
     }
+  }
+  void compute_external_forces(bool update_history) {
     force_context ctx{p_, m_, o_.dt, update_history, o_.threads};
     std::apply([&](auto&... e) { (e.add_forces(ctx), ...); }, ext_);
   }
@@ -639,6 +696,8 @@ class simulation {
   verlet_list list_;
   pair_history history_;
   pair_workspace work_;
+  bool profiling_ = false;
+  step_profile profile_{};
   std::vector<driver> drivers_;
   std::vector<lost_particle> lost_;
   std::optional<pair_history::saved> pending_;

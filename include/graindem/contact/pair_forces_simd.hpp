@@ -17,6 +17,7 @@
 // round-off.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -34,37 +35,297 @@
 namespace graindem {
 
 // Scratch space of the vectorised loop, kept between calls so it is not
-// reallocated every step.
+// reallocated every step. Its buffers only grow.
 class pair_workspace {
  public:
-  // A contact: its list entry, its two particles, the partner's image code.
-  struct contact_ref {
-    std::uint32_t entry, i, j, image;
-  };
   static constexpr std::size_t record = 9;  // force on i, torque on i, torque on j
 
-  // Thread t's contacts: found(t)[0 .. count(t)). The buffer only grows, so
-  // it is not cleared or re-initialised every step.
-  std::vector<contact_ref>& found(int t) { return found_[std::size_t(t)]; }
-  const std::vector<contact_ref>& found(int t) const { return found_[std::size_t(t)]; }
-  std::size_t& count(int t) { return count_[std::size_t(t)]; }
-  std::size_t count(int t) const { return count_[std::size_t(t)]; }
-  std::vector<std::uint32_t> row_contacts;  // per row: its number of contacts
-  std::vector<std::size_t> offset;       // first contact of each thread
-  aligned_vector<double> results;        // `record` values per contact, side by side
+  // One thread's contacts, structure of arrays: list entry and the two
+  // particles, as 64-bit lane indices so a batch of them loads straight into
+  // index registers, and the separation x_i - x_j (partner image included)
+  // as the search computed it, so the evaluation need not gather positions
+  // again. Each array has at least `lanes` entries past the last contact,
+  // so the last batch can be padded.
+  struct found_contacts {
+    aligned_vector<std::int64_t> entry, i, j;
+    aligned_vector<double> dx, dy, dz;
+    std::size_t count = 0;
+    void reserve(std::size_t contacts, std::size_t lanes) {
+      const std::size_t n = contacts + lanes;
+      if (entry.size() >= n) return;
+      for (auto* v : {&entry, &i, &j}) v->resize(n);
+      for (auto* v : {&dx, &dy, &dz}) v->resize(n);
+    }
+  };
+
+  found_contacts& found(int t) { return found_[std::size_t(t)]; }
+  const found_contacts& found(int t) const { return found_[std::size_t(t)]; }
+  std::vector<std::size_t> offset;          // first contact of each thread
+  // `record` arrays, each holding one value per contact (all threads, in
+  // thread order) plus one batch of padding
+  std::array<aligned_vector<double>, record> results;
+
+  aligned_vector<double> sums;              // six per particle: force and torque being summed
+  // Wall time of thread 0 in the three phases (search, evaluation, sums),
+  // accumulated over calls when `profile` is set.
+  bool profile = false;
+  std::array<double, 3> phase_seconds{};
 
   void prepare(std::size_t rows, int threads) {
-    row_contacts.resize(rows);
+    if (sums.size() < 6 * rows) sums.resize(6 * rows, 0.0);
     found_.resize(std::size_t(threads));
-    count_.resize(std::size_t(threads));
     offset.resize(std::size_t(threads) + 1);
+  }
+  void reserve_results(std::size_t contacts) {
+    for (auto& r : results)
+      if (r.size() < contacts) r.resize(contacts + contacts / 4 + 64);
   }
 
  private:
-  std::vector<std::vector<contact_ref>> found_;
-  std::vector<std::size_t> count_;
+  std::vector<found_contacts> found_;
 };
 
+namespace detail {
+// True if every particle has the same radius and the same mass, so the loop
+// may broadcast them instead of gathering.
+inline bool uniform_radius_and_mass(const particles& p) {
+  const std::size_t n = p.size();
+  if (n == 0) return true;
+  const double* r = p[field::radius];
+  const double* m = p[field::mass];
+  const double r0 = r[0], m0 = m[0];
+  bool same = true;
+  for (std::size_t i = 0; i < n; ++i) same &= (r[i] == r0) & (m[i] == m0);
+  return same;
+}
+
+inline bool any_driven(const particles& p) {
+  const motion* mo = p.motion_of();
+  bool any = false;
+  for (std::size_t i = 0; i < p.size(); ++i) any |= mo[i] == motion::driven;
+  return any;
+}
+
+// The overlapping pairs of rows [r0, r1), in row order, into `found`. With
+// reset_history, a pair found apart loses its history. The loop runs over
+// list entries, not rows, so it has no branch on the row lengths; and it is
+// a function of its own, so the compiler has every register for it.
+template <bool reset_history>
+[[gnu::noinline]] std::size_t find_contacts(std::size_t r0, std::size_t r1, const verlet_list& list,
+                                            const double* __restrict x, const double* __restrict y,
+                                            const double* __restrict z, const double* __restrict rad,
+                                            const double* __restrict sx, const double* __restrict sy,
+                                            const double* __restrict sz, pair_workspace::found_contacts& found,
+                                            std::uint8_t* __restrict touched, double* const* hist,
+                                            std::size_t components) {
+  if (r1 <= r0) return 0;
+  std::int64_t* __restrict fe = found.entry.data();
+  std::int64_t* __restrict fi = found.i.data();
+  std::int64_t* __restrict fj = found.j.data();
+  double* __restrict fx = found.dx.data();
+  double* __restrict fy = found.dy.data();
+  double* __restrict fz = found.dz.data();
+  const std::uint32_t* __restrict owner = list.owners();
+  const std::uint32_t* __restrict partner = list.partners();
+  const std::uint8_t* __restrict image = list.images();
+  std::size_t m = 0;
+  const std::uint32_t kend = list.begin(r1);
+  for (std::uint32_t k = list.begin(r0); k < kend; ++k) {
+    const std::uint32_t i = owner[k], j = partner[k];
+    const std::uint8_t code = image[k];
+    const double dx = x[i] - (x[j] + sx[code]), dy = y[i] - (y[j] + sy[code]), dz = z[i] - (z[j] + sz[code]);
+    const double radsum = rad[i] + rad[j];
+    const bool hit = dx * dx + dy * dy + dz * dz < radsum * radsum;
+    // written whether or not it is a contact, so the loop has no branch
+    fe[m] = k;
+    fi[m] = i;
+    fj[m] = j;
+    fx[m] = dx;
+    fy[m] = dy;
+    fz[m] = dz;
+    m += hit;
+    if constexpr (reset_history) {
+      if (!hit && touched[k]) {
+        for (std::size_t c = 0; c < components; ++c) hist[c][k] = 0.0;
+      }
+      touched[k] = hit;
+    }
+  }
+  return m;
+}
+
+// What the evaluation of contacts reads and writes, as raw pointers.
+template <class B>
+struct pair_loop_view {
+  const double *vx, *vy, *vz, *wx, *wy, *wz, *rad, *mass;
+  const int* type;
+  const motion* mo;
+  double* const* hist;
+  std::uint8_t* touched;
+  const material_table* materials;
+  pair_coefficients<B> broadcast;  // the coefficients when there is one type
+  bool one_type, uniform, driven;
+  double dt;
+  bool update_history;
+};
+
+// Evaluates contacts [0, m) of `found`, W at a time, storing force and torques
+// into results[0..R)[0, m), and updating the history. A function of its own,
+// so the compiler has every register for this loop.
+template <contact_law_type Law, class B>
+[[gnu::noinline]] void evaluate_contacts(const pair_loop_view<B>& v, const Law& law,
+                                         const pair_workspace::found_contacts& found, std::size_t m,
+                                         double* const* results) {
+  using A = typename B::arch_type;
+  using I = xsimd::batch<std::int64_t, A>;
+  constexpr std::size_t W = B::size;
+  constexpr std::size_t H = Law::history_size;
+  constexpr std::size_t R = pair_workspace::record;
+  constexpr bool reset_history = std::is_same_v<typename Law::lifetime, reset_on_separation>;
+  const B r_all(v.uniform ? v.rad[0] : 0.0), m_all(v.uniform ? v.mass[0] : 0.0);
+  const B meff_all = m_all * m_all / (m_all + m_all);
+  for (std::size_t c0 = 0; c0 < m; c0 += W) {
+    const I e = I::load_aligned(found.entry.data() + c0), ii = I::load_aligned(found.i.data() + c0),
+            jj = I::load_aligned(found.j.data() + c0);
+    if constexpr (!reset_history) {
+      // a pair counts as touched once it has been evaluated in contact
+      const std::size_t used = std::min(W, m - c0);
+      for (std::size_t l = 0; l < used; ++l) v.touched[found.entry[c0 + l]] = 1;
+    }
+    auto gi = [&](const double* a) { return gather<B>(a, ii); };
+    auto gj = [&](const double* a) { return gather<B>(a, jj); };
+    contact<B, particle_pair> c;
+    c.dt = v.dt;
+    c.update_history = v.update_history;
+    c.delta = {B::load_aligned(found.dx.data() + c0), B::load_aligned(found.dy.data() + c0),
+               B::load_aligned(found.dz.data() + c0)};
+    const B rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
+    const B ri = v.uniform ? r_all : gi(v.rad), rj = v.uniform ? r_all : gj(v.rad);
+    const B mi = v.uniform ? m_all : gi(v.mass), mj = v.uniform ? m_all : gj(v.mass);
+    c.r = lanes::sqrt(rsq);
+    c.rinv = B(1.0) / c.r;
+    c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
+    c.deltan = (ri + rj) - c.r;
+    c.radi = ri;
+    c.radj = rj;
+    c.reff = ri * rj / (ri + rj);
+    c.mi = mi;
+    c.mj = mj;
+    const B meff = v.uniform ? meff_all : mi * mj / (mi + mj);
+    if (v.driven) {
+      alignas(storage_alignment) std::array<double, W> di{}, dj{};
+      for (std::size_t l = 0; l < W; ++l) {
+        di[l] = v.mo[found.i[c0 + l]] == motion::driven ? 1.0 : 0.0;
+        dj[l] = v.mo[found.j[c0 + l]] == motion::driven ? 1.0 : 0.0;
+      }
+      c.meff = lanes::select(B::load_aligned(dj.data()) != B(0.0), mi,
+                             lanes::select(B::load_aligned(di.data()) != B(0.0), mj, meff));
+    } else {
+      c.meff = meff;
+    }
+    const std::array<const double*, 6> motion_fields{v.vx, v.vy, v.vz, v.wx, v.wy, v.wz};
+    const std::array<B, 6> ui = gather_fields<B>(motion_fields, found.i.data() + c0);
+    const std::array<B, 6> uj = gather_fields<B>(motion_fields, found.j.data() + c0);
+    c.omega_i = {ui[3], ui[4], ui[5]};
+    c.omega_j = {uj[3], uj[4], uj[5]};
+    contact_kinematics(c, vec3<B>{ui[0], ui[1], ui[2]}, vec3<B>{uj[0], uj[1], uj[2]});
+    std::array<B, H == 0 ? 1 : H> h{};
+    for (std::size_t q = 0; q < H; ++q) h[q] = gather<B>(v.hist[q], e);
+    if (v.one_type) {
+      law.apply(c, v.broadcast, h.data());
+    } else {
+      alignas(storage_alignment) std::array<std::array<double, W>, 7> k;
+      for (std::size_t l = 0; l < W; ++l) {
+        const pair_coefficients<>& kl = v.materials->coefficients(v.type[found.i[c0 + l]], v.type[found.j[c0 + l]]);
+        k[0][l] = kl.youngs_effective;
+        k[1][l] = kl.shear_effective;
+        k[2][l] = kl.beta;
+        k[3][l] = kl.friction;
+        k[4][l] = kl.rolling_friction;
+        k[5][l] = kl.rolling_damping;
+        k[6][l] = kl.cohesion_energy_density;
+      }
+      const pair_coefficients<B> kb{B::load_aligned(k[0].data()), B::load_aligned(k[1].data()),
+                                    B::load_aligned(k[2].data()), B::load_aligned(k[3].data()),
+                                    B::load_aligned(k[4].data()), B::load_aligned(k[5].data()),
+                                    B::load_aligned(k[6].data())};
+      law.apply(c, kb, h.data());
+    }
+    for (std::size_t q = 0; q < H; ++q) scatter(h[q], v.hist[q], e);
+    const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
+                          &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
+    if (c0 + W <= m) {
+      for (std::size_t q = 0; q < R; ++q) values[q]->store_unaligned(results[q] + c0);
+    } else {
+      // the last batch: the lanes past this thread's contacts belong to the next thread's
+      alignas(storage_alignment) std::array<double, W> out;
+      for (std::size_t q = 0; q < R; ++q) {
+        values[q]->store_aligned(out.data());
+        std::copy(out.begin(), out.begin() + std::ptrdiff_t(m - c0), results[q] + c0);
+      }
+    }
+  }
+}
+
+// Sets the force and torque of particles [r0, r1): first the contacts of
+// each particle's own row, then, in row order over every thread's contacts,
+// those in which it is the partner. The order is the same whatever the
+// thread count.
+// Sets the force and torque of particles [r0, r1), the rows of thread t:
+// first the contacts of each particle's own row, in order, then, in row
+// order over every thread's contacts, those in which it is the partner. The
+// order is the same whatever the thread count. The six sums of a particle
+// are formed in one 48-byte record of `acc` (zero on entry, and left zero)
+// rather than in six arrays, so adding a contact touches one cache line.
+[[gnu::noinline]] inline void sum_contacts(std::size_t r0, std::size_t r1, int t, const pair_workspace& work,
+                                           int threads, double* __restrict acc, double* const* f) {
+  constexpr std::size_t R = pair_workspace::record;
+  const double* res[R];
+  for (std::size_t q = 0; q < R; ++q) res[q] = work.results[q].data();
+  {
+    const pair_workspace::found_contacts& own = work.found(t);
+    const std::int64_t* __restrict is = own.i.data();
+    const std::size_t b = work.offset[std::size_t(t)];
+    for (std::size_t c = 0; c < own.count; ++c) {
+      double* s = acc + 6 * std::size_t(is[c]);
+      for (std::size_t a = 0; a < 6; ++a) s[a] += res[a][b + c];
+    }
+  }
+  for (int q = 0; q < threads; ++q) {
+    const std::int64_t* js = work.found(q).j.data();
+    const std::size_t b = work.offset[std::size_t(q)], total = work.found(q).count;
+    for (std::size_t c = 0; c < total; ++c) {
+      const std::size_t j = std::size_t(js[c]);
+      if (j < r0 || j >= r1) continue;
+      double* s = acc + 6 * j;
+      s[0] -= res[0][b + c];
+      s[1] -= res[1][b + c];
+      s[2] -= res[2][b + c];
+      s[3] += res[6][b + c];
+      s[4] += res[7][b + c];
+      s[5] += res[8][b + c];
+    }
+  }
+  // the force and torque are set, so they need no clearing beforehand
+  double* __restrict f0 = f[0];
+  double* __restrict f1 = f[1];
+  double* __restrict f2 = f[2];
+  double* __restrict f3 = f[3];
+  double* __restrict f4 = f[4];
+  double* __restrict f5 = f[5];
+  for (std::size_t i = r0; i < r1; ++i) {
+    double* s = acc + 6 * i;
+    f0[i] = s[0];
+    f1[i] = s[1];
+    f2[i] = s[2];
+    f3[i] = s[3];
+    f4[i] = s[4];
+    f5[i] = s[5];
+    for (std::size_t a = 0; a < 6; ++a) s[a] = 0.0;
+  }
+}
+
+}  // namespace detail
 
 // Sets every particle's force and torque to the sum of its pair contacts
 // (unlike compute_pair_forces, which adds to them).
@@ -77,6 +338,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   constexpr std::size_t W = B::size;
   constexpr std::size_t H = Law::history_size;
   constexpr std::size_t R = pair_workspace::record;
+  constexpr bool reset_history = std::is_same_v<typename Law::lifetime, reset_on_separation>;
   static_assert(I::size == W, "[graindem] index and value batches must have the same width");
 
   const image_shifts shifts(d);
@@ -86,36 +348,25 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     shift_y[c] = shifts.shift[c].y;
     shift_z[c] = shifts.shift[c].z;
   }
-  const double* x = p[field::x];
-  const double* y = p[field::y];
-  const double* z = p[field::z];
-  const double* vx = p[field::vx];
-  const double* vy = p[field::vy];
-  const double* vz = p[field::vz];
-  const double* wx = p[field::wx];
-  const double* wy = p[field::wy];
-  const double* wz = p[field::wz];
-  const double* rad = p[field::radius];
-  const double* mass = p[field::mass];
-  double* f[6] = {p[field::fx], p[field::fy], p[field::fz], p[field::tx], p[field::ty], p[field::tz]};
-  const int* type = p.type();
-  const motion* mo = p.motion_of();
   std::array<double*, H == 0 ? 1 : H> hist{};
   for (std::size_t c = 0; c < H; ++c) hist[c] = history.component(c);
-  std::uint8_t* touched = history.touched();
-  const std::uint32_t* partner = list.partners();
-  const std::uint8_t* image = list.images();
-  const bool one_type = materials.type_count() == 1;
   const pair_coefficients<>& k11 = materials.coefficients(1, 1);
-  const pair_coefficients<B> broadcast{B(k11.youngs_effective), B(k11.shear_effective), B(k11.beta),
-                                       B(k11.friction), B(k11.rolling_friction), B(k11.rolling_damping),
-                                       B(k11.cohesion_energy_density)};
-  // pair_history keeps one spare slot past the last entry, for unused lanes
+  const detail::pair_loop_view<B> view{
+      p[field::vx], p[field::vy], p[field::vz], p[field::wx], p[field::wy], p[field::wz], p[field::radius],
+      p[field::mass], p.type(), p.motion_of(), hist.data(), history.touched(), &materials,
+      pair_coefficients<B>{B(k11.youngs_effective), B(k11.shear_effective), B(k11.beta), B(k11.friction),
+                           B(k11.rolling_friction), B(k11.rolling_damping), B(k11.cohesion_energy_density)},
+      materials.type_count() == 1,
+      // Monodisperse beds (the paper's) broadcast radius and mass; beds
+      // without driven particles skip the effective-mass selection.
+      p.size() > 0 && detail::uniform_radius_and_mass(p), detail::any_driven(p), dt, update_history};
+  double* f[6] = {p[field::fx], p[field::fy], p[field::fz], p[field::tx], p[field::ty], p[field::tz]};
+  // pair_history keeps one spare slot past the last entry: the padding lanes
+  // of a thread's last batch read and write it
   const std::int64_t spare = std::int64_t(list.pair_count());
   const std::size_t rows = list.rows();
   const int nthreads = thread_count(threads);
   work.prepare(rows, nthreads);
-  std::uint32_t* row_contacts = work.row_contacts.data();
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
@@ -126,145 +377,51 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
 #endif
     const std::size_t r0 = rows * std::size_t(t) / std::size_t(nt), r1 = rows * std::size_t(t + 1) / std::size_t(nt);
 
+    using clock = std::chrono::steady_clock;
+    const bool timing = work.profile && t == 0;
+    clock::time_point mark = timing ? clock::now() : clock::time_point{};
+    auto lap = [&](std::size_t phase) {
+      if (!timing) return;
+      const clock::time_point now = clock::now();
+      work.phase_seconds[phase] += std::chrono::duration<double>(now - mark).count();
+      mark = now;
+    };
     // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
-    std::vector<pair_workspace::contact_ref>& found = work.found(t);
+    pair_workspace::found_contacts& found = work.found(t);
     const std::size_t capacity = r1 > r0 ? list.begin(r1) - list.begin(r0) : 0;
-    if (found.size() < capacity) found.resize(capacity);
-    std::size_t m = 0;
-    for (std::size_t i = r0; i < r1; ++i) {
-      const std::size_t m0 = m;
-      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        const std::uint32_t j = partner[k];
-        const std::uint8_t code = image[k];
-        const double dx = xi - (x[j] + shift_x[code]), dy = yi - (y[j] + shift_y[code]),
-                     dz = zi - (z[j] + shift_z[code]);
-        const double radsum = ri + rad[j];
-        const bool hit = dx * dx + dy * dy + dz * dz < radsum * radsum;
-        found[m] = {k, std::uint32_t(i), j, code};  // kept only if it is a contact
-        m += hit;
-        if constexpr (std::is_same_v<typename Law::lifetime, reset_on_separation>) {
-          if (!hit && touched[k]) {
-            for (std::size_t c = 0; c < H; ++c) hist[c][k] = 0.0;
-          }
-          touched[k] = hit;
-        } else {
-          touched[k] |= std::uint8_t(hit);
-        }
+    found.reserve(capacity, W);
+    const std::size_t m = detail::find_contacts<reset_history>(
+        r0, r1, list, p[field::x], p[field::y], p[field::z], p[field::radius], shift_x.data(), shift_y.data(),
+        shift_z.data(), found, history.touched(), hist.data(), H);
+    // pad the last batch with copies of the last contact that store to the spare slot
+    if (m > 0)
+      for (std::size_t l = m; l < m + W; ++l) {
+        found.entry[l] = spare;
+        found.i[l] = found.i[m - 1];
+        found.j[l] = found.j[m - 1];
+        found.dx[l] = found.dx[m - 1];
+        found.dy[l] = found.dy[m - 1];
+        found.dz[l] = found.dz[m - 1];
       }
-      row_contacts[i] = std::uint32_t(m - m0);
-    }
-    work.count(t) = m;
+    found.count = m;
+    lap(0);
     GRAINDEM_OMP(barrier)
     GRAINDEM_OMP(single)
     {
       work.offset[0] = 0;
-      for (int q = 0; q < nt; ++q) work.offset[std::size_t(q) + 1] = work.offset[std::size_t(q)] + work.count(q);
-      work.results.resize(work.offset[std::size_t(nt)] * R);
+      for (int q = 0; q < nt; ++q) work.offset[std::size_t(q) + 1] = work.offset[std::size_t(q)] + work.found(q).count;
+      work.reserve_results(work.offset[std::size_t(nt)] + W);
     }
     // ---- phase 1b: evaluate them, W at a time ----
     const std::size_t base = work.offset[std::size_t(t)];
-    double* results = work.results.data();
-    {
-      alignas(storage_alignment) std::array<std::int64_t, W> ke{}, ki{}, kj{}, kc{}, ks{};
-      alignas(storage_alignment) std::array<double, W> di{}, dj{};
-      alignas(storage_alignment) std::array<std::array<double, W>, R> out{};
-      for (std::size_t c0 = 0; c0 < m; c0 += W) {
-        const std::size_t used = std::min(W, m - c0);
-        for (std::size_t l = 0; l < W; ++l) {
-          // unused lanes repeat the last contact and store its history to the spare slot
-          const pair_workspace::contact_ref& fr = found[c0 + std::min(l, used - 1)];
-          ke[l] = fr.entry;
-          ks[l] = l < used ? std::int64_t(fr.entry) : spare;
-          ki[l] = fr.i;
-          kj[l] = fr.j;
-          kc[l] = fr.image;
-          di[l] = mo[fr.i] == motion::driven ? 1.0 : 0.0;
-          dj[l] = mo[fr.j] == motion::driven ? 1.0 : 0.0;
-        }
-        const I e = I::load_aligned(ke.data()), ii = I::load_aligned(ki.data()), jj = I::load_aligned(kj.data());
-        const I code = I::load_aligned(kc.data()), store = I::load_aligned(ks.data());
-        auto gi = [&](const double* a) { return detail::gather<B>(a, ii); };
-        auto gj = [&](const double* a) { return detail::gather<B>(a, jj); };
-        contact<B, particle_pair> c;
-        c.dt = dt;
-        c.update_history = update_history;
-        c.delta = {gi(x) - (gj(x) + detail::gather<B>(shift_x.data(), code)),
-                   gi(y) - (gj(y) + detail::gather<B>(shift_y.data(), code)),
-                   gi(z) - (gj(z) + detail::gather<B>(shift_z.data(), code))};
-        const B rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
-        const B ri = gi(rad), rj = gj(rad), mi = gi(mass), mj = gj(mass);
-        c.r = lanes::sqrt(rsq);
-        c.rinv = B(1.0) / c.r;
-        c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
-        c.deltan = (ri + rj) - c.r;
-        c.radi = ri;
-        c.radj = rj;
-        c.reff = ri * rj / (ri + rj);
-        c.mi = mi;
-        c.mj = mj;
-        const B meff = mi * mj / (mi + mj);
-        c.meff = lanes::select(B::load_aligned(dj.data()) != B(0.0), mi,
-                               lanes::select(B::load_aligned(di.data()) != B(0.0), mj, meff));
-        c.omega_i = {gi(wx), gi(wy), gi(wz)};
-        c.omega_j = {gj(wx), gj(wy), gj(wz)};
-        contact_kinematics(c, vec3<B>{gi(vx), gi(vy), gi(vz)}, vec3<B>{gj(vx), gj(vy), gj(vz)});
-        std::array<B, H == 0 ? 1 : H> h{};
-        for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist[q], e);
-        if (one_type) {
-          law.apply(c, broadcast, h.data());
-        } else {
-          alignas(storage_alignment) std::array<std::array<double, W>, 7> v;
-          for (std::size_t l = 0; l < W; ++l) {
-            const pair_coefficients<>& k = materials.coefficients(type[ki[l]], type[kj[l]]);
-            v[0][l] = k.youngs_effective;
-            v[1][l] = k.shear_effective;
-            v[2][l] = k.beta;
-            v[3][l] = k.friction;
-            v[4][l] = k.rolling_friction;
-            v[5][l] = k.rolling_damping;
-            v[6][l] = k.cohesion_energy_density;
-          }
-          const pair_coefficients<B> k{B::load_aligned(v[0].data()), B::load_aligned(v[1].data()),
-                                       B::load_aligned(v[2].data()), B::load_aligned(v[3].data()),
-                                       B::load_aligned(v[4].data()), B::load_aligned(v[5].data()),
-                                       B::load_aligned(v[6].data())};
-          law.apply(c, k, h.data());
-        }
-        for (std::size_t q = 0; q < H; ++q) detail::scatter(h[q], hist[q], store);
-        const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
-                              &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
-        for (std::size_t q = 0; q < R; ++q) values[q]->store_aligned(out[q].data());
-        for (std::size_t l = 0; l < used; ++l)
-          for (std::size_t q = 0; q < R; ++q) results[(base + c0 + l) * R + q] = out[q][l];
-      }
-    }
+    std::array<double*, R> results{};
+    for (std::size_t q = 0; q < R; ++q) results[q] = work.results[q].data() + base;
+    detail::evaluate_contacts(view, law, found, m, results.data());
+    lap(1);
     GRAINDEM_OMP(barrier)
-
-    // ---- phase 2a: each particle of this thread, the contacts of its own row ----
-    // (this sets the force and torque, so they need no clearing beforehand)
-    for (std::size_t i = r0, c = base; i < r1; ++i) {
-      double s[6] = {0, 0, 0, 0, 0, 0};
-      for (const std::size_t end = c + row_contacts[i]; c < end; ++c)
-        for (int a = 0; a < 6; ++a) s[a] += results[c * R + std::size_t(a)];
-      for (int a = 0; a < 6; ++a) f[a][i] = s[a];
-    }
-    // ---- phase 2b: then, in row order, the contacts in which it is the partner ----
-    for (int q = 0; q < nt; ++q) {
-      const std::vector<pair_workspace::contact_ref>& all = work.found(q);
-      const std::size_t b = work.offset[std::size_t(q)], total = work.count(q);
-      for (std::size_t c = 0; c < total; ++c) {
-        const std::size_t j = all[c].j;
-        if (j < r0 || j >= r1) continue;
-        const double* r = results + (b + c) * R;
-        f[0][j] -= r[0];
-        f[1][j] -= r[1];
-        f[2][j] -= r[2];
-        f[3][j] += r[6];
-        f[4][j] += r[7];
-        f[5][j] += r[8];
-      }
-    }
+    // ---- phase 2: the sums per particle ----
+    detail::sum_contacts(r0, r1, t, work, nt, work.sums.data(), f);
+    lap(2);
   }
   return {work.offset[std::size_t(nthreads)]};
 }

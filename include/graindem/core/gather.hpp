@@ -27,4 +27,18 @@ void scatter(const B& value, double* base, const I& index) {
   for (std::size_t l = 0; l < B::size; ++l) base[k[l]] = v[l];
 }
 
+// Gathers several fields at the same indices, read straight from an index
+// array: each index is loaded once for all the fields.
+template <class B, std::size_t N>
+std::array<B, N> gather_fields(const std::array<const double*, N>& base, const std::int64_t* index) {
+  alignas(storage_alignment) std::array<std::array<double, B::size>, N> v;
+  for (std::size_t l = 0; l < B::size; ++l) {
+    const std::int64_t k = index[l];
+    for (std::size_t f = 0; f < N; ++f) v[f][l] = base[f][k];
+  }
+  std::array<B, N> out;
+  for (std::size_t f = 0; f < N; ++f) out[f] = B::load_aligned(v[f].data());
+  return out;
+}
+
 }  // namespace graindem::detail

@@ -168,12 +168,14 @@ class verlet_list {
     for (const auto& e : found_) ++offset_[e.i + 1];
     for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
     partner_.resize(found_.size());
+    owner_.resize(found_.size());
     image_.resize(found_.size());
     {
       std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
       for (const auto& e : found_) {
         const std::uint32_t k = fill[e.i]++;
         partner_[k] = e.j;
+        owner_[k] = e.i;
         image_[k] = e.image;
       }
     }
@@ -214,6 +216,8 @@ class verlet_list {
   std::uint32_t partner(std::size_t k) const { return partner_[k]; }
   std::uint8_t image(std::size_t k) const { return image_[k]; }
   const std::uint32_t* partners() const { return partner_.data(); }
+  // The row of each entry, so loops can run over entries without a loop per row.
+  const std::uint32_t* owners() const { return owner_.data(); }
   const std::uint8_t* images() const { return image_.data(); }
   double skin() const { return skin_; }
   double cutoff() const { return cutoff_; }
@@ -253,6 +257,9 @@ class verlet_list {
     for (std::size_t i = 0; ok && i + 1 < offset_.size(); ++i) ok = offset_[i] <= offset_[i + 1];
     for (std::size_t k = 0; ok && k < partner_.size(); ++k) ok = partner_[k] < offset_.size() - 1 && image_[k] < 27;
     if (!ok) r.fail("the neighbour list is inconsistent with itself or with the particles");
+    owner_.resize(partner_.size());
+    for (std::size_t i = 0; i + 1 < offset_.size(); ++i)
+      for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) owner_[k] = std::uint32_t(i);
   }
 
  private:
@@ -262,7 +269,7 @@ class verlet_list {
   };
 
   double skin_ = 0, cutoff_ = 0;
-  std::vector<std::uint32_t> offset_, partner_;
+  std::vector<std::uint32_t> offset_, partner_, owner_;
   std::vector<found_pair> found_;
   std::vector<double> xs_, ys_, zs_, rs_;
   std::vector<std::uint8_t> image_;
