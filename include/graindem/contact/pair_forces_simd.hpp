@@ -119,36 +119,44 @@ template <bool reset_history>
                                             std::uint8_t* __restrict touched, double* const* hist,
                                             std::size_t components) {
   if (r1 <= r0) return 0;
-  std::int64_t* __restrict fe = found.entry.data();
-  std::int64_t* __restrict fi = found.i.data();
-  std::int64_t* __restrict fj = found.j.data();
-  double* __restrict fx = found.dx.data();
-  double* __restrict fy = found.dy.data();
-  double* __restrict fz = found.dz.data();
   const std::uint32_t* __restrict owner = list.owners();
   const std::uint32_t* __restrict partner = list.partners();
   const std::uint8_t* __restrict image = list.images();
   std::size_t m = 0;
+  // Entries are taken in blocks, and the buffers grown before each block to
+  // hold it whole, so they stay near the number of contacts (a third of the
+  // listed pairs) instead of the number of listed pairs.
+  constexpr std::uint32_t block = 4096;
   const std::uint32_t kend = list.begin(r1);
-  for (std::uint32_t k = list.begin(r0); k < kend; ++k) {
-    const std::uint32_t i = owner[k], j = partner[k];
-    const std::uint8_t code = image[k];
-    const double dx = x[i] - (x[j] + sx[code]), dy = y[i] - (y[j] + sy[code]), dz = z[i] - (z[j] + sz[code]);
-    const double radsum = rad[i] + rad[j];
-    const bool hit = dx * dx + dy * dy + dz * dz < radsum * radsum;
-    // written whether or not it is a contact, so the loop has no branch
-    fe[m] = k;
-    fi[m] = i;
-    fj[m] = j;
-    fx[m] = dx;
-    fy[m] = dy;
-    fz[m] = dz;
-    m += hit;
-    if constexpr (reset_history) {
-      if (!hit && touched[k]) {
-        for (std::size_t c = 0; c < components; ++c) hist[c][k] = 0.0;
+  for (std::uint32_t k0 = list.begin(r0); k0 < kend; k0 += block) {
+    const std::uint32_t k1 = std::min(kend, k0 + block);
+    found.reserve(m + (k1 - k0) + (m + (k1 - k0)) / 4, 8);
+    std::int64_t* __restrict fe = found.entry.data();
+    std::int64_t* __restrict fi = found.i.data();
+    std::int64_t* __restrict fj = found.j.data();
+    double* __restrict fx = found.dx.data();
+    double* __restrict fy = found.dy.data();
+    double* __restrict fz = found.dz.data();
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t i = owner[k], j = partner[k];
+      const std::uint8_t code = image[k];
+      const double dx = x[i] - (x[j] + sx[code]), dy = y[i] - (y[j] + sy[code]), dz = z[i] - (z[j] + sz[code]);
+      const double radsum = rad[i] + rad[j];
+      const bool hit = dx * dx + dy * dy + dz * dz < radsum * radsum;
+      // written whether or not it is a contact, so the loop has no branch
+      fe[m] = k;
+      fi[m] = i;
+      fj[m] = j;
+      fx[m] = dx;
+      fy[m] = dy;
+      fz[m] = dz;
+      m += hit;
+      if constexpr (reset_history) {
+        if (!hit && touched[k]) {
+          for (std::size_t c = 0; c < components; ++c) hist[c][k] = 0.0;
+        }
+        touched[k] = hit;
       }
-      touched[k] = hit;
     }
   }
   return m;
@@ -388,12 +396,11 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     };
     // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
     pair_workspace::found_contacts& found = work.found(t);
-    const std::size_t capacity = r1 > r0 ? list.begin(r1) - list.begin(r0) : 0;
-    found.reserve(capacity, W);
     const std::size_t m = detail::find_contacts<reset_history>(
         r0, r1, list, p[field::x], p[field::y], p[field::z], p[field::radius], shift_x.data(), shift_y.data(),
         shift_z.data(), found, history.touched(), hist.data(), H);
     // pad the last batch with copies of the last contact that store to the spare slot
+    found.reserve(m, W);
     if (m > 0)
       for (std::size_t l = m; l < m + W; ++l) {
         found.entry[l] = spare;
