@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages graindem builds with, if any are missing.
+# Installs the Debian 12 packages graindem builds with, if any are missing,
+# and any further packages named as arguments (e.g. clang for fuzzing).
 set -euo pipefail
 packages=(g++ cmake make libeigen3-dev libxsimd-dev xtl-dev libnanoflann-dev doctest-dev
-          libbenchmark-dev gnuplot-nox xz-utils)
+          libbenchmark-dev gnuplot-nox xz-utils "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -61,9 +61,11 @@ graindem_test(test_sensors)
 graindem_test(test_wave_analysis)
 graindem_test(test_shock)
 graindem_test(test_stability)
+graindem_test(test_reproducibility)
 
 # Every header is immune to include order.
 add_test(NAME headers_include_order
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DINCLUDES=${_gd_includes}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.cmake)
 set_tests_properties(headers_include_order PROPERTIES LABELS headers)
+add_subdirectory(fuzz)

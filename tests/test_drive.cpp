@@ -129,6 +129,6 @@ TEST_CASE("a non-finite state stops the run with a message naming the particle a
   sim.run(10);
   sim.modify()[gd::field::vy][1] = NAN;
   const std::string msg = gd::test::message_of<gd::instability_error>([&] { sim.run(10); });
-  CHECK(msg.find("particle 12 has a non-finite state at step 10") != std::string::npos);
+  CHECK(msg.find("particle 12 has vy = nan at step 10") != std::string::npos);
   CHECK(msg.find("Rayleigh time") != std::string::npos);
 }

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include <graindem/graindem.hpp>
@@ -26,7 +27,49 @@ auto colliding(double speed) {
   sim.drive(g, gd::prescribed_velocity{.velocity = {0, -speed, 0}});
   return sim;
 }
+// An external force that turns non-finite on one particle at a given step,
+// as a user's own interaction with a division by zero would.
+struct poisoned_force {
+  std::int64_t id, at_step;
+  std::int64_t calls = 0;
+  void add_forces(gd::force_context& ctx) {
+    if (++calls < at_step) return;
+    for (std::size_t i = 0; i < ctx.p.size(); ++i)
+      if (ctx.p.id()[i] == id) ctx.p[gd::field::fz][i] += std::numeric_limits<double>::infinity() * 0.0;
+  }
+};
 }  // namespace
+
+TEST_CASE("a non-finite force stops the run within two steps, naming particle, field and step, with a checkpoint") {
+  gd::particles p;
+  for (int k = 0; k < 4; ++k)
+    p.add({.id = 20 + k, .radius = R, .mass = gd::sphere_mass(R, 2500),
+           .position = {0.01, 0.01 + 3 * R * k, 1.2 * R}});
+  const gd::material_table m = gd::paper::materials();
+  // no rebuild is due when the force turns bad: the particles barely move
+  auto sim = gd::make_simulation(std::move(p), gd::domain::channel(0.02, 0.05), m, gd::channel::law{},
+                                 gd::velocity_verlet{}, {.dt = 1e-6}, gd::gravity::lunar(),
+                                 poisoned_force{.id = 22, .at_step = 500});
+  const fs::path stop = fs::temp_directory_path() / "graindem_test_nan_stop.gdck";
+  fs::remove(stop);
+  std::string what;
+  try {
+    gd::run_guarded(sim, 2000, gd::stability_guard({.max_overlap = 0.05, .every = 1000}), stop.string());
+  } catch (const gd::instability_error& e) {
+    what = e.what();
+  }
+  REQUIRE(!what.empty());
+  CHECK(what.find("particle 22 has fz = ") != std::string::npos);
+  CHECK(what.find("nan at step ") != std::string::npos);
+  CHECK(what.find("Hertz time") != std::string::npos);
+  CHECK(what.find("the state at the stop is in " + stop.string()) != std::string::npos);
+  // the force of step 499 (calls count the setup evaluation too) spreads to
+  // the velocity, then the position, which forces the rebuild that checks
+  CHECK(sim.step_count() >= 498);
+  CHECK(sim.step_count() <= 501);
+  CHECK(fs::exists(stop));
+  fs::remove(stop);
+}
 
 TEST_CASE("stability guard: an overlap beyond the limit stops the run, named, with a final checkpoint") {
   auto sim = colliding(5.0);

@@ -589,19 +589,33 @@ class simulation {
     if constexpr (requires { e.rebuild(p_, m_, o_.skin); }) e.rebuild(p_, m_, o_.skin);
   }
 
+  // Every per-particle value must be finite: positions, velocities, angular
+  // velocities, the forces and torques of the last evaluation, radii and
+  // masses. Runs at every rebuild; a non-finite position always triggers one.
   void check_finite() const {
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      const vec3d x = p_.position(i), v = p_.velocity(i), w = p_.angular_velocity(i);
-      const bool ok = std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z) &&
-                      std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
-                      std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z);
-      if (!ok) {
+    // in causal order, so the first field named is where the bad value entered
+    static constexpr field checked[] = {field::radius, field::mass, field::fx, field::fy, field::fz,
+                                        field::tx,     field::ty,   field::tz, field::vx, field::vy,
+                                        field::vz,     field::wx,   field::wy, field::wz, field::x,
+                                        field::y,      field::z};
+    static constexpr const char* names[] = {"radius", "mass", "fx", "fy", "fz", "tqx", "tqy", "tqz", "vx",
+                                            "vy", "vz", "omegax", "omegay", "omegaz", "x", "y", "z"};
+    const std::size_t n = p_.size();
+    for (std::size_t f = 0; f < std::size(checked); ++f) {
+      const double* v = p_[checked[f]];
+      bool all = true;
+      for (std::size_t i = 0; i < n; ++i) all &= std::isfinite(v[i]);
+      if (all) continue;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::isfinite(v[i])) continue;
+        const vec3d x = p_.position(i), u = p_.velocity(i);
         const time_step_estimate e = estimate_time_step(p_, m_);
         throw instability_error(detail::message(
-            "particle ", p_.id()[i], " has a non-finite state at step ", step_, " (t = ", time(),
-            " s): position (", x.x, ", ", x.y, ", ", x.z, "), velocity (", v.x, ", ", v.y, ", ", v.z,
-            "); dt = ", o_.dt, " s against Rayleigh time ", e.rayleigh,
-            " s suggests whether the time step is too large"));
+            "particle ", p_.id()[i], " has ", names[f], " = ", v[i], " at step ", step_, " (t = ", time(),
+            " s): position (", x.x, ", ", x.y, ", ", x.z, "), velocity (", u.x, ", ", u.y, ", ", u.z,
+            "); dt = ", o_.dt, " s against the Rayleigh time ", e.rayleigh, " s and the Hertz time ", e.hertz,
+            " s: a time step above about a fifth of either, a driven body pushing too fast, or a non-finite "
+            "value given to the particle or to a force are the likely causes"));
       }
     }
   }

@@ -72,7 +72,18 @@ class pair_history {
   void save_state(io::binary_writer& w) const {
     w.tag("pair_history");
     w.put(std::uint64_t(components_));
-    for (const auto& v : values_) w.put_array(v);
+    // The spare slot holds whatever the padding lanes of the vectorised loop
+    // left there, which depends on the thread count; it is written as zero so
+    // the file depends only on the state.
+    for (const auto& v : values_) {
+      if (v.empty()) {
+        w.put_array(v);
+        continue;
+      }
+      aligned_vector<double> copy(v);
+      copy.back() = 0.0;
+      w.put_array(copy);
+    }
     w.put_array(touched_);
   }
   void load_state(io::binary_reader& r, std::size_t pair_count) {

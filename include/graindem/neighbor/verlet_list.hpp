@@ -188,7 +188,8 @@ class verlet_list {
     ++builds_;
   }
 
-  // True once some particle has moved more than skin/2 since the last build.
+  // True once some particle has moved more than skin/2 since the last build
+  // (or has a non-finite position).
   bool needs_rebuild(const particles& p, int threads = 1) const {
     const std::size_t n = p.size();
     if (n * 3 != hold_.size()) return true;
@@ -204,7 +205,9 @@ class verlet_list {
       const double dx = x[i] - hold_[3 * i];
       const double dy = y[i] - hold_[3 * i + 1];
       const double dz = z[i] - hold_[3 * i + 2];
-      flag |= dx * dx + dy * dy + dz * dz > trigger;
+      // written so that a non-finite position also asks for a rebuild, whose
+      // check of the state then stops the run naming the particle
+      flag |= !(dx * dx + dy * dy + dz * dz <= trigger);
     }
     return flag;
   }
