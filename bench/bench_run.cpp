@@ -18,6 +18,8 @@
 
 #include <graindem/graindem.hpp>
 
+#include "benchmark_bed.hpp"
+
 namespace gd = graindem;
 
 int main(int argc, char** argv) {
@@ -58,36 +60,13 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const gd::io::dump_frame frame = gd::io::read_last_frame(path);
-    const gd::particles bed = gd::io::to_particles(frame, {.density = density, .radius = std::nullopt});
-    gd::particles p;
-    p.reserve(bed.size() * std::size_t(replicate));
-    for (int k = 0; k < replicate; ++k)
-      for (std::size_t i = 0; i < bed.size(); ++i) {
-        gd::particle q = bed.get(i);
-        q.id = -1;
-        q.position.y += k * length;
-        p.add(q);
-      }
-    const double R = p.max_radius();
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.position(i).y < 2 * R) p.set_velocity(i, {0, 10, 0});
-    using law = gd::paper_law<gd::coulomb::spring_only>;
-    const gd::material_table m({{5e6, 0.2}}, {.restitution = 0.5, .friction = 1.0, .rolling_friction = 0.8,
-                                              .rolling_damping = 2.0, .cohesion_energy_density = 1000.0});
-    const double total = replicate * length;
-    gd::domain d = gd::domain::channel(frame.hi[0] - frame.lo[0], total);
-    d.axes[0] = {gd::axis_kind::periodic, frame.lo[0], frame.hi[0]};
+    const bench::benchmark_bed bed =
+        bench::read_bed(path, {.length = length, .density = density, .replicate = replicate});
+    const gd::particles& p = bed.particles;
     if (check) {
       // one step with each loop, without sorting so the particles stay in the same order
-      auto a = gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = skin, .loop = gd::force_loop::reference},
-                                   gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
-                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
-                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
-      auto b = gd::make_simulation(p, d, m, law{}, gd::velocity_verlet{}, {.dt = 1e-6, .skin = skin, .loop = gd::force_loop::vectorized, .threads = threads},
-                                   gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
-                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
-                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
+      auto a = bench::make_run(p, bed, {.dt = 1e-6, .skin = skin, .loop = gd::force_loop::reference});
+      auto b = bench::make_run(p, bed, {.dt = 1e-6, .skin = skin, .loop = gd::force_loop::vectorized, .threads = threads});
       a.run(1);
       b.run(1);
       double worst = 0, worst_abs = 0, scale = 0;
@@ -101,11 +80,7 @@ int main(int argc, char** argv) {
       std::printf("bench_run --check: after one step the vectorized and reference forces differ by at most %.3g "
                   "of the particle's force (%.3g of the largest force)\n", worst, worst_abs);
     }
-    auto sim = gd::make_simulation(std::move(p), d, m, law{}, gd::velocity_verlet{},
-                                   {.dt = 1e-6, .skin = skin, .sort_every = sort_every, .loop = loop, .threads = threads},
-                                   gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
-                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
-                                   gd::plane_wall<law>({.normal = gd::axis::y, .position = total}));
+    auto sim = bench::make_run(p, bed, {.dt = 1e-6, .skin = skin, .sort_every = sort_every, .loop = loop, .threads = threads});
     sim.run(0);
     sim.set_profiling(profile);
     const auto t0 = std::chrono::steady_clock::now();

@@ -10,11 +10,14 @@
 //              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor]
 //              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S]
 //              [--length M] [--width M] [--height M] [--threads T] [--dt S]
+//              [--max-overlap F] [--guard-every N]
 //              [--fine-every S --fine-until S --coarse-every S]
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
-// --dt must be the checkpoint's (the paper's 1e-6 s by default). A dump (no contact history) is settled for --resettle seconds first. The
+// --dt must be the checkpoint's (the paper's 1e-6 s by default). The run
+// stops, leaving DIR/stopped.gdck, if a contact overlaps by more than
+// --max-overlap (0.3) of the radius, checked every --guard-every (1000) steps. A dump (no contact history) is settled for --resettle seconds first. The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
 // to the channel length (give --fine-every to set it yourself).
 // writes DIR/sensors.gdsn (the sensor record, docs/sensors.md), arrivals.csv,
@@ -68,6 +71,8 @@ int main(int argc, char** argv) try {
     else if (a == "--height") o.height = args.number();
     else if (a == "--threads") o.threads = int(args.number());
     else if (a == "--dt") o.dt = args.number();
+    else if (a == "--max-overlap") o.max_overlap = args.number();
+    else if (a == "--guard-every") o.guard_every = long(args.number());
     else if (a == "--fine-every") o.when.fine_every = args.number(), sampling_given = true;
     else if (a == "--fine-until") o.when.fine_until = args.number(), sampling_given = true;
     else if (a == "--coarse-every") o.when.coarse_every = args.number(), sampling_given = true;

@@ -45,6 +45,10 @@ struct shock_options {
   std::vector<double> dump_at;     // [s] after the start: full dumps (LAMMPS text, and VTK if vtk)
   bool vtk = false;
   int threads = 0;
+  // the run stops (writing DIR/stopped.gdck) if a contact overlaps by more
+  // than this fraction of the radius, checked every guard_every steps
+  double max_overlap = 0.3;
+  long guard_every = 1000;
   double dt = graindem::paper::time_step;  // [s] must match a checkpoint's
   bool progress = true;
   std::vector<std::int64_t> tracer_ids;
@@ -236,11 +240,12 @@ inline shock_outcome run_shock(shock_options o) {
   else out.started = gd::wave::virtual_bender{o.source, o.frequency}.start(sim, cf);
 
   const std::int64_t steps = std::llround(o.duration / sim.dt());
+  const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave");
   const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt()));
   for (std::int64_t done = 0; done < steps;) {
     const std::int64_t n = std::min(chunk, steps - done);
-    sim.run(n, [&](auto& s) {
+    gd::run_guarded(sim, n, guard, (fs::path(o.out) / "stopped.gdck").string(), [&](auto& s) {
       sensors.observe(s, t0);
       out.work += double(s.state().size());
       while (next_dump < dumps.size() && s.time() - t0 >= dumps[next_dump] - 0.5 * s.dt()) {

@@ -160,7 +160,7 @@ class simulation {
       o[3 * i + 2] = p_[field::z][i];
       ++n;
     }
-    drivers_.emplace_back(mask, std::move(m), time());
+    drivers_.push_back(driver{mask, std::move(m), time()});
     apply_driver(drivers_.back(), time());
     return n;
   }
@@ -399,6 +399,11 @@ class simulation {
     step_ = r.get<std::int64_t>("step");
     step0_ = r.get<std::int64_t>("clock step");
     time0_ = r.get<double>("clock time");
+    // a step count is below 2^62 and a clock starts no later than its steps
+    if (step_ < -(std::int64_t(1) << 62) || step_ > (std::int64_t(1) << 62) || step0_ > step_ ||
+        step0_ < -(std::int64_t(1) << 62) || !std::isfinite(time0_))
+      r.fail(detail::concat("the clock (step ", step_, ", started at step ", step0_, ", time ", time0_,
+                            " s) is not a valid one"));
     ready_ = r.get<std::uint8_t>("ready flag") != 0;
     std::apply([&](auto&... e) { (load_external(r, e), ...); }, ext_);
     if constexpr (requires { integ_.load_state(r); }) integ_.load_state(r);

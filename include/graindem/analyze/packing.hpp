@@ -14,6 +14,7 @@
 #include <graindem/analyze/theory.hpp>
 #include <graindem/boundary/domain.hpp>
 #include <graindem/core/error.hpp>
+#include <graindem/core/rounding.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -146,10 +147,10 @@ inline packing_report packing_fraction(const particles& p, const packing_grid& g
   for (std::size_t i = 0; i < p.size(); ++i) {
     const vec3d c = p.position(i);
     const double rad = p.radius(i);
-    const long j0 = std::max(0L, long(std::floor((c.y - rad - g.y_lo) / g.bin)));
-    const long j1 = std::min(long(r.ny) - 1, long(std::floor((c.y + rad - g.y_lo) / g.bin)));
-    const long k0 = std::max(0L, long(std::floor((c.z - rad - g.z_lo) / g.bin)));
-    const long k1 = std::min(long(r.nz) - 1, long(std::floor((c.z + rad - g.z_lo) / g.bin)));
+    const long j0 = std::max(0L, graindem::detail::clamped_floor((c.y - rad - g.y_lo) / g.bin, -1, long(r.ny)));
+    const long j1 = std::min(long(r.ny) - 1, graindem::detail::clamped_floor((c.y + rad - g.y_lo) / g.bin, -1, long(r.ny)));
+    const long k0 = std::max(0L, graindem::detail::clamped_floor((c.z - rad - g.z_lo) / g.bin, -1, long(r.nz)));
+    const long k1 = std::min(long(r.nz) - 1, graindem::detail::clamped_floor((c.z + rad - g.z_lo) / g.bin, -1, long(r.nz)));
     for (long k = k0; k <= k1; ++k)
       for (long j = j0; j <= j1; ++j)
         vol[std::size_t(k) * r.ny + std::size_t(j)] +=
@@ -218,7 +219,7 @@ inline overlap_profile overlap_by_depth(const particles& p, const domain& d, dou
   double rsum = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     rsum += p.radius(i);
-    const long k = long(std::floor((p.position(i).z - z_lo) / bin));
+    const long k = graindem::detail::clamped_floor((p.position(i).z - z_lo) / bin, -1, long(nz));
     if (k >= 0 && k < long(nz)) ++members[std::size_t(k)];
     for (std::uint32_t e = list.begin(i); e < list.end(i); ++e) {
       const std::size_t j = list.partner(e);
@@ -227,7 +228,7 @@ inline overlap_profile overlap_by_depth(const particles& p, const domain& d, dou
       const double dx = a.x - (b.x + s.x), dy = a.y - (b.y + s.y), dz = a.z - (b.z + s.z);
       const double delta = p.radius(i) + p.radius(j) - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (!(delta > 0)) continue;
-      const long kc = long(std::floor((0.5 * (a.z + b.z + s.z) - z_lo) / bin));
+      const long kc = graindem::detail::clamped_floor((0.5 * (a.z + b.z + s.z) - z_lo) / bin, -1, long(nz));
       if (kc < 0 || kc >= long(nz)) continue;
       o.mean_overlap[std::size_t(kc)] += delta;
       ++o.contacts[std::size_t(kc)];

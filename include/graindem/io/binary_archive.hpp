@@ -67,7 +67,7 @@ class binary_reader {
     if (n > (size_ - pos_) / sizeof(T))
       fail(graindem::detail::concat(what, ": ", n, " entries announced, but only ", size_ - pos_, " bytes remain"));
     v.resize(std::size_t(n));
-    std::memcpy(v.data(), data_ + pos_, std::size_t(n) * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), data_ + pos_, std::size_t(n) * sizeof(T));  // (an empty v may have no storage)
     pos_ += std::size_t(n) * sizeof(T);
   }
   std::string get_string(const char* what) {

@@ -46,7 +46,11 @@ inline data_file read_data_file(const std::string& path) {
     if (l.empty()) continue;
     auto t = detail::split(l);
     if (t.size() == 2 && t[1] == "atoms") natoms = detail::to_int(t[0], path, k + 1);
-    else if (t.size() == 3 && t[1] == "atom" && t[2] == "types") out.atom_types = int(detail::to_int(t[0], path, k + 1));
+    else if (t.size() == 3 && t[1] == "atom" && t[2] == "types") {
+      const std::int64_t types = detail::to_int(t[0], path, k + 1);
+      if (types < 1 || types > 1000000) fail(k + 1, "the number of atom types must be from 1 to a million");
+      out.atom_types = int(types);
+    }
     else if (t.size() == 4 && t[2].size() == 3 && t[2][1] == 'l' && t[2][2] == 'o') {
       const int a = t[2][0] - 'x';
       if (a < 0 || a > 2) fail(k + 1, "unknown box bound '" + std::string(t[2]) + "'");
@@ -91,7 +95,9 @@ inline data_file read_data_file(const std::string& path) {
           fail(k + 1, "an Atoms line needs id type diameter density x y z [ix iy iz]");
         particle q;
         q.id = detail::to_int(t[0], path, k + 1);
-        q.type = int(detail::to_int(t[1], path, k + 1));
+        const std::int64_t type = detail::to_int(t[1], path, k + 1);
+        if (type < 1 || type > 1000000) fail(k + 1, "atom type " + std::to_string(type) + " is not from 1 to a million");
+        q.type = int(type);
         q.radius = 0.5 * detail::to_double(t[2], path, k + 1);
         q.mass = sphere_mass(q.radius, detail::to_double(t[3], path, k + 1));
         q.position = {detail::to_double(t[4], path, k + 1), detail::to_double(t[5], path, k + 1),

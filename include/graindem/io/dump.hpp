@@ -86,7 +86,8 @@ class dump_reader {
       if (!detail::starts_with(atoms, "ITEM: ATOMS")) fail("expected 'ITEM: ATOMS'", atoms);
       for (auto c : detail::split(std::string_view(atoms).substr(11))) f.columns.emplace_back(c);
       if (f.columns.empty()) fail("no columns in the ATOMS line", atoms);
-      f.values.reserve(std::size_t(n) * f.columns.size());
+      // the count is only a claim until the rows are there: reserve a bounded amount
+      f.values.reserve(std::size_t(std::min<std::int64_t>(n, 1 << 16)) * f.columns.size());
       for (std::int64_t r = 0; r < n; ++r) {
         const std::string row = require_line();
         auto t = detail::split(row);
@@ -183,12 +184,20 @@ inline particles to_particles(const dump_frame& f, const particle_import& opt = 
   for (std::size_t r = 0; r < f.atoms(); ++r) {
     auto get = [&](std::ptrdiff_t c) { return f.at(r, std::size_t(c)); };
     particle q;
+    // ids and types are checked to be whole numbers in range before the
+    // conversion (converting one out of range is undefined)
     const double idv = get(cid);
-    q.id = static_cast<std::int64_t>(idv);
-    if (double(q.id) != idv || q.id < 0)
+    if (!(idv >= 0 && idv < 9.2e18 && std::floor(idv) == idv))
       throw io_error(graindem::detail::message("dump frame at step ", f.timestep, ", row ", r + 1,
                                                ": id ", idv, " is not a non-negative integer"));
-    q.type = ctype >= 0 ? static_cast<int>(get(ctype)) : 1;
+    q.id = static_cast<std::int64_t>(idv);
+    if (ctype >= 0) {
+      const double t = get(ctype);
+      if (!(t >= 1 && t <= 1e6 && std::floor(t) == t))
+        throw io_error(graindem::detail::message("dump frame at step ", f.timestep, ", row ", r + 1, ": type ", t,
+                                                 " is not a whole number from 1 to a million"));
+      q.type = static_cast<int>(t);
+    }
     q.radius = crad >= 0 ? get(crad) : cdia >= 0 ? 0.5 * get(cdia) : *opt.radius;
     q.mass = cmass >= 0 ? get(cmass) : sphere_mass(q.radius, cdens >= 0 ? get(cdens) : *opt.density);
     for (std::size_t a = 0; a < 3; ++a) {

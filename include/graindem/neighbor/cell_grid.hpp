@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
+#include <graindem/core/rounding.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
@@ -32,8 +33,7 @@ class cell_grid {
         hi = n ? *std::max_element(xs[a], xs[a] + n) : 0.0;
       }
       const double extent = std::max(hi - lo, 0.0);
-      long count = cutoff > 0 ? static_cast<long>(std::floor(extent / cutoff)) : 1;
-      count = std::clamp(count, 1L, 1L << 20);
+      const long count = graindem::detail::clamped_floor(cutoff > 0 ? extent / cutoff : 1.0, 1L, 1L << 20);
       lo_[a] = lo;
       periodic_[a] = d.periodic(a);
       count_[a] = count;
@@ -70,8 +70,7 @@ class cell_grid {
     const double v[3] = {x, y, z};
     std::array<long, 3> c{};
     for (int a = 0; a < 3; ++a) {
-      const long k = static_cast<long>(std::floor((v[a] - lo_[a]) / size_[a]));
-      c[std::size_t(a)] = std::clamp(k, 0L, count_[a] - 1);
+      c[std::size_t(a)] = graindem::detail::clamped_floor((v[a] - lo_[a]) / size_[a], 0L, count_[a] - 1);
     }
     return c;
   }

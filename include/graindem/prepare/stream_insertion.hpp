@@ -28,6 +28,7 @@
 #include <graindem/boundary/domain.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/random.hpp>
+#include <graindem/core/rounding.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/io/binary_archive.hpp>
 #include <graindem/prepare/size_distribution.hpp>
@@ -140,10 +141,9 @@ class stream_insertion {
                                                 "reduce the extrusion or the face"));
     std::vector<std::vector<std::array<double, 4>>> grid(std::size_t(nx * ny * nz));
     auto cell_of = [&](double x, double y, double z) {
-      long i = long(std::floor((x - p_.x_lo) / cx)), j = long(std::floor((y - p_.y_lo) / cy)),
-           k = long(std::floor((z - zlo) / cz)) + 1;
-      i = std::clamp(i, 0L, nx - 1);
-      j = std::clamp(j, 0L, ny - 1);
+      const long i = graindem::detail::clamped_floor((x - p_.x_lo) / cx, 0L, nx - 1),
+                 j = graindem::detail::clamped_floor((y - p_.y_lo) / cy, 0L, ny - 1);
+      long k = graindem::detail::clamped_floor((z - zlo) / cz, -1L, nz) + 1;
       k = std::clamp(k, 0L, nz - 1);
       return std::array<long, 3>{i, j, k};
     };

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The default test suite (every test except those labelled `slow`) built
+# with AddressSanitizer and UndefinedBehaviorSanitizer (CMake preset `asan`,
+# in build-asan/). Any memory error, leak or undefined behaviour fails the
+# test that met it. Run before each release; on a 2-core machine it takes
+# about as long as a fresh build and three times the suite's run time.
+#
+# usage: scripts/run-sanitizers.sh [ctest arguments, e.g. -R test_io]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh"
+cd "$root"
+cmake --preset asan
+cmake --build --preset asan -j "$(nproc)"
+ctest --preset asan -j "$(nproc)" "$@"
