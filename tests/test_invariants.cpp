@@ -199,9 +199,8 @@ double oblique_dt(const gd::material_table& m, double reff, double meff) {
   return hertz_theory(meff, reff, m.coefficients(1, 1).youngs_effective, impact_speed).duration / 2000;
 }
 
-template <class Limit>
+template <class Limit, class law = gd::paper_law<Limit>>
 impact_record sphere_on_wall(double e, double theta, bool rolling) {
-  using law = gd::paper_law<Limit>;
   const double r = gd::test::radius, m = gd::sphere_mass(r, gd::test::density);
   const gd::material_table mat({{.youngs_modulus = 5e6, .poisson_ratio = 0.2}}, oblique_interaction(e, rolling));
   const double dt = oblique_dt(mat, r, m);
@@ -223,9 +222,8 @@ impact_record sphere_on_wall(double e, double theta, bool rolling) {
 }
 
 // A sphere hits an equal sphere at rest; the normal at contact is z.
-template <class Limit>
+template <class Limit, class law = gd::paper_law<Limit>>
 impact_record sphere_on_sphere(double e, double theta, bool rolling) {
-  using law = gd::paper_law<Limit>;
   const double r = gd::test::radius, m = gd::sphere_mass(r, gd::test::density);
   const gd::material_table mat({{.youngs_modulus = 5e6, .poisson_ratio = 0.2}}, oblique_interaction(e, rolling));
   const double dt = oblique_dt(mat, r / 2, m / 2);
@@ -295,6 +293,68 @@ TEST_CASE("oblique impacts never create energy, sphere on wall and on sphere, LI
 
 TEST_CASE("oblique impacts never create energy, sphere on wall and on sphere, corrected Coulomb limit") {
   check_oblique_impacts<gd::coulomb::total_force>("total_force");
+}
+
+namespace {
+// The paper's corrected limit with the reset rule of LAMMPS' granular pair
+// style: on sliding, xi is set so that spring plus dashpot give the capped
+// force. graindem does not offer it (it creates energy); it is here to show
+// what the check above guards against, and that the check can fail.
+struct lammps_reset_tangential : gd::tangential_history<gd::coulomb::total_force> {
+  template <class T, class K>
+  GRAINDEM_INLINE void apply(gd::contact<T, K>& c, const gd::pair_coefficients<T>& k, T* shear) const {
+    const gd::vec3<T> en = c.en;
+    if (c.update_history) {
+      for (int q = 0; q < 3; ++q) shear[q] += (q == 0 ? c.vtr.x : q == 1 ? c.vtr.y : c.vtr.z) * c.dt;
+      const T along = shear[0] * en.x + shear[1] * en.y + shear[2] * en.z;
+      shear[0] -= along * en.x;
+      shear[1] -= along * en.y;
+      shear[2] -= along * en.z;
+    }
+    const T kt = c.kt;
+    const gd::vec3<T> damp{c.gammat * c.vtr.x, c.gammat * c.vtr.y, c.gammat * c.vtr.z};
+    const gd::vec3<T> total{-(kt * shear[0]) - damp.x, -(kt * shear[1]) - damp.y, -(kt * shear[2]) - damp.z};
+    const T magnitude = gd::norm(total), limit = k.friction * gd::lanes::abs(c.Fn);
+    const auto sliding = magnitude > limit;
+    const T ratio = gd::lanes::select(magnitude > T(0.0), limit / magnitude, T(0.0));
+    const gd::vec3<T> capped{total.x * ratio, total.y * ratio, total.z * ratio};
+    if (c.update_history) {
+      shear[0] = gd::lanes::select(sliding, -(capped.x + damp.x) / kt, shear[0]);
+      shear[1] = gd::lanes::select(sliding, -(capped.y + damp.y) / kt, shear[1]);
+      shear[2] = gd::lanes::select(sliding, -(capped.z + damp.z) / kt, shear[2]);
+    }
+    const gd::vec3<T> Ft{gd::lanes::select(sliding, capped.x, total.x), gd::lanes::select(sliding, capped.y, total.y),
+                         gd::lanes::select(sliding, capped.z, total.z)};
+    c.force_i += Ft;
+    const gd::vec3<T> tor = gd::cross(en, Ft);
+    c.torque_i += gd::vec3<T>{-c.cri * tor.x, -c.cri * tor.y, -c.cri * tor.z};
+    if constexpr (!gd::contact<T, K>::is_wall)
+      c.torque_j += gd::vec3<T>{-c.crj * tor.x, -c.crj * tor.y, -c.crj * tor.z};
+  }
+};
+using lammps_reset_law = gd::contact_law<gd::hertz, lammps_reset_tangential, gd::sjkr, gd::epsd>;
+}  // namespace
+
+TEST_CASE("the same check catches a Coulomb reset that loads the spring (the rule of LAMMPS' granular style)") {
+  double worst = 0;
+  std::string worst_case = "none";
+  for (const bool wall : {true, false})
+    for (const double e : {0.5, 0.9})
+      for (const bool rolling : {false, true})
+        for (int angle = 5; angle <= 85; angle += 10) {
+          const double theta = angle * pi / 180;
+          const impact_record r = wall ? sphere_on_wall<gd::coulomb::total_force, lammps_reset_law>(e, theta, rolling)
+                                       : sphere_on_sphere<gd::coulomb::total_force, lammps_reset_law>(e, theta, rolling);
+          if (r.ke_excess > worst) {
+            worst = r.ke_excess;
+            worst_case = std::string(wall ? "sphere on wall" : "sphere on sphere") + ", e = " +
+                         std::to_string(e).substr(0, 3) + ", " + std::to_string(angle) + " degrees" +
+                         (rolling ? ", EPSD on" : "");
+          }
+        }
+  MESSAGE("LAMMPS-style reset: largest KE(t)/KE_in - 1 = " << worst << " (" << worst_case << ")");
+  CHECK(worst > 1e-3);
+  CHECK(worst > 1e6 * excess_tolerance);
 }
 
 // =====================================================================================
@@ -501,6 +561,21 @@ void report(const std::string& what, const normal_impact& r, const hertz_impact&
 
 }  // namespace
 
+namespace {
+// An elastic impact against Hertz theory: peak overlap and force, contact
+// time, the whole force-time curve, and a full rebound.
+void check_elastic_hertz_impact(const std::string& label, const normal_impact& out, const hertz_impact& h,
+                                double approach_speed) {
+  const double history = force_history_error(out, h, approach_speed);
+  report(label, out, h, history);
+  CHECK(out.max_overlap() == doctest::Approx(h.overlap).epsilon(1e-5));
+  CHECK(out.max_force() == doctest::Approx(h.force).epsilon(1e-5));
+  CHECK(out.duration() == doctest::Approx(h.duration).epsilon(5e-4));
+  CHECK(history < 1e-5);
+  CHECK(out.rebound == doctest::Approx(1.0).epsilon(1e-6));
+}
+}  // namespace
+
 // Test 1: two identical spheres, R = 10 mm, each at 10 m/s towards the other;
 // elastic (e = 1). With R* = R/2, m* = m/2, Y* = Y/(2(1 - nu^2)) and the approach
 // speed v = 20 m/s the Hertz results above apply unchanged.
@@ -526,13 +601,7 @@ TEST_CASE("Chung & Ooi test 1: elastic normal impact of two identical spheres fo
           speed = q.velocity(1).x - q.velocity(0).x;
         },
         2 * v);
-    const double history = force_history_error(out, h, 2 * v);
-    report(std::string("test 1, ") + mat.name, out, h, history);
-    CHECK(out.max_overlap() == doctest::Approx(h.overlap).epsilon(1e-5));
-    CHECK(out.max_force() == doctest::Approx(h.force).epsilon(1e-5));
-    CHECK(out.duration() == doctest::Approx(h.duration).epsilon(5e-4));
-    CHECK(history < 1e-5);
-    CHECK(out.rebound == doctest::Approx(1.0).epsilon(1e-6));
+    check_elastic_hertz_impact(std::string("test 1, ") + mat.name, out, h, 2 * v);
   }
 }
 
@@ -562,14 +631,9 @@ TEST_CASE("Chung & Ooi test 2: elastic normal impact of a sphere with a rigid pl
             speed = q.velocity(0).z;
           },
           v);
-      const double history = force_history_error(out, h, v);
-      report(std::string("test 2, ") + mat.name + ", v = " + std::to_string(v).substr(0, 3) + " m/s", out, h,
-             history);
-      CHECK(out.max_overlap() == doctest::Approx(h.overlap).epsilon(1e-5));
-      CHECK(out.max_force() == doctest::Approx(h.force).epsilon(1e-5));
-      CHECK(out.duration() == doctest::Approx(h.duration).epsilon(5e-4));
-      CHECK(history < 1e-5);
-      CHECK(out.rebound == doctest::Approx(1.0).epsilon(1e-6));
+      check_elastic_hertz_impact(std::string("test 2, ") + mat.name + ", v = " + std::to_string(v).substr(0, 3) +
+                                     " m/s",
+                                 out, h, v);
     }
 }
 

@@ -38,6 +38,17 @@ struct poisoned_force {
       if (ctx.p.id()[i] == id) ctx.p[gd::field::fz][i] += std::numeric_limits<double>::infinity() * 0.0;
   }
 };
+
+// The message of the instability that stops a guarded run, or "" if it ran through.
+template <class Sim>
+std::string stop_message(Sim& sim, std::int64_t steps, const gd::stability_guard& guard, const std::string& stop) {
+  try {
+    gd::run_guarded(sim, steps, guard, stop);
+  } catch (const gd::instability_error& e) {
+    return e.what();
+  }
+  return {};
+}
 }  // namespace
 
 TEST_CASE("a non-finite force stops the run within two steps, naming particle, field and step, with a checkpoint") {
@@ -52,12 +63,8 @@ TEST_CASE("a non-finite force stops the run within two steps, naming particle, f
                                  poisoned_force{.id = 22, .at_step = 500});
   const fs::path stop = fs::temp_directory_path() / "graindem_test_nan_stop.gdck";
   fs::remove(stop);
-  std::string what;
-  try {
-    gd::run_guarded(sim, 2000, gd::stability_guard({.max_overlap = 0.05, .every = 1000}), stop.string());
-  } catch (const gd::instability_error& e) {
-    what = e.what();
-  }
+  const std::string what =
+      stop_message(sim, 2000, gd::stability_guard({.max_overlap = 0.05, .every = 1000}), stop.string());
   REQUIRE(!what.empty());
   CHECK(what.find("particle 22 has fz = ") != std::string::npos);
   CHECK(what.find("nan at step ") != std::string::npos);
@@ -76,12 +83,7 @@ TEST_CASE("stability guard: an overlap beyond the limit stops the run, named, wi
   const gd::stability_guard guard({.max_overlap = 0.05, .every = 1});
   const fs::path stop = fs::temp_directory_path() / "graindem_test_stability_stop.gdck";
   fs::remove(stop);
-  std::string what;
-  try {
-    gd::run_guarded(sim, 1000, guard, stop.string());
-  } catch (const gd::instability_error& e) {
-    what = e.what();
-  }
+  const std::string what = stop_message(sim, 1000, guard, stop.string());
   REQUIRE(!what.empty());
   CHECK(what.find("particles 7 and 9 overlap by") != std::string::npos);
   CHECK(what.find("limit 0.05") != std::string::npos);

@@ -25,6 +25,7 @@
 #include <graindem/core/force_context.hpp>
 #include <graindem/core/gather.hpp>
 #include <graindem/core/parallel.hpp>
+#include <graindem/material/coefficient_lanes.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -154,30 +155,12 @@ class plane_wall {
       contact_kinematics(c, vec3<B>{g(field::vx), g(field::vy), g(field::vz)}, vec3<B>{zero, zero, zero});
       std::array<B, H == 0 ? 1 : H> h{};
       for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist_[q].data(), e);
-      if (one_type) {
-        const pair_coefficients<B> k{B(coefficients->youngs_effective), B(coefficients->shear_effective),
-                                     B(coefficients->beta), B(coefficients->friction),
-                                     B(coefficients->rolling_friction), B(coefficients->rolling_damping),
-                                     B(coefficients->cohesion_energy_density)};
-        p_.law.apply(c, k, h.data());
-      } else {
-        alignas(storage_alignment) std::array<std::array<double, W>, 7> v;
-        for (std::size_t l = 0; l < W; ++l) {
-          const pair_coefficients<>& k = ctx.materials.coefficients(p.type()[ki[l]], p_.type);
-          v[0][l] = k.youngs_effective;
-          v[1][l] = k.shear_effective;
-          v[2][l] = k.beta;
-          v[3][l] = k.friction;
-          v[4][l] = k.rolling_friction;
-          v[5][l] = k.rolling_damping;
-          v[6][l] = k.cohesion_energy_density;
-        }
-        const pair_coefficients<B> k{B::load_aligned(v[0].data()), B::load_aligned(v[1].data()),
-                                     B::load_aligned(v[2].data()), B::load_aligned(v[3].data()),
-                                     B::load_aligned(v[4].data()), B::load_aligned(v[5].data()),
-                                     B::load_aligned(v[6].data())};
-        p_.law.apply(c, k, h.data());
-      }
+      const pair_coefficients<B> k =
+          one_type ? detail::broadcast_coefficients<B>(*coefficients)
+                   : detail::gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
+                       return ctx.materials.coefficients(p.type()[ki[l]], p_.type);
+                     });
+      p_.law.apply(c, k, h.data());
       for (std::size_t q = 0; q < H; ++q) detail::scatter(h[q], hist_[q].data(), store);
       // each lane is a different particle: add the results lane by lane
       const B* out[6] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y, &c.torque_i.z};

@@ -28,6 +28,7 @@
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/core/gather.hpp>
 #include <graindem/core/lanes.hpp>
+#include <graindem/material/coefficient_lanes.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
@@ -106,11 +107,12 @@ inline bool any_driven(const particles& p) {
   return any;
 }
 
-// The overlapping pairs of rows [r0, r1), in row order, into `found`. With
-// reset_history, a pair found apart loses its history. The loop runs over
-// list entries, not rows, so it has no branch on the row lengths; and it is
-// a function of its own, so the compiler has every register for it.
-template <bool reset_history>
+// The overlapping pairs of rows [r0, r1), in row order, into `found`, whose
+// buffers keep `lanes` entries past the last contact for the padded last
+// batch. With reset_history, a pair found apart loses its history. The loop
+// runs over list entries, not rows, so it has no branch on the row lengths;
+// and it is a function of its own, so the compiler has every register for it.
+template <bool reset_history, std::size_t lanes>
 [[gnu::noinline]] std::size_t find_contacts(std::size_t r0, std::size_t r1, const verlet_list& list,
                                             const double* __restrict x, const double* __restrict y,
                                             const double* __restrict z, const double* __restrict rad,
@@ -130,7 +132,7 @@ template <bool reset_history>
   const std::uint32_t kend = list.begin(r1);
   for (std::uint32_t k0 = list.begin(r0); k0 < kend; k0 += block) {
     const std::uint32_t k1 = std::min(kend, k0 + block);
-    found.reserve(m + (k1 - k0) + (m + (k1 - k0)) / 4, 8);
+    found.reserve(m + (k1 - k0) + (m + (k1 - k0)) / 4, lanes);
     std::int64_t* __restrict fe = found.entry.data();
     std::int64_t* __restrict fi = found.i.data();
     std::int64_t* __restrict fj = found.j.data();
@@ -162,6 +164,13 @@ template <bool reset_history>
   return m;
 }
 
+// The index batch and the history rule every stage of the loop works with.
+template <class Law, class B>
+struct loop_shape {
+  using index = xsimd::batch<std::int64_t, typename B::arch_type>;
+  static constexpr bool reset_history = std::is_same_v<typename Law::lifetime, reset_on_separation>;
+};
+
 // What the evaluation of contacts reads and writes, as raw pointers.
 template <class B>
 struct pair_loop_view {
@@ -184,12 +193,10 @@ template <contact_law_type Law, class B>
 [[gnu::noinline]] void evaluate_contacts(const pair_loop_view<B>& v, const Law& law,
                                          const pair_workspace::found_contacts& found, std::size_t m,
                                          double* const* results) {
-  using A = typename B::arch_type;
-  using I = xsimd::batch<std::int64_t, A>;
-  constexpr std::size_t W = B::size;
-  constexpr std::size_t H = Law::history_size;
-  constexpr std::size_t R = pair_workspace::record;
-  constexpr bool reset_history = std::is_same_v<typename Law::lifetime, reset_on_separation>;
+  using shape = detail::loop_shape<Law, B>;
+  using I = typename shape::index;
+  constexpr std::size_t W = B::size, H = Law::history_size, R = pair_workspace::record;
+  constexpr bool reset_history = shape::reset_history;
   const B r_all(v.uniform ? v.rad[0] : 0.0), m_all(v.uniform ? v.mass[0] : 0.0);
   const B meff_all = m_all * m_all / (m_all + m_all);
   for (std::size_t c0 = 0; c0 < m; c0 += W) {
@@ -242,21 +249,9 @@ template <contact_law_type Law, class B>
     if (v.one_type) {
       law.apply(c, v.broadcast, h.data());
     } else {
-      alignas(storage_alignment) std::array<std::array<double, W>, 7> k;
-      for (std::size_t l = 0; l < W; ++l) {
-        const pair_coefficients<>& kl = v.materials->coefficients(v.type[found.i[c0 + l]], v.type[found.j[c0 + l]]);
-        k[0][l] = kl.youngs_effective;
-        k[1][l] = kl.shear_effective;
-        k[2][l] = kl.beta;
-        k[3][l] = kl.friction;
-        k[4][l] = kl.rolling_friction;
-        k[5][l] = kl.rolling_damping;
-        k[6][l] = kl.cohesion_energy_density;
-      }
-      const pair_coefficients<B> kb{B::load_aligned(k[0].data()), B::load_aligned(k[1].data()),
-                                    B::load_aligned(k[2].data()), B::load_aligned(k[3].data()),
-                                    B::load_aligned(k[4].data()), B::load_aligned(k[5].data()),
-                                    B::load_aligned(k[6].data())};
+      const pair_coefficients<B> kb = gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
+        return v.materials->coefficients(v.type[found.i[c0 + l]], v.type[found.j[c0 + l]]);
+      });
       law.apply(c, kb, h.data());
     }
     for (std::size_t q = 0; q < H; ++q) scatter(h[q], v.hist[q], e);
@@ -341,12 +336,10 @@ template <contact_law_type Law, class B = xsimd::batch<double>>
 pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list, pair_history& history,
                                           const material_table& materials, const Law& law, const domain& d,
                                           double dt, bool update_history, pair_workspace& work, int threads = 1) {
-  using A = typename B::arch_type;
-  using I = xsimd::batch<std::int64_t, A>;
-  constexpr std::size_t W = B::size;
-  constexpr std::size_t H = Law::history_size;
-  constexpr std::size_t R = pair_workspace::record;
-  constexpr bool reset_history = std::is_same_v<typename Law::lifetime, reset_on_separation>;
+  using shape = detail::loop_shape<Law, B>;
+  using I = typename shape::index;
+  constexpr std::size_t W = B::size, H = Law::history_size, R = pair_workspace::record;
+  constexpr bool reset_history = shape::reset_history;
   static_assert(I::size == W, "[graindem] index and value batches must have the same width");
 
   const image_shifts shifts(d);
@@ -358,12 +351,10 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   }
   std::array<double*, H == 0 ? 1 : H> hist{};
   for (std::size_t c = 0; c < H; ++c) hist[c] = history.component(c);
-  const pair_coefficients<>& k11 = materials.coefficients(1, 1);
   const detail::pair_loop_view<B> view{
       p[field::vx], p[field::vy], p[field::vz], p[field::wx], p[field::wy], p[field::wz], p[field::radius],
       p[field::mass], p.type(), p.motion_of(), hist.data(), history.touched(), &materials,
-      pair_coefficients<B>{B(k11.youngs_effective), B(k11.shear_effective), B(k11.beta), B(k11.friction),
-                           B(k11.rolling_friction), B(k11.rolling_damping), B(k11.cohesion_energy_density)},
+      detail::broadcast_coefficients<B>(materials.coefficients(1, 1)),
       materials.type_count() == 1,
       // Monodisperse beds (the paper's) broadcast radius and mass; beds
       // without driven particles skip the effective-mass selection.
@@ -396,7 +387,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     };
     // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
     pair_workspace::found_contacts& found = work.found(t);
-    const std::size_t m = detail::find_contacts<reset_history>(
+    const std::size_t m = detail::find_contacts<reset_history, W>(
         r0, r1, list, p[field::x], p[field::y], p[field::z], p[field::radius], shift_x.data(), shift_y.data(),
         shift_z.data(), found, history.touched(), hist.data(), H);
     // pad the last batch with copies of the last contact that store to the spare slot
