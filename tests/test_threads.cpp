@@ -82,7 +82,7 @@ TEST_CASE("the vectorized loop gives bit-identical results for 1, 2 and 3 thread
   }
 }
 
-TEST_CASE("the vectorized and reference loops agree to round-off") {
+TEST_CASE("the vectorized and reference loops agree to round-off (bit for bit where the arithmetic is contracted alike)") {
   const double box = 0.04;
   auto start = make(falling_bed(1000, box, 6), box, gd::force_loop::reference, 1);
   start.run(50000);
@@ -98,8 +98,11 @@ TEST_CASE("the vectorized and reference loops agree to round-off") {
   for (std::size_t i = 0; i < a.size(); ++i) scale = std::max(scale, gd::norm(a.force(i)));
   for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, gd::norm(a.force(i) - b.force(i)) / scale);
   std::printf("  largest force difference after one step: %.3g of the largest force\n", worst);
+  // Both loops sum a particle's contacts in one order (its own row, then
+  // the rows that have it as partner, in row order), so they agree bit for
+  // bit unless the compiler contracts the slot arithmetic differently in the
+  // scalar and the vectorised code; round-off is all that is allowed.
   CHECK(worst < 1e-13);
-  CHECK(worst > 0);  // the summation order does differ
   // Trajectories stay together: at round-off over a short run; over a longer
   // one a round-off difference may tip a contact across one of the model's
   // switches (the EPSD dashpot acts only below the rolling limit, the

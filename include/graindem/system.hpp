@@ -379,6 +379,9 @@ class simulation {
       if (p_.type()[i] > m_.type_count()) r.fail(detail::concat("particle ", p_.id()[i], " has an undefined type"));
     list_.load_state(r);
     history_.load_state(r, list_.pair_count());
+    // files from before pairs were stored in the row of their higher-index
+    // particle: the vectorised loop needs that order
+    if (!list_.oriented()) history_.rearrange(list_.reorient());
     pending_.reset();
     if (r.get<std::uint8_t>("pending history flag")) {
       pending_.emplace();

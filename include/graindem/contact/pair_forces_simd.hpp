@@ -2,19 +2,20 @@
 // The particle-pair force loop, vectorised with xsimd and threaded with
 // OpenMP, over the same half Verlet list and history as the scalar reference.
 //
-// Each thread takes a contiguous range of list rows (and so of particles).
-// Phase 1: it picks out the overlapping pairs of its rows and evaluates them
-// W at a time (W the SIMD width) with the same slot code as the reference
-// loop, storing each contact's force and its torques on both particles side
-// by side, in row order.
-// Phase 2: it adds to each of its particles first the contacts of the
-// particle's own row, then, scanning all contacts in row order, those in
-// which the particle is the partner.
+// Every listed pair is stored in the row of its higher-index particle (see
+// verlet_list), so a particle's partners all have lower indices. Each thread
+// takes a contiguous range of rows and, row by row: picks out the
+// overlapping pairs, evaluates them W at a time (W the SIMD width) with the
+// same slot code as the reference loop, and adds each contact to its two
+// particles at once. A particle's own row is complete before any row that
+// has it as partner, so its sum is formed in one order: its own row's
+// contacts, then those in which it is the partner, in row order. A partner
+// in an earlier thread's range gets the contact after all threads are done,
+// in thread order, which is again row order.
 //
-// Each particle's sum is formed in the same order whatever the thread count,
-// so results are bit-identical for any number of threads. Against the
-// reference loop only the order of summation differs: the two agree to
-// round-off.
+// The order is the same whatever the thread count, so results are
+// bit-identical for any number of threads. Against the reference loop only
+// the order of summation differs: the two agree to round-off.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -39,8 +40,6 @@ namespace graindem {
 // reallocated every step. Its buffers only grow.
 class pair_workspace {
  public:
-  static constexpr std::size_t record = 9;  // force on i, torque on i, torque on j
-
   // One thread's contacts, structure of arrays: list entry and the two
   // particles, as 64-bit lane indices so a batch of them loads straight into
   // index registers, and the separation x_i - x_j (partner image included)
@@ -59,31 +58,35 @@ class pair_workspace {
     }
   };
 
+  // What a contact gives a partner owned by an earlier thread, added once
+  // every thread is done: the force on it is -force, its torque torque_j.
+  struct deferred_contact {
+    std::size_t partner;
+    double force[3];
+    double torque_j[3];
+  };
+
   found_contacts& found(int t) { return found_[std::size_t(t)]; }
   const found_contacts& found(int t) const { return found_[std::size_t(t)]; }
-  std::vector<std::size_t> offset;          // first contact of each thread
-  // `record` arrays, each holding one value per contact (all threads, in
-  // thread order) plus one batch of padding
-  std::array<aligned_vector<double>, record> results;
+  std::vector<deferred_contact>& deferred(int t) { return deferred_[std::size_t(t)]; }
+  const std::vector<deferred_contact>& deferred(int t) const { return deferred_[std::size_t(t)]; }
 
   aligned_vector<double> sums;              // six per particle: force and torque being summed
-  // Wall time of thread 0 in the three phases (search, evaluation, sums),
-  // accumulated over calls when `profile` is set.
+  // Wall time of thread 0 in the three phases (search, evaluation with the
+  // sums of its own rows, the contacts deferred to it and the copy into the
+  // particles), accumulated over calls when `profile` is set.
   bool profile = false;
   std::array<double, 3> phase_seconds{};
 
   void prepare(std::size_t rows, int threads) {
     if (sums.size() < 6 * rows) sums.resize(6 * rows, 0.0);
     found_.resize(std::size_t(threads));
-    offset.resize(std::size_t(threads) + 1);
-  }
-  void reserve_results(std::size_t contacts) {
-    for (auto& r : results)
-      if (r.size() < contacts) r.resize(contacts + contacts / 4 + 64);
+    deferred_.resize(std::size_t(threads));
   }
 
  private:
   std::vector<found_contacts> found_;
+  std::vector<std::vector<deferred_contact>> deferred_;
 };
 
 namespace detail {
@@ -186,17 +189,24 @@ struct pair_loop_view {
   bool update_history;
 };
 
-// Evaluates contacts [0, m) of `found`, W at a time, storing force and torques
-// into results[0..R)[0, m), and updating the history. A function of its own,
-// so the compiler has every register for this loop.
+// Evaluates contacts [0, m) of `found` (rows of [r0, ...)), W at a time,
+// updating the history, and adds each to its particles' sums in `acc` (six
+// per particle, zero for every row not yet reached): the own row's
+// contacts are summed in registers and stored when the row ends, a partner
+// in [r0, ...) is added to directly, one before r0 goes to `deferred`. A
+// function of its own, so the compiler has every register for this loop.
 template <contact_law_type Law, class B>
 [[gnu::noinline]] void evaluate_contacts(const pair_loop_view<B>& v, const Law& law,
                                          const pair_workspace::found_contacts& found, std::size_t m,
-                                         double* const* results) {
+                                         std::size_t r0, double* __restrict acc,
+                                         std::vector<pair_workspace::deferred_contact>& deferred) {
   using shape = detail::loop_shape<Law, B>;
   using I = typename shape::index;
-  constexpr std::size_t W = B::size, H = Law::history_size, R = pair_workspace::record;
+  constexpr std::size_t W = B::size, H = Law::history_size;
   constexpr bool reset_history = shape::reset_history;
+  // the running sums of the current own row
+  std::size_t row = m > 0 ? std::size_t(found.i[0]) : 0;
+  double own[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const B r_all(v.uniform ? v.rad[0] : 0.0), m_all(v.uniform ? v.mass[0] : 0.0);
   const B meff_all = m_all * m_all / (m_all + m_all);
   for (std::size_t c0 = 0; c0 < m; c0 += W) {
@@ -255,60 +265,57 @@ template <contact_law_type Law, class B>
       law.apply(c, kb, h.data());
     }
     for (std::size_t q = 0; q < H; ++q) scatter(h[q], v.hist[q], e);
+    constexpr std::size_t R = 9;
     const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
                           &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
-    if (c0 + W <= m) {
-      for (std::size_t q = 0; q < R; ++q) values[q]->store_unaligned(results[q] + c0);
-    } else {
-      // the last batch: the lanes past this thread's contacts belong to the next thread's
-      alignas(storage_alignment) std::array<double, W> out;
-      for (std::size_t q = 0; q < R; ++q) {
-        values[q]->store_aligned(out.data());
-        std::copy(out.begin(), out.begin() + std::ptrdiff_t(m - c0), results[q] + c0);
+    alignas(storage_alignment) std::array<std::array<double, W>, R> out;
+    for (std::size_t q = 0; q < R; ++q) values[q]->store_aligned(out[q].data());
+    // lane by lane, in contact order (the lanes past m are padding)
+    const std::size_t used = std::min(W, m - c0);
+    for (std::size_t l = 0; l < used; ++l) {
+      const std::size_t i = std::size_t(found.i[c0 + l]), j = std::size_t(found.j[c0 + l]);
+      if (i != row) {
+        // row `row` is complete; no contact has added to its sums yet
+        for (std::size_t a = 0; a < 6; ++a) {
+          acc[6 * row + a] = own[a];
+          own[a] = 0.0;
+        }
+        row = i;
+      }
+      for (std::size_t a = 0; a < 6; ++a) own[a] += out[a][l];
+      if (j >= r0) {
+        double* s = acc + 6 * j;
+        s[0] -= out[0][l];
+        s[1] -= out[1][l];
+        s[2] -= out[2][l];
+        s[3] += out[6][l];
+        s[4] += out[7][l];
+        s[5] += out[8][l];
+      } else {
+        deferred.push_back({j, {out[0][l], out[1][l], out[2][l]}, {out[6][l], out[7][l], out[8][l]}});
       }
     }
   }
+  if (m > 0)
+    for (std::size_t a = 0; a < 6; ++a) acc[6 * row + a] = own[a];
 }
 
-// Sets the force and torque of particles [r0, r1): first the contacts of
-// each particle's own row, then, in row order over every thread's contacts,
-// those in which it is the partner. The order is the same whatever the
-// thread count.
-// Sets the force and torque of particles [r0, r1), the rows of thread t:
-// first the contacts of each particle's own row, in order, then, in row
-// order over every thread's contacts, those in which it is the partner. The
-// order is the same whatever the thread count. The six sums of a particle
-// are formed in one 48-byte record of `acc` (zero on entry, and left zero)
-// rather than in six arrays, so adding a contact touches one cache line.
-[[gnu::noinline]] inline void sum_contacts(std::size_t r0, std::size_t r1, int t, const pair_workspace& work,
-                                           int threads, double* __restrict acc, double* const* f) {
-  constexpr std::size_t R = pair_workspace::record;
-  const double* res[R];
-  for (std::size_t q = 0; q < R; ++q) res[q] = work.results[q].data();
-  {
-    const pair_workspace::found_contacts& own = work.found(t);
-    const std::int64_t* __restrict is = own.i.data();
-    const std::size_t b = work.offset[std::size_t(t)];
-    for (std::size_t c = 0; c < own.count; ++c) {
-      double* s = acc + 6 * std::size_t(is[c]);
-      for (std::size_t a = 0; a < 6; ++a) s[a] += res[a][b + c];
+// Completes the sums of particles [r0, r1), the rows of thread t, with the
+// contacts later threads deferred to them (in thread order, which is row
+// order), and sets their force and torque from the sums, leaving `acc` zero.
+[[gnu::noinline]] inline void finish_sums(std::size_t r0, std::size_t r1, int t, const pair_workspace& work,
+                                          int threads, double* __restrict acc, double* const* f) {
+  for (int q = t + 1; q < threads; ++q)
+    for (const pair_workspace::deferred_contact& d : work.deferred(q)) {
+      if (d.partner < r0 || d.partner >= r1) continue;
+      double* s = acc + 6 * d.partner;
+      s[0] -= d.force[0];
+      s[1] -= d.force[1];
+      s[2] -= d.force[2];
+      s[3] += d.torque_j[0];
+      s[4] += d.torque_j[1];
+      s[5] += d.torque_j[2];
     }
-  }
-  for (int q = 0; q < threads; ++q) {
-    const std::int64_t* js = work.found(q).j.data();
-    const std::size_t b = work.offset[std::size_t(q)], total = work.found(q).count;
-    for (std::size_t c = 0; c < total; ++c) {
-      const std::size_t j = std::size_t(js[c]);
-      if (j < r0 || j >= r1) continue;
-      double* s = acc + 6 * j;
-      s[0] -= res[0][b + c];
-      s[1] -= res[1][b + c];
-      s[2] -= res[2][b + c];
-      s[3] += res[6][b + c];
-      s[4] += res[7][b + c];
-      s[5] += res[8][b + c];
-    }
-  }
   // the force and torque are set, so they need no clearing beforehand
   double* __restrict f0 = f[0];
   double* __restrict f1 = f[1];
@@ -338,7 +345,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
                                           double dt, bool update_history, pair_workspace& work, int threads = 1) {
   using shape = detail::loop_shape<Law, B>;
   using I = typename shape::index;
-  constexpr std::size_t W = B::size, H = Law::history_size, R = pair_workspace::record;
+  constexpr std::size_t W = B::size, H = Law::history_size;
   constexpr bool reset_history = shape::reset_history;
   static_assert(I::size == W, "[graindem] index and value batches must have the same width");
 
@@ -403,25 +410,19 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
       }
     found.count = m;
     lap(0);
-    GRAINDEM_OMP(barrier)
-    GRAINDEM_OMP(single)
-    {
-      work.offset[0] = 0;
-      for (int q = 0; q < nt; ++q) work.offset[std::size_t(q) + 1] = work.offset[std::size_t(q)] + work.found(q).count;
-      work.reserve_results(work.offset[std::size_t(nt)] + W);
-    }
-    // ---- phase 1b: evaluate them, W at a time ----
-    const std::size_t base = work.offset[std::size_t(t)];
-    std::array<double*, R> results{};
-    for (std::size_t q = 0; q < R; ++q) results[q] = work.results[q].data() + base;
-    detail::evaluate_contacts(view, law, found, m, results.data());
+    // ---- phase 1b: evaluate them, W at a time, and sum them ----
+    std::vector<pair_workspace::deferred_contact>& deferred = work.deferred(t);
+    deferred.clear();
+    detail::evaluate_contacts(view, law, found, m, r0, work.sums.data(), deferred);
     lap(1);
     GRAINDEM_OMP(barrier)
-    // ---- phase 2: the sums per particle ----
-    detail::sum_contacts(r0, r1, t, work, nt, work.sums.data(), f);
+    // ---- phase 2: the contacts deferred to this thread's particles ----
+    detail::finish_sums(r0, r1, t, work, nt, work.sums.data(), f);
     lap(2);
   }
-  return {work.offset[std::size_t(nthreads)]};
+  std::size_t contacts = 0;
+  for (int q = 0; q < nthreads; ++q) contacts += work.found(q).count;
+  return {contacts};
 }
 
 }  // namespace graindem

@@ -99,6 +99,18 @@ class pair_history {
     if (touched_.size() != pair_count) r.fail("pair touch flags do not match the neighbour list");
   }
 
+  // Follows the entries of a rearranged list (verlet_list::reorient): a
+  // record seen from the other particle changes sign, as in restore().
+  void rearrange(const std::vector<verlet_list::entry_move>& moves) {
+    std::vector<double> old;
+    for (auto& v : values_) {
+      old.assign(v.begin(), v.end());
+      for (std::size_t k = 0; k < moves.size(); ++k) v[k] = (moves[k].flipped ? -1.0 : 1.0) * old[moves[k].from];
+    }
+    const std::vector<std::uint8_t> touched = touched_;
+    for (std::size_t k = 0; k < moves.size(); ++k) touched_[k] = touched[moves[k].from];
+  }
+
   // Saves the records of all pairs flagged as touched.
   saved save(const verlet_list& list, const particles& p) const {
     saved s;

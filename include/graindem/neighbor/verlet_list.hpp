@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
@@ -58,7 +59,7 @@ class verlet_list {
   // Cells are visited in grid order, each with itself and its 13 "forward"
   // neighbours (a half stencil, taken as five rows of cells along x, which lie
   // side by side in memory), so every pair of particles is examined once; a
-  // pair is stored in the row of the particle whose cell came first.
+  // pair is stored in the row of its higher-index particle.
   // Positions are copied in cell order first, so the distance checks read
   // memory contiguously.
   void build(const particles& p, const domain& d, double skin) {
@@ -163,22 +164,7 @@ class verlet_list {
         }
     found_.resize(m);
 
-    // into rows by particle index (a stable counting sort, so the build is deterministic)
-    offset_.assign(n + 1, 0);
-    for (const auto& e : found_) ++offset_[e.i + 1];
-    for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
-    partner_.resize(found_.size());
-    owner_.resize(found_.size());
-    image_.resize(found_.size());
-    {
-      std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
-      for (const auto& e : found_) {
-        const std::uint32_t k = fill[e.i]++;
-        partner_[k] = e.j;
-        owner_[k] = e.i;
-        image_[k] = e.image;
-      }
-    }
+    arrange_rows(n);
     hold_.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
       hold_[3 * i] = p[field::x][i];
@@ -186,6 +172,30 @@ class verlet_list {
       hold_[3 * i + 2] = p[field::z][i];
     }
     ++builds_;
+  }
+
+  // True if every partner has a lower index than its row, as build() makes
+  // it; a list restored from a file written by an earlier version may not be.
+  bool oriented() const {
+    for (std::size_t k = 0; k < partner_.size(); ++k)
+      if (partner_[k] >= owner_[k]) return false;
+    return true;
+  }
+  // Where an entry came from when the list was rearranged, and whether its
+  // pair now sees the other particle as partner.
+  struct entry_move {
+    std::uint32_t from;
+    bool flipped;
+  };
+  // Stores every pair in the row of its higher-index particle, as build()
+  // does, keeping the positions of the build. The entries move: the caller
+  // moves the history with them (pair_history::rearrange).
+  std::vector<entry_move> reorient() {
+    found_.resize(partner_.size());
+    for (std::size_t k = 0; k < partner_.size(); ++k) found_[k] = {owner_[k], partner_[k], image_[k]};
+    std::vector<entry_move> moves;
+    arrange_rows(rows(), &moves);
+    return moves;
   }
 
   // True once some particle has moved more than skin/2 since the last build
@@ -270,6 +280,42 @@ class verlet_list {
     std::uint32_t i, j;
     std::uint8_t image;
   };
+
+  // Sorts found_ into rows: each pair goes into the row of its higher-index
+  // particle, so every partner has a lower index than its row (the
+  // vectorised force loop relies on it to finish a particle's own row before
+  // any contact that has it as partner). The image of the partner seen from
+  // the other side is the opposite shift, code 26 - c. A stable counting
+  // sort, so the build is deterministic.
+  // With `moves`, also records where each new entry came from in found_.
+  void arrange_rows(std::size_t n, std::vector<entry_move>* moves = nullptr) {
+    std::vector<std::uint8_t> flipped(moves ? found_.size() : 0);
+    for (std::size_t q = 0; q < found_.size(); ++q) {
+      found_pair& e = found_[q];
+      if (e.j > e.i) {
+        std::swap(e.i, e.j);
+        e.image = std::uint8_t(26 - e.image);
+        if (moves) flipped[q] = 1;
+      }
+    }
+    offset_.assign(n + 1, 0);
+    for (const auto& e : found_) ++offset_[e.i + 1];
+    for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
+    partner_.resize(found_.size());
+    owner_.resize(found_.size());
+    image_.resize(found_.size());
+    std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
+    if (moves) moves->resize(found_.size());
+    for (std::size_t q = 0; q < found_.size(); ++q) {
+      const found_pair& e = found_[q];
+      const std::uint32_t k = fill[e.i]++;
+      partner_[k] = e.j;
+      owner_[k] = e.i;
+      image_[k] = e.image;
+      if (moves) (*moves)[k] = {std::uint32_t(q), flipped[q] != 0};
+    }
+  }
+
 
   double skin_ = 0, cutoff_ = 0;
   std::vector<std::uint32_t> offset_, partner_, owner_;
