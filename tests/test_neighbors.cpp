@@ -2,7 +2,9 @@
 // overlap queries.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include <graindem/graindem.hpp>
 
@@ -75,6 +77,93 @@ TEST_CASE("the list is rebuilt once a particle moves more than half the skin") {
   CHECK_FALSE(list.needs_rebuild(p));
   p[gd::field::y][7] += 0.3e-4;
   CHECK(list.needs_rebuild(p));
+}
+
+TEST_CASE("every pair is listed in the row of its higher-index particle") {
+  const gd::particles p = random_spheres(600, {0.03, 0.02, 0.025}, 1e-3, 1.4e-3, 11);
+  gd::verlet_list list;
+  list.build(p, gd::domain::channel(0.03, 0.02), 5e-4);
+  REQUIRE(list.pair_count() > 500);
+  CHECK(list.oriented());
+  for (std::size_t i = 0; i < list.rows(); ++i)
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) CHECK(list.partner(k) < i);
+}
+
+// A file written before pairs were kept in the higher-index row holds a list
+// in the other orientation; loading re-orients it and moves the history.
+TEST_CASE("a list restored in the other orientation is re-oriented, its history following with the sign") {
+  const gd::particles p = random_spheres(400, {0.03, 0.02, 0.025}, 1e-3, 1.4e-3, 12);
+  const gd::domain d = gd::domain::channel(0.03, 0.02);
+  gd::verlet_list list;
+  list.build(p, d, 5e-4);
+  const std::size_t n = list.rows(), pairs = list.pair_count();
+  REQUIRE(pairs > 300);
+  // every pair moved into the row of its partner, seen from there
+  struct entry {
+    std::uint32_t row, partner;
+    std::uint8_t image;
+    std::size_t original;
+  };
+  std::vector<entry> flipped;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k)
+      flipped.push_back({list.partner(k), std::uint32_t(i), std::uint8_t(26 - list.image(k)), k});
+  std::stable_sort(flipped.begin(), flipped.end(), [](const entry& a, const entry& b) { return a.row < b.row; });
+  std::vector<std::uint32_t> offset(n + 1, 0), partner, owner;
+  std::vector<std::uint8_t> image;
+  for (const entry& e : flipped) {
+    ++offset[e.row + 1];
+    partner.push_back(e.partner);
+    image.push_back(e.image);
+  }
+  for (std::size_t i = 0; i < n; ++i) offset[i + 1] += offset[i];
+  std::vector<double> hold;
+  for (std::size_t i = 0; i < n; ++i)
+    for (const double v : {p[gd::field::x][i], p[gd::field::y][i], p[gd::field::z][i]}) hold.push_back(v);
+  gd::io::binary_writer w;
+  w.tag("verlet_list");
+  w.put(list.skin());
+  w.put(list.cutoff());
+  w.put(std::uint64_t(1));
+  w.put_array(offset);
+  w.put_array(partner);
+  w.put_array(image);
+  w.put_array(hold);
+  gd::verlet_list back;
+  gd::io::binary_reader r(w.bytes().data(), w.bytes().size(), "test");
+  back.load_state(r);
+  REQUIRE(back.pair_count() == pairs);
+  CHECK_FALSE(back.oriented());
+  // history of the flipped entries: the original entry's values, negated
+  gd::pair_history history(2);
+  history.resize(pairs);
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const double v = double(flipped[k].original + 1);
+    history.component(0)[k] = -v;
+    history.component(1)[k] = -0.5 * v;
+    history.touched()[k] = std::uint8_t(flipped[k].original % 3 == 0);
+  }
+  history.rearrange(back.reorient());
+  CHECK(back.oriented());
+  // the same pairs in the same rows as a fresh build (order within a row may
+  // differ), each with its own history
+  std::size_t matched = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    REQUIRE(back.end(i) - back.begin(i) == list.end(i) - list.begin(i));
+    for (std::uint32_t k = back.begin(i); k < back.end(i); ++k) {
+      const double v = history.component(0)[k];
+      const std::size_t original = std::size_t(v) - 1;
+      REQUIRE(original < pairs);
+      CHECK(list.partner(original) == back.partner(k));
+      CHECK(list.image(original) == back.image(k));
+      CHECK(original >= list.begin(i));
+      CHECK(original < list.end(i));
+      CHECK(history.component(1)[k] == 0.5 * v);
+      CHECK(history.touched()[k] == std::uint8_t(original % 3 == 0));
+      ++matched;
+    }
+  }
+  CHECK(matched == pairs);
 }
 
 TEST_CASE("sphere_index finds exactly the overlapping spheres, across periodic boundaries") {
