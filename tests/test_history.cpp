@@ -128,7 +128,7 @@ TEST_CASE("saved history follows particle ids through reordering and rebuilds") 
   std::size_t kept = 0, dropped = 0;
   for (std::size_t i = 0; i < list.rows(); ++i)
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      if (!h.touched()[k]) continue;
+      if (!h.touched(k)) continue;
       const std::size_t j = list.partner(k);
       const double r = gd::norm(p.position(i) - (p.position(j) + shifts.shift[list.image(k)]));
       const bool overlapping = r < p.radius(i) + p.radius(j);
@@ -138,8 +138,8 @@ TEST_CASE("saved history follows particle ids through reordering and rebuilds") 
       for (std::uint32_t m = list2.begin(lo); m < list2.end(lo); ++m) {
         if (list2.partner(m) != hi) continue;
         for (std::size_t c = 0; c < law::history_size; ++c)
-          CHECK(h2.component(c)[m] == (overlapping ? sign * h.component(c)[k] : 0.0));
-        CHECK(h2.touched()[m] == (overlapping ? 1 : 0));
+          CHECK(h2.value(m, c) == (overlapping ? sign * h.value(k, c) : 0.0));
+        CHECK(h2.touched(m) == overlapping);
         ++(overlapping ? kept : dropped);
       }
     }

@@ -134,14 +134,17 @@ TEST_CASE("a list restored in the other orientation is re-oriented, its history 
   back.load_state(r);
   REQUIRE(back.pair_count() == pairs);
   CHECK_FALSE(back.oriented());
-  // history of the flipped entries: the original entry's values, negated
+  // history of the flipped entries: the original entry's values, negated;
+  // every third pair has not touched and has no record
   gd::pair_history history(2);
   history.resize(pairs);
+  auto has_record = [](std::size_t original) { return original % 3 != 0; };
   for (std::size_t k = 0; k < pairs; ++k) {
+    if (!has_record(flipped[k].original)) continue;
+    const std::uint32_t slot = history.open(k);
     const double v = double(flipped[k].original + 1);
-    history.component(0)[k] = -v;
-    history.component(1)[k] = -0.5 * v;
-    history.touched()[k] = std::uint8_t(flipped[k].original % 3 == 0);
+    history.slot_values(0)[slot] = -v;
+    history.slot_values(1)[slot] = -0.5 * v;
   }
   history.rearrange(back.reorient());
   CHECK(back.oriented());
@@ -151,15 +154,14 @@ TEST_CASE("a list restored in the other orientation is re-oriented, its history 
   for (std::size_t i = 0; i < n; ++i) {
     REQUIRE(back.end(i) - back.begin(i) == list.end(i) - list.begin(i));
     for (std::uint32_t k = back.begin(i); k < back.end(i); ++k) {
-      const double v = history.component(0)[k];
-      const std::size_t original = std::size_t(v) - 1;
+      std::size_t original = pairs;
+      for (std::uint32_t e = list.begin(i); e < list.end(i); ++e)
+        if (list.partner(e) == back.partner(k) && list.image(e) == back.image(k)) original = e;
       REQUIRE(original < pairs);
-      CHECK(list.partner(original) == back.partner(k));
-      CHECK(list.image(original) == back.image(k));
-      CHECK(original >= list.begin(i));
-      CHECK(original < list.end(i));
-      CHECK(history.component(1)[k] == 0.5 * v);
-      CHECK(history.touched()[k] == std::uint8_t(original % 3 == 0));
+      CHECK(history.touched(k) == has_record(original));
+      const double v = has_record(original) ? double(original + 1) : 0.0;
+      CHECK(history.value(k, 0) == v);
+      CHECK(history.value(k, 1) == 0.5 * v);
       ++matched;
     }
   }

@@ -76,9 +76,20 @@ TEST_CASE("the vectorized loop gives bit-identical results for 1, 2 and 3 thread
       CHECK(std::memcmp(a[f], b[f], a.size() * sizeof(double)) == 0);
     CHECK(std::memcmp(a.id(), b.id(), a.size() * sizeof(std::int64_t)) == 0);
     CHECK(one.contact_count() == many.contact_count());
-    for (std::size_t c = 0; c < law::history_size; ++c)
-      CHECK(std::memcmp(one.history().component(c), many.history().component(c),
-                        one.history().size() * sizeof(double)) == 0);
+    // the history, entry by entry (and the slots it is kept in, which are
+    // handed out in entry order whatever the thread count)
+    REQUIRE(one.history().size() == many.history().size());
+    CHECK(one.history().slots_in_use() == many.history().slots_in_use());
+    std::size_t same = 0;
+    for (std::size_t k = 0; k < one.history().size(); ++k) {
+      bool equal = one.history().slot(k) == many.history().slot(k);
+      for (std::size_t c = 0; c < law::history_size; ++c) {
+        const double u = one.history().value(k, c), v = many.history().value(k, c);
+        equal = equal && std::memcmp(&u, &v, sizeof(double)) == 0;
+      }
+      same += equal;
+    }
+    CHECK(same == one.history().size());
   }
 }
 

@@ -280,7 +280,7 @@ class simulation {
       for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k) {
         if (list_.partner(k) != j) continue;
         std::vector<double> r(history_.components());
-        for (std::size_t c = 0; c < r.size(); ++c) r[c] = sign * history_.component(c)[k];
+        for (std::size_t c = 0; c < r.size(); ++c) r[c] = sign * history_.value(k, c);
         return r;
       }
     return std::nullopt;

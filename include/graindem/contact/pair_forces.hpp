@@ -20,9 +20,9 @@ struct pair_force_stats {
 
 // Evaluates every overlapping listed pair and calls visit(i, j, k, c) with
 // the evaluated contact (k: the list entry). History records are read from
-// `history`; with StoreHistory they are written back and flagged as
-// touched (the force loop), otherwise left as they were (sensors measuring
-// contact forces between steps).
+// `history`; with StoreHistory they are written back, a pair touching for
+// the first time getting a record (the force loop), otherwise left as they
+// were (sensors measuring contact forces between steps).
 template <bool StoreHistory, contact_law_type Law, class History, class Visit>
 std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, History& history,
                                 const material_table& materials, const Law& law, const domain& d, double dt,
@@ -43,10 +43,7 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
   const double* mass = p[field::mass];
   const int* type = p.type();
   const motion* mo = p.motion_of();
-  using value_ptr = decltype(history.component(0));
-  std::array<value_ptr, H == 0 ? 1 : H> hist{};
-  for (std::size_t c = 0; c < H; ++c) hist[c] = history.component(c);
-  auto* touched = history.touched();
+  constexpr bool reset_history = std::is_same_v<typename Law::lifetime, reset_on_separation>;
 
   std::size_t contacts = 0;
   const std::size_t n = list.rows();
@@ -60,13 +57,7 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = rad[i] + rad[j];
       if (!(rsq < radsum * radsum)) {
-        if constexpr (std::is_same_v<typename Law::lifetime, reset_on_separation>) {
-          if constexpr (StoreHistory)
-            if (touched[k]) {
-              for (std::size_t c = 0; c < H; ++c) hist[c][k] = 0.0;
-              touched[k] = 0;
-            }
-        }
+        if constexpr (reset_history && StoreHistory) history.close(k);
         continue;
       }
       contact<double, particle_pair> c;
@@ -90,11 +81,12 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
       contact_kinematics(c, vec3d{vx[i], vy[i], vz[i]}, vec3d{vx[j], vy[j], vz[j]});
 
       std::array<double, H == 0 ? 1 : H> h{};
-      for (std::size_t q = 0; q < H; ++q) h[q] = hist[q][k];
+      for (std::size_t q = 0; q < H; ++q) h[q] = history.value(k, q);
       law.apply(c, materials.coefficients(type[i], type[j]), h.data());
       if constexpr (StoreHistory) {
-        for (std::size_t q = 0; q < H; ++q) hist[q][k] = h[q];
-        touched[k] = 1;
+        // the pair counts as touched once it has been evaluated in contact
+        const std::uint32_t s = history.open(k);
+        for (std::size_t q = 0; q < H; ++q) history.slot_values(q)[s] = h[q];
       }
       ++contacts;
       visit(i, j, std::size_t(k), c);

@@ -40,20 +40,20 @@ namespace graindem {
 // reallocated every step. Its buffers only grow.
 class pair_workspace {
  public:
-  // One thread's contacts, structure of arrays: list entry and the two
-  // particles, as 64-bit lane indices so a batch of them loads straight into
-  // index registers, and the separation x_i - x_j (partner image included)
+  // One thread's contacts, structure of arrays: list entry, history slot and
+  // the two particles, as 64-bit lane indices so a batch of them loads
+  // straight into index registers, and the separation x_i - x_j (partner image included)
   // as the search computed it, so the evaluation need not gather positions
   // again. Each array has at least `lanes` entries past the last contact,
   // so the last batch can be padded.
   struct found_contacts {
-    aligned_vector<std::int64_t> entry, i, j;
+    aligned_vector<std::int64_t> entry, slot, i, j;
     aligned_vector<double> dx, dy, dz;
     std::size_t count = 0;
     void reserve(std::size_t contacts, std::size_t lanes) {
       const std::size_t n = contacts + lanes;
       if (entry.size() >= n) return;
-      for (auto* v : {&entry, &i, &j}) v->resize(n);
+      for (auto* v : {&entry, &slot, &i, &j}) v->resize(n);
       for (auto* v : {&dx, &dy, &dz}) v->resize(n);
     }
   };
@@ -82,11 +82,18 @@ class pair_workspace {
     if (sums.size() < 6 * rows) sums.resize(6 * rows, 0.0);
     found_.resize(std::size_t(threads));
     deferred_.resize(std::size_t(threads));
+    new_contacts.assign(std::size_t(threads), 0);
+    first_new_slot.assign(std::size_t(threads), 0);
   }
 
  private:
   std::vector<found_contacts> found_;
   std::vector<std::vector<deferred_contact>> deferred_;
+
+ public:
+  // Contacts without a history slot yet, per thread, and the first slot
+  // handed to each thread's.
+  std::vector<std::size_t> new_contacts, first_new_slot;
 };
 
 namespace detail {
@@ -112,7 +119,8 @@ inline bool any_driven(const particles& p) {
 
 // The overlapping pairs of rows [r0, r1), in row order, into `found`, whose
 // buffers keep `lanes` entries past the last contact for the padded last
-// batch. With reset_history, a pair found apart loses its history. The loop
+// batch; `new_contacts` is set to the number without a history slot. With
+// reset_history, a pair found apart loses its history. The loop
 // runs over list entries, not rows, so it has no branch on the row lengths;
 // and it is a function of its own, so the compiler has every register for it.
 template <bool reset_history, std::size_t lanes>
@@ -121,13 +129,12 @@ template <bool reset_history, std::size_t lanes>
                                             const double* __restrict z, const double* __restrict rad,
                                             const double* __restrict sx, const double* __restrict sy,
                                             const double* __restrict sz, pair_workspace::found_contacts& found,
-                                            std::uint8_t* __restrict touched, double* const* hist,
-                                            std::size_t components) {
+                                            std::uint32_t* __restrict slots, std::size_t& new_contacts) {
   if (r1 <= r0) return 0;
   const std::uint32_t* __restrict owner = list.owners();
   const std::uint32_t* __restrict partner = list.partners();
   const std::uint8_t* __restrict image = list.images();
-  std::size_t m = 0;
+  std::size_t m = 0, fresh = 0;
   // Entries are taken in blocks, and the buffers grown before each block to
   // hold it whole, so they stay near the number of contacts (a third of the
   // listed pairs) instead of the number of listed pairs.
@@ -137,6 +144,7 @@ template <bool reset_history, std::size_t lanes>
     const std::uint32_t k1 = std::min(kend, k0 + block);
     found.reserve(m + (k1 - k0) + (m + (k1 - k0)) / 4, lanes);
     std::int64_t* __restrict fe = found.entry.data();
+    std::int64_t* __restrict fs = found.slot.data();
     std::int64_t* __restrict fi = found.i.data();
     std::int64_t* __restrict fj = found.j.data();
     double* __restrict fx = found.dx.data();
@@ -149,21 +157,21 @@ template <bool reset_history, std::size_t lanes>
       const double radsum = rad[i] + rad[j];
       const bool hit = dx * dx + dy * dy + dz * dz < radsum * radsum;
       // written whether or not it is a contact, so the loop has no branch
+      const std::uint32_t slot = slots[k];
       fe[m] = k;
+      fs[m] = slot;
       fi[m] = i;
       fj[m] = j;
       fx[m] = dx;
       fy[m] = dy;
       fz[m] = dz;
       m += hit;
-      if constexpr (reset_history) {
-        if (!hit && touched[k]) {
-          for (std::size_t c = 0; c < components; ++c) hist[c][k] = 0.0;
-        }
-        touched[k] = hit;
-      }
+      fresh += hit & (slot == pair_history::no_slot);
+      // a pair found apart loses its record (its slot is not reused before the rebuild)
+      if constexpr (reset_history) slots[k] = hit ? slot : pair_history::no_slot;
     }
   }
+  new_contacts = fresh;
   return m;
 }
 
@@ -181,7 +189,6 @@ struct pair_loop_view {
   const int* type;
   const motion* mo;
   double* const* hist;
-  std::uint8_t* touched;
   const material_table* materials;
   pair_coefficients<B> broadcast;  // the coefficients when there is one type
   bool one_type, uniform, driven;
@@ -203,20 +210,15 @@ template <contact_law_type Law, class B>
   using shape = detail::loop_shape<Law, B>;
   using I = typename shape::index;
   constexpr std::size_t W = B::size, H = Law::history_size;
-  constexpr bool reset_history = shape::reset_history;
   // the running sums of the current own row
   std::size_t row = m > 0 ? std::size_t(found.i[0]) : 0;
   double own[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const I offsets = lane_offsets<I>();
   const B r_all(v.uniform ? v.rad[0] : 0.0), m_all(v.uniform ? v.mass[0] : 0.0);
   const B meff_all = m_all * m_all / (m_all + m_all);
   for (std::size_t c0 = 0; c0 < m; c0 += W) {
-    const I e = I::load_aligned(found.entry.data() + c0), ii = I::load_aligned(found.i.data() + c0),
+    const I e = I::load_aligned(found.slot.data() + c0), ii = I::load_aligned(found.i.data() + c0),
             jj = I::load_aligned(found.j.data() + c0);
-    if constexpr (!reset_history) {
-      // a pair counts as touched once it has been evaluated in contact
-      const std::size_t used = std::min(W, m - c0);
-      for (std::size_t l = 0; l < used; ++l) v.touched[found.entry[c0 + l]] = 1;
-    }
     auto gi = [&](const double* a) { return gather<B>(a, ii); };
     auto gj = [&](const double* a) { return gather<B>(a, jj); };
     contact<B, particle_pair> c;
@@ -255,7 +257,11 @@ template <contact_law_type Law, class B>
     c.omega_j = {uj[3], uj[4], uj[5]};
     contact_kinematics(c, vec3<B>{ui[0], ui[1], ui[2]}, vec3<B>{uj[0], uj[1], uj[2]});
     std::array<B, H == 0 ? 1 : H> h{};
-    for (std::size_t q = 0; q < H; ++q) h[q] = gather<B>(v.hist[q], e);
+    // Slots are handed out in entry order at a rebuild, so a batch's records
+    // are mostly side by side: then one load, not W.
+    const bool side_by_side = xsimd::all(e == I(found.slot[c0]) + offsets);
+    for (std::size_t q = 0; q < H; ++q)
+      h[q] = side_by_side ? B::load_unaligned(v.hist[q] + found.slot[c0]) : gather<B>(v.hist[q], e);
     if (v.one_type) {
       law.apply(c, v.broadcast, h.data());
     } else {
@@ -264,7 +270,12 @@ template <contact_law_type Law, class B>
       });
       law.apply(c, kb, h.data());
     }
-    for (std::size_t q = 0; q < H; ++q) scatter(h[q], v.hist[q], e);
+    for (std::size_t q = 0; q < H; ++q) {
+      if (side_by_side)
+        h[q].store_unaligned(v.hist[q] + found.slot[c0]);
+      else
+        scatter(h[q], v.hist[q], e);
+    }
     constexpr std::size_t R = 9;
     const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
                           &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
@@ -357,19 +368,15 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     shift_z[c] = shifts.shift[c].z;
   }
   std::array<double*, H == 0 ? 1 : H> hist{};
-  for (std::size_t c = 0; c < H; ++c) hist[c] = history.component(c);
-  const detail::pair_loop_view<B> view{
+  detail::pair_loop_view<B> view{
       p[field::vx], p[field::vy], p[field::vz], p[field::wx], p[field::wy], p[field::wz], p[field::radius],
-      p[field::mass], p.type(), p.motion_of(), hist.data(), history.touched(), &materials,
+      p[field::mass], p.type(), p.motion_of(), hist.data(), &materials,
       detail::broadcast_coefficients<B>(materials.coefficients(1, 1)),
       materials.type_count() == 1,
       // Monodisperse beds (the paper's) broadcast radius and mass; beds
       // without driven particles skip the effective-mass selection.
       p.size() > 0 && detail::uniform_radius_and_mass(p), detail::any_driven(p), dt, update_history};
   double* f[6] = {p[field::fx], p[field::fy], p[field::fz], p[field::tx], p[field::ty], p[field::tz]};
-  // pair_history keeps one spare slot past the last entry: the padding lanes
-  // of a thread's last batch read and write it
-  const std::int64_t spare = std::int64_t(list.pair_count());
   const std::size_t rows = list.rows();
   const int nthreads = thread_count(threads);
   work.prepare(rows, nthreads);
@@ -396,12 +403,13 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     pair_workspace::found_contacts& found = work.found(t);
     const std::size_t m = detail::find_contacts<reset_history, W>(
         r0, r1, list, p[field::x], p[field::y], p[field::z], p[field::radius], shift_x.data(), shift_y.data(),
-        shift_z.data(), found, history.touched(), hist.data(), H);
+        shift_z.data(), found, history.slots(), work.new_contacts[std::size_t(t)]);
     // pad the last batch with copies of the last contact that store to the spare slot
     found.reserve(m, W);
     if (m > 0)
       for (std::size_t l = m; l < m + W; ++l) {
-        found.entry[l] = spare;
+        found.entry[l] = found.entry[m - 1];
+        found.slot[l] = 0;
         found.i[l] = found.i[m - 1];
         found.j[l] = found.j[m - 1];
         found.dx[l] = found.dx[m - 1];
@@ -409,6 +417,30 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
         found.dz[l] = found.dz[m - 1];
       }
     found.count = m;
+    // ---- history slots for the pairs touching for the first time since the rebuild ----
+    // handed out in thread order, and so in entry order whatever the thread count
+    GRAINDEM_OMP(barrier)
+    GRAINDEM_OMP(single)
+    {
+      std::size_t total = 0;
+      for (int q = 0; q < nt; ++q) total += work.new_contacts[std::size_t(q)];
+      std::size_t first = total > 0 ? history.take_slots(total) : 0;
+      for (int q = 0; q < nt; ++q) {
+        work.first_new_slot[std::size_t(q)] = first;
+        first += work.new_contacts[std::size_t(q)];
+      }
+      // after take_slots, which may move them
+      for (std::size_t c = 0; c < H; ++c) hist[c] = history.slot_values(c);
+    }
+    if (work.new_contacts[std::size_t(t)] > 0) {
+      std::size_t next = work.first_new_slot[std::size_t(t)];
+      for (std::size_t c = 0; c < m; ++c)
+        if (found.slot[c] == std::int64_t(pair_history::no_slot)) {
+          found.slot[c] = std::int64_t(next);
+          history.assign(std::size_t(found.entry[c]), std::uint32_t(next));
+          ++next;
+        }
+    }
     lap(0);
     // ---- phase 1b: evaluate them, W at a time, and sum them ----
     std::vector<pair_workspace::deferred_contact>& deferred = work.deferred(t);

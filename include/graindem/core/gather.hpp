@@ -41,4 +41,13 @@ std::array<B, N> gather_fields(const std::array<const double*, N>& base, const s
   return out;
 }
 
+// The batch 0, 1, ..., W - 1: an index batch equals first + lane_offsets()
+// when its lanes are consecutive.
+template <class I>
+I lane_offsets() {
+  alignas(storage_alignment) std::array<typename I::value_type, I::size> v;
+  for (std::size_t l = 0; l < I::size; ++l) v[l] = typename I::value_type(l);
+  return I::load_aligned(v.data());
+}
+
 }  // namespace graindem::detail

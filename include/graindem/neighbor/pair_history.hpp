@@ -1,7 +1,11 @@
 #pragma once
-// Per-pair contact history, aligned with the entries of a verlet_list: one
-// array per history component (structure of arrays) plus a flag recording
-// whether the pair has touched since the last rebuild.
+// Per-pair contact history for the entries of a verlet_list. A pair that has
+// touched since the last rebuild holds a slot; the values are stored by slot,
+// one array per history component (structure of arrays). Slots are handed
+// out in list-entry order at a rebuild and appended after it, so the history
+// of the contacts of one step lies almost contiguously in memory, about a
+// third of the space that one record per listed pair would take, and the
+// force loops read it nearly sequentially.
 //
 // History is owned by pairs of particle ids, not by list positions or storage
 // indices: before a rebuild it is saved per particle id, and after the rebuild
@@ -24,20 +28,54 @@ namespace graindem {
 
 class pair_history {
  public:
+  static constexpr std::uint32_t no_slot = 0xffffffffu;
+
   explicit pair_history(std::size_t components = 0) : components_(components), values_(components) {}
 
   std::size_t components() const { return components_; }
-  std::size_t size() const { return touched_.size(); }
-  double* component(std::size_t c) { return values_[c].data(); }
-  const double* component(std::size_t c) const { return values_[c].data(); }
-  std::uint8_t* touched() { return touched_.data(); }
-  const std::uint8_t* touched() const { return touched_.data(); }
+  // Entries of the list this history belongs to.
+  std::size_t size() const { return slot_.size(); }
+  // True once the pair of entry k has touched since the last rebuild.
+  bool touched(std::size_t k) const { return slot_[k] != no_slot; }
+  // Component c of the record of entry k (zero if it has none).
+  double value(std::size_t k, std::size_t c) const {
+    return slot_[k] == no_slot ? 0.0 : values_[c][slot_[k]];
+  }
+  // The slot of each entry (no_slot if none), and the values by slot. Slot 0
+  // is never handed out: vectorised loops may write unused lanes to it.
+  std::uint32_t slot(std::size_t k) const { return slot_[k]; }
+  std::uint32_t* slots() { return slot_.data(); }
+  const std::uint32_t* slots() const { return slot_.data(); }
+  double* slot_values(std::size_t c) { return values_[c].data(); }
+  const double* slot_values(std::size_t c) const { return values_[c].data(); }
+  std::size_t slots_in_use() const { return used_; }
 
-  // Zeroed records for `pairs` entries, plus one spare slot per component
-  // that vectorised loops may write unused lanes to.
+  // The slot of entry k, handing out a zeroed one if it has none (the pair
+  // touches for the first time since the rebuild). Grows the value arrays:
+  // a loop holding their pointers calls reserve_slots first.
+  std::uint32_t open(std::size_t k) {
+    if (slot_[k] == no_slot) slot_[k] = take_slots(1);
+    return slot_[k];
+  }
+  // Hands out `count` zeroed slots, first to first + count - 1, for a loop
+  // that counted its new contacts before giving them slots (assign).
+  std::uint32_t take_slots(std::size_t count) {
+    reserve_slots(count);
+    const std::size_t first = used_;
+    used_ += count;
+    for (auto& v : values_) std::fill(v.begin() + std::ptrdiff_t(first), v.begin() + std::ptrdiff_t(used_), 0.0);
+    return std::uint32_t(first);
+  }
+  void assign(std::size_t k, std::uint32_t s) { slot_[k] = s; }
+  // The pair of entry k separated and its history is reset (its slot is not
+  // reused before the next rebuild).
+  void close(std::size_t k) { slot_[k] = no_slot; }
+
+  // No records, for `pairs` entries.
   void resize(std::size_t pairs) {
-    for (auto& v : values_) v.assign(pairs + 1, 0.0);
-    touched_.assign(pairs, 0);
+    slot_.assign(pairs, no_slot);
+    used_ = 1;
+    reserve_slots(0);
   }
 
   // History saved across a rebuild: for each particle (by storage index at
@@ -69,46 +107,59 @@ class pair_history {
     }
   };
 
+  // The file holds one record per list entry (zero for a pair that has not
+  // touched) and a touch flag per entry, plus a zero spare record, so it
+  // depends only on the state, not on the slots.
   void save_state(io::binary_writer& w) const {
     w.tag("pair_history");
     w.put(std::uint64_t(components_));
-    // The spare slot holds whatever the padding lanes of the vectorised loop
-    // left there, which depends on the thread count; it is written as zero so
-    // the file depends only on the state.
-    for (const auto& v : values_) {
-      if (v.empty()) {
-        w.put_array(v);
-        continue;
-      }
-      aligned_vector<double> copy(v);
-      copy.back() = 0.0;
-      w.put_array(copy);
+    const std::size_t pairs = slot_.size();
+    for (std::size_t c = 0; c < components_; ++c) {
+      std::vector<double> per_entry(pairs == 0 ? 0 : pairs + 1, 0.0);
+      for (std::size_t k = 0; k < pairs; ++k) per_entry[k] = value(k, c);
+      w.put_array(per_entry);
     }
-    w.put_array(touched_);
+    std::vector<std::uint8_t> flags(pairs);
+    for (std::size_t k = 0; k < pairs; ++k) flags[k] = touched(k) ? 1 : 0;
+    w.put_array(flags);
   }
   void load_state(io::binary_reader& r, std::size_t pair_count) {
     r.expect_tag("pair_history");
     const auto c = r.get<std::uint64_t>("history components");
     if (c != components_)
       r.fail(detail::concat("the file's contact law keeps ", c, " history values per pair, this one ", components_));
-    for (auto& v : values_) {
+    std::vector<std::vector<double>> per_entry(components_);
+    for (auto& v : per_entry) {
       r.get_array(v, "pair history values");
       if (v.size() != pair_count + 1 && !(v.empty() && pair_count == 0)) r.fail("pair history does not match the neighbour list");
     }
-    r.get_array(touched_, "pair touch flags");
-    if (touched_.size() != pair_count) r.fail("pair touch flags do not match the neighbour list");
+    std::vector<std::uint8_t> flags;
+    r.get_array(flags, "pair touch flags");
+    if (flags.size() != pair_count) r.fail("pair touch flags do not match the neighbour list");
+    resize(pair_count);
+    for (std::size_t k = 0; k < pair_count; ++k) {
+      if (flags[k] > 1) r.fail(detail::concat("pair touch flag ", int(flags[k]), " of entry ", k, " is not 0 or 1"));
+      if (!flags[k]) {
+        for (std::size_t q = 0; q < components_; ++q)
+          if (per_entry[q][k] != 0.0)
+            r.fail(detail::concat("entry ", k, " has history value ", per_entry[q][k],
+                                  " but its pair has not touched since the rebuild"));
+        continue;
+      }
+      const std::uint32_t s = open(k);
+      for (std::size_t q = 0; q < components_; ++q) values_[q][s] = per_entry[q][k];
+    }
   }
 
   // Follows the entries of a rearranged list (verlet_list::reorient): a
   // record seen from the other particle changes sign, as in restore().
   void rearrange(const std::vector<verlet_list::entry_move>& moves) {
-    std::vector<double> old;
-    for (auto& v : values_) {
-      old.assign(v.begin(), v.end());
-      for (std::size_t k = 0; k < moves.size(); ++k) v[k] = (moves[k].flipped ? -1.0 : 1.0) * old[moves[k].from];
+    const std::vector<std::uint32_t> old = slot_;
+    for (std::size_t k = 0; k < moves.size(); ++k) {
+      slot_[k] = old[moves[k].from];
+      if (moves[k].flipped && slot_[k] != no_slot)
+        for (auto& v : values_) v[slot_[k]] = -v[slot_[k]];
     }
-    const std::vector<std::uint8_t> touched = touched_;
-    for (std::size_t k = 0; k < moves.size(); ++k) touched_[k] = touched[moves[k].from];
   }
 
   // Saves the records of all pairs flagged as touched.
@@ -119,7 +170,7 @@ class pair_history {
     s.offset.assign(n + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t c = 0;
-      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) c += touched_[k];
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) c += touched(k);
       s.offset[i + 1] = s.offset[i] + c;
     }
     s.partner.resize(s.offset[n]);
@@ -127,9 +178,9 @@ class pair_history {
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t a = s.offset[i];
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-        if (!touched_[k]) continue;
+        if (!touched(k)) continue;
         s.partner[a] = p.id()[list.partner(k)];
-        for (std::size_t c = 0; c < components_; ++c) s.values[a * components_ + c] = values_[c][k];
+        for (std::size_t c = 0; c < components_; ++c) s.values[a * components_ + c] = values_[c][slot_[k]];
         ++a;
       }
     }
@@ -142,6 +193,8 @@ class pair_history {
   // contact_distance_factor 1; every other pair starts from zero.
   void restore(const verlet_list& list, const particles& p, const domain& d, const saved& s) {
     resize(list.pair_count());
+    // room for every saved record at once (slots are handed out below in entry order)
+    reserve_slots(s.partner.size());
     if (s.partner.empty() || components_ == 0) {
       // Nothing to restore, but overlapping pairs still count as touched
       // only once they are evaluated.
@@ -187,8 +240,8 @@ class pair_history {
       const std::uint32_t first = s.offset[std::size_t(row[from])], last = s.offset[std::size_t(row[from]) + 1];
       for (std::uint32_t e = first; e < last; ++e)
         if (s.partner[e] == other) {
-          for (std::size_t c = 0; c < components_; ++c) values_[c][k] = sign * s.values[e * components_ + c];
-          touched_[k] = 1;
+          const std::uint32_t slot = open(k);
+          for (std::size_t c = 0; c < components_; ++c) values_[c][slot] = sign * s.values[e * components_ + c];
           return true;
         }
       return false;
@@ -209,9 +262,20 @@ class pair_history {
   }
 
  private:
+  // Room for `extra` slots past those in use, growing by half so that slots
+  // handed out one at a time cost amortised constant time.
+  void reserve_slots(std::size_t extra) {
+    const std::size_t need = used_ + extra;
+    if (!values_.empty() && values_[0].size() >= need) return;
+    const std::size_t have = values_.empty() ? 0 : values_[0].size();
+    const std::size_t grown = std::max(need, have + have / 2 + 64);
+    for (auto& v : values_) v.resize(grown, 0.0);
+  }
+
   std::size_t components_;
-  std::vector<aligned_vector<double>> values_;
-  std::vector<std::uint8_t> touched_;
+  std::vector<std::uint32_t> slot_;              // per list entry
+  std::vector<aligned_vector<double>> values_;   // per slot
+  std::size_t used_ = 1;                         // slots handed out, with the spare slot 0
 };
 
 }  // namespace graindem
