@@ -38,9 +38,11 @@ class stability_guard {
   template <class Sim>
   void check(const Sim& sim) const {
     const particles& p = sim.state();
-    sim.visit_contacts([&](std::size_t i, std::size_t j, std::size_t, const contact<double, particle_pair>& c) {
-      const double r = std::min(p.radius(i), p.radius(j));
+    sim.visit_contacts([&](std::size_t a, std::size_t b, std::size_t, const contact<double, particle_pair>& c) {
+      const double r = std::min(p.radius(a), p.radius(b));
       if (!(c.deltan > l_.max_overlap * r)) return;
+      // named lower id first, whichever row the list keeps the pair in
+      const std::size_t i = p.id()[a] < p.id()[b] ? a : b, j = i == a ? b : a;
       const time_step_estimate e = estimate_time_step(p, sim.materials());
       const vec3d xi = p.position(i), xj = p.position(j);
       throw instability_error(detail::message(
