@@ -89,6 +89,25 @@ TEST_CASE("every pair is listed in the row of its higher-index particle") {
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) CHECK(list.partner(k) < i);
 }
 
+TEST_CASE("the list is the same whatever the number of threads building it") {
+  const gd::particles p = random_spheres(3000, {0.03, 0.04, 0.05}, 1e-3, 1.4e-3, 13);
+  const gd::domain d = gd::domain::channel(0.03, 0.04);
+  gd::verlet_list one;
+  one.build(p, d, 5e-4, 1);
+  REQUIRE(one.pair_count() > 3000);
+  for (int threads : {2, 3, 7}) {
+    CAPTURE(threads);
+    gd::verlet_list many;
+    many.build(p, d, 5e-4, threads);
+    REQUIRE(many.pair_count() == one.pair_count());
+    bool same = true;
+    for (std::size_t i = 0; i < one.rows(); ++i) same = same && one.begin(i) == many.begin(i);
+    for (std::size_t k = 0; k < one.pair_count(); ++k)
+      same = same && one.partner(k) == many.partner(k) && one.image(k) == many.image(k);
+    CHECK(same);
+  }
+}
+
 // A file written before pairs were kept in the higher-index row holds a list
 // in the other orientation; loading re-orients it and moves the history.
 TEST_CASE("a list restored in the other orientation is re-oriented, its history following with the sign") {

@@ -587,7 +587,7 @@ class simulation {
     check_finite();
     wrap_and_collect_lost();
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    list_.build(p_, d_, o_.skin);
+    list_.build(p_, d_, o_.skin, o_.threads);
     history_.restore(list_, p_, d_, saved);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
   }

@@ -123,13 +123,14 @@ inline bool any_driven(const particles& p) {
 // reset_history, a pair found apart loses its history. The loop
 // runs over list entries, not rows, so it has no branch on the row lengths;
 // and it is a function of its own, so the compiler has every register for it.
-template <bool reset_history, std::size_t lanes>
+template <bool reset_history, std::size_t lanes, bool uniform>
 [[gnu::noinline]] std::size_t find_contacts(std::size_t r0, std::size_t r1, const verlet_list& list,
                                             const double* __restrict x, const double* __restrict y,
                                             const double* __restrict z, const double* __restrict rad,
-                                            const double* __restrict sx, const double* __restrict sy,
-                                            const double* __restrict sz, pair_workspace::found_contacts& found,
+                                            const double* __restrict shift, pair_workspace::found_contacts& found,
                                             std::uint32_t* __restrict slots, std::size_t& new_contacts) {
+  // uniform: every radius is rad[0], so the contact distance is one number
+  const double contact_sq = 4 * rad[0] * rad[0];
   if (r1 <= r0) return 0;
   const std::uint32_t* __restrict owner = list.owners();
   const std::uint32_t* __restrict partner = list.partners();
@@ -153,9 +154,14 @@ template <bool reset_history, std::size_t lanes>
     for (std::uint32_t k = k0; k < k1; ++k) {
       const std::uint32_t i = owner[k], j = partner[k];
       const std::uint8_t code = image[k];
-      const double dx = x[i] - (x[j] + sx[code]), dy = y[i] - (y[j] + sy[code]), dz = z[i] - (z[j] + sz[code]);
-      const double radsum = rad[i] + rad[j];
-      const bool hit = dx * dx + dy * dy + dz * dz < radsum * radsum;
+      const double* sh = shift + 4 * code;
+      const double dx = x[i] - (x[j] + sh[0]), dy = y[i] - (y[j] + sh[1]), dz = z[i] - (z[j] + sh[2]);
+      double reach_sq = contact_sq;
+      if constexpr (!uniform) {
+        const double radsum = rad[i] + rad[j];
+        reach_sq = radsum * radsum;
+      }
+      const bool hit = dx * dx + dy * dy + dz * dz < reach_sq;
       // written whether or not it is a contact, so the loop has no branch
       const std::uint32_t slot = slots[k];
       fe[m] = k;
@@ -214,6 +220,7 @@ template <contact_law_type Law, class B>
   std::size_t row = m > 0 ? std::size_t(found.i[0]) : 0;
   double own[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const I offsets = lane_offsets<I>();
+  constexpr std::size_t prefetch_distance = 8 * W;
   const B r_all(v.uniform ? v.rad[0] : 0.0), m_all(v.uniform ? v.mass[0] : 0.0);
   const B meff_all = m_all * m_all / (m_all + m_all);
   for (std::size_t c0 = 0; c0 < m; c0 += W) {
@@ -260,6 +267,10 @@ template <contact_law_type Law, class B>
     // Slots are handed out in entry order at a rebuild, so a batch's records
     // are mostly side by side: then one load, not W.
     const bool side_by_side = xsimd::all(e == I(found.slot[c0]) + offsets);
+    // the records of a batch some way ahead, which the hardware does not
+    // see coming among the other streams of this loop
+    if (c0 + prefetch_distance < m)
+      for (std::size_t q = 0; q < H; ++q) __builtin_prefetch(v.hist[q] + found.slot[c0 + prefetch_distance], 1);
     for (std::size_t q = 0; q < H; ++q)
       h[q] = side_by_side ? B::load_unaligned(v.hist[q] + found.slot[c0]) : gather<B>(v.hist[q], e);
     if (v.one_type) {
@@ -360,12 +371,13 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   constexpr bool reset_history = shape::reset_history;
   static_assert(I::size == W, "[graindem] index and value batches must have the same width");
 
+  // the image shifts side by side, four doubles a code, so one cache line serves a lookup
   const image_shifts shifts(d);
-  alignas(storage_alignment) std::array<double, 27> shift_x{}, shift_y{}, shift_z{};
+  alignas(storage_alignment) std::array<double, 4 * 27> shift{};
   for (std::size_t c = 0; c < 27; ++c) {
-    shift_x[c] = shifts.shift[c].x;
-    shift_y[c] = shifts.shift[c].y;
-    shift_z[c] = shifts.shift[c].z;
+    shift[4 * c] = shifts.shift[c].x;
+    shift[4 * c + 1] = shifts.shift[c].y;
+    shift[4 * c + 2] = shifts.shift[c].z;
   }
   std::array<double*, H == 0 ? 1 : H> hist{};
   detail::pair_loop_view<B> view{
@@ -401,9 +413,12 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     };
     // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
     pair_workspace::found_contacts& found = work.found(t);
-    const std::size_t m = detail::find_contacts<reset_history, W>(
-        r0, r1, list, p[field::x], p[field::y], p[field::z], p[field::radius], shift_x.data(), shift_y.data(),
-        shift_z.data(), found, history.slots(), work.new_contacts[std::size_t(t)]);
+    const auto search = [&]<bool uniform>() {
+      return detail::find_contacts<reset_history, W, uniform>(r0, r1, list, p[field::x], p[field::y], p[field::z],
+                                                              p[field::radius], shift.data(), found, history.slots(),
+                                                              work.new_contacts[std::size_t(t)]);
+    };
+    const std::size_t m = view.uniform ? search.template operator()<true>() : search.template operator()<false>();
     // pad the last batch with copies of the last contact that store to the spare slot
     found.reserve(m, W);
     if (m > 0)

@@ -62,7 +62,7 @@ class verlet_list {
   // pair is stored in the row of its higher-index particle.
   // Positions are copied in cell order first, so the distance checks read
   // memory contiguously.
-  void build(const particles& p, const domain& d, double skin) {
+  void build(const particles& p, const domain& d, double skin, int threads = 1) {
     const std::size_t n = p.size();
     skin_ = skin;
     cutoff_ = 2 * p.max_radius() + skin;
@@ -90,79 +90,23 @@ class verlet_list {
     const auto counts = grid_.counts();
     const double len[3] = {d.length(0), d.length(1), d.length(2)};
     const bool per[3] = {d.periodic(0), d.periodic(1), d.periodic(2)};
-
-    found_.clear();
-    std::size_t m = 0;
-    // Appends the pairs of particle a (in cell order) with the particles
-    // [b0, b1) shifted by (sx, sy, sz); found_ only grows, and a pair is
-    // written before it is known to qualify, so the loop has no branch.
-    auto pairs_with = [&](std::uint32_t a, std::uint32_t b0, std::uint32_t b1, double sx, double sy, double sz,
-                          std::uint8_t code) {
-      if (found_.size() < m + (b1 - b0)) found_.resize(2 * (m + (b1 - b0)) + 1024);
-      const double xa = xs_[a] - sx, ya = ys_[a] - sy, za = zs_[a] - sz, ra = rs_[a] + skin;
-      const std::uint32_t ia = order[a];
-      found_pair* out = found_.data();
-      for (std::uint32_t b = b0; b < b1; ++b) {
-        const double dx = xa - xs_[b], dy = ya - ys_[b], dz = za - zs_[b];
-        const double reach = ra + rs_[b];
-        out[m] = {ia, order[b], code};
-        m += dx * dx + dy * dy + dz * dz <= reach * reach;
-      }
-    };
-    const long nx = counts[0], ny = counts[1], nz = counts[2];
-    // neighbour index along an axis and the image shift that wrapping implies; false if outside
-    auto wrap = [&](int a, long k, long n, long& out, int& shift) {
-      shift = 0;
-      if (k < 0 || k >= n) {
-        if (!per[a]) return false;
-        shift = k < 0 ? -1 : 1;
-        k = k < 0 ? k + n : k - n;
-      }
-      out = k;
-      return true;
-    };
-    for (long cz = 0; cz < nz; ++cz)
-      for (long cy = 0; cy < ny; ++cy)
-        for (long cx = 0; cx < nx; ++cx) {
-          const std::size_t c = grid_.cell_index({cx, cy, cz});
-          const std::uint32_t a0 = grid_.first(c), a1 = grid_.first(c + 1);
-          if (a0 == a1) continue;
-          // the cell with itself
-          for (std::uint32_t a = a0; a < a1; ++a) pairs_with(a, a + 1, a1, 0, 0, 0, periodic_image::none);
-          // the half stencil as rows of cells along x: (dy, dz, first dx, last dx)
-          static constexpr long rows[5][4] = {{0, 0, 1, 1}, {1, 0, -1, 1}, {-1, 1, -1, 1}, {0, 1, -1, 1}, {1, 1, -1, 1}};
-          for (const auto& row : rows) {
-            long y2, z2;
-            int sy, sz;
-            if (!wrap(1, cy + row[0], ny, y2, sy) || !wrap(2, cz + row[1], nz, z2, sz)) continue;
-            // the cells of the row, in up to three runs that are contiguous in memory
-            long x_lo = cx + row[2], x_hi = cx + row[3];
-            struct run { long lo, hi; int sx; };
-            run runs[3];
-            int nr = 0;
-            if (x_lo < 0) {
-              if (per[0] && nx > 1) runs[nr++] = {x_lo + nx, nx - 1, -1};
-              x_lo = 0;
-            }
-            long over = 0;
-            if (x_hi >= nx) {
-              over = x_hi - nx + 1;
-              x_hi = nx - 1;
-            }
-            if (x_lo <= x_hi) runs[nr++] = {x_lo, x_hi, 0};
-            if (over > 0 && per[0] && nx > 1) runs[nr++] = {0, over - 1, 1};
-            for (int q = 0; q < nr; ++q) {
-              const run& rr = runs[q];
-              const std::uint32_t b0 = grid_.first(grid_.cell_index({rr.lo, y2, z2}));
-              const std::uint32_t b1 = grid_.first(grid_.cell_index({rr.hi, y2, z2}) + 1);
-              if (b0 == b1) continue;
-              const double sx = rr.sx * len[0], syv = sy * len[1], szv = sz * len[2];
-              const std::uint8_t code = periodic_image::code(rr.sx, sy, sz);
-              for (std::uint32_t a = a0; a < a1; ++a) pairs_with(a, b0, b1, sx, syv, szv, code);
-            }
-          }
-        }
-    found_.resize(m);
+    // Threads take layers of cells along z holding equal numbers of
+    // particles; their pairs, taken in thread order, are in the order a
+    // single thread finds them, so the list is the same for any thread count.
+    const long nz = counts[2];
+    const int nt = int(std::min<long>(thread_count(threads), std::max<long>(1, nz)));
+    parts_.resize(std::size_t(nt));
+    std::vector<long> layer(std::size_t(nt) + 1, nz);
+    layer[0] = 0;
+    for (int t = 1; t < nt; ++t) {
+      const std::size_t target = n * std::size_t(t) / std::size_t(nt);
+      long cz = layer[std::size_t(t) - 1];
+      while (cz < nz && grid_.first(grid_.cell_index({0, 0, cz})) < target) ++cz;
+      layer[std::size_t(t)] = cz;
+    }
+    GRAINDEM_OMP(parallel for num_threads(nt) schedule(static, 1))
+    for (int t = 0; t < nt; ++t)
+      find_pairs(layer[std::size_t(t)], layer[std::size_t(t) + 1], order, len, per, skin, parts_[std::size_t(t)]);
 
     arrange_rows(n);
     hold_.resize(3 * n);
@@ -191,8 +135,11 @@ class verlet_list {
   // does, keeping the positions of the build. The entries move: the caller
   // moves the history with them (pair_history::rearrange).
   std::vector<entry_move> reorient() {
-    found_.resize(partner_.size());
-    for (std::size_t k = 0; k < partner_.size(); ++k) found_[k] = {owner_[k], partner_[k], image_[k]};
+    parts_.resize(1);
+    pair_part& all = parts_[0];
+    if (all.pairs.size() < partner_.size()) all.pairs.resize(partner_.size());
+    all.count = partner_.size();
+    for (std::size_t k = 0; k < partner_.size(); ++k) all.pairs[k] = {owner_[k], partner_[k], image_[k]};
     std::vector<entry_move> moves;
     arrange_rows(rows(), &moves);
     return moves;
@@ -280,46 +227,139 @@ class verlet_list {
     std::uint32_t i, j;
     std::uint8_t image;
   };
+  // The pairs one thread found: the first `count` of `pairs`.
+  struct pair_part {
+    std::vector<found_pair> pairs;
+    std::size_t count = 0;
+  };
 
-  // Sorts found_ into rows: each pair goes into the row of its higher-index
+  // The pairs of the cells in layers [cz0, cz1) along z with their half
+  // stencils, in cell order, into `out`.
+  void find_pairs(long cz0, long cz1, const std::uint32_t* order, const double len[3], const bool per[3],
+                  double skin, pair_part& out) const {
+    const auto counts = grid_.counts();
+    std::vector<found_pair>& found = out.pairs;
+    std::size_t m = 0;
+    // Appends the pairs of particle a (in cell order) with the particles
+    // [b0, b1) shifted by (sx, sy, sz); the buffer keeps its size between
+    // builds (so it is not cleared again each time) and only grows, and a pair is
+    // written before it is known to qualify, so the loop has no branch.
+    auto pairs_with = [&](std::uint32_t a, std::uint32_t b0, std::uint32_t b1, double sx, double sy, double sz,
+                          std::uint8_t code) {
+      if (found.size() < m + (b1 - b0)) found.resize(2 * (m + (b1 - b0)) + 1024);
+      const double xa = xs_[a] - sx, ya = ys_[a] - sy, za = zs_[a] - sz, ra = rs_[a] + skin;
+      const std::uint32_t ia = order[a];
+      found_pair* pairs = found.data();
+      for (std::uint32_t b = b0; b < b1; ++b) {
+        const double dx = xa - xs_[b], dy = ya - ys_[b], dz = za - zs_[b];
+        const double reach = ra + rs_[b];
+        pairs[m] = {ia, order[b], code};
+        m += dx * dx + dy * dy + dz * dz <= reach * reach;
+      }
+    };
+    const long nx = counts[0], ny = counts[1], nz = counts[2];
+    // neighbour index along an axis and the image shift that wrapping implies; false if outside
+    auto wrap = [&](int a, long k, long n, long& out, int& shift) {
+      shift = 0;
+      if (k < 0 || k >= n) {
+        if (!per[a]) return false;
+        shift = k < 0 ? -1 : 1;
+        k = k < 0 ? k + n : k - n;
+      }
+      out = k;
+      return true;
+    };
+    for (long cz = cz0; cz < cz1; ++cz)
+      for (long cy = 0; cy < ny; ++cy)
+        for (long cx = 0; cx < nx; ++cx) {
+          const std::size_t c = grid_.cell_index({cx, cy, cz});
+          const std::uint32_t a0 = grid_.first(c), a1 = grid_.first(c + 1);
+          if (a0 == a1) continue;
+          // the cell with itself
+          for (std::uint32_t a = a0; a < a1; ++a) pairs_with(a, a + 1, a1, 0, 0, 0, periodic_image::none);
+          // the half stencil as rows of cells along x: (dy, dz, first dx, last dx)
+          static constexpr long rows[5][4] = {{0, 0, 1, 1}, {1, 0, -1, 1}, {-1, 1, -1, 1}, {0, 1, -1, 1}, {1, 1, -1, 1}};
+          for (const auto& row : rows) {
+            long y2, z2;
+            int sy, sz;
+            if (!wrap(1, cy + row[0], ny, y2, sy) || !wrap(2, cz + row[1], nz, z2, sz)) continue;
+            // the cells of the row, in up to three runs that are contiguous in memory
+            long x_lo = cx + row[2], x_hi = cx + row[3];
+            struct run { long lo, hi; int sx; };
+            run runs[3];
+            int nr = 0;
+            if (x_lo < 0) {
+              if (per[0] && nx > 1) runs[nr++] = {x_lo + nx, nx - 1, -1};
+              x_lo = 0;
+            }
+            long over = 0;
+            if (x_hi >= nx) {
+              over = x_hi - nx + 1;
+              x_hi = nx - 1;
+            }
+            if (x_lo <= x_hi) runs[nr++] = {x_lo, x_hi, 0};
+            if (over > 0 && per[0] && nx > 1) runs[nr++] = {0, over - 1, 1};
+            for (int q = 0; q < nr; ++q) {
+              const run& rr = runs[q];
+              const std::uint32_t b0 = grid_.first(grid_.cell_index({rr.lo, y2, z2}));
+              const std::uint32_t b1 = grid_.first(grid_.cell_index({rr.hi, y2, z2}) + 1);
+              if (b0 == b1) continue;
+              const double sx = rr.sx * len[0], syv = sy * len[1], szv = sz * len[2];
+              const std::uint8_t code = periodic_image::code(rr.sx, sy, sz);
+              for (std::uint32_t a = a0; a < a1; ++a) pairs_with(a, b0, b1, sx, syv, szv, code);
+            }
+          }
+        }
+    out.count = m;
+  }
+
+  // Sorts the pairs found (in part order) into rows: each pair goes into the row of its higher-index
   // particle, so every partner has a lower index than its row (the
   // vectorised force loop relies on it to finish a particle's own row before
   // any contact that has it as partner). The image of the partner seen from
   // the other side is the opposite shift, code 26 - c. A stable counting
   // sort, so the build is deterministic.
-  // With `moves`, also records where each new entry came from in found_.
+  // With `moves`, also records where each new entry came from (its place among the pairs found).
   void arrange_rows(std::size_t n, std::vector<entry_move>* moves = nullptr) {
-    std::vector<std::uint8_t> flipped(moves ? found_.size() : 0);
-    for (std::size_t q = 0; q < found_.size(); ++q) {
-      found_pair& e = found_[q];
-      if (e.j > e.i) {
-        std::swap(e.i, e.j);
-        e.image = std::uint8_t(26 - e.image);
-        if (moves) flipped[q] = 1;
-      }
+    std::size_t total = 0;
+    for (const pair_part& part : parts_) total += part.count;
+    std::vector<std::uint8_t> flipped(moves ? total : 0);
+    {
+      std::size_t q = 0;
+      for (pair_part& part : parts_)
+        for (std::size_t r = 0; r < part.count; ++r, ++q) {
+          found_pair& e = part.pairs[r];
+          if (e.j > e.i) {
+            std::swap(e.i, e.j);
+            e.image = std::uint8_t(26 - e.image);
+            if (moves) flipped[q] = 1;
+          }
+        }
     }
     offset_.assign(n + 1, 0);
-    for (const auto& e : found_) ++offset_[e.i + 1];
+    for (const pair_part& part : parts_)
+      for (std::size_t r = 0; r < part.count; ++r) ++offset_[part.pairs[r].i + 1];
     for (std::size_t i = 0; i < n; ++i) offset_[i + 1] += offset_[i];
-    partner_.resize(found_.size());
-    owner_.resize(found_.size());
-    image_.resize(found_.size());
+    partner_.resize(total);
+    owner_.resize(total);
+    image_.resize(total);
     std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
-    if (moves) moves->resize(found_.size());
-    for (std::size_t q = 0; q < found_.size(); ++q) {
-      const found_pair& e = found_[q];
-      const std::uint32_t k = fill[e.i]++;
-      partner_[k] = e.j;
-      owner_[k] = e.i;
-      image_[k] = e.image;
-      if (moves) (*moves)[k] = {std::uint32_t(q), flipped[q] != 0};
-    }
+    if (moves) moves->resize(total);
+    std::size_t q = 0;
+    for (const pair_part& part : parts_)
+      for (std::size_t r = 0; r < part.count; ++r, ++q) {
+        const found_pair& e = part.pairs[r];
+        const std::uint32_t k = fill[e.i]++;
+        partner_[k] = e.j;
+        owner_[k] = e.i;
+        image_[k] = e.image;
+        if (moves) (*moves)[k] = {std::uint32_t(q), flipped[q] != 0};
+      }
   }
-
 
   double skin_ = 0, cutoff_ = 0;
   std::vector<std::uint32_t> offset_, partner_, owner_;
-  std::vector<found_pair> found_;
+  std::vector<pair_part> parts_;  // the pairs of the last build, by thread
   std::vector<double> xs_, ys_, zs_, rs_;
   std::vector<std::uint8_t> image_;
   std::vector<double> hold_;
