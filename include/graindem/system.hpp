@@ -576,19 +576,22 @@ class simulation {
   // Saves the contact history by id while the list still describes the
   // storage; the next step rebuilds.
   void begin_structural_change() {
-    if (!pending_ && list_.rows() == p_.size() && list_.pair_count() > 0) pending_ = history_.save(list_, p_);
+    if (!pending_ && list_.rows() == p_.size() && list_.pair_count() > 0) pending_ = history_.save(list_, p_, o_.threads);
     rebuild_due_ = true;
   }
 
   void rebuild() {
-    pair_history::saved saved = pending_ ? std::move(*pending_) : history_.save(list_, p_);
+    if (pending_)
+      std::swap(saved_, *pending_);
+    else
+      history_.save(list_, p_, saved_, o_.threads);
     pending_.reset();
     rebuild_due_ = false;
     check_finite();
     wrap_and_collect_lost();
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
     list_.build(p_, d_, o_.skin, o_.threads);
-    history_.restore(list_, p_, d_, saved);
+    history_.restore(list_, p_, d_, saved_, o_.threads);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
   }
 
@@ -665,7 +668,7 @@ class simulation {
     // since history follows particle ids.
     cell_grid g;
     g.build(p_, d_, 2 * p_.max_radius() + o_.skin);
-    p_.permute(std::vector<std::size_t>(g.begin(0), g.begin(0) + p_.size()));
+    p_.permute(std::vector<std::size_t>(g.begin(0), g.begin(0) + p_.size()), o_.threads);
   }
 
   void apply_driver(const driver& dr, double t) {
@@ -723,6 +726,7 @@ class simulation {
   std::vector<driver> drivers_;
   std::vector<lost_particle> lost_;
   std::optional<pair_history::saved> pending_;
+  pair_history::saved saved_;  // the history across a rebuild (scratch, kept for its buffers)
   bool rebuild_due_ = false;
   std::size_t origin_ = std::size_t(-1);
   std::size_t contacts_ = 0;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <graindem/core/aligned_vector.hpp>
+#include <graindem/core/parallel.hpp>
 #include <graindem/io/binary_archive.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 #include <graindem/storage/particles.hpp>
@@ -163,19 +164,31 @@ class pair_history {
   }
 
   // Saves the records of all pairs flagged as touched.
-  saved save(const verlet_list& list, const particles& p) const {
+  saved save(const verlet_list& list, const particles& p, int threads = 1) const {
     saved s;
+    save(list, p, s, threads);
+    return s;
+  }
+  // The same into `s`, reusing its buffers (a rebuild saves every few tens
+  // of steps; fresh megabytes each time would be paid in page faults).
+  void save(const verlet_list& list, const particles& p, saved& s, int threads = 1) const {
     const std::size_t n = list.rows();
+    const long rows = long(n);
     s.ids.assign(p.id(), p.id() + n);
     s.offset.assign(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
+    for (long r = 0; r < rows; ++r) {
+      const std::size_t i = std::size_t(r);
       std::uint32_t c = 0;
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) c += touched(k);
-      s.offset[i + 1] = s.offset[i] + c;
+      s.offset[i + 1] = c;
     }
+    for (std::size_t i = 0; i < n; ++i) s.offset[i + 1] += s.offset[i];
     s.partner.resize(s.offset[n]);
     s.values.resize(std::size_t(s.offset[n]) * components_);
-    for (std::size_t i = 0; i < n; ++i) {
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
+    for (long r = 0; r < rows; ++r) {
+      const std::size_t i = std::size_t(r);
       std::uint32_t a = s.offset[i];
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         if (!touched(k)) continue;
@@ -184,14 +197,15 @@ class pair_history {
         ++a;
       }
     }
-    return s;
   }
 
   // Gives saved records back to the pairs of a freshly built list. A pair
   // keeps its record when it touched before the rebuild and overlaps now
   // (rsq < (R_i + R_j)^2 at the rebuild positions), the rule of LIGGGHTS with
   // contact_distance_factor 1; every other pair starts from zero.
-  void restore(const verlet_list& list, const particles& p, const domain& d, const saved& s) {
+  // Threads find the records row by row; slots are then handed out in entry
+  // order, so the result is the same for any thread count.
+  void restore(const verlet_list& list, const particles& p, const domain& d, const saved& s, int threads = 1) {
     resize(list.pair_count());
     // room for every saved record at once (slots are handed out below in entry order)
     reserve_slots(s.partner.size());
@@ -203,7 +217,8 @@ class pair_history {
     const std::size_t n = list.rows();
     // Map current storage rows to saved rows; identity unless particles were
     // reordered, removed or added in between.
-    std::vector<std::ptrdiff_t> row(n, -1);
+    std::vector<std::ptrdiff_t>& row = row_;
+    row.assign(n, -1);
     bool identity = s.ids.size() == n;
     for (std::size_t i = 0; identity && i < n; ++i) identity = s.ids[i] == p.id()[i];
     if (identity) {
@@ -234,19 +249,24 @@ class pair_history {
     const double* y = p[field::y];
     const double* z = p[field::z];
     const double* rad = p[field::radius];
-    // the record of (i, j) was saved in the old row of either particle
-    auto find = [&](std::size_t from, std::int64_t other, std::size_t k, double sign) {
+    // The saved record of each entry, 2 e + 1 if seen from the other
+    // particle, or -1: the record of (i, j) was saved in the old row of
+    // either particle.
+    match_.assign(list.pair_count(), -1);
+    auto find = [&](std::size_t from, std::int64_t other, std::size_t k, std::int64_t flipped) {
       if (row[from] < 0) return false;
       const std::uint32_t first = s.offset[std::size_t(row[from])], last = s.offset[std::size_t(row[from]) + 1];
       for (std::uint32_t e = first; e < last; ++e)
         if (s.partner[e] == other) {
-          const std::uint32_t slot = open(k);
-          for (std::size_t c = 0; c < components_; ++c) values_[c][slot] = sign * s.values[e * components_ + c];
+          match_[k] = 2 * std::int64_t(e) + flipped;
           return true;
         }
       return false;
     };
-    for (std::size_t i = 0; i < n; ++i) {
+    const long rows = long(n);
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
+    for (long r = 0; r < rows; ++r) {
+      const std::size_t i = std::size_t(r);
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::size_t j = list.partner(k);
         const vec3d& sh = shifts.shift[list.image(k)];
@@ -256,8 +276,20 @@ class pair_history {
         const double rsq = dx * dx + dy * dy + dz * dz;
         const double radsum = rad[i] + rad[j];
         if (!(rsq < radsum * radsum)) continue;
-        if (!find(i, p.id()[j], k, 1.0)) find(j, p.id()[i], k, -1.0);
+        if (!find(i, p.id()[j], k, 0)) find(j, p.id()[i], k, 1);
       }
+    }
+    const std::size_t pairs = list.pair_count();
+    for (std::size_t k = 0; k < pairs; ++k)
+      if (match_[k] >= 0) slot_[k] = std::uint32_t(used_++);
+    const long entries = long(pairs);
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static))
+    for (long q = 0; q < entries; ++q) {
+      const std::size_t k = std::size_t(q);
+      if (match_[k] < 0) continue;
+      const std::size_t e = std::size_t(match_[k] / 2);
+      const double sign = match_[k] % 2 ? -1.0 : 1.0;
+      for (std::size_t c = 0; c < components_; ++c) values_[c][slot_[k]] = sign * s.values[e * components_ + c];
     }
   }
 
@@ -276,6 +308,8 @@ class pair_history {
   std::vector<std::uint32_t> slot_;              // per list entry
   std::vector<aligned_vector<double>> values_;   // per slot
   std::size_t used_ = 1;                         // slots handed out, with the spare slot 0
+  std::vector<std::int64_t> match_;              // scratch of restore()
+  std::vector<std::ptrdiff_t> row_;              // scratch of restore()
 };
 
 }  // namespace graindem

@@ -24,6 +24,7 @@
 
 #include <graindem/core/aligned_vector.hpp>
 #include <graindem/core/error.hpp>
+#include <graindem/core/parallel.hpp>
 #include <graindem/core/vec3.hpp>
 #include <graindem/io/binary_archive.hpp>
 
@@ -210,11 +211,14 @@ class particles {
 
   // ---- structural changes ---------------------------------------------------
   // Reorders storage so that new index k holds old particle order[k].
-  void permute(const std::vector<std::size_t>& order) {
+  // The fields are independent of one another: `threads` permute them side by side.
+  void permute(const std::vector<std::size_t>& order, int threads = 1) {
     if (order.size() != n_)
       throw configuration_error(detail::message("permutation of ", order.size(),
                                                 " entries for ", n_, " particles"));
-    for (auto& f : fields_) permute_array(f, order, 1);
+    const long nf = long(fields_.size());
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(dynamic, 1))
+    for (long f = 0; f < nf; ++f) permute_array(fields_[std::size_t(f)], order, 1);
     permute_array(type_, order, 1);
     permute_array(id_, order, 1);
     permute_array(groups_, order, 1);
