@@ -129,9 +129,9 @@ template <bool reset_history, std::size_t lanes, bool uniform>
                                             const double* __restrict z, const double* __restrict rad,
                                             const double* __restrict shift, pair_workspace::found_contacts& found,
                                             std::uint32_t* __restrict slots, std::size_t& new_contacts) {
-  // uniform: every radius is rad[0], so the contact distance is one number
-  const double contact_sq = 4 * rad[0] * rad[0];
   if (r1 <= r0) return 0;
+  // uniform: every radius is rad[0], so the contact distance is one number
+  const double contact_sq = uniform ? 4 * rad[0] * rad[0] : 0.0;
   const std::uint32_t* __restrict owner = list.owners();
   const std::uint32_t* __restrict partner = list.partners();
   const std::uint8_t* __restrict image = list.images();
