@@ -77,6 +77,9 @@ class pair_workspace {
   // particles), accumulated over calls when `profile` is set.
   bool profile = false;
   std::array<double, 3> phase_seconds{};
+  // Contacts without a history slot yet, per thread, and the first slot
+  // handed to each thread's.
+  std::vector<std::size_t> new_contacts, first_new_slot;
 
   void prepare(std::size_t rows, int threads) {
     if (sums.size() < 6 * rows) sums.resize(6 * rows, 0.0);
@@ -89,11 +92,6 @@ class pair_workspace {
  private:
   std::vector<found_contacts> found_;
   std::vector<std::vector<deferred_contact>> deferred_;
-
- public:
-  // Contacts without a history slot yet, per thread, and the first slot
-  // handed to each thread's.
-  std::vector<std::size_t> new_contacts, first_new_slot;
 };
 
 namespace detail {
@@ -423,7 +421,6 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     found.reserve(m, W);
     if (m > 0)
       for (std::size_t l = m; l < m + W; ++l) {
-        found.entry[l] = found.entry[m - 1];
         found.slot[l] = 0;
         found.i[l] = found.i[m - 1];
         found.j[l] = found.j[m - 1];
