@@ -97,7 +97,7 @@ class plane_wall {
     const double* rad = p[field::radius];
     const double wall = p_.position;
     const long nn = long(near_.size());
-    const int nthreads = thread_count(ctx.threads);
+    const int nthreads = thread_count_for(ctx.threads, near_.size());
     std::size_t touching = 0;
     touch_.resize(near_.size());
 

@@ -77,21 +77,33 @@ class pair_workspace {
   // particles), accumulated over calls when `profile` is set.
   bool profile = false;
   std::array<double, 3> phase_seconds{};
-  // Contacts without a history slot yet, per thread, and the first slot
-  // handed to each thread's.
-  std::vector<std::size_t> new_contacts, first_new_slot;
+  // One thread's contacts that touched for the first time since the
+  // rebuild: their list entries and, `components` per contact, the history
+  // the evaluation left them. They get slots after every thread is done, in
+  // thread order, so in entry order whatever the thread count; the
+  // evaluation need not wait for the other threads' counts.
+  struct fresh_contacts {
+    std::vector<std::uint32_t> entry;
+    std::vector<double> values;
+    void clear() {
+      entry.clear();
+      values.clear();
+    }
+  };
+  fresh_contacts& fresh(int t) { return fresh_[std::size_t(t)]; }
+  const fresh_contacts& fresh(int t) const { return fresh_[std::size_t(t)]; }
 
   void prepare(std::size_t rows, int threads) {
     if (sums.size() < 6 * rows) sums.resize(6 * rows, 0.0);
     found_.resize(std::size_t(threads));
     deferred_.resize(std::size_t(threads));
-    new_contacts.assign(std::size_t(threads), 0);
-    first_new_slot.assign(std::size_t(threads), 0);
+    fresh_.resize(std::size_t(threads));
   }
 
  private:
   std::vector<found_contacts> found_;
   std::vector<std::vector<deferred_contact>> deferred_;
+  std::vector<fresh_contacts> fresh_;
 };
 
 namespace detail {
@@ -117,7 +129,7 @@ inline bool any_driven(const particles& p) {
 
 // The overlapping pairs of rows [r0, r1), in row order, into `found`, whose
 // buffers keep `lanes` entries past the last contact for the padded last
-// batch; `new_contacts` is set to the number without a history slot. With
+// batch; a pair without a history slot keeps pair_history::no_slot. With
 // reset_history, a pair found apart loses its history. The loop
 // runs over list entries, not rows, so it has no branch on the row lengths;
 // and it is a function of its own, so the compiler has every register for it.
@@ -126,14 +138,14 @@ template <bool reset_history, std::size_t lanes, bool uniform>
                                             const double* __restrict x, const double* __restrict y,
                                             const double* __restrict z, const double* __restrict rad,
                                             const double* __restrict shift, pair_workspace::found_contacts& found,
-                                            std::uint32_t* __restrict slots, std::size_t& new_contacts) {
+                                            std::uint32_t* __restrict slots) {
   if (r1 <= r0) return 0;
   // uniform: every radius is rad[0], so the contact distance is one number
   const double contact_sq = uniform ? 4 * rad[0] * rad[0] : 0.0;
   const std::uint32_t* __restrict owner = list.owners();
   const std::uint32_t* __restrict partner = list.partners();
   const std::uint8_t* __restrict image = list.images();
-  std::size_t m = 0, fresh = 0;
+  std::size_t m = 0;
   // Entries are taken in blocks, and the buffers grown before each block to
   // hold it whole, so they stay near the number of contacts (a third of the
   // listed pairs) instead of the number of listed pairs.
@@ -170,12 +182,10 @@ template <bool reset_history, std::size_t lanes, bool uniform>
       fy[m] = dy;
       fz[m] = dz;
       m += hit;
-      fresh += hit & (slot == pair_history::no_slot);
       // a pair found apart loses its record (its slot is not reused before the rebuild)
       if constexpr (reset_history) slots[k] = hit ? slot : pair_history::no_slot;
     }
   }
-  new_contacts = fresh;
   return m;
 }
 
@@ -210,7 +220,8 @@ template <contact_law_type Law, class B>
 [[gnu::noinline]] void evaluate_contacts(const pair_loop_view<B>& v, const Law& law,
                                          const pair_workspace::found_contacts& found, std::size_t m,
                                          std::size_t r0, double* __restrict acc,
-                                         std::vector<pair_workspace::deferred_contact>& deferred) {
+                                         std::vector<pair_workspace::deferred_contact>& deferred,
+                                         pair_workspace::fresh_contacts& fresh) {
   using shape = detail::loop_shape<Law, B>;
   using I = typename shape::index;
   constexpr std::size_t W = B::size, H = Law::history_size;
@@ -222,7 +233,7 @@ template <contact_law_type Law, class B>
   const B r_all(v.uniform ? v.rad[0] : 0.0), m_all(v.uniform ? v.mass[0] : 0.0);
   const B meff_all = m_all * m_all / (m_all + m_all);
   for (std::size_t c0 = 0; c0 < m; c0 += W) {
-    const I e = I::load_aligned(found.slot.data() + c0), ii = I::load_aligned(found.i.data() + c0),
+    const I slot = I::load_aligned(found.slot.data() + c0), ii = I::load_aligned(found.i.data() + c0),
             jj = I::load_aligned(found.j.data() + c0);
     auto gi = [&](const double* a) { return gather<B>(a, ii); };
     auto gj = [&](const double* a) { return gather<B>(a, jj); };
@@ -262,15 +273,28 @@ template <contact_law_type Law, class B>
     c.omega_j = {uj[3], uj[4], uj[5]};
     contact_kinematics(c, vec3<B>{ui[0], ui[1], ui[2]}, vec3<B>{uj[0], uj[1], uj[2]});
     std::array<B, H == 0 ? 1 : H> h{};
+    // A contact new since the rebuild has no slot yet: it starts from zero
+    // history, reads and writes the spare slot, and its history is kept in
+    // `fresh` until it gets one.
+    const auto is_fresh = slot == I(std::int64_t(pair_history::no_slot));
+    const bool any_fresh = xsimd::any(is_fresh);
+    const I e = any_fresh ? xsimd::select(is_fresh, I(0), slot) : slot;
     // Slots are handed out in entry order at a rebuild, so a batch's records
     // are mostly side by side: then one load, not W.
-    const bool side_by_side = xsimd::all(e == I(found.slot[c0]) + offsets);
+    const bool side_by_side = !any_fresh && xsimd::all(e == I(found.slot[c0]) + offsets);
     // the records of a batch some way ahead, which the hardware does not
     // see coming among the other streams of this loop
     if (c0 + prefetch_distance < m)
       for (std::size_t q = 0; q < H; ++q) __builtin_prefetch(v.hist[q] + found.slot[c0 + prefetch_distance], 1);
     for (std::size_t q = 0; q < H; ++q)
       h[q] = side_by_side ? B::load_unaligned(v.hist[q] + found.slot[c0]) : gather<B>(v.hist[q], e);
+    if (any_fresh && H > 0) {
+      alignas(storage_alignment) std::array<double, W> keep;
+      for (std::size_t l = 0; l < W; ++l)
+        keep[l] = found.slot[c0 + l] == std::int64_t(pair_history::no_slot) ? 0.0 : 1.0;
+      const B kept = B::load_aligned(keep.data());
+      for (std::size_t q = 0; q < H; ++q) h[q] = xsimd::select(kept != B(0.0), h[q], B(0.0));
+    }
     if (v.one_type) {
       law.apply(c, v.broadcast, h.data());
     } else {
@@ -284,6 +308,17 @@ template <contact_law_type Law, class B>
         h[q].store_unaligned(v.hist[q] + found.slot[c0]);
       else
         scatter(h[q], v.hist[q], e);
+    }
+    if (any_fresh) {
+      alignas(storage_alignment) std::array<std::array<double, W>, H == 0 ? 1 : H> kept;
+      for (std::size_t q = 0; q < H; ++q) h[q].store_aligned(kept[q].data());
+      // the padding lanes past m are copies of contact m - 1, not contacts
+      const std::size_t real = std::min(W, m - c0);
+      for (std::size_t l = 0; l < real; ++l) {
+        if (found.slot[c0 + l] != std::int64_t(pair_history::no_slot)) continue;
+        fresh.entry.push_back(std::uint32_t(found.entry[c0 + l]));
+        for (std::size_t q = 0; q < H; ++q) fresh.values.push_back(kept[q][l]);
+      }
     }
     constexpr std::size_t R = 9;
     const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
@@ -390,6 +425,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   const std::size_t rows = list.rows();
   const int nthreads = thread_count(threads);
   work.prepare(rows, nthreads);
+  for (std::size_t c = 0; c < H; ++c) hist[c] = history.slot_values(c);
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
@@ -413,8 +449,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     pair_workspace::found_contacts& found = work.found(t);
     const auto search = [&]<bool uniform>() {
       return detail::find_contacts<reset_history, W, uniform>(r0, r1, list, p[field::x], p[field::y], p[field::z],
-                                                              p[field::radius], shift.data(), found, history.slots(),
-                                                              work.new_contacts[std::size_t(t)]);
+                                                              p[field::radius], shift.data(), found, history.slots());
     };
     const std::size_t m = view.uniform ? search.template operator()<true>() : search.template operator()<false>();
     // pad the last batch with copies of the last contact that store to the spare slot
@@ -429,40 +464,31 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
         found.dz[l] = found.dz[m - 1];
       }
     found.count = m;
-    // ---- history slots for the pairs touching for the first time since the rebuild ----
-    // handed out in thread order, and so in entry order whatever the thread count
-    GRAINDEM_OMP(barrier)
-    GRAINDEM_OMP(single)
-    {
-      std::size_t total = 0;
-      for (int q = 0; q < nt; ++q) total += work.new_contacts[std::size_t(q)];
-      std::size_t first = total > 0 ? history.take_slots(total) : 0;
-      for (int q = 0; q < nt; ++q) {
-        work.first_new_slot[std::size_t(q)] = first;
-        first += work.new_contacts[std::size_t(q)];
-      }
-      // after take_slots, which may move them
-      for (std::size_t c = 0; c < H; ++c) hist[c] = history.slot_values(c);
-    }
-    if (work.new_contacts[std::size_t(t)] > 0) {
-      std::size_t next = work.first_new_slot[std::size_t(t)];
-      for (std::size_t c = 0; c < m; ++c)
-        if (found.slot[c] == std::int64_t(pair_history::no_slot)) {
-          found.slot[c] = std::int64_t(next);
-          history.assign(std::size_t(found.entry[c]), std::uint32_t(next));
-          ++next;
-        }
-    }
     lap(0);
     // ---- phase 1b: evaluate them, W at a time, and sum them ----
     std::vector<pair_workspace::deferred_contact>& deferred = work.deferred(t);
     deferred.clear();
-    detail::evaluate_contacts(view, law, found, m, r0, work.sums.data(), deferred);
+    pair_workspace::fresh_contacts& fresh = work.fresh(t);
+    fresh.clear();
+    detail::evaluate_contacts(view, law, found, m, r0, work.sums.data(), deferred, fresh);
     lap(1);
     GRAINDEM_OMP(barrier)
     // ---- phase 2: the contacts deferred to this thread's particles ----
     detail::finish_sums(r0, r1, t, work, nt, work.sums.data(), f);
     lap(2);
+  }
+  // slots for the contacts new since the rebuild, in thread order, which is entry order
+  std::size_t total = 0;
+  for (int q = 0; q < nthreads; ++q) total += work.fresh(q).entry.size();
+  if (total > 0) {
+    std::uint32_t next = history.take_slots(total);
+    for (int q = 0; q < nthreads; ++q) {
+      const pair_workspace::fresh_contacts& fresh = work.fresh(q);
+      for (std::size_t c = 0; c < fresh.entry.size(); ++c, ++next) {
+        history.assign(fresh.entry[c], next);
+        for (std::size_t k = 0; k < H; ++k) history.slot_values(k)[next] = fresh.values[H * c + k];
+      }
+    }
   }
   std::size_t contacts = 0;
   for (int q = 0; q < nthreads; ++q) contacts += work.found(q).count;

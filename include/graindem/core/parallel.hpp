@@ -11,6 +11,8 @@
 #define GRAINDEM_OMP(...)
 #endif
 
+#include <cstddef>
+
 namespace graindem {
 
 // The number of threads a parallel region gets for a request of `threads`
@@ -22,6 +24,17 @@ inline int thread_count(int threads) {
   (void)threads;
   return 1;
 #endif
+}
+
+// The thread count for a loop of `items` cheap iterations: one thread when
+// there are too few to repay waking a team (a few microseconds per region
+// on two cores, more than a wall's whole contact loop), else thread_count.
+// Only for loops whose result does not depend on the split.
+inline int thread_count_for(int threads, std::size_t items, std::size_t min_items_per_thread = 8192) {
+  const int nt = thread_count(threads);
+  if (nt <= 1) return 1;
+  const std::size_t useful = items / min_items_per_thread;
+  return useful < 2 ? 1 : (useful < std::size_t(nt) ? int(useful) : nt);
 }
 
 inline constexpr bool has_openmp() {
