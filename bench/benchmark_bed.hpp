@@ -53,11 +53,17 @@ inline gd::material_table bed_materials() {
                                            .rolling_damping = 2.0, .cohesion_energy_density = 1000.0});
 }
 
+// The run over a decomposition (serial_decomposition: the serial run).
+template <class Decomposition>
+auto make_run(Decomposition dec, gd::particles p, const benchmark_bed& b, gd::simulation_options o) {
+  return gd::make_distributed_simulation(std::move(dec), std::move(p), b.domain, bed_materials(), law{},
+                                         gd::velocity_verlet{}, o, gd::gravity::lunar(),
+                                         gd::plane_wall<law>({.normal = gd::axis::z}),
+                                         gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
+                                         gd::plane_wall<law>({.normal = gd::axis::y, .position = b.total_length}));
+}
 inline auto make_run(gd::particles p, const benchmark_bed& b, gd::simulation_options o) {
-  return gd::make_simulation(std::move(p), b.domain, bed_materials(), law{}, gd::velocity_verlet{}, o,
-                             gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}),
-                             gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
-                             gd::plane_wall<law>({.normal = gd::axis::y, .position = b.total_length}));
+  return make_run(gd::serial_decomposition{}, std::move(p), b, o);
 }
 
 }  // namespace bench

@@ -3,7 +3,8 @@
 # and any further packages named as arguments (e.g. clang for fuzzing).
 set -euo pipefail
 packages=(g++ cmake make libeigen3-dev libxsimd-dev xtl-dev libnanoflann-dev doctest-dev
-          libbenchmark-dev gnuplot-nox xz-utils "$@")
+          libbenchmark-dev gnuplot-nox xz-utils
+          libopenmpi-dev openmpi-bin "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -63,9 +63,39 @@ graindem_test(test_shock)
 graindem_test(test_stability)
 graindem_test(test_reproducibility)
 
+# The MPI decomposition against the serial run on the benchmark bed, with 1,
+# 2 and 3 processes (OpenMPI's mpirun; the machine may have fewer cores).
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(test_mpi_slabs mpi/test_mpi_slabs.cpp)
+  target_link_libraries(test_mpi_slabs PRIVATE graindem::graindem MPI::MPI_CXX)
+  target_include_directories(test_mpi_slabs PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+  target_compile_options(test_mpi_slabs PRIVATE -Wall -Wextra -Wpedantic)
+  set(_mpi_bed ${CMAKE_CURRENT_BINARY_DIR}/mpi/paper_bed_28973.dump)
+  add_test(NAME mpi_unpack_bed
+           COMMAND sh -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/mpi' && xz -dc '${PROJECT_SOURCE_DIR}/bench/beds/paper_bed_28973.dump.xz' > '${_mpi_bed}'")
+  set_tests_properties(mpi_unpack_bed PROPERTIES FIXTURES_SETUP mpi_bed LABELS mpi)
+  foreach(np 1 2 3)
+    # 1,000 steps, the slab boundaries re-evaluated at every rebuild so particles migrate
+    add_test(NAME test_mpi_slabs_np${np}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
+                     $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 1000 1)
+    set_tests_properties(test_mpi_slabs_np${np} PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi
+                         ENVIRONMENT "OMP_NUM_THREADS=1")
+  endforeach()
+  foreach(dir ${MPI_CXX_INCLUDE_DIRS})
+    list(APPEND _gd_includes ${dir})
+  endforeach()
+  set(_with_mpi ON)
+else()
+  message(STATUS "MPI not found: decompose/mpi_slabs.hpp and its tests are skipped")
+  set(_with_mpi OFF)
+endif()
+
 # Every header is immune to include order.
 add_test(NAME headers_include_order
-         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DINCLUDES=${_gd_includes}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DINCLUDES=${_gd_includes}" -DWITH_MPI=${_with_mpi}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.cmake)
 set_tests_properties(headers_include_order PROPERTIES LABELS headers)
 add_subdirectory(fuzz)

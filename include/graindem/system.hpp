@@ -29,6 +29,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -36,6 +37,7 @@
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>
 #include <graindem/core/force_context.hpp>
+#include <graindem/decompose/serial.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
 #include <graindem/io/binary_archive.hpp>
@@ -81,8 +83,15 @@ struct lost_particle {
   double time;
 };
 
-template <class Law, class Integrator, class... Externals>
-class simulation {
+// The simulation over a decomposition (serial_decomposition: one process
+// holding every particle; see decompose/serial.hpp). `simulation` is the
+// serial one.
+template <class Decomposition, class Law, class Integrator, class... Externals>
+class basic_simulation {
+  static_assert(decomposition_policy<Decomposition>,
+                "[graindem] simulation: the decomposition must be serial_decomposition or model "
+                "graindem::distributed_decomposition (any, max, exchange_ghosts, drop_ghosts, migrate, add_ghosts, "
+                "owned; see decompose/serial.hpp)");
   static_assert(contact_law_type<Law>,
                 "[graindem] simulation: the pair law must be a graindem::contact_law<normal, tangential, "
                 "cohesion, rolling> (or provide lifetime, history_size and apply(contact&, coefficients, history*))");
@@ -96,10 +105,20 @@ class simulation {
  public:
   using law_type = Law;
 
-  simulation(particles p, domain d, material_table m, Law law, Integrator integ,
-             simulation_options o, Externals... ext)
+  static constexpr bool distributed = Decomposition::distributed;
+
+  basic_simulation(particles p, domain d, material_table m, Law law, Integrator integ,
+                   simulation_options o, Externals... ext)
+    requires std::is_default_constructible_v<Decomposition>
+      : basic_simulation(Decomposition{}, std::move(p), std::move(d), std::move(m), std::move(law), std::move(integ),
+                         o, std::move(ext)...) {}
+  // Under a distributed decomposition every process passes the same
+  // arguments (the particles as the decomposition expects them: see its
+  // header), and steps together.
+  basic_simulation(Decomposition dec, particles p, domain d, material_table m, Law law, Integrator integ,
+                   simulation_options o, Externals... ext)
       : p_(std::move(p)), d_(std::move(d)), m_(std::move(m)), law_(std::move(law)),
-        integ_(std::move(integ)), o_(o), ext_(std::move(ext)...), history_(Law::history_size) {
+        integ_(std::move(integ)), o_(o), ext_(std::move(ext)...), history_(Law::history_size), dec_(std::move(dec)) {
     d_.validate();
     if (!(o_.skin >= 0) || !std::isfinite(o_.skin))
       throw configuration_error(detail::message("neighbour skin ", o_.skin, " m must be non-negative"));
@@ -112,7 +131,7 @@ class simulation {
 
   // ---- running --------------------------------------------------------------
   void run(std::int64_t steps) {
-    run(steps, [](const simulation&) {});
+    run(steps, [](const basic_simulation&) {});
   }
   // Runs `steps` steps, calling after_step(*this) after each.
   template <class F>
@@ -225,7 +244,15 @@ class simulation {
   }
 
   // ---- state ----------------------------------------------------------------
+  // This process's particles: under a distributed decomposition the owned
+  // ones, [0, owned_count()), followed by ghosts.
   const particles& state() const { return p_; }
+  std::size_t owned_count() const {
+    if constexpr (distributed) return dec_.owned();
+    else return p_.size();
+  }
+  const Decomposition& decomposition() const { return dec_; }
+  Decomposition& decomposition() { return dec_; }
   // Any change, structural ones included; the next run starts with a setup.
   particles& modify() {
     begin_structural_change();
@@ -512,7 +539,8 @@ class simulation {
     initial_integrate();
     ++step_;
     for (const driver& dr : drivers_) apply_driver(dr, time());
-    if (rebuild_due_ || list_.needs_rebuild(p_, o_.threads)) rebuild();
+    if constexpr (distributed) dec_.exchange_ghosts(p_);
+    if (rebuild_decision()) rebuild();
     compute_forces(true);
     final_integrate();
   }
@@ -527,8 +555,9 @@ class simulation {
     initial_integrate();
     ++step_;
     for (const driver& dr : drivers_) apply_driver(dr, time());
+    if constexpr (distributed) dec_.exchange_ghosts(p_);
     lap(profile_.integration);
-    const bool due = rebuild_due_ || list_.needs_rebuild(p_, o_.threads);
+    const bool due = rebuild_decision();
     lap(profile_.rebuild_check);
     if (due) rebuild();
     lap(profile_.rebuild);
@@ -539,6 +568,13 @@ class simulation {
     final_integrate();
     lap(profile_.integration);
     ++profile_.steps;
+  }
+
+  // Every process rebuilds when any must.
+  bool rebuild_decision() {
+    const bool due = rebuild_due_ || list_.needs_rebuild(p_, o_.threads);
+    if constexpr (distributed) return dec_.any(due);
+    else return due;
   }
 
   // Integrators may take a thread count as a third argument.
@@ -587,10 +623,18 @@ class simulation {
       history_.save(list_, p_, saved_, o_.threads);
     pending_.reset();
     rebuild_due_ = false;
+    if constexpr (distributed) dec_.drop_ghosts(p_);
     check_finite();
     wrap_and_collect_lost();
+    if constexpr (distributed) dec_.migrate(p_, saved_, d_);
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    list_.build(p_, d_, o_.skin, o_.threads);
+    std::size_t owned = p_.size();
+    if constexpr (distributed) {
+      // the widest listed pair anywhere: every process lists the same pairs of its particles
+      dec_.add_ghosts(p_, d_, 2 * dec_.max(p_.max_radius()) + o_.skin);
+      owned = dec_.owned();
+    }
+    list_.build(p_, d_, o_.skin, o_.threads, owned);
     history_.restore(list_, p_, d_, saved_, o_.threads);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
   }
@@ -733,7 +777,11 @@ class simulation {
   std::int64_t step_ = 0, step0_ = 0;
   double time0_ = 0;
   bool ready_ = false;
+  Decomposition dec_;
 };
+
+template <class Law, class Integrator, class... Externals>
+using simulation = basic_simulation<serial_decomposition, Law, Integrator, Externals...>;
 
 template <class Law, class Integrator, class... Externals>
 auto make_simulation(particles p, domain d, material_table m, Law law, Integrator integ,
@@ -741,6 +789,15 @@ auto make_simulation(particles p, domain d, material_table m, Law law, Integrato
   return simulation<Law, Integrator, Externals...>(std::move(p), std::move(d), std::move(m),
                                                    std::move(law), std::move(integ), o,
                                                    std::move(ext)...);
+}
+
+// The same simulation over a decomposition (e.g. mpi_slabs).
+template <class Decomposition, class Law, class Integrator, class... Externals>
+auto make_distributed_simulation(Decomposition dec, particles p, domain d, material_table m, Law law,
+                                 Integrator integ, simulation_options o, Externals... ext) {
+  return basic_simulation<Decomposition, Law, Integrator, Externals...>(
+      std::move(dec), std::move(p), std::move(d), std::move(m), std::move(law), std::move(integ), o,
+      std::move(ext)...);
 }
 
 }  // namespace graindem

@@ -62,8 +62,13 @@ class verlet_list {
   // pair is stored in the row of its higher-index particle.
   // Positions are copied in cell order first, so the distance checks read
   // memory contiguously.
-  void build(const particles& p, const domain& d, double skin, int threads = 1) {
+  //
+  // With `owned` < size, the particles from `owned` on are ghosts (copies of
+  // another process's particles): pairs of two ghosts are left out.
+  void build(const particles& p, const domain& d, double skin, int threads = 1,
+             std::size_t owned = std::size_t(-1)) {
     const std::size_t n = p.size();
+    owned_ = std::uint32_t(std::min<std::size_t>(owned, n));
     skin_ = skin;
     cutoff_ = 2 * p.max_radius() + skin;
     for (int a = 0; a < 3; ++a)
@@ -223,6 +228,7 @@ class verlet_list {
   }
 
  private:
+  std::uint32_t owned_ = std::uint32_t(-1);  // particles from here on are ghosts (see build)
   struct found_pair {
     std::uint32_t i, j;
     std::uint8_t image;
@@ -250,11 +256,13 @@ class verlet_list {
       const double xa = xs_[a] - sx, ya = ys_[a] - sy, za = zs_[a] - sz, ra = rs_[a] + skin;
       const std::uint32_t ia = order[a];
       found_pair* pairs = found.data();
+      const std::uint32_t owned = owned_;
+      const bool a_ghost = ia >= owned;
       for (std::uint32_t b = b0; b < b1; ++b) {
         const double dx = xa - xs_[b], dy = ya - ys_[b], dz = za - zs_[b];
         const double reach = ra + rs_[b];
         pairs[m] = {ia, order[b], code};
-        m += dx * dx + dy * dy + dz * dz <= reach * reach;
+        m += (dx * dx + dy * dy + dz * dz <= reach * reach) & !(a_ghost & (order[b] >= owned));
       }
     };
     const long nx = counts[0], ny = counts[1], nz = counts[2];

@@ -13,6 +13,7 @@
 // belongs to.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -116,6 +117,51 @@ class particles {
     p.angular_velocity = angular_velocity(i);
     p.groups = groups_[i];
     return p;
+  }
+
+  // ---- flat records, for moving particles between processes ----------------
+  // A particle's every value as doubles: the fields, type, id, groups,
+  // motion and the attached fields, so a particle can leave one storage and
+  // join another with the same attached fields unchanged, bit for bit.
+  std::size_t record_size() const {
+    std::size_t n = field_count + 4;
+    for (const auto& a : attached_) n += a.components;
+    return n;
+  }
+  void pack(std::size_t i, double* out) const {
+    for (std::size_t f = 0; f < field_count; ++f) *out++ = fields_[f][i];
+    *out++ = double(type_[i]);
+    *out++ = std::bit_cast<double>(id_[i]);
+    *out++ = double(groups_[i]);
+    *out++ = double(static_cast<std::uint8_t>(motion_[i]));
+    for (const auto& a : attached_)
+      for (std::size_t c = 0; c < a.components; ++c) *out++ = a.values[i * a.components + c];
+  }
+  // Appends a particle packed by a storage with the same attached fields;
+  // returns its index. Its id must be new to this storage.
+  std::size_t append_packed(const double* in) {
+    const std::size_t i = n_;
+    const std::int64_t id = std::bit_cast<std::int64_t>(in[field_count + 1]);
+    ensure_index();
+    if (index_.count(id))
+      throw configuration_error(detail::message("particle id ", id, " arrives twice"));
+    resize(n_ + 1);
+    for (std::size_t f = 0; f < field_count; ++f) fields_[f][i] = *in++;
+    type_[i] = int(*in++);
+    id_[i] = std::bit_cast<std::int64_t>(*in++);
+    groups_[i] = std::uint32_t(*in++);
+    motion_[i] = static_cast<motion>(std::uint8_t(*in++));
+    for (auto& a : attached_)
+      for (std::size_t c = 0; c < a.components; ++c) a.values[i * a.components + c] = *in++;
+    index_.emplace(id, i);
+    next_id_ = std::max(next_id_, id + 1);
+    return i;
+  }
+  // Keeps the first n particles.
+  void truncate(std::size_t n) {
+    if (n >= n_) return;
+    resize(n);
+    index_valid_ = false;
   }
 
   // Raw arrays: size() valid entries followed by padding up to padded_size().

@@ -1,0 +1,387 @@
+#pragma once
+// MPI domain decomposition into slabs along one axis (by default y, the
+// channel's length), one slab per process, as LIGGGHTS' `processors 1 P 1`.
+//
+// A process owns the particles in its slab and keeps, after them, ghosts:
+// copies of the other processes' particles within one neighbour cutoff
+// (largest diameter plus skin) of its slab. It lists and evaluates every pair
+// with at least one owned particle, so an owned particle's force is complete
+// without sending forces back (pairs across a boundary are evaluated on both
+// sides, as LAMMPS' `newton off`); pairs of two ghosts are not listed. Each
+// step the ghosts take their owners' positions and velocities (9 values
+// each). At a rebuild ghosts are dropped, particles that left the slab move
+// to their new owner with all of their contact history (keyed by particle
+// ids), and ghosts are made again. Every `rebalance_every` rebuilds the slab
+// boundaries move so that each process owns about the same number of
+// particles.
+//
+// Results against the serial run: each particle's contacts are summed in the
+// order of its storage index, which differs between a slab and the whole
+// bed, so forces agree to round-off, and trajectories stay within 1e-12
+// relative of the serial ones over thousands of steps (tests/mpi).
+//
+// The particles given to the simulation: every process passes the same bed
+// (`replicated`, the default; each keeps its slab's particles at setup) or
+// each passes its own part (`partitioned`; they move to their owners at
+// setup).
+// the C interface only (OpenMPI's and MPICH's C++ bindings are deprecated)
+#ifndef OMPI_SKIP_MPICXX
+#define OMPI_SKIP_MPICXX 1
+#endif
+#ifndef MPICH_SKIP_MPICXX
+#define MPICH_SKIP_MPICXX 1
+#endif
+#include <mpi.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+#include <graindem/boundary/domain.hpp>
+#include <graindem/boundary/plane_wall.hpp>  // graindem::axis
+#include <graindem/core/error.hpp>
+#include <graindem/decompose/serial.hpp>
+#include <graindem/neighbor/pair_history.hpp>
+#include <graindem/storage/particles.hpp>
+
+namespace graindem {
+
+// How the particles were handed to the processes.
+enum class slab_start { replicated, partitioned };
+
+struct slab_options {
+  axis along = axis::y;                        // the axis cut into slabs (not a periodic one)
+  std::size_t rebalance_every = 10;            // rebuilds between moves of the boundaries (0: never)
+  slab_start initial = slab_start::replicated;
+};
+
+class mpi_slabs {
+ public:
+  static constexpr bool distributed = true;
+  using options = slab_options;
+  using start = slab_start;
+
+  // Bytes this process sent, split by purpose, for the communication model.
+  struct traffic {
+    std::uint64_t ghost_updates = 0;   // the per-step exchange of ghost states
+    std::uint64_t rebuilds = 0;        // migrating particles, their history, new ghosts
+    std::uint64_t exchanges = 0;       // ghost exchanges done
+    std::uint64_t migrated = 0;        // particles sent to a new owner
+  };
+
+  explicit mpi_slabs(MPI_Comm comm = MPI_COMM_WORLD, options o = {}) : comm_(comm), o_(o) {
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &size_);
+    bounds_.assign(std::size_t(size_) + 1, 0.0);
+    bounds_.front() = -std::numeric_limits<double>::infinity();
+    bounds_.back() = std::numeric_limits<double>::infinity();
+  }
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  MPI_Comm communicator() const { return comm_; }
+  std::size_t owned() const { return owned_; }
+  std::size_t ghosts() const { return ghosts_; }
+  // Slab r is [bounds()[r], bounds()[r + 1]) along the axis (the outer two are infinite).
+  const std::vector<double>& bounds() const { return bounds_; }
+  const traffic& sent() const { return sent_; }
+
+  // ---- reductions -------------------------------------------------------------
+  bool any(bool local) const {
+    int v = local ? 1 : 0, r = 0;
+    MPI_Allreduce(&v, &r, 1, MPI_INT, MPI_LOR, comm_);
+    return r != 0;
+  }
+  double max(double local) const {
+    double r = 0;
+    MPI_Allreduce(&local, &r, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    return r;
+  }
+  double min(double local) const {
+    double r = 0;
+    MPI_Allreduce(&local, &r, 1, MPI_DOUBLE, MPI_MIN, comm_);
+    return r;
+  }
+  double sum(double local) const {
+    double r = 0;
+    MPI_Allreduce(&local, &r, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    return r;
+  }
+  std::uint64_t sum(std::uint64_t local) const {
+    std::uint64_t r = 0;
+    MPI_Allreduce(&local, &r, 1, MPI_UINT64_T, MPI_SUM, comm_);
+    return r;
+  }
+
+  // The process whose slab holds coordinate c along the axis.
+  int owner(double c) const {
+    const auto first = bounds_.begin() + 1, last = bounds_.end() - 1;
+    return int(std::upper_bound(first, last, c) - first);
+  }
+
+  // ---- the decomposition's hooks ----------------------------------------------
+  void exchange_ghosts(particles& p) {
+    static constexpr field moved[9] = {field::x,  field::y,  field::z,  field::vx, field::vy,
+                                       field::vz, field::wx, field::wy, field::wz};
+    out_.assign(std::size_t(size_), {});
+    for (int q = 0; q < size_; ++q) {
+      std::vector<double>& b = out_[std::size_t(q)];
+      const std::vector<std::uint32_t>& idx = send_[std::size_t(q)];
+      b.resize(9 * idx.size());
+      for (std::size_t k = 0; k < idx.size(); ++k)
+        for (std::size_t f = 0; f < 9; ++f) b[9 * k + f] = p[moved[f]][idx[k]];
+    }
+    const std::vector<double>& in = alltoallv(out_, sent_.ghost_updates);
+    ++sent_.exchanges;
+    if (in.size() != 9 * ghosts_)
+      throw error(detail::message("mpi_slabs: process ", rank_, " expected ", ghosts_,
+                                            " ghost states and received ", in.size() / 9.0));
+    for (std::size_t g = 0; g < ghosts_; ++g)
+      for (std::size_t f = 0; f < 9; ++f) p[moved[f]][owned_ + g] = in[9 * g + f];
+  }
+
+  // Particles added since the last rebuild (insertion) follow the ghosts;
+  // they stay, and go to their owners in migrate().
+  void drop_ghosts(particles& p) {
+    if (ghosts_ == 0) return;
+    if (p.size() == owned_ + ghosts_) p.truncate(owned_);
+    else p.remove_if([&](std::size_t i) { return i >= owned_ && i < owned_ + ghosts_; });
+    ghosts_ = 0;
+  }
+
+  // Moves every owned particle outside this slab to its owner, with the
+  // contact history of its pairs; `s` (the history saved before the
+  // rebuild, rows by particle id) is completed with what arrives.
+  void migrate(particles& p, pair_history::saved& s, const domain& d) {
+    const int a = static_cast<int>(o_.along);
+    if (d.periodic(a) && size_ > 1)
+      throw configuration_error(detail::message("mpi_slabs: the slab axis ", "xyz"[a],
+                                                " is periodic; cut a bounded axis (the channel's y)"));
+    ++rebuilds_;
+    if (!started_) {
+      started_ = true;
+      if (o_.initial == start::replicated) return keep_initial_slab(p, a);
+      rebalance(p, a);
+    } else if (o_.rebalance_every > 0 && rebuilds_ % o_.rebalance_every == 0) {
+      rebalance(p, a);
+    }
+    const double* c = p[static_cast<field>(a)];
+    const std::size_t n = p.size(), rec = p.record_size();
+    std::vector<int> dest(n, rank_);
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+    std::vector<std::int64_t> leaving;
+    std::vector<int> leaving_to;
+    for (std::size_t i = 0; i < n; ++i) {
+      dest[i] = owner(c[i]);
+      if (dest[i] == rank_) continue;
+      std::vector<double>& b = out[std::size_t(dest[i])];
+      b.resize(b.size() + rec);
+      p.pack(i, b.data() + b.size() - rec);
+      leaving.push_back(p.id()[i]);
+      ++sent_.migrated;
+      leaving_to.push_back(dest[i]);
+    }
+    std::vector<double> arrived = alltoallv(out, sent_.rebuilds);
+    if (arrived.size() % rec != 0)
+      throw error(detail::message("mpi_slabs: process ", rank_, " received ", arrived.size(),
+                                            " values, not whole particles of ", rec));
+    p.remove_if([&](std::size_t i) { return dest[i] != rank_; });
+    for (std::size_t k = 0; k < arrived.size(); k += rec) p.append_packed(&arrived[k]);
+    owned_ = p.size();
+    move_history(s, leaving, leaving_to, arrived.size() / rec, components_of(s));
+  }
+
+  // Appends, after the owned particles, a copy of every other process's
+  // particle within `width` of this slab, and remembers which particles
+  // each process wants each step.
+  void add_ghosts(particles& p, const domain&, double width) {
+    const int a = static_cast<int>(o_.along);
+    const double* c = p[static_cast<field>(a)];
+    const std::size_t rec = p.record_size();
+    send_.assign(std::size_t(size_), {});
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+    for (std::size_t i = 0; i < owned_; ++i) {
+      const double x = c[i];
+      for (int q = rank_ - 1; q >= 0 && x < bounds_[std::size_t(q) + 1] + width; --q) send_to(p, i, q, rec, out);
+      for (int q = rank_ + 1; q < size_ && x >= bounds_[std::size_t(q)] - width; ++q) send_to(p, i, q, rec, out);
+    }
+    const std::vector<double> in = alltoallv(out, sent_.rebuilds);
+    ghosts_ = in.size() / rec;
+    p.reserve(owned_ + ghosts_);
+    for (std::size_t k = 0; k < in.size(); k += rec) p.append_packed(&in[k]);
+  }
+
+ private:
+  void send_to(const particles& p, std::size_t i, int q, std::size_t rec, std::vector<std::vector<double>>& out) {
+    send_[std::size_t(q)].push_back(std::uint32_t(i));
+    std::vector<double>& b = out[std::size_t(q)];
+    b.resize(b.size() + rec);
+    p.pack(i, b.data() + b.size() - rec);
+  }
+
+  // Every process holds the same bed: cut it at equal counts and keep this slab's share.
+  void keep_initial_slab(particles& p, int a) {
+    const double lo = min(double(p.size())), hi = max(double(p.size()));
+    if (lo != hi)
+      throw configuration_error(detail::message(
+          "mpi_slabs: the processes were given ", lo, " to ", hi,
+          " particles; with start::replicated each must be given the same bed (or use start::partitioned)"));
+    const double* c = p[static_cast<field>(a)];
+    std::vector<double> sorted(c, c + p.size());
+    std::sort(sorted.begin(), sorted.end());
+    for (int r = 1; r < size_; ++r)
+      bounds_[std::size_t(r)] = sorted.empty() ? 0.0 : sorted[sorted.size() * std::size_t(r) / std::size_t(size_)];
+    p.remove_if([&](std::size_t i) { return owner(c[i]) != rank_; });
+    owned_ = p.size();
+  }
+
+  // New boundaries at equal particle counts, from a histogram of every
+  // process's particles along the axis.
+  void rebalance(const particles& p, int a) {
+    const double* c = p[static_cast<field>(a)];
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      lo = std::min(lo, c[i]);
+      hi = std::max(hi, c[i]);
+    }
+    lo = min(lo);
+    hi = max(hi);
+    if (!(hi > lo)) return;
+    constexpr std::size_t bins = 4096;
+    std::vector<std::uint64_t> local(bins, 0), total(bins, 0);
+    const double scale = double(bins) / (hi - lo);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      ++local[std::min(bins - 1, std::size_t((c[i] - lo) * scale))];
+    MPI_Allreduce(local.data(), total.data(), int(bins), MPI_UINT64_T, MPI_SUM, comm_);
+    const std::uint64_t n = std::accumulate(total.begin(), total.end(), std::uint64_t(0));
+    std::uint64_t below = 0;
+    std::size_t b = 0;
+    for (int r = 1; r < size_; ++r) {
+      const std::uint64_t target = n * std::uint64_t(r) / std::uint64_t(size_);
+      while (b < bins && below + total[b] <= target) below += total[b++];
+      bounds_[std::size_t(r)] = lo + double(b) / scale;
+    }
+  }
+
+  static std::size_t components_of(const pair_history::saved& s) {
+    return s.partner.empty() ? 0 : s.values.size() / s.partner.size();
+  }
+
+  // The records of the pairs of the particles that left go with them; the
+  // records that arrive replace this process's copies of the same pairs
+  // (the previous owner evaluated every pair of its particle).
+  void move_history(pair_history::saved& s, const std::vector<std::int64_t>& leaving,
+                    const std::vector<int>& leaving_to, std::size_t arrived, std::size_t comps) {
+    const int anything = !leaving.empty() || arrived > 0;
+    int global = 0;
+    MPI_Allreduce(&anything, &global, 1, MPI_INT, MPI_LOR, comm_);
+    if (!global) return;
+    int local_comps = int(comps), h = 0;
+    MPI_Allreduce(&local_comps, &h, 1, MPI_INT, MPI_MAX, comm_);
+    const std::size_t H = std::size_t(h), width = 2 + H;
+    // canonical records: (lower id, higher id, values as seen from the lower id)
+    std::vector<double> mine;
+    for (std::size_t r = 0; r + 1 < s.offset.size(); ++r)
+      for (std::uint32_t e = s.offset[r]; e < s.offset[r + 1]; ++e) {
+        const std::int64_t i = s.ids[r], j = s.partner[e];
+        const double sign = i < j ? 1.0 : -1.0;
+        mine.push_back(std::bit_cast<double>(std::min(i, j)));
+        mine.push_back(std::bit_cast<double>(std::max(i, j)));
+        for (std::size_t q = 0; q < H; ++q) mine.push_back(sign * s.values[e * H + q]);
+      }
+    std::vector<std::pair<std::int64_t, int>> gone(leaving.size());
+    for (std::size_t k = 0; k < leaving.size(); ++k) gone[k] = {leaving[k], leaving_to[k]};
+    std::sort(gone.begin(), gone.end());
+    auto destination = [&](std::int64_t id) {
+      const auto it = std::lower_bound(gone.begin(), gone.end(), std::pair{id, -1});
+      return it != gone.end() && it->first == id ? it->second : -1;
+    };
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+    for (std::size_t k = 0; k < mine.size(); k += width) {
+      const int da = destination(std::bit_cast<std::int64_t>(mine[k]));
+      const int db = destination(std::bit_cast<std::int64_t>(mine[k + 1]));
+      const auto record = mine.begin() + std::ptrdiff_t(k);
+      if (da >= 0) out[std::size_t(da)].insert(out[std::size_t(da)].end(), record, record + std::ptrdiff_t(width));
+      if (db >= 0 && db != da)
+        out[std::size_t(db)].insert(out[std::size_t(db)].end(), record, record + std::ptrdiff_t(width));
+    }
+    const std::vector<double> in = alltoallv(out, sent_.rebuilds);
+    // arrived records first, so they win over this process's copies
+    struct rec_ref {
+      std::int64_t a, b;
+      const double* v;
+    };
+    std::vector<rec_ref> all;
+    all.reserve((in.size() + mine.size()) / width);
+    for (std::size_t k = 0; k < in.size(); k += width)
+      all.push_back({std::bit_cast<std::int64_t>(in[k]), std::bit_cast<std::int64_t>(in[k + 1]), &in[k + 2]});
+    for (std::size_t k = 0; k < mine.size(); k += width)
+      all.push_back({std::bit_cast<std::int64_t>(mine[k]), std::bit_cast<std::int64_t>(mine[k + 1]), &mine[k + 2]});
+    std::stable_sort(all.begin(), all.end(),
+                     [](const rec_ref& x, const rec_ref& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+    pair_history::saved merged;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      if (k > 0 && all[k].a == all[k - 1].a && all[k].b == all[k - 1].b) continue;
+      if (merged.ids.empty() || merged.ids.back() != all[k].a) {
+        merged.ids.push_back(all[k].a);
+        merged.offset.push_back(std::uint32_t(merged.partner.size()));
+      }
+      merged.partner.push_back(all[k].b);
+      merged.values.insert(merged.values.end(), all[k].v, all[k].v + H);
+    }
+    merged.offset.push_back(std::uint32_t(merged.partner.size()));
+    s = std::move(merged);
+  }
+
+  // Sends out[q] to process q and returns what every process sent here, in
+  // process order; counts the bytes sent (to others) into `bytes`.
+  const std::vector<double>& alltoallv(const std::vector<std::vector<double>>& out, std::uint64_t& bytes) {
+    const std::size_t P = std::size_t(size_);
+    send_counts_.assign(P, 0);
+    recv_counts_.assign(P, 0);
+    send_displs_.assign(P, 0);
+    recv_displs_.assign(P, 0);
+    std::size_t total_out = 0;
+    for (std::size_t q = 0; q < P; ++q) {
+      if (out[q].size() > std::size_t(std::numeric_limits<int>::max()))
+        throw error(detail::message("mpi_slabs: a message of ", out[q].size(), " values is too long"));
+      send_counts_[q] = int(out[q].size());
+      total_out += out[q].size();
+      if (int(q) != rank_) bytes += 8 * out[q].size();
+    }
+    flat_out_.resize(total_out);
+    for (std::size_t q = 0, at = 0; q < P; ++q) {
+      send_displs_[q] = int(at);
+      std::copy(out[q].begin(), out[q].end(), flat_out_.begin() + std::ptrdiff_t(at));
+      at += out[q].size();
+    }
+    MPI_Alltoall(send_counts_.data(), 1, MPI_INT, recv_counts_.data(), 1, MPI_INT, comm_);
+    std::size_t total_in = 0;
+    for (std::size_t q = 0; q < P; ++q) {
+      recv_displs_[q] = int(total_in);
+      total_in += std::size_t(recv_counts_[q]);
+    }
+    flat_in_.resize(total_in);
+    MPI_Alltoallv(flat_out_.data(), send_counts_.data(), send_displs_.data(), MPI_DOUBLE, flat_in_.data(),
+                  recv_counts_.data(), recv_displs_.data(), MPI_DOUBLE, comm_);
+    return flat_in_;
+  }
+
+  MPI_Comm comm_;
+  options o_;
+  int rank_ = 0, size_ = 1;
+  std::vector<double> bounds_;
+  std::size_t owned_ = 0, ghosts_ = 0, rebuilds_ = 0;
+  bool started_ = false;
+  std::vector<std::vector<std::uint32_t>> send_;  // per process: the owned particles it keeps as ghosts
+  std::vector<std::vector<double>> out_;
+  std::vector<double> flat_out_, flat_in_;
+  std::vector<int> send_counts_, recv_counts_, send_displs_, recv_displs_;
+  traffic sent_{};
+};
+
+}  // namespace graindem

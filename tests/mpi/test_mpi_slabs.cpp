@@ -1,0 +1,132 @@
+// The MPI slab decomposition against the serial run, on the benchmark bed
+// (the seed paper's channel, a 10 m/s piston): run with mpirun -np 1, 2, 3.
+// Every process also runs the whole bed serially and compares its owned
+// particles with the serial ones by id after each stage.
+//
+// usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY]
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <graindem/decompose/mpi_slabs.hpp>
+#include <graindem/graindem.hpp>
+
+#include "benchmark_bed.hpp"
+
+namespace gd = graindem;
+
+namespace {
+
+int failures = 0;
+
+void expect(bool ok, int rank, const std::string& what) {
+  if (!ok) {
+    std::fprintf(stderr, "FAILED on process %d: %s\n", rank, what.c_str());
+    ++failures;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (argc < 3) {
+    if (rank == 0) std::fprintf(stderr, "usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY]\n");
+    MPI_Finalize();
+    return 2;
+  }
+  const long steps = std::atol(argv[2]);
+  const std::size_t rebalance = argc > 3 ? std::size_t(std::atol(argv[3])) : 1;
+  try {
+    const bench::benchmark_bed bed = bench::read_bed(argv[1], {});
+    const gd::simulation_options o{.dt = 1e-6, .skin = 5e-4, .sort_every = 1};
+    auto serial = bench::make_run(bed.particles, bed, o);
+    auto parallel = bench::make_run(gd::mpi_slabs(MPI_COMM_WORLD, {.rebalance_every = rebalance}), bed.particles, bed, o);
+    const double diameter = 2 * bed.particles.max_radius();
+    const std::size_t n = bed.particles.size();
+    std::int64_t top_id = 0;
+    for (std::size_t i = 0; i < n; ++i) top_id = std::max(top_id, bed.particles.id()[i]);
+
+    const long stages[] = {1, 10, steps};
+    long done = 0;
+    for (const long upto : stages) {
+      if (upto <= done) continue;
+      serial.run(upto - done);
+      parallel.run(upto - done);
+      done = upto;
+      const gd::particles& a = serial.state();
+      const gd::particles& b = parallel.state();
+      const gd::mpi_slabs& dec = parallel.decomposition();
+      // every particle owned by exactly one process
+      std::vector<int> owners(std::size_t(top_id) + 1, 0), total(owners.size(), 0);
+      for (std::size_t i = 0; i < parallel.owned_count(); ++i) ++owners[std::size_t(b.id()[i])];
+      MPI_Allreduce(owners.data(), total.data(), int(owners.size()), MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+      std::size_t wrong = 0;
+      for (std::size_t i = 0; i < n; ++i) wrong += total[std::size_t(bed.particles.id()[i])] != 1;
+      expect(wrong == 0, rank, std::to_string(wrong) + " particles not owned by exactly one process at step " +
+                                   std::to_string(done));
+      // the owned particles against the serial run
+      double vmax = 0, wmax = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        vmax = std::max(vmax, gd::norm(a.velocity(i)));
+        wmax = std::max(wmax, gd::norm(a.angular_velocity(i)));
+      }
+      double dx = 0, dv = 0, dw = 0, df = 0, fmax = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) fmax = std::max(fmax, gd::norm(a.force(i)));
+      for (std::size_t k = 0; k < parallel.owned_count(); ++k) {
+        const std::ptrdiff_t i = a.index_of(b.id()[k]);
+        if (i < 0) {
+          expect(false, rank, "particle " + std::to_string(b.id()[k]) + " is not in the serial run");
+          continue;
+        }
+        dx = std::max(dx, gd::norm(a.position(std::size_t(i)) - b.position(k)) / diameter);
+        dv = std::max(dv, gd::norm(a.velocity(std::size_t(i)) - b.velocity(k)) / vmax);
+        dw = std::max(dw, gd::norm(a.angular_velocity(std::size_t(i)) - b.angular_velocity(k)) / wmax);
+        df = std::max(df, gd::norm(a.force(std::size_t(i)) - b.force(k)) / fmax);
+      }
+      dx = dec.max(dx);
+      dv = dec.max(dv);
+      dw = dec.max(dw);
+      df = dec.max(df);
+      const double owned = dec.sum(double(parallel.owned_count()));
+      const double ghosts = dec.sum(double(dec.ghosts()));
+      if (rank == 0)
+        std::printf("step %ld, %d processes: %.0f owned, %.0f ghosts; largest difference from the serial run: "
+                    "position %.3g diameters, velocity %.3g, angular velocity %.3g, force %.3g (of the largest)\n",
+                    done, size, owned, ghosts, dx, dv, dw, df);
+      expect(owned == double(n), rank, "the processes own " + std::to_string(owned) + " particles, not " +
+                                           std::to_string(n));
+      const double tolerance = 1e-12;
+      expect(dx <= tolerance && dv <= tolerance && dw <= tolerance, rank,
+             "trajectories differ from the serial run by more than 1e-12 at step " + std::to_string(done));
+    }
+    const gd::mpi_slabs& dec = parallel.decomposition();
+    const double updates = dec.sum(double(dec.sent().ghost_updates)) / double(std::max<std::uint64_t>(1, dec.sent().exchanges));
+    const double rebuild_bytes = dec.sum(double(dec.sent().rebuilds));
+    const double builds = double(parallel.rebuild_count());
+    const double migrated = dec.sum(double(dec.sent().migrated));
+    if (rank == 0)
+      std::printf("communication: %.0f bytes per step in ghost updates (all processes), %.0f bytes per rebuild "
+                  "(%.0f rebuilds), %.0f particles migrated; slab boundaries:", updates, rebuild_bytes / builds, builds,
+                  migrated);
+    if (size > 1) expect(migrated > 0, rank, "no particle changed process: migration is untested by this run");
+    if (rank == 0) {
+      for (int r = 1; r < size; ++r) std::printf(" %.4f", dec.bounds()[std::size_t(r)]);
+      std::printf(" m\n");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "process %d: %s\n", rank, e.what());
+    ++failures;
+  }
+  int all = 0;
+  MPI_Allreduce(&failures, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return all == 0 ? 0 : 1;
+}
