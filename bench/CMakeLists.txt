@@ -14,3 +14,10 @@ target_link_libraries(dump_to_data PRIVATE graindem::graindem)
 # Long-run soak: particle count, NaN, memory and resume over a million steps.
 add_executable(soak_run soak_run.cpp)
 target_link_libraries(soak_run PRIVATE graindem::native)
+
+# The MPI slab decomposition's whole-run throughput (mpirun -np P bench_mpi_run BED STEPS).
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(bench_mpi_run bench_mpi_run.cpp)
+  target_link_libraries(bench_mpi_run PRIVATE graindem::native MPI::MPI_CXX)
+endif()

@@ -127,7 +127,8 @@ class mpi_slabs {
   void exchange_ghosts(particles& p) {
     static constexpr field moved[9] = {field::x,  field::y,  field::z,  field::vx, field::vy,
                                        field::vz, field::wx, field::wy, field::wz};
-    out_.assign(std::size_t(size_), {});
+    if (recv_ghosts_.size() != std::size_t(size_)) return;  // no ghosts made yet
+    out_.resize(std::size_t(size_));
     for (int q = 0; q < size_; ++q) {
       std::vector<double>& b = out_[std::size_t(q)];
       const std::vector<std::uint32_t>& idx = send_[std::size_t(q)];
@@ -135,13 +136,29 @@ class mpi_slabs {
       for (std::size_t k = 0; k < idx.size(); ++k)
         for (std::size_t f = 0; f < 9; ++f) b[9 * k + f] = p[moved[f]][idx[k]];
     }
-    const std::vector<double>& in = alltoallv(out_, sent_.ghost_updates);
+    // point to point with the processes that share ghosts with this one (the
+    // counts are those of the last rebuild), so a step costs no collective
+    flat_in_.resize(9 * ghosts_);
+    requests_.clear();
+    for (int q = 0, at = 0; q < size_; ++q) {
+      const int count = 9 * recv_ghosts_[std::size_t(q)];
+      if (count > 0) {
+        requests_.emplace_back();
+        MPI_Irecv(flat_in_.data() + at, count, MPI_DOUBLE, q, ghost_tag, comm_, &requests_.back());
+      }
+      at += count;
+    }
+    for (int q = 0; q < size_; ++q) {
+      const std::vector<double>& b = out_[std::size_t(q)];
+      if (b.empty()) continue;
+      requests_.emplace_back();
+      MPI_Isend(b.data(), int(b.size()), MPI_DOUBLE, q, ghost_tag, comm_, &requests_.back());
+      sent_.ghost_updates += 8 * b.size();
+    }
+    MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
     ++sent_.exchanges;
-    if (in.size() != 9 * ghosts_)
-      throw error(detail::message("mpi_slabs: process ", rank_, " expected ", ghosts_,
-                                            " ghost states and received ", in.size() / 9.0));
     for (std::size_t g = 0; g < ghosts_; ++g)
-      for (std::size_t f = 0; f < 9; ++f) p[moved[f]][owned_ + g] = in[9 * g + f];
+      for (std::size_t f = 0; f < 9; ++f) p[moved[f]][owned_ + g] = flat_in_[9 * g + f];
   }
 
   // Particles added since the last rebuild (insertion) follow the ghosts;
@@ -211,6 +228,8 @@ class mpi_slabs {
     }
     const std::vector<double> in = alltoallv(out, sent_.rebuilds);
     ghosts_ = in.size() / rec;
+    recv_ghosts_.assign(std::size_t(size_), 0);
+    for (std::size_t q = 0; q < std::size_t(size_); ++q) recv_ghosts_[q] = recv_counts_[q] / int(rec);
     p.reserve(owned_ + ghosts_);
     for (std::size_t k = 0; k < in.size(); k += rec) p.append_packed(&in[k]);
   }
@@ -381,6 +400,9 @@ class mpi_slabs {
   std::vector<std::vector<double>> out_;
   std::vector<double> flat_out_, flat_in_;
   std::vector<int> send_counts_, recv_counts_, send_displs_, recv_displs_;
+  std::vector<int> recv_ghosts_;  // ghosts from each process, in process order
+  std::vector<MPI_Request> requests_;
+  static constexpr int ghost_tag = 4711;
   traffic sent_{};
 };
 
