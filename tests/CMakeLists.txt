@@ -83,6 +83,12 @@ if(MPI_CXX_FOUND)
     set_tests_properties(test_mpi_slabs_np${np} PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi
                          ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
+  # half way the boundaries jump by 2 cm: thousands of particles change process with their pair and wall history
+  add_test(NAME test_mpi_slabs_np3_jump
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
+                   $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 1000 1 jump)
+  set_tests_properties(test_mpi_slabs_np3_jump PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
   foreach(dir ${MPI_CXX_INCLUDE_DIRS})
     list(APPEND _gd_includes ${dir})
   endforeach()

@@ -613,6 +613,7 @@ class basic_simulation {
   // storage; the next step rebuilds.
   void begin_structural_change() {
     if (!pending_ && list_.rows() == p_.size() && list_.pair_count() > 0) pending_ = history_.save(list_, p_, o_.threads);
+    if constexpr (distributed) park_external_history();
     rebuild_due_ = true;
   }
 
@@ -623,7 +624,10 @@ class basic_simulation {
       history_.save(list_, p_, saved_, o_.threads);
     pending_.reset();
     rebuild_due_ = false;
-    if constexpr (distributed) dec_.drop_ghosts(p_);
+    if constexpr (distributed) {
+      park_external_history();
+      dec_.drop_ghosts(p_);
+    }
     check_finite();
     wrap_and_collect_lost();
     if constexpr (distributed) dec_.migrate(p_, saved_, d_);
@@ -637,6 +641,15 @@ class basic_simulation {
     list_.build(p_, d_, o_.skin, o_.threads, owned);
     history_.restore(list_, p_, d_, saved_, o_.threads);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
+  }
+
+  // Walls' history onto the particles, so it moves with them between processes.
+  void park_external_history() {
+    std::apply([&](auto&... e) { (park_one(e), ...); }, ext_);
+  }
+  template <class E>
+  void park_one(E& e) {
+    if constexpr (requires { e.park_history(p_); }) e.park_history(p_);
   }
 
   template <class E>

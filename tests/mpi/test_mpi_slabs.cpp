@@ -3,7 +3,16 @@
 // Every process also runs the whole bed serially and compares its owned
 // particles with the serial ones by id after each stage.
 //
-// usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY]
+// usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY] [jump]
+//
+// With `jump`, half way the slab boundaries move by 2 cm (far more than a
+// ghost layer), so particles touching the floor move to processes that never
+// saw them, with their pair and wall history, and both runs restart with a
+// setup evaluation, as after any outside change. A restart amplifies
+// round-off: the serial run's own two force loops (reference and
+// vectorised, which sum in different orders) differ by 1.4e-12 in velocity
+// after the same 1,000 steps with the same restart. So the jump run is held
+// to 1e-10, the plain run to 1e-12.
 #include <mpi.h>
 
 #include <cmath>
@@ -44,6 +53,8 @@ int main(int argc, char** argv) {
   }
   const long steps = std::atol(argv[2]);
   const std::size_t rebalance = argc > 3 ? std::size_t(std::atol(argv[3])) : 1;
+  const bool jump = argc > 4 && std::string(argv[4]) == "jump";
+  const double tolerance = jump ? 1e-10 : 1e-12;
   try {
     const bench::benchmark_bed bed = bench::read_bed(argv[1], {});
     const gd::simulation_options o{.dt = 1e-6, .skin = 5e-4, .sort_every = 1};
@@ -54,10 +65,18 @@ int main(int argc, char** argv) {
     std::int64_t top_id = 0;
     for (std::size_t i = 0; i < n; ++i) top_id = std::max(top_id, bed.particles.id()[i]);
 
-    const long stages[] = {1, 10, steps};
+    const long stages[] = {1, 10, steps / 2, steps};
     long done = 0;
     for (const long upto : stages) {
       if (upto <= done) continue;
+      if (jump && done == steps / 2 && size > 1) {
+        std::vector<double> inner(parallel.decomposition().bounds().begin() + 1,
+                                  parallel.decomposition().bounds().end() - 1);
+        for (double& x : inner) x += 0.02;
+        parallel.decomposition().set_bounds(inner);
+        parallel.modify();
+        serial.modify();
+      }
       serial.run(upto - done);
       parallel.run(upto - done);
       done = upto;
@@ -103,9 +122,9 @@ int main(int argc, char** argv) {
                     done, size, owned, ghosts, dx, dv, dw, df);
       expect(owned == double(n), rank, "the processes own " + std::to_string(owned) + " particles, not " +
                                            std::to_string(n));
-      const double tolerance = 1e-12;
       expect(dx <= tolerance && dv <= tolerance && dw <= tolerance, rank,
-             "trajectories differ from the serial run by more than 1e-12 at step " + std::to_string(done));
+             std::string("trajectories differ from the serial run by more than ") + (jump ? "1e-10" : "1e-12") +
+                 " at step " + std::to_string(done));
     }
     const gd::mpi_slabs& dec = parallel.decomposition();
     const double updates = dec.sum(double(dec.sent().ghost_updates)) / double(std::max<std::uint64_t>(1, dec.sent().exchanges));

@@ -63,6 +63,7 @@ class plane_wall {
   // before the next rebuild), and hands each its history record back by id.
   void rebuild(particles& p, const material_table& m, double skin) {
     m.check_range(p_.type);
+    if (parked_) return rebuild_from_parked(p, skin);
     std::vector<std::pair<std::int64_t, std::size_t>> old(near_id_.size());
     for (std::size_t e = 0; e < near_id_.size(); ++e) old[e] = {near_id_[e], e};
     std::sort(old.begin(), old.end());
@@ -83,6 +84,31 @@ class plane_wall {
         if (it == old.end() || it->first != near_id_[e]) continue;
         for (std::size_t c = 0; c < history_size; ++c) hist_[c][e] = old_hist[c][it->second];
       }
+  }
+
+  // The simulation's index of this wall among its external interactions
+  // (names the attached field park_history writes).
+  void attach(particles&, std::size_t k) { index_ = k; }
+  void set_index(std::size_t k) { index_ = k; }
+
+  // Writes each near particle's history with this wall onto the particle
+  // itself (an attached field, zero for the others), so it travels with the
+  // particle when the particles are reordered, removed or sent to another
+  // process; the next rebuild reads it back from there. Until then the wall
+  // must not add forces. Only distributed runs use it: the field costs
+  // history_size values per particle.
+  void park_history(particles& p) {
+    if constexpr (history_size > 0) {
+      if (parked_) return;
+      const std::string name = "plane_wall." + std::to_string(index_) + ".history";
+      std::ptrdiff_t h = p.find_attached(name);
+      if (h < 0) h = std::ptrdiff_t(p.attach(name, history_size));
+      double* v = p.attached(std::size_t(h));
+      std::fill(v, v + p.size() * history_size, 0.0);
+      for (std::size_t e = 0; e < near_.size(); ++e)
+        for (std::size_t c = 0; c < history_size; ++c) v[near_[e] * history_size + c] = hist_[c][e];
+      parked_ = true;
+    }
   }
 
   // Adds the wall's forces; returns the number of particles touching it.
@@ -208,6 +234,7 @@ class plane_wall {
     }
   }
   // The history record of particle `id` with this wall, if it is near it.
+  // (Not while parked: see park_history.)
   std::optional<std::array<double, history_size>> record(std::int64_t id) const {
     for (std::size_t e = 0; e < near_id_.size(); ++e)
       if (near_id_[e] == id) {
@@ -226,6 +253,29 @@ class plane_wall {
   std::vector<std::uint8_t> touch_;
   std::vector<std::uint32_t> contacts_;
   std::size_t touching_ = 0;
+  std::size_t index_ = 0;
+  bool parked_ = false;
+
+  void rebuild_from_parked(particles& p, double skin) {
+    const std::string name = "plane_wall." + std::to_string(index_) + ".history";
+    const std::ptrdiff_t h = p.find_attached(name);
+    near_.clear();
+    near_id_.clear();
+    const double* xa = p[static_cast<field>(axis_index())];
+    const double* rad = p[field::radius];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (std::fabs(xa[i] - p_.position) <= rad[i] + skin) {
+        near_.push_back(static_cast<std::uint32_t>(i));
+        near_id_.push_back(p.id()[i]);
+      }
+    for (auto& q : hist_) q.assign(near_.size() + 1, 0.0);
+    if (h >= 0) {
+      const double* v = p.attached(std::size_t(h));
+      for (std::size_t e = 0; e < near_.size(); ++e)
+        for (std::size_t c = 0; c < history_size; ++c) hist_[c][e] = v[near_[e] * history_size + c];
+    }
+    parked_ = false;
+  }
 };
 
 // Any number of plane walls sharing one contact law, chosen at run time (as a
@@ -239,6 +289,12 @@ class plane_walls {
 
   void rebuild(particles& p, const material_table& m, double skin) {
     for (auto& w : walls_) w.rebuild(p, m, skin);
+  }
+  void attach(particles&, std::size_t k) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) walls_[w].set_index(1000 * (k + 1) + w);
+  }
+  void park_history(particles& p) {
+    for (auto& w : walls_) w.park_history(p);
   }
   std::size_t add_forces(force_context& ctx) {
     std::size_t n = 0;

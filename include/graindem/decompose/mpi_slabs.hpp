@@ -90,6 +90,19 @@ class mpi_slabs {
   const std::vector<double>& bounds() const { return bounds_; }
   const traffic& sent() const { return sent_; }
 
+  // Moves the inner boundaries (size() - 1 of them, increasing) at the next
+  // rebuild instead of the balanced ones; every process must pass the same.
+  void set_bounds(const std::vector<double>& inner) {
+    if (inner.size() + 1 != std::size_t(size_))
+      throw configuration_error(detail::message("mpi_slabs::set_bounds: ", inner.size(), " boundaries for ", size_,
+                                                " processes; give ", size_ - 1));
+    for (std::size_t k = 0; k < inner.size(); ++k)
+      if (!std::isfinite(inner[k]) || (k > 0 && !(inner[k] >= inner[k - 1])))
+        throw configuration_error(detail::message("mpi_slabs::set_bounds: boundary ", k, " = ", inner[k],
+                                                  " is not finite or not above the one before"));
+    requested_ = inner;
+  }
+
   // ---- reductions -------------------------------------------------------------
   bool any(bool local) const {
     int v = local ? 1 : 0, r = 0;
@@ -183,6 +196,9 @@ class mpi_slabs {
       started_ = true;
       if (o_.initial == start::replicated) return keep_initial_slab(p, a);
       rebalance(p, a);
+    } else if (!requested_.empty()) {
+      std::copy(requested_.begin(), requested_.end(), bounds_.begin() + 1);
+      requested_.clear();
     } else if (o_.rebalance_every > 0 && rebuilds_ % o_.rebalance_every == 0) {
       rebalance(p, a);
     }
@@ -393,7 +409,7 @@ class mpi_slabs {
   MPI_Comm comm_;
   options o_;
   int rank_ = 0, size_ = 1;
-  std::vector<double> bounds_;
+  std::vector<double> bounds_, requested_;
   std::size_t owned_ = 0, ghosts_ = 0, rebuilds_ = 0;
   bool started_ = false;
   std::vector<std::vector<std::uint32_t>> send_;  // per process: the owned particles it keeps as ghosts
