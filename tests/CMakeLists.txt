@@ -89,6 +89,22 @@ if(MPI_CXX_FOUND)
                    $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 1000 1 jump)
   set_tests_properties(test_mpi_slabs_np3_jump PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi
                        ENVIRONMENT "OMP_NUM_THREADS=1")
+  # a checkpoint written by 3 processes, read by 3 (write) and by 2 (read), each against a serial run reading it
+  add_executable(test_mpi_checkpoint mpi/test_mpi_checkpoint.cpp)
+  target_link_libraries(test_mpi_checkpoint PRIVATE graindem::graindem MPI::MPI_CXX)
+  target_include_directories(test_mpi_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+  target_compile_options(test_mpi_checkpoint PRIVATE -Wall -Wextra -Wpedantic)
+  set(_mpi_ckpt ${CMAKE_CURRENT_BINARY_DIR}/mpi/three_processes.ckpt)
+  add_test(NAME test_mpi_checkpoint_write_np3
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
+                   $<TARGET_FILE:test_mpi_checkpoint> ${_mpi_bed} 300 write ${_mpi_ckpt})
+  set_tests_properties(test_mpi_checkpoint_write_np3 PROPERTIES FIXTURES_REQUIRED mpi_bed FIXTURES_SETUP mpi_ckpt
+                       LABELS mpi ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME test_mpi_checkpoint_read_np2
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+                   $<TARGET_FILE:test_mpi_checkpoint> ${_mpi_bed} 300 read ${_mpi_ckpt})
+  set_tests_properties(test_mpi_checkpoint_read_np2 PROPERTIES FIXTURES_REQUIRED "mpi_bed;mpi_ckpt" LABELS mpi
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
   foreach(dir ${MPI_CXX_INCLUDE_DIRS})
     list(APPEND _gd_includes ${dir})
   endforeach()

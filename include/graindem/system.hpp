@@ -24,7 +24,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -82,6 +84,15 @@ struct lost_particle {
   std::int64_t step;
   double time;
 };
+
+namespace detail {
+// A group's prescribed motion and when it started.
+struct prescribed_driver {
+  std::uint32_t mask;
+  group_motion m;
+  double t0;
+};
+}  // namespace detail
 
 // The simulation over a decomposition (serial_decomposition: one process
 // holding every particle; see decompose/serial.hpp). `simulation` is the
@@ -344,11 +355,7 @@ class basic_simulation {
 
   // ---- checkpoints ----------------------------------------------------------
  private:
-  struct driver {
-    std::uint32_t mask;
-    group_motion m;
-    double t0;
-  };
+  using driver = detail::prescribed_driver;
 
  public:
   // The whole dynamic state: particles with every field, group and attached
@@ -356,7 +363,23 @@ class basic_simulation {
   // wall history, prescribed motions, lost particles, materials and the
   // clock. A simulation of the same composition that loads it continues
   // exactly as this one would (see io/checkpoint.hpp).
-  void save_state(io::binary_writer& w) const {
+  //
+  // Under a distributed decomposition both are collective: save_state
+  // writes, on process 0 only, the file a serial run of the whole bed would
+  // write (call checkpoint_writer::write there alone), with the contact and
+  // wall history of every process by particle id and a rebuild pending;
+  // load_state reads such a file (or any serial checkpoint) on every
+  // process, which keeps its slab's share at the next step. So a checkpoint
+  // written by any number of processes is read by any other number,
+  // serial included.
+  void save_state(io::binary_writer& w)
+    requires distributed
+  {
+    save_distributed(w);
+  }
+  void save_state(io::binary_writer& w) const
+    requires (!distributed)
+  {
     w.tag("simulation");
     w.put(std::uint64_t(Law::history_size));
     w.put(std::uint64_t(sizeof...(Externals)));
@@ -385,6 +408,7 @@ class basic_simulation {
   }
 
   void load_state(io::binary_reader& r) {
+    if constexpr (distributed) return load_distributed(r);
     r.expect_tag("simulation");
     const auto hs = r.get<std::uint64_t>("history size");
     const auto ne = r.get<std::uint64_t>("external count");
@@ -440,6 +464,124 @@ class basic_simulation {
   }
 
  private:
+  template <class, class, class, class...>
+  friend class basic_simulation;
+  using serial_type = basic_simulation<serial_decomposition, Law, Integrator, Externals...>;
+
+  // Gathers the whole state on process 0 into the serial simulation of the
+  // whole bed and writes that.
+  void save_distributed(io::binary_writer& w) {
+    // the history of every pair with an owned particle, canonical (lower id first)
+    pair_history::saved here;
+    if (pending_) here = *pending_;
+    else if (list_.rows() == p_.size()) history_.save(list_, p_, here, o_.threads);
+    const std::size_t H = Law::history_size;
+    std::vector<double> records;
+    for (std::size_t r = 0; r + 1 < here.offset.size(); ++r)
+      for (std::uint32_t e = here.offset[r]; e < here.offset[r + 1]; ++e) {
+        const std::int64_t i = here.ids[r], j = here.partner[e];
+        records.push_back(std::bit_cast<double>(std::min(i, j)));
+        records.push_back(std::bit_cast<double>(std::max(i, j)));
+        for (std::size_t c = 0; c < H; ++c) records.push_back((i < j ? 1.0 : -1.0) * here.values[e * H + c]);
+      }
+    // wall history onto the particles, then the owned particles
+    park_external_history();
+    const std::size_t rec = p_.record_size(), owned = dec_.owned();
+    std::vector<double> mine(owned * rec);
+    for (std::size_t i = 0; i < owned; ++i) p_.pack(i, mine.data() + i * rec);
+    constexpr std::size_t per_lost = (sizeof(lost_particle) + 7) / 8;
+    std::vector<double> lost(lost_.size() * per_lost);
+    for (std::size_t k = 0; k < lost_.size(); ++k) std::memcpy(lost.data() + k * per_lost, &lost_[k], sizeof(lost_particle));
+    const std::vector<double> all_particles = dec_.gather(mine), all_records = dec_.gather(records),
+                              all_lost = dec_.gather(lost);
+    if (dec_.rank() == 0) write_whole(w, all_particles, all_records, all_lost, rec);
+    // the walls go on as before: their history was only copied out
+    std::apply([&](auto&... e) { (unpark_one(e), ...); }, ext_);
+  }
+
+  void write_whole(io::binary_writer& w, const std::vector<double>& all_particles,
+                   const std::vector<double>& all_records, const std::vector<double>& all_lost, std::size_t rec) {
+    const std::size_t H = Law::history_size;
+    constexpr std::size_t per_lost = (sizeof(lost_particle) + 7) / 8;
+
+    particles whole = p_;
+    whole.truncate(0);
+    whole.reserve(all_particles.size() / rec);
+    for (std::size_t k = 0; k < all_particles.size(); k += rec) whole.append_packed(&all_particles[k]);
+    serial_type s = std::apply(
+        [&](const auto&... e) { return serial_type(std::move(whole), d_, m_, law_, integ_, o_, e...); }, ext_);
+    std::apply([&](auto&... e) { (s.rebuild_one(e), ...); }, s.ext_);  // walls from the parked history
+    // one record per pair (a pair across a boundary was kept on both sides)
+    const std::size_t width = 2 + H;
+    std::vector<std::size_t> order(all_records.size() / width);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    auto key = [&](std::size_t k) {
+      return std::pair{std::bit_cast<std::int64_t>(all_records[k * width]),
+                       std::bit_cast<std::int64_t>(all_records[k * width + 1])};
+    };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    pair_history::saved merged;
+    for (std::size_t q = 0; q < order.size(); ++q) {
+      if (q > 0 && key(order[q]) == key(order[q - 1])) continue;
+      const auto [a, b] = key(order[q]);
+      if (merged.ids.empty() || merged.ids.back() != a) {
+        merged.ids.push_back(a);
+        merged.offset.push_back(std::uint32_t(merged.partner.size()));
+      }
+      merged.partner.push_back(b);
+      const double* v = &all_records[order[q] * width + 2];
+      merged.values.insert(merged.values.end(), v, v + H);
+    }
+    merged.offset.push_back(std::uint32_t(merged.partner.size()));
+    s.pending_ = std::move(merged);
+    s.rebuild_due_ = true;
+    s.drivers_ = drivers_;
+    s.lost_.resize(all_lost.size() / per_lost);
+    for (std::size_t k = 0; k < s.lost_.size(); ++k)
+      std::memcpy(&s.lost_[k], all_lost.data() + k * per_lost, sizeof(lost_particle));
+    s.origin_ = origin_;
+    s.contacts_ = contacts_;
+    s.step_ = step_;
+    s.step0_ = step0_;
+    s.time0_ = time0_;
+    s.ready_ = ready_;
+    s.save_state(w);
+  }
+
+  // Reads a serial-format checkpoint of the whole bed on every process; the
+  // next rebuild cuts it into slabs again.
+  void load_distributed(io::binary_reader& r) {
+    particles none = p_;
+    none.truncate(0);
+    serial_type s = std::apply(
+        [&](const auto&... e) { return serial_type(std::move(none), d_, m_, law_, integ_, o_, e...); }, ext_);
+    s.load_state(r);
+    pending_.reset();
+    if (s.pending_) pending_ = std::move(s.pending_);
+    else if (!s.rebuild_due_ && s.list_.rows() == s.p_.size()) pending_ = s.history_.save(s.list_, s.p_, o_.threads);
+    p_ = std::move(s.p_);
+    m_ = std::move(s.m_);
+    ext_ = std::move(s.ext_);
+    integ_ = std::move(s.integ_);
+    list_ = verlet_list{};
+    history_ = pair_history(Law::history_size);
+    rebuild_due_ = true;
+    drivers_ = std::move(s.drivers_);
+    lost_ = dec_.rank() == 0 ? std::move(s.lost_) : std::vector<lost_particle>{};
+    origin_ = s.origin_;
+    contacts_ = s.contacts_;
+    step_ = s.step_;
+    step0_ = s.step0_;
+    time0_ = s.time0_;
+    ready_ = s.ready_;
+    dec_.restart(slab_start::replicated);
+  }
+
+  template <class E>
+  static void unpark_one(E& e) {
+    if constexpr (requires { e.unpark_history(); }) e.unpark_history();
+  }
+
   void save_materials(io::binary_writer& w) const {
     const int n = m_.type_count();
     w.put(std::int32_t(n));

@@ -111,6 +111,10 @@ class plane_wall {
     }
   }
 
+  // The parked copy is not needed (the particles were only written out):
+  // the wall goes on with its own near list.
+  void unpark_history() { parked_ = false; }
+
   // Adds the wall's forces; returns the number of particles touching it.
   std::size_t add_forces(force_context& ctx) {
     using B = xsimd::batch<double>;
@@ -295,6 +299,9 @@ class plane_walls {
   }
   void park_history(particles& p) {
     for (auto& w : walls_) w.park_history(p);
+  }
+  void unpark_history() {
+    for (auto& w : walls_) w.unpark_history();
   }
   std::size_t add_forces(force_context& ctx) {
     std::size_t n = 0;

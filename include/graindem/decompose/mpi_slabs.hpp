@@ -50,9 +50,6 @@
 
 namespace graindem {
 
-// How the particles were handed to the processes.
-enum class slab_start { replicated, partitioned };
-
 struct slab_options {
   axis along = axis::y;                        // the axis cut into slabs (not a periodic one)
   std::size_t rebalance_every = 10;            // rebuilds between moves of the boundaries (0: never)
@@ -128,6 +125,34 @@ class mpi_slabs {
     std::uint64_t r = 0;
     MPI_Allreduce(&local, &r, 1, MPI_UINT64_T, MPI_SUM, comm_);
     return r;
+  }
+
+  // Process 0 receives every process's `mine`, in process order; the
+  // others receive nothing.
+  std::vector<double> gather(const std::vector<double>& mine) const {
+    const int count = int(mine.size());
+    std::vector<int> counts(std::size_t(size_), 0), displs(std::size_t(size_), 0);
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
+    std::size_t total = 0;
+    for (std::size_t q = 0; q < counts.size(); ++q) {
+      displs[q] = int(total);
+      total += std::size_t(counts[q]);
+    }
+    std::vector<double> all(rank_ == 0 ? total : 0);
+    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm_);
+    return all;
+  }
+
+  // Forgets the slabs: the next rebuild starts again from particles given
+  // as at construction (after a checkpoint is loaded, every process holds
+  // the whole bed).
+  void restart(slab_start initial) {
+    o_.initial = initial;
+    started_ = false;
+    owned_ = ghosts_ = 0;
+    send_.clear();
+    recv_ghosts_.clear();
+    requested_.clear();
   }
 
   // The process whose slab holds coordinate c along the axis.

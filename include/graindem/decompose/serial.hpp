@@ -11,6 +11,7 @@
 // mpi_slabs (decompose/mpi_slabs.hpp) is the MPI one.
 #include <concepts>
 #include <cstddef>
+#include <vector>
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/neighbor/pair_history.hpp>
@@ -21,6 +22,10 @@ namespace graindem {
 struct serial_decomposition {
   static constexpr bool distributed = false;
 };
+
+// How the particles were handed to the processes of a distributed run:
+// every process the same bed, or each its own part.
+enum class slab_start { replicated, partitioned };
 
 // A decomposition over processes. Ghosts are the particles of other
 // processes near this one's region, stored after the owned ones
@@ -36,6 +41,9 @@ concept distributed_decomposition =
       { d.migrate(p, s, dom) };                              // owned particles to their owners, with history
       { d.add_ghosts(p, dom, x) };                           // ghosts within x of this region
       { cd.owned() } -> std::convertible_to<std::size_t>;    // particles [0, owned()) are this process's
+      { cd.rank() } -> std::convertible_to<int>;
+      { cd.gather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;  // all to process 0
+      { d.restart(slab_start::replicated) };                 // every process holds the whole bed again
     };
 
 template <class D>
