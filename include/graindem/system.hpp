@@ -673,6 +673,7 @@ class basic_simulation {
     o_.guard.check(p_, m_, o_.dt);
     rebuild();
     compute_forces(false);
+    if constexpr (distributed) dec_.exchange_ghosts(p_);
     ready_ = true;
   }
 
@@ -681,10 +682,10 @@ class basic_simulation {
     initial_integrate();
     ++step_;
     for (const driver& dr : drivers_) apply_driver(dr, time());
-    if constexpr (distributed) dec_.exchange_ghosts(p_);
     if (rebuild_decision()) rebuild();
     compute_forces(true);
     final_integrate();
+    if constexpr (distributed) dec_.exchange_ghosts(p_);
   }
   void advance_profiled() {
     using clock = std::chrono::steady_clock;
@@ -697,7 +698,6 @@ class basic_simulation {
     initial_integrate();
     ++step_;
     for (const driver& dr : drivers_) apply_driver(dr, time());
-    if constexpr (distributed) dec_.exchange_ghosts(p_);
     lap(profile_.integration);
     const bool due = rebuild_decision();
     lap(profile_.rebuild_check);
@@ -708,6 +708,7 @@ class basic_simulation {
     compute_external_forces(true);
     lap(profile_.external_forces);
     final_integrate();
+    if constexpr (distributed) dec_.exchange_ghosts(p_);
     lap(profile_.integration);
     ++profile_.steps;
   }

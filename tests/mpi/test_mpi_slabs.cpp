@@ -114,6 +114,43 @@ int main(int argc, char** argv) {
       dv = dec.max(dv);
       dw = dec.max(dw);
       df = dec.max(df);
+      // the sensors of the whole bed, reduced over the processes
+      {
+        namespace an = gd::analyze;
+        const an::sensor_grid grid({.y_hi = 0.2, .z_hi = 0.15, .width = 0.02});
+        const an::grid_sample gs = grid.sample(serial), gp = grid.sample(parallel);
+        // each quantity's difference against its largest value over the bins
+        double worst = 0;
+        for (std::size_t q = 0; q < gs.count.size(); ++q)
+          expect(gs.count[q] == gp.count[q], rank, "sensor bin " + std::to_string(q) + " counts " +
+                                                        std::to_string(gp.count[q]) + " particles, the serial run " +
+                                                        std::to_string(gs.count[q]));
+        for (const auto& [a, b] : {std::pair{&gs.vy, &gp.vy}, std::pair{&gs.stress[1], &gp.stress[1]},
+                                   std::pair{&gs.force, &gp.force}, std::pair{&gs.overlap, &gp.overlap}}) {
+          double scale = 0, diff = 0;
+          for (std::size_t q = 0; q < a->size(); ++q) {
+            scale = std::max(scale, std::fabs((*a)[q]));
+            diff = std::max(diff, std::fabs((*a)[q] - (*b)[q]));
+          }
+          worst = std::max(worst, diff / scale);
+        }
+        const an::sensor_columns columns({.y_hi = 0.2, .top = 20, .width = 0.02});
+        const std::vector<double> hs = columns.sample(serial.state()), hp = columns.sample_of(parallel, 20);
+        double worst_h = 0;
+        for (std::size_t c = 0; c < hs.size(); ++c) worst_h = std::max(worst_h, std::fabs(hs[c] - hp[c]) / diameter);
+        const an::tracers followed({1, 5000, 15000, 28000});
+        const auto ts = followed.sample(serial.state()), tp = followed.sample_of(parallel);
+        double worst_t = 0;
+        for (std::size_t k = 0; k < ts.size(); ++k) {
+          expect(ts[k].present == tp[k].present, rank, "tracer " + std::to_string(ts[k].id) + " presence differs");
+          worst_t = std::max(worst_t, gd::norm(ts[k].position - tp[k].position) / diameter);
+        }
+        if (rank == 0)
+          std::printf("  sensors: grid means differ by %.3g (relative), column heights by %.3g diameters, tracers "
+                      "by %.3g diameters\n", worst, worst_h, worst_t);
+        expect(worst < 1e-11 && worst_h < 1e-12 && worst_t < 1e-12, rank,
+               "the reduced sensors differ from the serial run's at step " + std::to_string(done));
+      }
       const double owned = dec.sum(double(parallel.owned_count()));
       const double ghosts = dec.sum(double(dec.ghosts()));
       if (rank == 0)

@@ -318,7 +318,7 @@ class sensor_set {
   void take(const Sim& sim, double t0) {
     grid_sample g = grid_.sample(sim);
     g.time = sim.time() - t0;
-    record_.append(g, columns_.sample(sim.state()), tracers_.sample(sim.state()));
+    record_.append(g, columns_.sample_of(sim, columns_.top_count(1.0)), tracers_.sample_of(sim));
     if (out_) {
       sensor_record::write_block(*out_, record_.sample_bytes(record_.samples() - 1));
       if (!out_->flush()) throw io_error(graindem::detail::message("writing sensor record '", path_, "' failed"));

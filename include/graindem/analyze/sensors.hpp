@@ -128,10 +128,42 @@ class sensor_grid {
     return std::ptrdiff_t(k * ny_ + j);
   }
 
-  // A sample of the simulation's current state (after a step).
+  // A sample of the simulation's current state (after a step). Under a
+  // distributed decomposition every process calls it: each sums its owned
+  // particles (their contact measures are complete: a process evaluates
+  // every contact of its particles) and the sums are reduced over the
+  // processes, so every process gets the sample of the whole bed.
   template <class Sim>
   grid_sample sample(const Sim& sim) const {
-    return sample(sim.state(), contact_measures(sim), sim.time());
+    if constexpr (requires { requires Sim::distributed; }) {
+      if (g_.packing)
+        throw configuration_error("sensor grid: the exact packing fraction is not available in a distributed run");
+      const particles& p = sim.state();
+      const particle_measures pm = contact_measures(sim);
+      grid_sample s;
+      std::vector<double> ocnt;
+      accumulate(p, pm, sim.owned_count(), s, ocnt);
+      std::vector<double> all;
+      std::vector<double> count(s.count.begin(), s.count.end());
+      for (const std::vector<double>* v : {&count, &s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed,
+                                           &s.stress[0], &s.stress[1], &s.stress[2], &s.stress[3], &s.stress[4],
+                                           &s.stress[5], &ocnt})
+        all.insert(all.end(), v->begin(), v->end());
+      sim.decomposition().sum_in_place(all);
+      std::size_t at = 0;
+      for (std::vector<double>* v : {&count, &s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed,
+                                     &s.stress[0], &s.stress[1], &s.stress[2], &s.stress[3], &s.stress[4],
+                                     &s.stress[5], &ocnt}) {
+        std::copy(all.begin() + std::ptrdiff_t(at), all.begin() + std::ptrdiff_t(at + v->size()), v->begin());
+        at += v->size();
+      }
+      for (std::size_t q = 0; q < count.size(); ++q) s.count[q] = std::uint32_t(count[q]);
+      normalise(s, ocnt);
+      s.time = sim.time();
+      return s;
+    } else {
+      return sample(sim.state(), contact_measures(sim), sim.time());
+    }
   }
 
   // A sample from particle data and per-particle contact measures (from a
@@ -140,16 +172,33 @@ class sensor_grid {
     if (pm.overlap_sum.size() != p.size() || pm.contacts.size() != p.size() || pm.virial.size() != p.size())
       throw configuration_error(graindem::detail::message("sensor grid: contact measures for ", pm.overlap_sum.size(),
                                                           " particles, the particle data has ", p.size()));
-    const std::size_t nb = ny_ * nz_;
     grid_sample s;
+    std::vector<double> ocnt;
+    accumulate(p, pm, p.size(), s, ocnt);
+    normalise(s, ocnt);
     s.time = time;
+    if (g_.packing) {
+      const packing_report r =
+          packing_fraction(p, {.y_lo = g_.y_lo, .y_hi = g_.y_hi, .z_lo = g_.z_lo, .z_hi = g_.z_hi, .bin = g_.bin,
+                               .width = g_.width});
+      s.phi = r.phi;
+    }
+    return s;
+  }
+
+ private:
+  // The sums per bin over particles [0, n), and the contact counts behind
+  // the overlaps, before they become means.
+  void accumulate(const particles& p, const particle_measures& pm, std::size_t n, grid_sample& s,
+                  std::vector<double>& ocnt) const {
+    const std::size_t nb = ny_ * nz_;
     s.count.assign(nb, 0);
     for (auto* v : {&s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed}) v->assign(nb, 0.0);
     for (auto& v : s.stress) v.assign(nb, 0.0);
     const auto& osum = pm.overlap_sum;
     const auto& ocount = pm.contacts;
-    std::vector<double> ocnt(nb, 0.0);
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    ocnt.assign(nb, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
       const std::ptrdiff_t b = bin_of(p.position(i));
       if (b < 0) continue;
       const std::size_t q = std::size_t(b);
@@ -166,23 +215,17 @@ class sensor_grid {
       const std::array<double, 6> sigma = particle_stress(p, i, pm);
       for (std::size_t c = 0; c < 6; ++c) s.stress[c][q] += sigma[c];
     }
-    for (std::size_t q = 0; q < nb; ++q) {
+  }
+  static void normalise(grid_sample& s, const std::vector<double>& ocnt) {
+    for (std::size_t q = 0; q < s.count.size(); ++q) {
       if (ocnt[q] > 0) s.overlap[q] /= ocnt[q];
       if (s.count[q] == 0) continue;
       const double n = double(s.count[q]);
       for (auto* v : {&s.force, &s.force_y, &s.vx, &s.vy, &s.vz, &s.speed}) (*v)[q] /= n;
       for (auto& v : s.stress) v[q] /= n;
     }
-    if (g_.packing) {
-      const packing_report r =
-          packing_fraction(p, {.y_lo = g_.y_lo, .y_hi = g_.y_hi, .z_lo = g_.z_lo, .z_hi = g_.z_hi, .bin = g_.bin,
-                               .width = g_.width});
-      s.phi = r.phi;
-    }
-    return s;
   }
 
- private:
   grid_spec g_;
   std::size_t ny_ = 0, nz_ = 0;
 };
@@ -219,28 +262,67 @@ class sensor_columns {
     return top_count(rsum / double(p.size()));
   }
 
+  // Heights [m] per column of a simulation's particles; under a
+  // distributed decomposition every process calls it and gets the heights
+  // of the whole bed (each process's highest N_h per column are gathered).
+  template <class Sim>
+  std::vector<double> sample_of(const Sim& sim, std::size_t nh) const {
+    if constexpr (requires { requires Sim::distributed; }) {
+      std::vector<std::vector<double>> z = tops(sim.state(), sim.owned_count(), nh);
+      std::vector<double> mine(n_ * nh, std::nan(""));
+      for (std::size_t c = 0; c < n_; ++c) std::copy(z[c].begin(), z[c].end(), mine.begin() + std::ptrdiff_t(c * nh));
+      const std::vector<double> all = sim.decomposition().allgather(mine);
+      for (auto& v : z) v.clear();
+      for (std::size_t k = 0; k < all.size(); ++k)
+        if (!std::isnan(all[k])) z[(k % (n_ * nh)) / nh].push_back(all[k]);
+      return heights(z, nh, true);
+    } else {
+      return heights(tops(sim.state(), sim.state().size(), nh), nh);
+    }
+  }
+
   // Heights [m] per column (NaN for a column with no particle).
   std::vector<double> sample(const particles& p) const {
     const std::size_t nh = top_count(p);
+    return heights(tops(p, p.size(), nh), nh);
+  }
+
+ private:
+  // The highest nh centre heights of particles [0, n) in each column.
+  std::vector<std::vector<double>> tops(const particles& p, std::size_t n, std::size_t nh) const {
     std::vector<std::vector<double>> z(n_);
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const vec3d x = p.position(i);
       const double f = (x.y - c_.y_lo) / c_.bin;
       if (!(f >= 0) || x.y >= c_.y_hi) continue;
       z[std::min(n_ - 1, std::size_t(f))].push_back(x.z);
     }
+    for (auto& v : z) {
+      const std::size_t k = std::min(nh, v.size());
+      if (k == 0) continue;
+      std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k - 1), v.end(), std::greater<>());
+      v.resize(k);
+    }
+    return z;
+  }
+  // The mean of the highest nh of each column's heights (`sorted`: summed
+  // from the highest down, so the order they were gathered in cannot matter).
+  std::vector<double> heights(std::vector<std::vector<double>> z, std::size_t nh, bool sorted = false) const {
     std::vector<double> h(n_, std::nan(""));
     for (std::size_t c = 0; c < n_; ++c) {
       auto& v = z[c];
       if (v.empty()) continue;
       const std::size_t k = std::min(nh, v.size());
       std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k - 1), v.end(), std::greater<>());
+      if (sorted) std::sort(v.begin(), v.begin() + std::ptrdiff_t(k), std::greater<>());
       double s = 0;
       for (std::size_t q = 0; q < k; ++q) s += v[q];
       h[c] = s / double(k);
     }
     return h;
   }
+
+ public:
 
   // The fill height of a resting bed: the mean over the columns of their
   // top-layer centre height, plus the largest radius (0 without particles).
@@ -268,6 +350,33 @@ class tracers {
  public:
   explicit tracers(std::vector<std::int64_t> ids) : ids_(std::move(ids)) {}
   const std::vector<std::int64_t>& ids() const { return ids_; }
+  // Under a distributed decomposition every process calls it; the owner of
+  // each tracer supplies it.
+  template <class Sim>
+  std::vector<tracer_sample> sample_of(const Sim& sim) const {
+    if constexpr (requires { requires Sim::distributed; }) {
+      const particles& p = sim.state();
+      std::vector<double> v(10 * ids_.size(), 0.0);
+      for (std::size_t k = 0; k < ids_.size(); ++k) {
+        const std::ptrdiff_t i = p.index_of(ids_[k]);
+        if (i < 0 || std::size_t(i) >= sim.owned_count()) continue;
+        const vec3d a = p.position(std::size_t(i)), b = p.velocity(std::size_t(i)), c = p.force(std::size_t(i));
+        const double row[10] = {1, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z};
+        std::copy(row, row + 10, v.begin() + std::ptrdiff_t(10 * k));
+      }
+      sim.decomposition().sum_in_place(v);
+      std::vector<tracer_sample> out;
+      for (std::size_t k = 0; k < ids_.size(); ++k) {
+        const double* r = &v[10 * k];
+        if (r[0] > 0) out.push_back({ids_[k], {r[1], r[2], r[3]}, {r[4], r[5], r[6]}, {r[7], r[8], r[9]}, true});
+        else out.push_back({ids_[k], {}, {}, {}, false});
+      }
+      return out;
+    } else {
+      return sample(sim.state());
+    }
+  }
+
   std::vector<tracer_sample> sample(const particles& p) const {
     std::vector<tracer_sample> out;
     out.reserve(ids_.size());

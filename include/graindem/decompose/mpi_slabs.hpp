@@ -7,9 +7,9 @@
 // (largest diameter plus skin) of its slab. It lists and evaluates every pair
 // with at least one owned particle, so an owned particle's force is complete
 // without sending forces back (pairs across a boundary are evaluated on both
-// sides, as LAMMPS' `newton off`); pairs of two ghosts are not listed. Each
-// step the ghosts take their owners' positions and velocities (9 values
-// each). At a rebuild ghosts are dropped, particles that left the slab move
+// sides, as LAMMPS' `newton off`); pairs of two ghosts are not listed. At
+// the end of each step the ghosts take their owners' velocities, forces and
+// torques (12 values each) and are integrated like them. At a rebuild ghosts are dropped, particles that left the slab move
 // to their new owner with all of their contact history (keyed by particle
 // ids), and ghosts are made again. Every `rebalance_every` rebuilds the slab
 // boundaries move so that each process owns about the same number of
@@ -155,6 +155,25 @@ class mpi_slabs {
     requested_.clear();
   }
 
+  // Element-wise sums over the processes, in place.
+  void sum_in_place(std::vector<double>& v) const {
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_DOUBLE, MPI_SUM, comm_);
+  }
+  // Every process's `mine`, in process order, on every process.
+  std::vector<double> allgather(const std::vector<double>& mine) const {
+    const int count = int(mine.size());
+    std::vector<int> counts(std::size_t(size_), 0), displs(std::size_t(size_), 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+    std::size_t total = 0;
+    for (std::size_t q = 0; q < counts.size(); ++q) {
+      displs[q] = int(total);
+      total += std::size_t(counts[q]);
+    }
+    std::vector<double> all(total);
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm_);
+    return all;
+  }
+
   // The process whose slab holds coordinate c along the axis.
   int owner(double c) const {
     const auto first = bounds_.begin() + 1, last = bounds_.end() - 1;
@@ -162,24 +181,30 @@ class mpi_slabs {
   }
 
   // ---- the decomposition's hooks ----------------------------------------------
+  // At the end of a step (and of the setup): ghosts take their owners'
+  // velocities, forces and torques. Their positions need no sending: each
+  // process integrates its ghosts with the same code and, with these, the
+  // same numbers as their owners, so ghost and owner stay equal bit for bit;
+  // and between steps every ghost holds its owner's whole state.
   void exchange_ghosts(particles& p) {
-    static constexpr field moved[9] = {field::x,  field::y,  field::z,  field::vx, field::vy,
-                                       field::vz, field::wx, field::wy, field::wz};
+    static constexpr std::size_t F = 12;
+    static constexpr field moved[F] = {field::vx, field::vy, field::vz, field::wx, field::wy, field::wz,
+                                       field::fx, field::fy, field::fz, field::tx, field::ty, field::tz};
     if (recv_ghosts_.size() != std::size_t(size_)) return;  // no ghosts made yet
     out_.resize(std::size_t(size_));
     for (int q = 0; q < size_; ++q) {
       std::vector<double>& b = out_[std::size_t(q)];
       const std::vector<std::uint32_t>& idx = send_[std::size_t(q)];
-      b.resize(9 * idx.size());
+      b.resize(F * idx.size());
       for (std::size_t k = 0; k < idx.size(); ++k)
-        for (std::size_t f = 0; f < 9; ++f) b[9 * k + f] = p[moved[f]][idx[k]];
+        for (std::size_t f = 0; f < F; ++f) b[F * k + f] = p[moved[f]][idx[k]];
     }
     // point to point with the processes that share ghosts with this one (the
     // counts are those of the last rebuild), so a step costs no collective
-    flat_in_.resize(9 * ghosts_);
+    flat_in_.resize(F * ghosts_);
     requests_.clear();
     for (int q = 0, at = 0; q < size_; ++q) {
-      const int count = 9 * recv_ghosts_[std::size_t(q)];
+      const int count = int(F) * recv_ghosts_[std::size_t(q)];
       if (count > 0) {
         requests_.emplace_back();
         MPI_Irecv(flat_in_.data() + at, count, MPI_DOUBLE, q, ghost_tag, comm_, &requests_.back());
@@ -196,7 +221,7 @@ class mpi_slabs {
     MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
     ++sent_.exchanges;
     for (std::size_t g = 0; g < ghosts_; ++g)
-      for (std::size_t f = 0; f < 9; ++f) p[moved[f]][owned_ + g] = flat_in_[9 * g + f];
+      for (std::size_t f = 0; f < F; ++f) p[moved[f]][owned_ + g] = flat_in_[F * g + f];
   }
 
   // Particles added since the last rebuild (insertion) follow the ghosts;

@@ -10,6 +10,7 @@
 // empty, and the simulation compiles to exactly the serial step.
 // mpi_slabs (decompose/mpi_slabs.hpp) is the MPI one.
 #include <concepts>
+#include <utility>
 #include <cstddef>
 #include <vector>
 
@@ -44,6 +45,8 @@ concept distributed_decomposition =
       { cd.rank() } -> std::convertible_to<int>;
       { cd.gather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;  // all to process 0
       { d.restart(slab_start::replicated) };                 // every process holds the whole bed again
+      { cd.sum_in_place(std::declval<std::vector<double>&>()) };        // element-wise sums, for the sensors
+      { cd.allgather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;
     };
 
 template <class D>
