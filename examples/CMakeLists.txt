@@ -71,6 +71,27 @@ if(GRAINDEM_BUILD_TESTS)
                        LABELS example)
   add_test(NAME example_minimal COMMAND minimal)
 
+  # The same P wave through the smoke bed on 1 and 2 MPI processes: the
+  # analysed wave speeds agree.
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_executable(mpi_shock channel/mpi_shock.cpp)
+    target_link_libraries(mpi_shock PRIVATE graindem::graindem MPI::MPI_CXX)
+    target_compile_options(mpi_shock PRIVATE -Wall -Wextra)
+    foreach(np 1 2)
+      add_test(NAME example_mpi_shock_np${np}
+               COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
+                       $<TARGET_FILE:mpi_shock> --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.01
+                       --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np${np})
+      set_tests_properties(example_mpi_shock_np${np} PROPERTIES DEPENDS example_prepare_resume LABELS "example;mpi"
+                           ENVIRONMENT "OMP_NUM_THREADS=1")
+    endforeach()
+    add_test(NAME example_mpi_shock_compare
+             COMMAND mpi_shock --compare ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np1 ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np2)
+    set_tests_properties(example_mpi_shock_compare PROPERTIES DEPENDS "example_mpi_shock_np1;example_mpi_shock_np2"
+                         LABELS "example;mpi")
+  endif()
+
   # The bundled compact bed (data/beds): the acoustic limit in the default
   # suite (about half a minute), the paper's wave targets as slow tests.
   set(_bed ${CMAKE_CURRENT_BINARY_DIR}/compact_10cm)

@@ -27,14 +27,21 @@ struct geometry {
   double gravity = paper::lunar_gravity; // [m/s^2] along -z
 };
 
-inline auto make(particles p, const geometry& g, material_table m, simulation_options o = {}) {
+// The channel over a decomposition (e.g. mpi_slabs: every process passes
+// the same arguments).
+template <class Decomposition>
+auto make(Decomposition dec, particles p, const geometry& g, material_table m, simulation_options o = {}) {
   if (!(g.length > 0) || !(g.width > 0))
     throw configuration_error(detail::message("channel: length ", g.length, " m and width ", g.width, " m must be positive"));
   std::vector<plane_wall<law>> walls{plane_wall<law>({.normal = axis::z, .position = 0}),
                                      plane_wall<law>({.normal = axis::y, .position = 0}),
                                      plane_wall<law>({.normal = axis::y, .position = g.length})};
-  return make_simulation(std::move(p), domain::channel(g.width, g.length), std::move(m), law{}, velocity_verlet{}, o,
-                         plane_walls<law>(std::move(walls)), gravity::from_direction(g.gravity, {0.0, 0.0, -1.0}));
+  return make_distributed_simulation(std::move(dec), std::move(p), domain::channel(g.width, g.length), std::move(m),
+                                     law{}, velocity_verlet{}, o, plane_walls<law>(std::move(walls)),
+                                     gravity::from_direction(g.gravity, {0.0, 0.0, -1.0}));
+}
+inline auto make(particles p, const geometry& g, material_table m, simulation_options o = {}) {
+  return make(serial_decomposition{}, std::move(p), g, std::move(m), o);
 }
 
 using simulation_type = decltype(make(particles{}, geometry{}, material_table{}));
