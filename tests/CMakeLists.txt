@@ -89,6 +89,17 @@ if(MPI_CXX_FOUND)
                    $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 1000 1 jump)
   set_tests_properties(test_mpi_slabs_np3_jump PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi
                        ENVIRONMENT "OMP_NUM_THREADS=1")
+  # a NaN on one process stops every process (a hang would hit the timeout)
+  add_test(NAME test_mpi_slabs_np3_nan
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
+                   $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 20 1 nan)
+  set_tests_properties(test_mpi_slabs_np3_nan PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi TIMEOUT 120
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
+  # hybrid: 2 processes of 2 threads each
+  add_test(NAME test_mpi_slabs_np2_threads2
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+                   $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 300 1 plain 2)
+  set_tests_properties(test_mpi_slabs_np2_threads2 PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi)
   # a checkpoint written by 3 processes, read by 3 (write) and by 2 (read), each against a serial run reading it
   add_executable(test_mpi_checkpoint mpi/test_mpi_checkpoint.cpp)
   target_link_libraries(test_mpi_checkpoint PRIVATE graindem::graindem MPI::MPI_CXX)

@@ -22,11 +22,11 @@
 // and handed back at the rebuild that follows on the next step, as LIGGGHTS
 // does for atoms created or deleted by a fix within a run.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <bit>
 #include <cstdint>
-#include <cstring>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -138,6 +138,12 @@ class basic_simulation {
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
     std::size_t k = 0;
     std::apply([&](auto&... e) { (attach_one(e, k), ...); }, ext_);
+    if constexpr (distributed) {
+      // the walls' parking fields now, so every process has the same
+      // attached fields in the same order (particle records copy them by position)
+      park_external_history();
+      std::apply([&](auto&... e) { (unpark_one(e), ...); }, ext_);
+    }
   }
 
   // ---- running --------------------------------------------------------------
@@ -213,6 +219,11 @@ class basic_simulation {
   // Adds particles between steps; returns their ids. Their forces are zero
   // until the next step evaluates them.
   std::vector<std::int64_t> add_particles(const std::vector<particle>& batch) {
+    if constexpr (distributed)
+      if (!batch.empty())
+        throw configuration_error(detail::message(
+            "add_particles: inserting particles into a distributed run is not supported yet (ids would be handed "
+            "out per process); insert before distributing, or run the insertion serially and load its checkpoint"));
     begin_structural_change();
     std::vector<std::int64_t> ids;
     ids.reserve(batch.size());
@@ -258,8 +269,17 @@ class basic_simulation {
   // This process's particles: under a distributed decomposition the owned
   // ones, [0, owned_count()), followed by ghosts.
   const particles& state() const { return p_; }
+  // (Before the first step of a replicated start every process holds, and
+  // counts, the whole bed; after an add or remove, before the next step, a
+  // process holds only its own.)
   std::size_t owned_count() const {
-    if constexpr (distributed) return dec_.owned();
+    if constexpr (distributed) return dec_.ghosts() > 0 ? dec_.owned() : p_.size();
+    else return p_.size();
+  }
+  // The particles of the whole run, on every process (collective when distributed).
+  std::size_t total_count() const {
+    if constexpr (distributed)
+      return dec_.holds_whole_bed() ? p_.size() : std::size_t(dec_.sum(double(owned_count())));
     else return p_.size();
   }
   const Decomposition& decomposition() const { return dec_; }
@@ -484,25 +504,37 @@ class basic_simulation {
         records.push_back(std::bit_cast<double>(std::max(i, j)));
         for (std::size_t c = 0; c < H; ++c) records.push_back((i < j ? 1.0 : -1.0) * here.values[e * H + c]);
       }
-    // wall history onto the particles, then the owned particles
+    // wall history onto the particles (only the walls not parked already
+    // are unparked afterwards), then the owned particles
+    std::array<bool, sizeof...(Externals) + 1> was_parked{};
+    {
+      std::size_t k = 0;
+      std::apply([&](auto&... e) { ((was_parked[k++] = parked_now(e)), ...); }, ext_);
+    }
     park_external_history();
-    const std::size_t rec = p_.record_size(), owned = dec_.owned();
+    // Before the first rebuild every process may hold the whole bed (then
+    // process 0 writes it); once ghosts exist they follow the owned ones.
+    const std::size_t rec = p_.record_size();
+    const std::size_t owned = dec_.ghosts() > 0 ? dec_.owned()
+                              : dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0)
+                                                       : p_.size();
     std::vector<double> mine(owned * rec);
     for (std::size_t i = 0; i < owned; ++i) p_.pack(i, mine.data() + i * rec);
-    constexpr std::size_t per_lost = (sizeof(lost_particle) + 7) / 8;
-    std::vector<double> lost(lost_.size() * per_lost);
-    for (std::size_t k = 0; k < lost_.size(); ++k) std::memcpy(lost.data() + k * per_lost, &lost_[k], sizeof(lost_particle));
+    std::vector<double> lost;
+    for (const lost_particle& q : lost_) pack_lost(q, lost);
     const std::vector<double> all_particles = dec_.gather(mine), all_records = dec_.gather(records),
                               all_lost = dec_.gather(lost);
     if (dec_.rank() == 0) write_whole(w, all_particles, all_records, all_lost, rec);
     // the walls go on as before: their history was only copied out
-    std::apply([&](auto&... e) { (unpark_one(e), ...); }, ext_);
+    {
+      std::size_t k = 0;
+      std::apply([&](auto&... e) { ((was_parked[k++] ? void() : unpark_one(e)), ...); }, ext_);
+    }
   }
 
   void write_whole(io::binary_writer& w, const std::vector<double>& all_particles,
                    const std::vector<double>& all_records, const std::vector<double>& all_lost, std::size_t rec) {
     const std::size_t H = Law::history_size;
-    constexpr std::size_t per_lost = (sizeof(lost_particle) + 7) / 8;
 
     particles whole = p_;
     whole.truncate(0);
@@ -536,9 +568,9 @@ class basic_simulation {
     s.pending_ = std::move(merged);
     s.rebuild_due_ = true;
     s.drivers_ = drivers_;
-    s.lost_.resize(all_lost.size() / per_lost);
-    for (std::size_t k = 0; k < s.lost_.size(); ++k)
-      std::memcpy(&s.lost_[k], all_lost.data() + k * per_lost, sizeof(lost_particle));
+    s.lost_.clear();
+    for (std::size_t k = 0; k + lost_values <= all_lost.size(); k += lost_values)
+      s.lost_.push_back(unpack_lost(&all_lost[k]));
     s.origin_ = origin_;
     s.contacts_ = contacts_;
     s.step_ = step_;
@@ -575,6 +607,37 @@ class basic_simulation {
     time0_ = s.time0_;
     ready_ = s.ready_;
     dec_.restart(slab_start::replicated);
+  }
+
+  // A lost particle as doubles, exactly (ids and steps bit for bit).
+  static constexpr std::size_t lost_values = 16;
+  static void pack_lost(const lost_particle& q, std::vector<double>& out) {
+    const particle& a = q.last_state;
+    const double v[lost_values] = {std::bit_cast<double>(a.id), double(a.type), a.radius, a.mass,
+                                   a.position.x, a.position.y, a.position.z, a.velocity.x, a.velocity.y,
+                                   a.velocity.z, a.angular_velocity.x, a.angular_velocity.y, a.angular_velocity.z,
+                                   double(a.groups), std::bit_cast<double>(q.step), q.time};
+    out.insert(out.end(), v, v + lost_values);
+  }
+  static lost_particle unpack_lost(const double* v) {
+    lost_particle q;
+    q.last_state.id = std::bit_cast<std::int64_t>(v[0]);
+    q.last_state.type = int(v[1]);
+    q.last_state.radius = v[2];
+    q.last_state.mass = v[3];
+    q.last_state.position = {v[4], v[5], v[6]};
+    q.last_state.velocity = {v[7], v[8], v[9]};
+    q.last_state.angular_velocity = {v[10], v[11], v[12]};
+    q.last_state.groups = std::uint32_t(v[13]);
+    q.step = std::bit_cast<std::int64_t>(v[14]);
+    q.time = v[15];
+    return q;
+  }
+
+  template <class E>
+  static bool parked_now(const E& e) {
+    if constexpr (requires { e.parked(); }) return e.parked();
+    else return false;
   }
 
   template <class E>
@@ -756,7 +819,11 @@ class basic_simulation {
   // storage; the next step rebuilds.
   void begin_structural_change() {
     if (!pending_ && list_.rows() == p_.size() && list_.pair_count() > 0) pending_ = history_.save(list_, p_, o_.threads);
-    if constexpr (distributed) park_external_history();
+    if constexpr (distributed) {
+      // the change sees this process's own particles only
+      park_external_history();
+      dec_.drop_ghosts(p_);
+    }
     rebuild_due_ = true;
   }
 
@@ -770,20 +837,53 @@ class basic_simulation {
     if constexpr (distributed) {
       park_external_history();
       dec_.drop_ghosts(p_);
+      // a failure on one process stops every process (no process may be
+      // left waiting in a collective call)
+      together([&] {
+        check_finite();
+        wrap_and_collect_lost();
+      });
+      dec_.migrate(p_, saved_, d_);
+      if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
+      // the widest listed pair anywhere: every process lists the same pairs of its particles
+      const double width = 2 * dec_.max(p_.max_radius()) + o_.skin;
+      together([&] {
+        dec_.add_ghosts(p_, d_, width);
+        list_.build(p_, d_, o_.skin, o_.threads, dec_.owned());
+        history_.restore(list_, p_, d_, saved_, o_.threads);
+        std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
+      });
+      return;
     }
     check_finite();
     wrap_and_collect_lost();
-    if constexpr (distributed) dec_.migrate(p_, saved_, d_);
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    std::size_t owned = p_.size();
-    if constexpr (distributed) {
-      // the widest listed pair anywhere: every process lists the same pairs of its particles
-      dec_.add_ghosts(p_, d_, 2 * dec_.max(p_.max_radius()) + o_.skin);
-      owned = dec_.owned();
-    }
-    list_.build(p_, d_, o_.skin, o_.threads, owned);
+    list_.build(p_, d_, o_.skin, o_.threads);
     history_.restore(list_, p_, d_, saved_, o_.threads);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
+  }
+
+  // Runs f on every process; if it fails on any, every process throws (the
+  // failing one its own error, the others one naming it).
+  template <class F>
+  void together(F&& f) {
+    std::string why;
+    bool instability = false;
+    try {
+      f();
+    } catch (const instability_error& e) {
+      why = e.what();
+      instability = true;
+    } catch (const error& e) {
+      why = e.what();
+    }
+    const bool failed = dec_.any(!why.empty());
+    if (!failed) return;
+    const bool unstable = dec_.any(instability);
+    if (why.empty())
+      why = detail::message("another process stopped the run at step ", step_, " (its message says why)");
+    if (unstable) throw instability_error(why);
+    throw configuration_error(why);
   }
 
   // Walls' history onto the particles, so it moves with them between processes.

@@ -3,7 +3,7 @@
 // Every process also runs the whole bed serially and compares its owned
 // particles with the serial ones by id after each stage.
 //
-// usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY] [jump]
+// usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY] [plain|jump|nan] [THREADS]
 //
 // With `jump`, half way the slab boundaries move by 2 cm (far more than a
 // ghost layer), so particles touching the floor move to processes that never
@@ -13,6 +13,10 @@
 // vectorised, which sum in different orders) differ by 1.4e-12 in velocity
 // after the same 1,000 steps with the same restart. So the jump run is held
 // to 1e-10, the plain run to 1e-12.
+//
+// With `nan`, after 10 steps one particle, owned by the last process, is
+// given a NaN velocity: every process must stop with an instability_error
+// at the next rebuild, none may hang in a collective call.
 #include <mpi.h>
 
 #include <cmath>
@@ -54,17 +58,47 @@ int main(int argc, char** argv) {
   const long steps = std::atol(argv[2]);
   const std::size_t rebalance = argc > 3 ? std::size_t(std::atol(argv[3])) : 1;
   const bool jump = argc > 4 && std::string(argv[4]) == "jump";
+  const bool nan = argc > 4 && std::string(argv[4]) == "nan";
+  const int threads = argc > 5 ? std::atoi(argv[5]) : 1;
   const double tolerance = jump ? 1e-10 : 1e-12;
   try {
     const bench::benchmark_bed bed = bench::read_bed(argv[1], {});
     const gd::simulation_options o{.dt = 1e-6, .skin = 5e-4, .sort_every = 1};
     auto serial = bench::make_run(bed.particles, bed, o);
-    auto parallel = bench::make_run(gd::mpi_slabs(MPI_COMM_WORLD, {.rebalance_every = rebalance}), bed.particles, bed, o);
+    gd::simulation_options po = o;
+    po.threads = threads;  // the vectorised loop is bit-identical for any thread count
+    auto parallel = bench::make_run(gd::mpi_slabs(MPI_COMM_WORLD, {.rebalance_every = rebalance}), bed.particles, bed, po);
     const double diameter = 2 * bed.particles.max_radius();
     const std::size_t n = bed.particles.size();
     std::int64_t top_id = 0;
     for (std::size_t i = 0; i < n; ++i) top_id = std::max(top_id, bed.particles.id()[i]);
 
+    if (nan) {
+      parallel.run(10);
+      const gd::particles& q = parallel.state();
+      std::int64_t victim = -1;
+      if (rank == size - 1 && parallel.owned_count() > 0) victim = q.id()[parallel.owned_count() / 2];
+      bool stopped = false;
+      std::string message;
+      try {
+        gd::particles& m = parallel.modify();
+        if (victim >= 0) m.set_velocity(std::size_t(m.index_of(victim)), {std::nan(""), 0, 0});
+        parallel.run(5);
+      } catch (const gd::instability_error& e) {
+        stopped = true;
+        message = e.what();
+      }
+      expect(stopped, rank, "the run went on after a NaN velocity");
+      if (victim >= 0)
+        expect(message.find("particle " + std::to_string(victim)) != std::string::npos, rank,
+               "the owner's message does not name the particle: " + message);
+      if (rank == 0) std::printf("NaN on process %d: every process stopped; process 0 says: %s\n", size - 1,
+                                 message.c_str());
+      int all = 0;
+      MPI_Allreduce(&failures, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+      MPI_Finalize();
+      return all == 0 ? 0 : 1;
+    }
     const long stages[] = {1, 10, steps / 2, steps};
     long done = 0;
     for (const long upto : stages) {

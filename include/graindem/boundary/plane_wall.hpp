@@ -105,8 +105,13 @@ class plane_wall {
       if (h < 0) h = std::ptrdiff_t(p.attach(name, history_size));
       double* v = p.attached(std::size_t(h));
       std::fill(v, v + p.size() * history_size, 0.0);
-      for (std::size_t e = 0; e < near_.size(); ++e)
-        for (std::size_t c = 0; c < history_size; ++c) v[near_[e] * history_size + c] = hist_[c][e];
+      // by id: the near list's indices are stale after particles were removed
+      // or reordered since the wall's rebuild (a checkpoint with a rebuild pending)
+      for (std::size_t e = 0; e < near_id_.size(); ++e) {
+        const std::ptrdiff_t i = p.index_of(near_id_[e]);
+        if (i < 0) continue;
+        for (std::size_t c = 0; c < history_size; ++c) v[std::size_t(i) * history_size + c] = hist_[c][e];
+      }
       parked_ = true;
     }
   }
@@ -114,6 +119,7 @@ class plane_wall {
   // The parked copy is not needed (the particles were only written out):
   // the wall goes on with its own near list.
   void unpark_history() { parked_ = false; }
+  bool parked() const { return parked_; }
 
   // Adds the wall's forces; returns the number of particles touching it.
   std::size_t add_forces(force_context& ctx) {
@@ -302,6 +308,11 @@ class plane_walls {
   }
   void unpark_history() {
     for (auto& w : walls_) w.unpark_history();
+  }
+  bool parked() const {
+    for (const auto& w : walls_)
+      if (w.parked()) return true;
+    return false;
   }
   std::size_t add_forces(force_context& ctx) {
     std::size_t n = 0;

@@ -82,6 +82,8 @@ class mpi_slabs {
   int size() const { return size_; }
   MPI_Comm communicator() const { return comm_; }
   std::size_t owned() const { return owned_; }
+  // True before the first rebuild of a run whose processes were each given the whole bed.
+  bool holds_whole_bed() const { return !started_ && o_.initial == start::replicated; }
   std::size_t ghosts() const { return ghosts_; }
   // Slab r is [bounds()[r], bounds()[r + 1]) along the axis (the outer two are infinite).
   const std::vector<double>& bounds() const { return bounds_; }
@@ -273,9 +275,17 @@ class mpi_slabs {
       throw error(detail::message("mpi_slabs: process ", rank_, " received ", arrived.size(),
                                             " values, not whole particles of ", rec));
     p.remove_if([&](std::size_t i) { return dest[i] != rank_; });
-    for (std::size_t k = 0; k < arrived.size(); k += rec) p.append_packed(&arrived[k]);
+    // an error here must not leave the other processes in move_history's collectives
+    std::string why;
+    try {
+      for (std::size_t k = 0; k < arrived.size(); k += rec) p.append_packed(&arrived[k]);
+    } catch (const error& e) {
+      why = e.what();
+    }
     owned_ = p.size();
     move_history(s, leaving, leaving_to, arrived.size() / rec, components_of(s));
+    if (any(!why.empty()))
+      throw error(why.empty() ? detail::message("mpi_slabs: another process failed to take its particles") : why);
   }
 
   // Appends, after the owned particles, a copy of every other process's

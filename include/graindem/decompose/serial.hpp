@@ -1,8 +1,8 @@
 #pragma once
 // How a simulation's particles are spread over processes. The simulation
-// calls its decomposition at fixed points of the step: after the drift and
-// the prescribed motion (ghosts take their owners' new state), at the
-// rebuild decision (every process must agree), and around the rebuild
+// calls its decomposition at fixed points of the step: at its end (ghosts
+// take their owners' velocities, forces and torques), at the rebuild
+// decision (every process must agree), and around the rebuild
 // (ghosts are dropped, particles move to the process that owns their
 // place, with their contact history, and ghosts are made again).
 //
@@ -45,6 +45,8 @@ concept distributed_decomposition =
       { cd.rank() } -> std::convertible_to<int>;
       { cd.gather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;  // all to process 0
       { d.restart(slab_start::replicated) };                 // every process holds the whole bed again
+      { cd.holds_whole_bed() } -> std::same_as<bool>;         // before the first rebuild of a replicated start
+      { cd.ghosts() } -> std::convertible_to<std::size_t>;
       { cd.sum_in_place(std::declval<std::vector<double>&>()) };        // element-wise sums, for the sensors
       { cd.allgather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;
     };
