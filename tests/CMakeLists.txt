@@ -67,55 +67,43 @@ graindem_test(test_reproducibility)
 # 2 and 3 processes (OpenMPI's mpirun; the machine may have fewer cores).
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
-  add_executable(test_mpi_slabs mpi/test_mpi_slabs.cpp)
-  target_link_libraries(test_mpi_slabs PRIVATE graindem::graindem MPI::MPI_CXX)
-  target_include_directories(test_mpi_slabs PRIVATE ${PROJECT_SOURCE_DIR}/bench)
-  target_compile_options(test_mpi_slabs PRIVATE -Wall -Wextra -Wpedantic)
+  function(graindem_mpi_program name)
+    add_executable(${name} mpi/${name}.cpp)
+    target_link_libraries(${name} PRIVATE graindem::graindem MPI::MPI_CXX)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/bench ${CMAKE_CURRENT_SOURCE_DIR}/mpi)
+    target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+  endfunction()
+  # graindem_mpi_test(NAME PROCESSES PROGRAM ARGS... [PROPERTIES ...]): mpirun, label mpi, the bed fixture
+  function(graindem_mpi_test name np program)
+    cmake_parse_arguments(T "" "" "PROPERTIES" ${ARGN})
+    add_test(NAME ${name}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
+                     $<TARGET_FILE:${program}> ${T_UNPARSED_ARGUMENTS})
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi ENVIRONMENT "OMP_NUM_THREADS=1"
+                         ${T_PROPERTIES})
+  endfunction()
+  graindem_mpi_program(test_mpi_slabs)
+  graindem_mpi_program(test_mpi_checkpoint)
   set(_mpi_bed ${CMAKE_CURRENT_BINARY_DIR}/mpi/paper_bed_28973.dump)
   add_test(NAME mpi_unpack_bed
            COMMAND sh -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/mpi' && xz -dc '${PROJECT_SOURCE_DIR}/bench/beds/paper_bed_28973.dump.xz' > '${_mpi_bed}'")
   set_tests_properties(mpi_unpack_bed PROPERTIES FIXTURES_SETUP mpi_bed LABELS mpi)
+  # 1,000 steps, the slab boundaries re-evaluated at every rebuild so particles migrate
   foreach(np 1 2 3)
-    # 1,000 steps, the slab boundaries re-evaluated at every rebuild so particles migrate
-    add_test(NAME test_mpi_slabs_np${np}
-             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
-                     $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 1000 1)
-    set_tests_properties(test_mpi_slabs_np${np} PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi
-                         ENVIRONMENT "OMP_NUM_THREADS=1")
+    graindem_mpi_test(test_mpi_slabs_np${np} ${np} test_mpi_slabs ${_mpi_bed} 1000 1)
   endforeach()
   # half way the boundaries jump by 2 cm: thousands of particles change process with their pair and wall history
-  add_test(NAME test_mpi_slabs_np3_jump
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
-                   $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 1000 1 jump)
-  set_tests_properties(test_mpi_slabs_np3_jump PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi
-                       ENVIRONMENT "OMP_NUM_THREADS=1")
+  graindem_mpi_test(test_mpi_slabs_np3_jump 3 test_mpi_slabs ${_mpi_bed} 1000 1 jump)
   # a NaN on one process stops every process (a hang would hit the timeout)
-  add_test(NAME test_mpi_slabs_np3_nan
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
-                   $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 20 1 nan)
-  set_tests_properties(test_mpi_slabs_np3_nan PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi TIMEOUT 120
-                       ENVIRONMENT "OMP_NUM_THREADS=1")
+  graindem_mpi_test(test_mpi_slabs_np3_nan 3 test_mpi_slabs ${_mpi_bed} 20 1 nan PROPERTIES TIMEOUT 120)
   # hybrid: 2 processes of 2 threads each
-  add_test(NAME test_mpi_slabs_np2_threads2
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
-                   $<TARGET_FILE:test_mpi_slabs> ${_mpi_bed} 300 1 plain 2)
-  set_tests_properties(test_mpi_slabs_np2_threads2 PROPERTIES FIXTURES_REQUIRED mpi_bed LABELS mpi)
+  graindem_mpi_test(test_mpi_slabs_np2_threads2 2 test_mpi_slabs ${_mpi_bed} 300 1 plain 2)
   # a checkpoint written by 3 processes, read by 3 (write) and by 2 (read), each against a serial run reading it
-  add_executable(test_mpi_checkpoint mpi/test_mpi_checkpoint.cpp)
-  target_link_libraries(test_mpi_checkpoint PRIVATE graindem::graindem MPI::MPI_CXX)
-  target_include_directories(test_mpi_checkpoint PRIVATE ${PROJECT_SOURCE_DIR}/bench)
-  target_compile_options(test_mpi_checkpoint PRIVATE -Wall -Wextra -Wpedantic)
   set(_mpi_ckpt ${CMAKE_CURRENT_BINARY_DIR}/mpi/three_processes.ckpt)
-  add_test(NAME test_mpi_checkpoint_write_np3
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 3
-                   $<TARGET_FILE:test_mpi_checkpoint> ${_mpi_bed} 300 write ${_mpi_ckpt})
-  set_tests_properties(test_mpi_checkpoint_write_np3 PROPERTIES FIXTURES_REQUIRED mpi_bed FIXTURES_SETUP mpi_ckpt
-                       LABELS mpi ENVIRONMENT "OMP_NUM_THREADS=1")
-  add_test(NAME test_mpi_checkpoint_read_np2
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
-                   $<TARGET_FILE:test_mpi_checkpoint> ${_mpi_bed} 300 read ${_mpi_ckpt})
-  set_tests_properties(test_mpi_checkpoint_read_np2 PROPERTIES FIXTURES_REQUIRED "mpi_bed;mpi_ckpt" LABELS mpi
-                       ENVIRONMENT "OMP_NUM_THREADS=1")
+  graindem_mpi_test(test_mpi_checkpoint_write_np3 3 test_mpi_checkpoint ${_mpi_bed} 300 write ${_mpi_ckpt}
+                    PROPERTIES FIXTURES_SETUP mpi_ckpt)
+  graindem_mpi_test(test_mpi_checkpoint_read_np2 2 test_mpi_checkpoint ${_mpi_bed} 300 read ${_mpi_ckpt})
+  set_tests_properties(test_mpi_checkpoint_read_np2 PROPERTIES FIXTURES_REQUIRED "mpi_bed;mpi_ckpt")
   foreach(dir ${MPI_CXX_INCLUDE_DIRS})
     list(APPEND _gd_includes ${dir})
   endforeach()

@@ -16,6 +16,7 @@
 #include <graindem/decompose/mpi_slabs.hpp>
 #include <graindem/graindem.hpp>
 
+#include "against_serial.hpp"
 #include "benchmark_bed.hpp"
 
 namespace gd = graindem;
@@ -24,37 +25,15 @@ namespace {
 
 template <class Serial, class Parallel>
 bool same_run(const Serial& serial, const Parallel& parallel, const std::string& what) {
-  const gd::particles& a = serial.state();
-  const gd::particles& b = parallel.state();
   const gd::mpi_slabs& dec = parallel.decomposition();
-  double vmax = 0, wmax = 0, dx = 0, dv = 0, dw = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    vmax = std::max(vmax, gd::norm(a.velocity(i)));
-    wmax = std::max(wmax, gd::norm(a.angular_velocity(i)));
-  }
-  const double diameter = 2 * a.max_radius();
-  double missing = 0;
-  for (std::size_t k = 0; k < parallel.owned_count(); ++k) {
-    const std::ptrdiff_t i = a.index_of(b.id()[k]);
-    if (i < 0) {
-      ++missing;
-      continue;
-    }
-    dx = std::max(dx, gd::norm(a.position(std::size_t(i)) - b.position(k)) / diameter);
-    dv = std::max(dv, gd::norm(a.velocity(std::size_t(i)) - b.velocity(k)) / vmax);
-    dw = std::max(dw, gd::norm(a.angular_velocity(std::size_t(i)) - b.angular_velocity(k)) / wmax);
-  }
-  dx = dec.max(dx);
-  dv = dec.max(dv);
-  dw = dec.max(dw);
-  missing = dec.sum(missing);
+  const mpi_test::run_difference d = mpi_test::against_serial(serial, parallel);
   const double owned = dec.sum(double(parallel.owned_count()));
-  const bool ok = missing == 0 && owned == double(a.size()) && dx <= 1e-12 && dv <= 1e-12 && dw <= 1e-12;
+  const bool ok = owned == double(serial.state().size()) && d.within(1e-12);
   if (dec.rank() == 0)
     std::printf("%s, step %lld, %d processes: %.0f owned of %zu, %.0f unknown to the serial run; largest difference: "
                 "position %.3g diameters, velocity %.3g, angular velocity %.3g: %s\n",
-                what.c_str(), (long long)parallel.step_count(), dec.size(), owned, a.size(), missing, dx, dv, dw,
-                ok ? "ok" : "FAILED");
+                what.c_str(), (long long)parallel.step_count(), dec.size(), owned, serial.state().size(), d.unknown,
+                d.position, d.velocity, d.angular_velocity, ok ? "ok" : "FAILED");
   return ok;
 }
 

@@ -28,6 +28,7 @@
 #include <graindem/decompose/mpi_slabs.hpp>
 #include <graindem/graindem.hpp>
 
+#include "against_serial.hpp"
 #include "benchmark_bed.hpp"
 
 namespace gd = graindem;
@@ -114,7 +115,6 @@ int main(int argc, char** argv) {
       serial.run(upto - done);
       parallel.run(upto - done);
       done = upto;
-      const gd::particles& a = serial.state();
       const gd::particles& b = parallel.state();
       const gd::mpi_slabs& dec = parallel.decomposition();
       // every particle owned by exactly one process
@@ -126,28 +126,9 @@ int main(int argc, char** argv) {
       expect(wrong == 0, rank, std::to_string(wrong) + " particles not owned by exactly one process at step " +
                                    std::to_string(done));
       // the owned particles against the serial run
-      double vmax = 0, wmax = 0;
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        vmax = std::max(vmax, gd::norm(a.velocity(i)));
-        wmax = std::max(wmax, gd::norm(a.angular_velocity(i)));
-      }
-      double dx = 0, dv = 0, dw = 0, df = 0, fmax = 0;
-      for (std::size_t i = 0; i < a.size(); ++i) fmax = std::max(fmax, gd::norm(a.force(i)));
-      for (std::size_t k = 0; k < parallel.owned_count(); ++k) {
-        const std::ptrdiff_t i = a.index_of(b.id()[k]);
-        if (i < 0) {
-          expect(false, rank, "particle " + std::to_string(b.id()[k]) + " is not in the serial run");
-          continue;
-        }
-        dx = std::max(dx, gd::norm(a.position(std::size_t(i)) - b.position(k)) / diameter);
-        dv = std::max(dv, gd::norm(a.velocity(std::size_t(i)) - b.velocity(k)) / vmax);
-        dw = std::max(dw, gd::norm(a.angular_velocity(std::size_t(i)) - b.angular_velocity(k)) / wmax);
-        df = std::max(df, gd::norm(a.force(std::size_t(i)) - b.force(k)) / fmax);
-      }
-      dx = dec.max(dx);
-      dv = dec.max(dv);
-      dw = dec.max(dw);
-      df = dec.max(df);
+      const mpi_test::run_difference diff = mpi_test::against_serial(serial, parallel);
+      expect(diff.unknown == 0, rank, "particles unknown to the serial run");
+      const double dx = diff.position, dv = diff.velocity, dw = diff.angular_velocity, df = diff.force;
       // the sensors of the whole bed, reduced over the processes
       {
         namespace an = gd::analyze;

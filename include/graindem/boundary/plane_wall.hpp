@@ -68,16 +68,7 @@ class plane_wall {
     for (std::size_t e = 0; e < near_id_.size(); ++e) old[e] = {near_id_[e], e};
     std::sort(old.begin(), old.end());
     const std::array<aligned_vector<double>, history_size> old_hist = hist_;
-    near_.clear();
-    near_id_.clear();
-    const double* xa = p[static_cast<field>(axis_index())];
-    const double* rad = p[field::radius];
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (std::fabs(xa[i] - p_.position) <= rad[i] + skin) {
-        near_.push_back(static_cast<std::uint32_t>(i));
-        near_id_.push_back(p.id()[i]);
-      }
-    for (auto& h : hist_) h.assign(near_.size() + 1, 0.0);  // + 1: the slot unused lanes write to
+    list_near(p, skin);
     if constexpr (history_size > 0)
       for (std::size_t e = 0; e < near_.size(); ++e) {
         const auto it = std::lower_bound(old.begin(), old.end(), std::pair{near_id_[e], std::size_t(0)});
@@ -266,9 +257,9 @@ class plane_wall {
   std::size_t index_ = 0;
   bool parked_ = false;
 
-  void rebuild_from_parked(particles& p, double skin) {
-    const std::string name = "plane_wall." + std::to_string(index_) + ".history";
-    const std::ptrdiff_t h = p.find_attached(name);
+  // The particles within R + skin of the wall, with zero history (+ 1 slot:
+  // the one unused lanes write to).
+  void list_near(const particles& p, double skin) {
     near_.clear();
     near_id_.clear();
     const double* xa = p[static_cast<field>(axis_index())];
@@ -278,7 +269,13 @@ class plane_wall {
         near_.push_back(static_cast<std::uint32_t>(i));
         near_id_.push_back(p.id()[i]);
       }
-    for (auto& q : hist_) q.assign(near_.size() + 1, 0.0);
+    for (auto& h : hist_) h.assign(near_.size() + 1, 0.0);
+  }
+
+  void rebuild_from_parked(particles& p, double skin) {
+    const std::string name = "plane_wall." + std::to_string(index_) + ".history";
+    const std::ptrdiff_t h = p.find_attached(name);
+    list_near(p, skin);
     if (h >= 0) {
       const double* v = p.attached(std::size_t(h));
       for (std::size_t e = 0; e < near_.size(); ++e)
