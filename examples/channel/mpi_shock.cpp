@@ -107,7 +107,16 @@ int main(int argc, char** argv) {
     sim.run(0);
     sensors.take(sim, t0);
     const auto steps = std::int64_t(std::llround(duration / dt));
-    sim.run(steps, [&](auto& sm) { sensors.observe(sm, t0); });
+    // progress on process 0, in particle-steps of the whole bed
+    gd::io::progress_bar bar("P wave", rank == 0 ? stderr : nullptr);
+    const std::int64_t first = sim.step_count();
+    sim.run(steps, [&](auto& sm) {
+      sensors.observe(sm, t0);
+      const std::int64_t done = sm.step_count() - first;
+      if (done % 500 == 0)
+        bar.update(double(done) / double(steps), sm.time() - t0, double(sm.total_count()) * double(done));
+    });
+    bar.finish(sim.time() - t0, double(sim.total_count()) * double(steps));
     const auto& dec = sim.decomposition();
     const double owned = dec.sum(double(sim.owned_count()));
     if (rank == 0) {

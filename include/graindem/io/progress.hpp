@@ -1,7 +1,10 @@
 #pragma once
 // A terminal progress line for long runs: stage, bar, simulated time, the
 // throughput in particle-steps per second and the estimated time left.
-// Redrawn at most twice a second; writes to the stream it is given.
+// Redrawn at most twice a second; writes to the stream it is given, or
+// nowhere when given none (the processes of a distributed run other than 0).
+// The work is the caller's: in a distributed run the particle-steps of the
+// whole bed (simulation::total_count()), so the throughput is the run's.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -15,6 +18,7 @@ class progress_bar {
 
   // fraction in [0, 1]; work = particle-steps done so far in this stage.
   void update(double fraction, double sim_time, double work, bool force = false) {
+    if (!out_) return;
     const auto now = clock::now();
     if (!force && now - last_ < std::chrono::milliseconds(500)) return;
     last_ = now;
@@ -31,7 +35,7 @@ class progress_bar {
   }
   void finish(double sim_time, double work) {
     update(1, sim_time, work, true);
-    std::fprintf(out_, "\n");
+    if (out_) std::fprintf(out_, "\n");
   }
   double elapsed() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
 
