@@ -15,6 +15,10 @@ target_link_libraries(dump_to_data PRIVATE graindem::graindem)
 add_executable(soak_run soak_run.cpp)
 target_link_libraries(soak_run PRIVATE graindem::native)
 
+# Round-off growth and the effect of one extra rebuild on the bed (docs/mpi.md).
+add_executable(order_sensitivity order_sensitivity.cpp)
+target_link_libraries(order_sensitivity PRIVATE graindem::native)
+
 # The MPI slab decomposition's whole-run throughput (mpirun -np P bench_mpi_run BED STEPS).
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)

@@ -46,6 +46,7 @@
 #include <graindem/material/material_table.hpp>
 #include <graindem/material/time_step.hpp>
 #include <graindem/neighbor/pair_history.hpp>
+#include <graindem/neighbor/pair_records.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -495,15 +496,8 @@ class basic_simulation {
     pair_history::saved here;
     if (pending_) here = *pending_;
     else if (list_.rows() == p_.size()) history_.save(list_, p_, here, o_.threads);
-    const std::size_t H = Law::history_size;
     std::vector<double> records;
-    for (std::size_t r = 0; r + 1 < here.offset.size(); ++r)
-      for (std::uint32_t e = here.offset[r]; e < here.offset[r + 1]; ++e) {
-        const std::int64_t i = here.ids[r], j = here.partner[e];
-        records.push_back(std::bit_cast<double>(std::min(i, j)));
-        records.push_back(std::bit_cast<double>(std::max(i, j)));
-        for (std::size_t c = 0; c < H; ++c) records.push_back((i < j ? 1.0 : -1.0) * here.values[e * H + c]);
-      }
+    append_canonical_records(here, Law::history_size, records);
     // wall history onto the particles (only the walls not parked already
     // are unparked afterwards), then the owned particles
     std::array<bool, sizeof...(Externals) + 1> was_parked{};
@@ -544,28 +538,8 @@ class basic_simulation {
         [&](const auto&... e) { return serial_type(std::move(whole), d_, m_, law_, integ_, o_, e...); }, ext_);
     std::apply([&](auto&... e) { (s.rebuild_one(e), ...); }, s.ext_);  // walls from the parked history
     // one record per pair (a pair across a boundary was kept on both sides)
-    const std::size_t width = 2 + H;
-    std::vector<std::size_t> order(all_records.size() / width);
-    std::iota(order.begin(), order.end(), std::size_t(0));
-    auto key = [&](std::size_t k) {
-      return std::pair{std::bit_cast<std::int64_t>(all_records[k * width]),
-                       std::bit_cast<std::int64_t>(all_records[k * width + 1])};
-    };
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
-    pair_history::saved merged;
-    for (std::size_t q = 0; q < order.size(); ++q) {
-      if (q > 0 && key(order[q]) == key(order[q - 1])) continue;
-      const auto [a, b] = key(order[q]);
-      if (merged.ids.empty() || merged.ids.back() != a) {
-        merged.ids.push_back(a);
-        merged.offset.push_back(std::uint32_t(merged.partner.size()));
-      }
-      merged.partner.push_back(b);
-      const double* v = &all_records[order[q] * width + 2];
-      merged.values.insert(merged.values.end(), v, v + H);
-    }
-    merged.offset.push_back(std::uint32_t(merged.partner.size()));
-    s.pending_ = std::move(merged);
+    // one record per pair (a pair across a boundary was kept on both sides)
+    s.pending_ = saved_from_records(all_records, {}, H);
     s.rebuild_due_ = true;
     s.drivers_ = drivers_;
     s.lost_.clear();
@@ -844,21 +818,27 @@ class basic_simulation {
         wrap_and_collect_lost();
       });
       dec_.migrate(p_, saved_, d_);
-      if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
+    } else {
+      check_finite();
+      wrap_and_collect_lost();
+    }
+    if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
+    if constexpr (distributed) {
       // the widest listed pair anywhere: every process lists the same pairs of its particles
       const double width = 2 * dec_.max(p_.max_radius()) + o_.skin;
       together([&] {
         dec_.add_ghosts(p_, d_, width);
-        list_.build(p_, d_, o_.skin, o_.threads, dec_.owned());
-        history_.restore(list_, p_, d_, saved_, o_.threads);
-        std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
+        build_lists(dec_.owned());
       });
-      return;
+    } else {
+      build_lists(p_.size());
     }
-    check_finite();
-    wrap_and_collect_lost();
-    if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    list_.build(p_, d_, o_.skin, o_.threads);
+  }
+
+  // The neighbour list of particles [0, owned) and their ghosts, the pair
+  // history handed back to it, the walls' near lists.
+  void build_lists(std::size_t owned) {
+    list_.build(p_, d_, o_.skin, o_.threads, owned);
     history_.restore(list_, p_, d_, saved_, o_.threads);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
   }

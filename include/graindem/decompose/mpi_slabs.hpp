@@ -46,6 +46,7 @@
 #include <graindem/core/error.hpp>
 #include <graindem/decompose/serial.hpp>
 #include <graindem/neighbor/pair_history.hpp>
+#include <graindem/neighbor/pair_records.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
@@ -133,13 +134,9 @@ class mpi_slabs {
   // others receive nothing.
   std::vector<double> gather(const std::vector<double>& mine) const {
     const int count = int(mine.size());
-    std::vector<int> counts(std::size_t(size_), 0), displs(std::size_t(size_), 0);
+    std::vector<int> counts(std::size_t(size_), 0), displs;
     MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
-    std::size_t total = 0;
-    for (std::size_t q = 0; q < counts.size(); ++q) {
-      displs[q] = int(total);
-      total += std::size_t(counts[q]);
-    }
+    const std::size_t total = displacements(counts, displs);
     std::vector<double> all(rank_ == 0 ? total : 0);
     MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm_);
     return all;
@@ -164,14 +161,9 @@ class mpi_slabs {
   // Every process's `mine`, in process order, on every process.
   std::vector<double> allgather(const std::vector<double>& mine) const {
     const int count = int(mine.size());
-    std::vector<int> counts(std::size_t(size_), 0), displs(std::size_t(size_), 0);
+    std::vector<int> counts(std::size_t(size_), 0), displs;
     MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
-    std::size_t total = 0;
-    for (std::size_t q = 0; q < counts.size(); ++q) {
-      displs[q] = int(total);
-      total += std::size_t(counts[q]);
-    }
-    std::vector<double> all(total);
+    std::vector<double> all(displacements(counts, displs));
     MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm_);
     return all;
   }
@@ -226,12 +218,10 @@ class mpi_slabs {
       for (std::size_t f = 0; f < F; ++f) p[moved[f]][owned_ + g] = flat_in_[F * g + f];
   }
 
-  // Particles added since the last rebuild (insertion) follow the ghosts;
-  // they stay, and go to their owners in migrate().
+  // The ghosts end the storage: a structural change drops them first.
   void drop_ghosts(particles& p) {
     if (ghosts_ == 0) return;
-    if (p.size() == owned_ + ghosts_) p.truncate(owned_);
-    else p.remove_if([&](std::size_t i) { return i >= owned_ && i < owned_ + ghosts_; });
+    p.truncate(owned_);
     ghosts_ = 0;
   }
 
@@ -378,16 +368,8 @@ class mpi_slabs {
     int local_comps = int(comps), h = 0;
     MPI_Allreduce(&local_comps, &h, 1, MPI_INT, MPI_MAX, comm_);
     const std::size_t H = std::size_t(h), width = 2 + H;
-    // canonical records: (lower id, higher id, values as seen from the lower id)
     std::vector<double> mine;
-    for (std::size_t r = 0; r + 1 < s.offset.size(); ++r)
-      for (std::uint32_t e = s.offset[r]; e < s.offset[r + 1]; ++e) {
-        const std::int64_t i = s.ids[r], j = s.partner[e];
-        const double sign = i < j ? 1.0 : -1.0;
-        mine.push_back(std::bit_cast<double>(std::min(i, j)));
-        mine.push_back(std::bit_cast<double>(std::max(i, j)));
-        for (std::size_t q = 0; q < H; ++q) mine.push_back(sign * s.values[e * H + q]);
-      }
+    append_canonical_records(s, H, mine);
     std::vector<std::pair<std::int64_t, int>> gone(leaving.size());
     for (std::size_t k = 0; k < leaving.size(); ++k) gone[k] = {leaving[k], leaving_to[k]};
     std::sort(gone.begin(), gone.end());
@@ -406,30 +388,19 @@ class mpi_slabs {
     }
     const std::vector<double> in = alltoallv(out, sent_.rebuilds);
     // arrived records first, so they win over this process's copies
-    struct rec_ref {
-      std::int64_t a, b;
-      const double* v;
-    };
-    std::vector<rec_ref> all;
-    all.reserve((in.size() + mine.size()) / width);
-    for (std::size_t k = 0; k < in.size(); k += width)
-      all.push_back({std::bit_cast<std::int64_t>(in[k]), std::bit_cast<std::int64_t>(in[k + 1]), &in[k + 2]});
-    for (std::size_t k = 0; k < mine.size(); k += width)
-      all.push_back({std::bit_cast<std::int64_t>(mine[k]), std::bit_cast<std::int64_t>(mine[k + 1]), &mine[k + 2]});
-    std::stable_sort(all.begin(), all.end(),
-                     [](const rec_ref& x, const rec_ref& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
-    pair_history::saved merged;
-    for (std::size_t k = 0; k < all.size(); ++k) {
-      if (k > 0 && all[k].a == all[k - 1].a && all[k].b == all[k - 1].b) continue;
-      if (merged.ids.empty() || merged.ids.back() != all[k].a) {
-        merged.ids.push_back(all[k].a);
-        merged.offset.push_back(std::uint32_t(merged.partner.size()));
-      }
-      merged.partner.push_back(all[k].b);
-      merged.values.insert(merged.values.end(), all[k].v, all[k].v + H);
+    s = saved_from_records(in, mine, H);
+  }
+
+  // Where each process's values start when `counts` are laid end to end;
+  // returns the total.
+  static std::size_t displacements(const std::vector<int>& counts, std::vector<int>& displs) {
+    displs.assign(counts.size(), 0);
+    std::size_t total = 0;
+    for (std::size_t q = 0; q < counts.size(); ++q) {
+      displs[q] = int(total);
+      total += std::size_t(counts[q]);
     }
-    merged.offset.push_back(std::uint32_t(merged.partner.size()));
-    s = std::move(merged);
+    return total;
   }
 
   // Sends out[q] to process q and returns what every process sent here, in
@@ -455,12 +426,7 @@ class mpi_slabs {
       at += out[q].size();
     }
     MPI_Alltoall(send_counts_.data(), 1, MPI_INT, recv_counts_.data(), 1, MPI_INT, comm_);
-    std::size_t total_in = 0;
-    for (std::size_t q = 0; q < P; ++q) {
-      recv_displs_[q] = int(total_in);
-      total_in += std::size_t(recv_counts_[q]);
-    }
-    flat_in_.resize(total_in);
+    flat_in_.resize(displacements(recv_counts_, recv_displs_));
     MPI_Alltoallv(flat_out_.data(), send_counts_.data(), send_displs_.data(), MPI_DOUBLE, flat_in_.data(),
                   recv_counts_.data(), recv_displs_.data(), MPI_DOUBLE, comm_);
     return flat_in_;
