@@ -191,3 +191,55 @@ TEST_CASE("monodisperse bed with a driven piston: bit-identical for 1, 2, 3 thre
   CHECK(dv < 1e-13);
   CHECK(ref.contact_count() == vec.contact_count());
 }
+
+namespace {
+// An external interaction with no range form: a simulation holding it runs
+// each part of the step as its own loop.
+struct no_range_form {
+  void add_forces(gd::force_context&) {}
+};
+}  // namespace
+
+TEST_CASE("the fused step equals the step done part by part, bit for bit") {
+  const double box = 0.04;
+  auto start = make(falling_bed(800, box, 8), box, gd::force_loop::vectorized, 1);
+  start.run(30000);
+  REQUIRE(start.contact_count() > 150);
+  auto run = [&](auto s) {
+    const std::uint32_t piston = s.define_group("piston");
+    const std::uint32_t shaker = s.define_group("shaker");
+    const std::uint32_t pushed = s.define_group("pushed");
+    REQUIRE(s.add_to_group(piston, [&](std::size_t i) { return s.state().position(i).z < 3 * radius; }) > 20);
+    REQUIRE(s.add_to_group(shaker, [&](std::size_t i) {
+      const gd::vec3d x = s.state().position(i);
+      return x.z >= 3 * radius && x.x < 0.2 * box;
+    }) > 20);
+    REQUIRE(s.add_to_group(pushed, [&](std::size_t i) { return s.state().position(i).x > 0.8 * box; }) > 20);
+    s.drive(piston, gd::prescribed_velocity{.velocity = {0.3, 0, 0}});
+    s.drive(shaker, gd::oscillation{.amplitude = {1e-5, 0, 2e-5}, .frequency = 2000, .duration = 3e-4});
+    s.template external<2>().group = pushed;
+    s.run(1200);
+    return s;
+  };
+  const gd::group_force push{.force = {1e-4, 0, -2e-4}};
+  for (int threads : {1, 2, 3}) {
+    CAPTURE(threads);
+    const gd::simulation_options o{.dt = 1e-6, .sort_every = 4, .threads = threads};
+    auto fused = run(gd::make_simulation(start.state(), cell(box), gd::test::paper_materials(), law{},
+                                         gd::velocity_verlet{}, o, gd::gravity::lunar(),
+                                         gd::plane_wall<law>({.normal = gd::axis::z}), push));
+    auto parts = run(gd::make_simulation(start.state(), cell(box), gd::test::paper_materials(), law{},
+                                         gd::velocity_verlet{}, o, gd::gravity::lunar(),
+                                         gd::plane_wall<law>({.normal = gd::axis::z}), push, no_range_form{}));
+    REQUIRE(fused.fused_step());
+    REQUIRE(!parts.fused_step());
+    REQUIRE(fused.rebuild_count() > 2);
+    for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vy, gd::field::vz,
+                        gd::field::wx, gd::field::wy, gd::field::wz, gd::field::fx, gd::field::fy, gd::field::fz,
+                        gd::field::tx, gd::field::ty, gd::field::tz})
+      CHECK(std::memcmp(fused.state()[f], parts.state()[f], fused.state().size() * sizeof(double)) == 0);
+    CHECK(fused.contact_count() == parts.contact_count());
+    CHECK(fused.template external<1>().touching() == parts.template external<1>().touching());
+    CHECK(fused.template external<1>().touching() > 0);
+  }
+}

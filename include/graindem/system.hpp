@@ -63,7 +63,11 @@ enum class force_loop { vectorized, reference };
 // Where a run's time went, in seconds of wall time (simulation::profile()).
 // The three contact_* parts are thread 0's share of pair_forces in the
 // vectorised loop (finding the overlapping listed pairs, evaluating them,
-// summing them per particle).
+// summing them per particle). In the fused step (simulation::fused_step:
+// the displacement check is part of the first pass, external forces and the
+// second half kick run in the pair-force loop's threads) `integration` is
+// the first pass, `rebuild_check` only the agreement on it, and
+// `external_forces` thread 0's external forces and second half kick.
 struct step_profile {
   std::int64_t steps = 0;
   double integration = 0, rebuild_check = 0, rebuild = 0, pair_forces = 0, external_forces = 0;
@@ -323,6 +327,12 @@ class basic_simulation {
     r.contact_evaluation = work_.phase_seconds[1];
     r.contact_sums = work_.phase_seconds[2];
     return r;
+  }
+  // Whether a step runs fused (see advance_fused): the integrator and every
+  // external interaction work range by range (range_integrator,
+  // range_external) and the loop is the vectorised one.
+  bool fused_step() const {
+    return range_integrator<Integrator> && (range_external<Externals> && ...) && o_.loop == force_loop::vectorized;
   }
   const std::vector<lost_particle>& lost() const { return lost_; }
   const verlet_list& neighbors() const { return list_; }
@@ -714,7 +724,17 @@ class basic_simulation {
     ready_ = true;
   }
 
+  // The integrator, every external interaction and the vectorised loop
+  // working range by range (fused_step()): a step is then two parallel passes (move, drive
+  // and check the particles; pair forces with, per thread and for the
+  // thread's own rows, external forces and the second half kick) instead of
+  // a parallel loop per part. Results equal those of the separate parts
+  // bit for bit (each particle sees the same operations in the same order).
+  static constexpr bool range_composition = range_integrator<Integrator> && (range_external<Externals> && ...);
+
   void advance() {
+    if constexpr (range_composition)
+      if (o_.loop == force_loop::vectorized) return advance_fused();
     if (profiling_) return advance_profiled();
     initial_integrate();
     ++step_;
@@ -748,6 +768,95 @@ class basic_simulation {
     if constexpr (distributed) dec_.exchange_ghosts(p_);
     lap(profile_.integration);
     ++profile_.steps;
+  }
+
+  void advance_fused() {
+    using clock = std::chrono::steady_clock;
+    clock::time_point mark = profiling_ ? clock::now() : clock::time_point{};
+    auto lap = [&](double& into) {
+      if (!profiling_) return;
+      const clock::time_point now = clock::now();
+      into += std::chrono::duration<double>(now - mark).count();
+      mark = now;
+    };
+    ++step_;
+    const bool moved = move_drive_and_check();
+    lap(profile_.integration);
+    bool due = rebuild_due_ || moved;
+    if constexpr (distributed) due = dec_.any(due);
+    lap(profile_.rebuild_check);
+    if (due) rebuild();
+    lap(profile_.rebuild);
+    const double tail_before = work_.phase_seconds[3];
+    forces_and_kick();
+    lap(profile_.pair_forces);
+    // the tail (external forces, second half kick) counts as external forces
+    const double tail = work_.phase_seconds[3] - tail_before;
+    profile_.pair_forces -= tail;
+    profile_.external_forces += tail;
+    if constexpr (distributed) dec_.exchange_ghosts(p_);
+    lap(profile_.integration);
+    if (profiling_) ++profile_.steps;
+  }
+
+  // The first half kick and drift, the prescribed motions at the new time,
+  // and whether any particle moved far enough to need a rebuild, each
+  // thread for its own particles in one pass.
+  bool move_drive_and_check() {
+    if constexpr (range_composition) {
+      std::array<driver_now, 8> small;
+      std::vector<driver_now> many;
+      driver_now* now = small.data();
+      if (drivers_.size() > small.size()) {
+        many.resize(drivers_.size());
+        now = many.data();
+      }
+      for (std::size_t k = 0; k < drivers_.size(); ++k) now[k] = resolve_driver(drivers_[k], time());
+      const std::size_t n = p_.size(), blocks = p_.padded_size() / particles::pad, count = drivers_.size();
+      const bool listed = list_.built_for(p_);
+      bool moved = !listed;
+      const int nt = thread_count(o_.threads);
+      GRAINDEM_OMP(parallel num_threads(nt) reduction(|| : moved))
+      {
+        int t = 0, k = 1;
+#if defined(_OPENMP)
+        t = omp_get_thread_num();
+        k = omp_get_num_threads();
+#endif
+        const std::size_t b = blocks * std::size_t(t) / std::size_t(k) * particles::pad,
+                          e = blocks * std::size_t(t + 1) / std::size_t(k) * particles::pad;
+        integ_.initial_integrate_range(p_, o_.dt, b, e);
+        const std::size_t last = std::min(e, n);
+        if (b < last) {
+          apply_drivers(now, count, b, last);
+          if (listed) moved = moved || list_.moved_too_far(p_, b, last);
+        }
+      }
+      return moved;
+    } else {
+      return true;
+    }
+  }
+
+  // Pair forces, and in each thread's pass over its finished rows the
+  // external forces and the second half kick (the last thread also takes
+  // the particles after the rows, a distributed run's ghosts, and the padding).
+  void forces_and_kick() {
+    if constexpr (range_composition) {
+      force_context ctx{p_, m_, o_.dt, true, o_.threads};
+      const int nt = thread_count(o_.threads);
+      std::apply([&](auto&... e) { (detail::begin_ranges(e, ctx, nt), ...); }, ext_);
+      contacts_ = compute_pair_forces_simd(
+                      p_, list_, history_, m_, law_, d_, o_.dt, true, work_, o_.threads,
+                      [&](std::size_t r0, std::size_t r1, int t, int k) {
+                        const bool last = t == k - 1;
+                        const std::size_t end = last ? p_.size() : r1;
+                        std::apply([&](auto&... e) { (e.add_forces_range(ctx, r0, end, t), ...); }, ext_);
+                        integ_.final_integrate_range(p_, o_.dt, r0, last ? p_.padded_size() : r1);
+                      })
+                      .contacts;
+      std::apply([&](auto&... e) { (detail::end_ranges(e), ...); }, ext_);
+    }
   }
 
   // Every process rebuilds when any must.
@@ -951,38 +1060,64 @@ class basic_simulation {
     p_.permute(std::vector<std::size_t>(g.begin(0), g.begin(0) + p_.size()), o_.threads);
   }
 
-  void apply_driver(const driver& dr, double t) {
-    const double* o = p_.attached(origin_);
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      if (!(p_.groups()[i] & dr.mask)) continue;
-      std::visit(
-          [&](const auto& m) {
-            using M = std::decay_t<decltype(m)>;
-            if constexpr (std::is_same_v<M, frozen>) {
-              p_.set_velocity(i, {});
-              p_.set_angular_velocity(i, {});
-            } else if constexpr (std::is_same_v<M, prescribed_velocity>) {
-              if (t > dr.t0) detail::drift(p_, i, o_.dt);
-              p_.set_velocity(i, m.velocity);
-              p_.set_angular_velocity(i, m.angular_velocity);
-            } else if constexpr (std::is_same_v<M, oscillation>) {
-              const double tau = std::min(t - dr.t0, m.duration);
-              const double phase = 2 * 3.14159265358979323846 * m.frequency * tau;
-              const double s = std::sin(phase), c = t - dr.t0 < m.duration ? std::cos(phase) : 0.0;
-              const double w = 2 * 3.14159265358979323846 * m.frequency;
-              p_.set_position(i, {o[3 * i] + m.amplitude.x * s, o[3 * i + 1] + m.amplitude.y * s,
-                                  o[3 * i + 2] + m.amplitude.z * s});
-              p_.set_velocity(i, {w * m.amplitude.x * c, w * m.amplitude.y * c, w * m.amplitude.z * c});
-              p_.set_angular_velocity(i, {});
-            } else {
-              const vec3d d = m.displacement(t - dr.t0);
-              p_.set_position(i, {o[3 * i] + d.x, o[3 * i + 1] + d.y, o[3 * i + 2] + d.z});
-              p_.set_velocity(i, m.velocity(t - dr.t0));
-              p_.set_angular_velocity(i, {});
-            }
-          },
-          dr.m);
+  // A prescribed motion evaluated at one time: the same for every particle
+  // of its group, so the motion's functions are called once per step (and
+  // never from the step's threads).
+  struct driver_now {
+    const driver* dr;
+    bool drift;           // prescribed velocity: move with it first
+    bool set_position;    // origin + offset * scale, per particle as the motion writes it
+    vec3d offset;
+    double scale;
+    vec3d velocity, angular_velocity;
+  };
+  driver_now resolve_driver(const driver& dr, double t) const {
+    driver_now n{&dr, false, false, {}, 1.0, {}, {}};
+    std::visit(
+        [&](const auto& m) {
+          using M = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<M, prescribed_velocity>) {
+            n.drift = t > dr.t0;
+            n.velocity = m.velocity;
+            n.angular_velocity = m.angular_velocity;
+          } else if constexpr (std::is_same_v<M, oscillation>) {
+            const double tau = std::min(t - dr.t0, m.duration);
+            const double phase = 2 * 3.14159265358979323846 * m.frequency * tau;
+            const double s = std::sin(phase), c = t - dr.t0 < m.duration ? std::cos(phase) : 0.0;
+            const double w = 2 * 3.14159265358979323846 * m.frequency;
+            n.set_position = true;
+            n.offset = m.amplitude;
+            n.scale = s;
+            n.velocity = {w * m.amplitude.x * c, w * m.amplitude.y * c, w * m.amplitude.z * c};
+          } else if constexpr (std::is_same_v<M, prescribed_trajectory>) {
+            n.set_position = true;
+            n.offset = m.displacement(t - dr.t0);
+            n.velocity = m.velocity(t - dr.t0);
+          }  // frozen: zero velocities
+        },
+        dr.m);
+    return n;
+  }
+  // Applies the resolved motions to the group members among [begin, end).
+  void apply_drivers(const driver_now* now, std::size_t count, std::size_t begin, std::size_t end) {
+    const double* o = origin_ == std::size_t(-1) ? nullptr : p_.attached(origin_);
+    const std::uint32_t* groups = p_.groups();
+    for (std::size_t k = 0; k < count; ++k) {
+      const driver_now& n = now[k];
+      for (std::size_t i = begin; i < end; ++i) {
+        if (!(groups[i] & n.dr->mask)) continue;
+        if (n.drift) detail::drift(p_, i, o_.dt);
+        if (n.set_position)
+          p_.set_position(i, {o[3 * i] + n.offset.x * n.scale, o[3 * i + 1] + n.offset.y * n.scale,
+                              o[3 * i + 2] + n.offset.z * n.scale});
+        p_.set_velocity(i, n.velocity);
+        p_.set_angular_velocity(i, n.angular_velocity);
+      }
     }
+  }
+  void apply_driver(const driver& dr, double t) {
+    const driver_now n = resolve_driver(dr, t);
+    apply_drivers(&n, 1, 0, p_.size());
   }
 
   bool driven_by_any(std::size_t i) const {

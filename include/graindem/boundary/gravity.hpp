@@ -29,15 +29,17 @@ struct gravity {
   static gravity lunar() { return from_direction(1.625, {0.0, 0.0, -1.0}); }
 
   void add_forces(force_context& ctx) const {
+    split_among_threads(ctx.threads, ctx.p.size(),
+                        [&](std::size_t begin, std::size_t end, int t) { add_forces_range(ctx, begin, end, t); });
+  }
+  void add_forces_range(force_context& ctx, std::size_t begin, std::size_t end, int) const {
     particles& p = ctx.p;
     const double* m = p[field::mass];
-    double* fx = p[field::fx];
-    double* fy = p[field::fy];
-    double* fz = p[field::fz];
-    const long n = long(p.size());
+    double* __restrict fx = p[field::fx];
+    double* __restrict fy = p[field::fy];
+    double* __restrict fz = p[field::fz];
     const vec3d g = acceleration;
-    GRAINDEM_OMP(parallel for num_threads(thread_count(ctx.threads)) schedule(static))
-    for (long i = 0; i < n; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       fx[i] += m[i] * g.x;
       fy[i] += m[i] * g.y;
       fz[i] += m[i] * g.z;

@@ -11,9 +11,10 @@ struct group_force {
   std::uint32_t group = 0;  // group mask (particles::define_group)
   vec3d force{};            // [N] on each member
 
-  void add_forces(force_context& ctx) const {
+  void add_forces(force_context& ctx) const { add_forces_range(ctx, 0, ctx.p.size(), 0); }
+  void add_forces_range(force_context& ctx, std::size_t begin, std::size_t end, int) const {
     particles& p = ctx.p;
-    for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t i = begin; i < end; ++i)
       if (p.groups()[i] & group) {
         p[field::fx][i] += force.x;
         p[field::fy][i] += force.y;

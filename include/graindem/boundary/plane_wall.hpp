@@ -114,92 +114,32 @@ class plane_wall {
 
   // Adds the wall's forces; returns the number of particles touching it.
   std::size_t add_forces(force_context& ctx) {
-    using B = xsimd::batch<double>;
-    using I = xsimd::batch<std::int64_t, typename B::arch_type>;
-    constexpr std::size_t W = B::size;
-    constexpr std::size_t H = history_size;
-    particles& p = ctx.p;
-    const int a = axis_index();
-    const double* xa = p[static_cast<field>(a)];
-    const double* rad = p[field::radius];
-    const double wall = p_.position;
-    const long nn = long(near_.size());
     const int nthreads = thread_count_for(ctx.threads, near_.size());
-    std::size_t touching = 0;
-    touch_.resize(near_.size());
+    begin_ranges(ctx, nthreads);
+    split_among_threads(nthreads, near_.size(),
+                        [&](std::size_t e0, std::size_t e1, int t) { add_entries(ctx, e0, e1, t); });
+    end_ranges();
+    return touching_;
+  }
 
-    // which near particles touch the wall; the others' history is cleared
-    GRAINDEM_OMP(parallel for num_threads(nthreads) schedule(static) reduction(+ : touching))
-    for (long q = 0; q < nn; ++q) {
-      const std::size_t i = near_[std::size_t(q)];
-      const double pos = xa[i];
-      // the gap exactly as LIGGGHTS' primitive wall resolves it
-      const double gap = pos > wall ? pos - wall - rad[i] : wall - pos - rad[i];
-      touch_[std::size_t(q)] = gap <= 0;
-      if (gap <= 0) ++touching;
-      else for (std::size_t c = 0; c < H; ++c) hist_[c][std::size_t(q)] = 0.0;
-    }
-    contacts_.clear();
-    for (std::size_t q = 0; q < near_.size(); ++q)
-      if (touch_[q]) contacts_.push_back(std::uint32_t(q));
-    touching_ = touching;
-
-    const long batches = long((contacts_.size() + W - 1) / W);
-    const std::int64_t spare = std::int64_t(near_.size());
-    const pair_coefficients<>* coefficients = nullptr;
-    const bool one_type = ctx.materials.type_count() == 1;
-    if (one_type) coefficients = &ctx.materials.coefficients(1, p_.type);
-    GRAINDEM_OMP(parallel for num_threads(nthreads) schedule(static))
-    for (long bb = 0; bb < batches; ++bb) {
-      const std::size_t c0 = std::size_t(bb) * W, used = std::min(W, contacts_.size() - c0);
-      alignas(storage_alignment) std::array<std::int64_t, W> ke{}, ks{}, ki{};
-      for (std::size_t l = 0; l < W; ++l) {
-        const std::uint32_t e = contacts_[c0 + std::min(l, used - 1)];
-        ke[l] = e;
-        ks[l] = l < used ? std::int64_t(e) : spare;
-        ki[l] = near_[e];
-      }
-      const I ii = I::load_aligned(ki.data()), e = I::load_aligned(ke.data()), store = I::load_aligned(ks.data());
-      auto g = [&](field f) { return detail::gather<B>(p[f], ii); };
-      contact<B, particle_wall> c;
-      c.dt = ctx.dt;
-      c.update_history = ctx.update_history;
-      const B pos = g(static_cast<field>(a)), ri = g(field::radius);
-      const B wall_b(wall);
-      const B gap = lanes::select(pos > wall_b, pos - wall_b - ri, wall_b - pos - ri);
-      c.deltan = -gap;
-      const B zero(0.0);
-      const B along = -(wall_b - pos);
-      c.delta = {a == 0 ? along : zero, a == 1 ? along : zero, a == 2 ? along : zero};
-      c.radi = ri;
-      c.r = ri - c.deltan;
-      c.rinv = B(1.0) / c.r;
-      c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
-      c.reff = ri;
-      c.mi = g(field::mass);
-      c.meff = c.mi;
-      c.omega_i = {g(field::wx), g(field::wy), g(field::wz)};
-      contact_kinematics(c, vec3<B>{g(field::vx), g(field::vy), g(field::vz)}, vec3<B>{zero, zero, zero});
-      std::array<B, H == 0 ? 1 : H> h{};
-      for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist_[q].data(), e);
-      const pair_coefficients<B> k =
-          one_type ? detail::broadcast_coefficients<B>(*coefficients)
-                   : detail::gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
-                       return ctx.materials.coefficients(p.type()[ki[l]], p_.type);
-                     });
-      p_.law.apply(c, k, h.data());
-      for (std::size_t q = 0; q < H; ++q) detail::scatter(h[q], hist_[q].data(), store);
-      // each lane is a different particle: add the results lane by lane
-      const B* out[6] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y, &c.torque_i.z};
-      const field targets[6] = {field::fx, field::fy, field::fz, field::tx, field::ty, field::tz};
-      for (int q = 0; q < 6; ++q) {
-        alignas(storage_alignment) std::array<double, W> vals;
-        out[q]->store_aligned(vals.data());
-        double* f = p[targets[q]];
-        for (std::size_t l = 0; l < used; ++l) f[ki[l]] += vals[l];
-      }
-    }
-    return touching;
+  // The same a range of particles at a time (range_external): the near list
+  // is in particle order, so a range of particles is a range of entries.
+  void begin_ranges(force_context&, int threads) {
+    contacts_.resize(std::size_t(threads));
+    touching_by_thread_.assign(std::size_t(threads), 0);
+  }
+  void add_forces_range(force_context& ctx, std::size_t begin, std::size_t end, int t) {
+    const auto e0 = std::lower_bound(near_.begin(), near_.end(), begin);
+    const auto e1 = std::lower_bound(e0, near_.end(), end);
+    add_entries(ctx, std::size_t(e0 - near_.begin()), std::size_t(e1 - near_.begin()), t);
+  }
+  void end_ranges() {
+    touching_ = 0;
+    for (std::size_t n : touching_by_thread_) touching_ += n;
+    // the spare record took the unused lanes of each thread's last batch:
+    // cleared, so the state (and a checkpoint of it) is the same for any split
+    for (auto& h : hist_)
+      if (!h.empty()) h.back() = 0.0;
   }
 
   const std::vector<std::uint32_t>& near_particles() const { return near_; }
@@ -251,14 +191,94 @@ class plane_wall {
   std::vector<std::uint32_t> near_;
   std::vector<std::int64_t> near_id_;
   std::array<aligned_vector<double>, history_size> hist_;
-  std::vector<std::uint8_t> touch_;
-  std::vector<std::uint32_t> contacts_;
+  std::vector<std::vector<std::uint32_t>> contacts_;  // per thread: near entries touching the wall
+  std::vector<std::size_t> touching_by_thread_;
   std::size_t touching_ = 0;
   std::size_t index_ = 0;
   bool parked_ = false;
 
   // The particles within R + skin of the wall, with zero history (+ 1 slot:
   // the one unused lanes write to).
+  // The forces of near entries [e0, e1) (thread t's buffers): which touch
+  // the wall (the others' history is cleared), then those a SIMD batch at a
+  // time. Each lane is a different particle, so the split does not matter.
+  void add_entries(force_context& ctx, std::size_t e0, std::size_t e1, int t) {
+    using B = xsimd::batch<double>;
+    using I = xsimd::batch<std::int64_t, typename B::arch_type>;
+    constexpr std::size_t W = B::size;
+    constexpr std::size_t H = history_size;
+    particles& p = ctx.p;
+    const int a = axis_index();
+    const double* xa = p[static_cast<field>(a)];
+    const double* rad = p[field::radius];
+    const double wall = p_.position;
+    std::vector<std::uint32_t>& contacts = contacts_[std::size_t(t)];
+    contacts.clear();
+    for (std::size_t q = e0; q < e1; ++q) {
+      const std::size_t i = near_[q];
+      const double pos = xa[i];
+      // the gap exactly as LIGGGHTS' primitive wall resolves it
+      const double gap = pos > wall ? pos - wall - rad[i] : wall - pos - rad[i];
+      if (gap <= 0) contacts.push_back(std::uint32_t(q));
+      else for (std::size_t c = 0; c < H; ++c) hist_[c][q] = 0.0;
+    }
+    touching_by_thread_[std::size_t(t)] = contacts.size();
+
+    const std::int64_t spare = std::int64_t(near_.size());
+    const pair_coefficients<>* coefficients = nullptr;
+    const bool one_type = ctx.materials.type_count() == 1;
+    if (one_type) coefficients = &ctx.materials.coefficients(1, p_.type);
+    for (std::size_t c0 = 0; c0 < contacts.size(); c0 += W) {
+      const std::size_t used = std::min(W, contacts.size() - c0);
+      alignas(storage_alignment) std::array<std::int64_t, W> ke{}, ks{}, ki{};
+      for (std::size_t l = 0; l < W; ++l) {
+        const std::uint32_t e = contacts[c0 + std::min(l, used - 1)];
+        ke[l] = e;
+        ks[l] = l < used ? std::int64_t(e) : spare;
+        ki[l] = near_[e];
+      }
+      const I ii = I::load_aligned(ki.data()), e = I::load_aligned(ke.data()), store = I::load_aligned(ks.data());
+      auto g = [&](field f) { return detail::gather<B>(p[f], ii); };
+      contact<B, particle_wall> c;
+      c.dt = ctx.dt;
+      c.update_history = ctx.update_history;
+      const B pos = g(static_cast<field>(a)), ri = g(field::radius);
+      const B wall_b(wall);
+      const B gap = lanes::select(pos > wall_b, pos - wall_b - ri, wall_b - pos - ri);
+      c.deltan = -gap;
+      const B zero(0.0);
+      const B along = -(wall_b - pos);
+      c.delta = {a == 0 ? along : zero, a == 1 ? along : zero, a == 2 ? along : zero};
+      c.radi = ri;
+      c.r = ri - c.deltan;
+      c.rinv = B(1.0) / c.r;
+      c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
+      c.reff = ri;
+      c.mi = g(field::mass);
+      c.meff = c.mi;
+      c.omega_i = {g(field::wx), g(field::wy), g(field::wz)};
+      contact_kinematics(c, vec3<B>{g(field::vx), g(field::vy), g(field::vz)}, vec3<B>{zero, zero, zero});
+      std::array<B, H == 0 ? 1 : H> h{};
+      for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist_[q].data(), e);
+      const pair_coefficients<B> k =
+          one_type ? detail::broadcast_coefficients<B>(*coefficients)
+                   : detail::gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
+                       return ctx.materials.coefficients(p.type()[ki[l]], p_.type);
+                     });
+      p_.law.apply(c, k, h.data());
+      for (std::size_t q = 0; q < H; ++q) detail::scatter(h[q], hist_[q].data(), store);
+      // each lane is a different particle: add the results lane by lane
+      const B* out[6] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y, &c.torque_i.z};
+      const field targets[6] = {field::fx, field::fy, field::fz, field::tx, field::ty, field::tz};
+      for (int q = 0; q < 6; ++q) {
+        alignas(storage_alignment) std::array<double, W> vals;
+        out[q]->store_aligned(vals.data());
+        double* f = p[targets[q]];
+        for (std::size_t l = 0; l < used; ++l) f[ki[l]] += vals[l];
+      }
+    }
+  }
+
   void list_near(const particles& p, double skin) {
     near_.clear();
     near_id_.clear();
@@ -315,6 +335,15 @@ class plane_walls {
     std::size_t n = 0;
     for (auto& w : walls_) n += w.add_forces(ctx);
     return n;
+  }
+  void begin_ranges(force_context& ctx, int threads) {
+    for (auto& w : walls_) w.begin_ranges(ctx, threads);
+  }
+  void add_forces_range(force_context& ctx, std::size_t begin, std::size_t end, int t) {
+    for (auto& w : walls_) w.add_forces_range(ctx, begin, end, t);
+  }
+  void end_ranges() {
+    for (auto& w : walls_) w.end_ranges();
   }
   std::size_t size() const { return walls_.size(); }
   const plane_wall<Law>& operator[](std::size_t k) const { return walls_[k]; }

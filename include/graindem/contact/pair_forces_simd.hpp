@@ -72,11 +72,11 @@ class pair_workspace {
   const std::vector<deferred_contact>& deferred(int t) const { return deferred_[std::size_t(t)]; }
 
   aligned_vector<double> sums;              // six per particle: force and torque being summed
-  // Wall time of thread 0 in the three phases (search, evaluation with the
-  // sums of its own rows, the contacts deferred to it and the copy into the
-  // particles), accumulated over calls when `profile` is set.
+  // Wall time of thread 0 in the phases (search, evaluation with the sums
+  // of its own rows, the contacts deferred to it and the copy into the
+  // particles, the caller's tail), accumulated over calls when `profile` is set.
   bool profile = false;
-  std::array<double, 3> phase_seconds{};
+  std::array<double, 4> phase_seconds{};
   // One thread's contacts that touched for the first time since the
   // rebuild: their list entries and, `components` per contact, the history
   // the evaluation left them. They get slots after every thread is done, in
@@ -392,12 +392,26 @@ template <contact_law_type Law, class B>
 
 }  // namespace detail
 
+namespace detail {
+struct no_tail {
+  void operator()(std::size_t, std::size_t, int, int) const {}
+};
+}  // namespace detail
+
 // Sets every particle's force and torque to the sum of its pair contacts
 // (unlike compute_pair_forces, which adds to them).
-template <contact_law_type Law, class B = xsimd::batch<double>>
+//
+// Each thread owns a contiguous range of rows (starting at a multiple of
+// particles::pad) and, once their sums are set, calls tail(begin, end,
+// thread, threads) for them, without waiting for the other threads: the
+// caller's per-particle work on the finished forces (external forces, the
+// second half kick) runs in the same pass. The ranges cover the list's rows;
+// the last one ends at list.rows().
+template <contact_law_type Law, class B = xsimd::batch<double>, class Tail = detail::no_tail>
 pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list, pair_history& history,
                                           const material_table& materials, const Law& law, const domain& d,
-                                          double dt, bool update_history, pair_workspace& work, int threads = 1) {
+                                          double dt, bool update_history, pair_workspace& work, int threads = 1,
+                                          Tail tail = {}) {
   using shape = detail::loop_shape<Law, B>;
   using I = typename shape::index;
   constexpr std::size_t W = B::size, H = Law::history_size;
@@ -434,7 +448,11 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     t = omp_get_thread_num();
     nt = omp_get_num_threads();
 #endif
-    const std::size_t r0 = rows * std::size_t(t) / std::size_t(nt), r1 = rows * std::size_t(t + 1) / std::size_t(nt);
+    // aligned, so the tail's integrator can work a SIMD batch at a time
+    const auto row_start = [&](int q) {
+      return q >= nt ? rows : rows * std::size_t(q) / std::size_t(nt) / particles::pad * particles::pad;
+    };
+    const std::size_t r0 = row_start(t), r1 = row_start(t + 1);
 
     using clock = std::chrono::steady_clock;
     const bool timing = work.profile && t == 0;
@@ -476,6 +494,8 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     // ---- phase 2: the contacts deferred to this thread's particles ----
     detail::finish_sums(r0, r1, t, work, nt, work.sums.data(), f);
     lap(2);
+    tail(r0, r1, t, nt);
+    lap(3);
   }
   // slots for the contacts new since the rebuild, in thread order, which is entry order
   std::size_t total = 0;

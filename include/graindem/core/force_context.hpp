@@ -17,4 +17,31 @@ struct force_context {
 template <class E>
 concept external_interaction = requires(E e, force_context& ctx) { e.add_forces(ctx); };
 
+// An external interaction that can also add its forces a range of particles
+// at a time, so that a step adds them inside the pair-force loop's threads,
+// each thread for the particles whose pair forces it has just summed (no
+// thread start of its own, no second pass over the forces):
+//   begin_ranges(ctx, threads)                 once, before the ranges (optional)
+//   add_forces_range(ctx, begin, end, thread)  for disjoint ranges covering
+//                                              [0, size), concurrently, `thread`
+//                                              in [0, threads)
+//   end_ranges()                               once, after them (optional)
+// A particle's forces must come out the same whatever the split, so results
+// do not depend on the thread count; add_forces(ctx) must equal one range.
+template <class E>
+concept range_external = external_interaction<E> && requires(E e, force_context& ctx, std::size_t b, int t) {
+  e.add_forces_range(ctx, b, b, t);
+};
+
+namespace detail {
+template <class E>
+void begin_ranges(E& e, force_context& ctx, int threads) {
+  if constexpr (requires { e.begin_ranges(ctx, threads); }) e.begin_ranges(ctx, threads);
+}
+template <class E>
+void end_ranges(E& e) {
+  if constexpr (requires { e.end_ranges(); }) e.end_ranges();
+}
+}  // namespace detail
+
 }  // namespace graindem

@@ -103,6 +103,14 @@ void verlet_all(particles& p, double dt, int threads) {
 struct velocity_verlet {
   void initial_integrate(particles& p, double dt, int threads = 1) { detail::verlet_all<true>(p, dt, threads); }
   void final_integrate(particles& p, double dt, int threads = 1) { detail::verlet_all<false>(p, dt, threads); }
+  // The same for the particles [begin, end), both multiples of particles::pad
+  // (end may be padded_size()): see range_integrator.
+  void initial_integrate_range(particles& p, double dt, std::size_t begin, std::size_t end) const {
+    detail::verlet_batch<true>(p, begin, end, dt);
+  }
+  void final_integrate_range(particles& p, double dt, std::size_t begin, std::size_t end) const {
+    detail::verlet_batch<false>(p, begin, end, dt);
+  }
 };
 
 // Velocity Verlet that caps each particle's displacement per step, for bed
@@ -170,6 +178,17 @@ template <class I>
 concept integrator = requires(I i, particles& p, double dt) {
   i.initial_integrate(p, dt);
   i.final_integrate(p, dt);
+};
+
+// An integrator whose two halves are particle by particle and can be done a
+// range of particles at a time, ranges aligned to particles::pad, with the
+// same result as the whole: a step then moves each thread's particles in the
+// same pass that checks their displacement, and kicks them right after their
+// forces are summed, instead of separate parallel loops.
+template <class I>
+concept range_integrator = integrator<I> && requires(I i, particles& p, double dt, std::size_t b) {
+  i.initial_integrate_range(p, dt, b, b);
+  i.final_integrate_range(p, dt, b, b);
 };
 
 }  // namespace graindem

@@ -153,17 +153,34 @@ class verlet_list {
   // True once some particle has moved more than skin/2 since the last build
   // (or has a non-finite position).
   bool needs_rebuild(const particles& p, int threads = 1) const {
+    if (!built_for(p)) return true;
     const std::size_t n = p.size();
-    if (n * 3 != hold_.size()) return true;
+    bool flag = false;
+    const int nt = thread_count(threads);
+    GRAINDEM_OMP(parallel num_threads(nt) reduction(|| : flag))
+    {
+      int t = 0, k = 1;
+#if defined(_OPENMP)
+      t = omp_get_thread_num();
+      k = omp_get_num_threads();
+#endif
+      flag = moved_too_far(p, n * std::size_t(t) / std::size_t(k), n * std::size_t(t + 1) / std::size_t(k));
+    }
+    return flag;
+  }
+  // Whether the list was built for this many particles (needs_rebuild's
+  // first test; moved_too_far assumes it).
+  bool built_for(const particles& p) const { return p.size() * 3 == hold_.size(); }
+  // Whether a particle of [begin, end) has moved more than skin/2 since the
+  // build (or has a non-finite position): the part of needs_rebuild a step
+  // can do for its own range of particles right after moving them.
+  bool moved_too_far(const particles& p, std::size_t begin, std::size_t end) const {
     const double trigger = 0.25 * skin_ * skin_;
     const double* x = p[field::x];
     const double* y = p[field::y];
     const double* z = p[field::z];
     bool flag = false;
-    const long count = long(n);
-    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static) reduction(|| : flag))
-    for (long q = 0; q < count; ++q) {
-      const std::size_t i = std::size_t(q);
+    for (std::size_t i = begin; i < end; ++i) {
       const double dx = x[i] - hold_[3 * i];
       const double dy = y[i] - hold_[3 * i + 1];
       const double dz = z[i] - hold_[3 * i + 2];
