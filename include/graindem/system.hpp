@@ -223,12 +223,15 @@ class basic_simulation {
   // ---- adding and removing particles -----------------------------------------
   // Adds particles between steps; returns their ids. Their forces are zero
   // until the next step evaluates them.
+  //
+  // Under a distributed decomposition this is collective: every process
+  // passes the same batch (the same insertion code with the same seed), the
+  // ids are the same on every process (from the largest next id of any),
+  // process 0 stores the batch (every process, while each holds the whole
+  // bed) and the next step's rebuild hands each particle to the process
+  // owning its position. Ids must be left to the simulation (id -1).
   std::vector<std::int64_t> add_particles(const std::vector<particle>& batch) {
-    if constexpr (distributed)
-      if (!batch.empty())
-        throw configuration_error(detail::message(
-            "add_particles: inserting particles into a distributed run is not supported yet (ids would be handed "
-            "out per process); insert before distributing, or run the insertion serially and load its checkpoint"));
+    if constexpr (distributed) return add_particles_distributed(batch);
     begin_structural_change();
     std::vector<std::int64_t> ids;
     ids.reserve(batch.size());
@@ -239,7 +242,34 @@ class basic_simulation {
     }
     return ids;
   }
-  // Removes every particle for which pred(index) holds; returns them.
+  std::vector<std::int64_t> add_particles_distributed(const std::vector<particle>& batch) {
+    // the largest next id of any process: ids are only ever handed out together
+    const auto first = std::int64_t(dec_.max(double(p_.next_id())));
+    begin_structural_change();
+    const bool store = dec_.holds_whole_bed() || dec_.rank() == 0;
+    std::vector<std::int64_t> ids;
+    ids.reserve(batch.size());
+    p_.reserve(p_.size() + (store ? batch.size() : 0));
+    // every process checks the whole batch, so a bad particle stops them all
+    together([&] {
+      for (std::size_t k = 0; k < batch.size(); ++k) {
+        particle q = batch[k];
+        if (q.id != -1)
+          throw configuration_error(detail::message("add_particles: particle ", k, " of the batch has id ", q.id,
+                                                    "; a distributed run hands out the ids itself (leave them -1)"));
+        m_.check_range(q.type);
+        q.id = first + std::int64_t(k);
+        ids.push_back(q.id);
+        if (store) p_.add(q);
+        else particles::validate(q);
+      }
+    });
+    p_.reserve_ids_below(first + std::int64_t(batch.size()));
+    return ids;
+  }
+  // Removes every particle for which pred(index) holds; returns them. Under
+  // a distributed decomposition each process removes among its own and
+  // returns those.
   template <class Pred>
   std::vector<particle> remove_particles(Pred pred) {
     begin_structural_change();

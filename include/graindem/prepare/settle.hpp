@@ -4,7 +4,8 @@
 // until the mean magnitude of the net force per particle (contacts, walls
 // and gravity, as LIGGGHTS' f) falls below `threshold`, or `time_limit`
 // has passed. The criterion is sampled at each zeroing and returned, so the
-// approach to rest can be inspected and plotted.
+// approach to rest can be inspected and plotted. Under a distributed
+// decomposition the criterion is the whole bed's, the same on every process.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -35,10 +36,13 @@ struct settle_result {
 };
 
 namespace detail {
-inline settle_sample force_sample(const particles& p, std::uint32_t ignore, double t) {
+// Over the particles [0, count) (a distributed run's owned ones); the mean
+// is left as a sum, with the count.
+inline settle_sample force_sums(const particles& p, std::size_t count, std::uint32_t ignore, double t,
+                                std::size_t& n) {
   settle_sample s{t, 0, 0, 0};
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  n = 0;
+  for (std::size_t i = 0; i < count; ++i) {
     if (p.groups()[i] & ignore || p.driven(i)) continue;
     const vec3d f = p.force(i);
     const double m = std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
@@ -49,8 +53,30 @@ inline settle_sample force_sample(const particles& p, std::uint32_t ignore, doub
                         0.5 * sphere_inertia(p.mass(i), p.radius(i)) * (w.x * w.x + w.y * w.y + w.z * w.z);
     ++n;
   }
+  return s;
+}
+inline settle_sample force_sample(const particles& p, std::uint32_t ignore, double t) {
+  std::size_t n = 0;
+  settle_sample s = force_sums(p, p.size(), ignore, t, n);
   if (n) s.mean_force /= double(n);
   return s;
+}
+// The criterion over the whole bed: under a distributed decomposition the
+// sums, counts and largest force of every process.
+template <class Sim>
+settle_sample force_sample(const Sim& sim, std::uint32_t ignore) {
+  if constexpr (Sim::distributed) {
+    std::size_t n = 0;
+    settle_sample s = force_sums(sim.state(), sim.owned_count(), ignore, sim.time(), n);
+    std::vector<double> sums{s.mean_force, s.kinetic_energy, double(n)};
+    sim.decomposition().sum_in_place(sums);
+    s.mean_force = sums[2] > 0 ? sums[0] / sums[2] : 0.0;
+    s.kinetic_energy = sums[1];
+    s.max_force = sim.decomposition().max(s.max_force);
+    return s;
+  } else {
+    return force_sample(sim.state(), ignore, sim.time());
+  }
 }
 }  // namespace detail
 
@@ -66,7 +92,7 @@ settle_result settle(Sim& sim, const settle_params& o, OnSample&& on_sample) {
   const std::int64_t per = std::max<std::int64_t>(1, std::llround(o.zero_every / sim.dt()));
   while (true) {
     sim.run(per);
-    settle_sample s = detail::force_sample(sim.state(), o.ignore, sim.time());
+    settle_sample s = detail::force_sample(sim, o.ignore);
     r.history.push_back(s);
     r.elapsed = sim.time() - t0;
     const bool go_on = on_sample(sim, s);

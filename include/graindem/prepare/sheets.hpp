@@ -13,7 +13,8 @@
 namespace graindem {
 
 // Deletes every particle whose centre is above `height`; returns them, so
-// the caller can report the count (nothing disappears unreported).
+// the caller can report the count (nothing disappears unreported). Under a
+// distributed decomposition each process returns those it owned.
 template <class Sim>
 std::vector<particle> trim_above(Sim& sim, double height) {
   if (!std::isfinite(height)) throw configuration_error(detail::message("trim height ", height, " m must be finite"));
@@ -22,7 +23,8 @@ std::vector<particle> trim_above(Sim& sim, double height) {
 }
 
 // Puts every particle whose centre lies in [lo, hi) along `axis` into the
-// named group; returns its mask and the number of members.
+// named group; returns its mask and the number of members (under a
+// distributed decomposition, of the whole bed: collective).
 struct sheet {
   std::uint32_t mask = 0;
   std::size_t members = 0;
@@ -35,6 +37,12 @@ sheet select_sheet(Sim& sim, const std::string& name, int axis, double lo, doubl
   s.mask = sim.define_group(name);
   const double* x = sim.state()[static_cast<field>(axis)];
   s.members = sim.add_to_group(s.mask, [&](std::size_t i) { return x[i] >= lo && x[i] < hi; });
+  if constexpr (Sim::distributed) {
+    // ghosts joined too (they are copies), but only owners count
+    std::size_t mine = 0;
+    for (std::size_t i = 0; i < sim.owned_count(); ++i) mine += (sim.state().groups()[i] & s.mask) != 0;
+    s.members = std::size_t(sim.decomposition().sum(double(mine)));
+  }
   return s;
 }
 

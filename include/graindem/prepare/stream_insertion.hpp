@@ -18,6 +18,11 @@
 // A batch that cannot be placed (the region is too small for it) is refused
 // as a whole with an insertion_error before any of it is added; nothing is
 // ever half-inserted or dropped silently.
+//
+// Under a distributed decomposition every process runs the same insertion
+// (same parameters and seed): each checks the batch against the particles of
+// every process near the volume, so all draw the same batch, and the
+// simulation hands the particles to their owners (add_particles).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -152,17 +157,22 @@ class stream_insertion {
       const auto c = cell_of(x, y, z);
       grid[index(c[0], c[1], c[2])].push_back({x, y, z, r});
     };
-    // particles already near or in the volume
+    // particles already near or in the volume (of every process, so that
+    // every process of a distributed run draws the same batch)
     const particles& P = sim.state();
-    for (std::size_t i = 0; i < P.size(); ++i) {
+    std::vector<double> near;
+    for (std::size_t i = 0; i < sim.owned_count(); ++i) {
       const vec3d q = P.position(i);
       const double r = P.radius(i);
       if (q.z + r + rmax <= zlo || q.z - r - rmax >= zhi) continue;
       if (!per_x && (q.x + r + rmax <= p_.x_lo || q.x - r - rmax >= p_.x_hi)) continue;
       if (!per_y && (q.y + r + rmax <= p_.y_lo || q.y - r - rmax >= p_.y_hi)) continue;
-      put(per_x ? detail::wrap_periodic(q.x, d.axes[0].lo, d.axes[0].hi) : q.x,
-          per_y ? detail::wrap_periodic(q.y, d.axes[1].lo, d.axes[1].hi) : q.y, q.z, r);
+      near.insert(near.end(), {per_x ? detail::wrap_periodic(q.x, d.axes[0].lo, d.axes[0].hi) : q.x,
+                               per_y ? detail::wrap_periodic(q.y, d.axes[1].lo, d.axes[1].hi) : q.y, q.z, r});
     }
+    if constexpr (Sim::distributed)
+      if (!sim.decomposition().holds_whole_bed()) near = sim.decomposition().allgather(near);
+    for (std::size_t k = 0; k < near.size(); k += 4) put(near[k], near[k + 1], near[k + 2], near[k + 3]);
     // a neighbour cell index along an axis, wrapped with its image shift on a
     // periodic one; false if it lies outside a bounded one
     auto neighbour = [](long& c, long n, bool periodic, double length, double& shift) {

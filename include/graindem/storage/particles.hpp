@@ -89,6 +89,14 @@ class particles {
     motion_.reserve(p);
   }
 
+  // Throws configuration_error naming what makes `p` unusable (add's check).
+  static void validate(const particle& p) { check(p); }
+  // The id the next particle added without one gets.
+  std::int64_t next_id() const { return next_id_; }
+  // Makes ids below `next` taken, as when other processes of a distributed
+  // run have added particles with them.
+  void reserve_ids_below(std::int64_t next) { next_id_ = std::max(next_id_, next); }
+
   // Adds a particle after checking it; returns its storage index.
   std::size_t add(particle p) {
     if (p.id < -1)
