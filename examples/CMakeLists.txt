@@ -86,6 +86,27 @@ if(GRAINDEM_BUILD_TESTS)
       set_tests_properties(example_mpi_shock_np${np} PROPERTIES DEPENDS example_prepare_resume LABELS "example;mpi"
                            ENVIRONMENT "OMP_NUM_THREADS=1")
     endforeach()
+    # The preparation on 2 processes (mpi_prepare: prepare's source built with MPI):
+    # pour, stop and resume, trim, settle, within 2 points of the serial smoke
+    # bed's interior packing fraction (53.28 %); then the P wave through its bed
+    add_executable(mpi_prepare channel/prepare.cpp)
+    target_link_libraries(mpi_prepare PRIVATE graindem::graindem MPI::MPI_CXX)
+    target_compile_options(mpi_prepare PRIVATE -Wall -Wextra)
+    target_compile_definitions(mpi_prepare PRIVATE GRAINDEM_PREPARE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+    set(_mpi_smoke ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_smoke)
+    set(_mpirun2 ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2)
+    add_test(NAME example_mpi_prepare_stop
+             COMMAND ${_mpirun2} $<TARGET_FILE:mpi_prepare> --out ${_mpi_smoke} ${_smoke_args} --stop-after 1)
+    add_test(NAME example_mpi_prepare_resume
+             COMMAND ${_mpirun2} $<TARGET_FILE:mpi_prepare> --out ${_mpi_smoke} ${_smoke_args}
+                     --resume ${_mpi_smoke}/partial.gdck --expect-phi 53.3 --tolerance 2)
+    add_test(NAME example_mpi_prepare_shock
+             COMMAND ${_mpirun2} $<TARGET_FILE:mpi_shock> --bed ${_mpi_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.01
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_shock)
+    set_tests_properties(example_mpi_prepare_resume PROPERTIES DEPENDS example_mpi_prepare_stop)
+    set_tests_properties(example_mpi_prepare_shock PROPERTIES DEPENDS example_mpi_prepare_resume)
+    set_tests_properties(example_mpi_prepare_stop example_mpi_prepare_resume example_mpi_prepare_shock PROPERTIES
+                         LABELS "example;mpi" ENVIRONMENT "OMP_NUM_THREADS=1")
     add_test(NAME example_mpi_shock_compare
              COMMAND mpi_shock --compare ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np1 ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np2)
     set_tests_properties(example_mpi_shock_compare PROPERTIES DEPENDS "example_mpi_shock_np1;example_mpi_shock_np2"

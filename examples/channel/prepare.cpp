@@ -27,6 +27,17 @@
 // first trim, for --from), DIR/bed.dump (LAMMPS dump for OVITO),
 // DIR/packing.csv (per depth), DIR/packing_grid.csv (every bin),
 // DIR/settle.csv (the settling criterion), DIR/report.txt, DIR/packing.png
+//
+// mpi_prepare is the same program on MPI processes (`mpirun -np P
+// mpi_prepare ...`, the same options): the channel is cut into slabs along y
+// (decompose/mpi_slabs.hpp), every process runs the same pour, the settling
+// criterion and all counts are the whole bed's, process 0 writes the files
+// and analyses the bed it wrote.
+#if defined(GRAINDEM_PREPARE_MPI)
+#include <mpi.h>
+#include <graindem/decompose/mpi_slabs.hpp>
+#endif
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -137,185 +148,47 @@ const preset& find_preset(const std::string& name) {
   usage("unknown preset '" + name + "' (loose, medium or compact)");
 }
 
-// Particle-steps counted as the run goes, for the throughput.
+// Reductions over the processes of a distributed run (nothing to reduce in
+// a serial one). Every process must make the same calls.
+template <class Sim>
+struct whole_bed {
+  const Sim& sim;
+  double sum(double x) const {
+    if constexpr (Sim::distributed) return sim.decomposition().sum(x);
+    else return x;
+  }
+  double max(double x) const {
+    if constexpr (Sim::distributed) return sim.decomposition().max(x);
+    else return x;
+  }
+  bool root() const {
+    if constexpr (Sim::distributed) return sim.decomposition().rank() == 0;
+    else return true;
+  }
+};
+
+// Particle-steps counted as the run goes (this process's particles; the
+// whole bed's work is the sum over the processes), for the throughput.
 struct counter {
   double work = 0;
   template <class Sim>
   void operator()(const Sim& s) {
-    work += double(s.state().size());
+    work += double(s.owned_count());
   }
 };
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  const options o = parse(argc, argv);
-  fs::create_directories(o.out);
-  const preset& pre = find_preset(o.preset);
-  const double floor_area = o.length * o.width;
-  const double rate = o.rate > 0 ? o.rate : pre.rate * floor_area / paper_floor;
-  const std::size_t total = o.particles > 0 ? std::size_t(o.particles)
-                                            : std::size_t(std::ceil(pre.particles * floor_area * o.height / paper_volume *
-                                                                    (1 + o.margin)));
-  const gd::channel::geometry geo{.length = o.length, .width = o.width};
-  const gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
-  auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(), so);
-  std::map<std::string, std::string> meta;
-  std::ostringstream report;
-  report << "graindem prepare: " << o.length << " m x " << o.width << " m channel, fill height " << o.height
-         << " m, seed " << o.seed << "\n";
-  counter work;
-  const double R = gd::paper::radius;
-
-  gd::stream_insertion<gd::monodisperse> pour(
-      {.x_lo = 0, .x_hi = o.width, .y_lo = 0, .y_hi = o.length, .z_face = o.height + 0.10, .extrude = 0.20,
-       .velocity = {0, 0, -2}, .total = total, .rate = rate, .density = gd::paper::density, .seed = o.seed},
-      gd::monodisperse(R));
-
-  if (!o.resume.empty()) {
-    gd::io::checkpoint_reader r(o.resume);
-    auto s = r.section("simulation");
-    sim.load_state(s);
-    auto i = r.section("insertion");
-    pour.load_state(i);
-    report << "resumed pouring from " << o.resume << " at t = " << sim.time() << " s, " << pour.inserted()
-           << " particles inserted\n";
-  }
-  if (o.from.empty()) {
-    report << "pouring: " << total << " particles at " << rate << " particles/s (preset " << pre.name
-           << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s\n";
-    // pour until every batch is in and the bed has come to rest (e = 0 stops it quickly)
-    gd::io::progress_bar bar("pouring");
-    // time for a particle crossing the insertion face to reach the floor
-    const double z_top = o.height + 0.10, v0 = 2.0, g = gd::paper::lunar_gravity;
-    const double fall_time = (-v0 + std::sqrt(v0 * v0 + 2 * g * z_top)) / g;
-    const double expected = pour.end_time() + fall_time + 0.05;
-    const std::int64_t check = std::llround(0.005 / o.dt);
-    double t_rest = -1;
-    while (true) {
-      sim.run(check, [&](auto& s) {
-        pour.step(s);
-        work(s);
-      });
-      bar.update(std::min(1.0, sim.time() / expected), sim.time(), work.work);
-      if (o.stop_after > 0 && bar.elapsed() > o.stop_after) {
-        gd::io::checkpoint_writer w;
-        sim.save_state(w.section("simulation"));
-        pour.save_state(w.section("insertion"));
-        const std::string path = (fs::path(o.out) / "partial.gdck").string();
-        w.write(path);
-        const double rate_now = work.work / bar.elapsed();
-        const double pour_steps = expected / o.dt, settle_steps = o.settle_limit / o.dt;
-        std::printf("\nstopped after %.0f s of wall time at t = %.4f s with %zu particles (%zu inserted of %zu): %.2f M "
-                    "particle-steps/s.\nProjected at this throughput with all %zu particles: pouring ~%.1f h, settling "
-                    "%.2f s ~%.1f h. Continue with --resume %s\n",
-                    bar.elapsed(), sim.time(), sim.state().size(), pour.inserted(), total, rate_now / 1e6, total,
-                    double(total) * (pour_steps - sim.time() / o.dt) / rate_now / 3600, o.settle_limit,
-                    double(total) * settle_steps / rate_now / 3600, path.c_str());
-        return 0;
-      }
-      if (!pour.done()) continue;
-      // landed: the last batch has had time to fall to the floor and the
-      // bed's mean speed is below 5 mm/s (a few particles still rolling on
-      // the surface do not hold the preparation up)
-      double vsum = 0, vmax = 0;
-      const gd::particles& p = sim.state();
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const double v = gd::norm(p.velocity(i));
-        vsum += v;
-        vmax = std::max(vmax, v);
-      }
-      const double vmean = p.size() ? vsum / double(p.size()) : 0;
-      if (sim.time() > pour.end_time() + fall_time && vmean < 0.005) {
-        t_rest = sim.time();
-        report << "  landed: mean speed " << vmean << " m/s, max " << vmax << " m/s\n";
-        break;
-      }
-      if (sim.time() > pour.end_time() + fall_time + 1.0) {
-        t_rest = sim.time();
-        report << "  (the bed was still moving, mean speed " << vmean << " m/s, max " << vmax
-               << " m/s, 1 s after the last particles landed)\n";
-        break;
-      }
-    }
-    bar.finish(sim.time(), work.work);
-    report << "  poured in " << t_rest << " s of simulated time, " << bar.elapsed() << " s of wall time, "
-           << work.work / bar.elapsed() / 1e6 << " M particle-steps/s\n";
-    sim.set_materials(gd::paper::materials());
-    const auto trimmed = gd::trim_above(sim, o.height);
-    report << "trim to " << o.height << " m: " << trimmed.size() << " particles removed, " << sim.state().size()
-           << " remain\n";
-    gd::io::checkpoint_writer w;
-    sim.save_state(w.section("simulation"));
-    pour.save_state(w.section("insertion"));
-    w.write((fs::path(o.out) / "poured.gdck").string());
-  } else {
-    gd::io::checkpoint_reader r(o.from);
-    auto s = r.section("simulation");
-    sim.load_state(s);
-    report << "start: " << o.from << " (" << sim.state().size() << " particles at t = " << sim.time() << " s)\n";
-  }
-
-  double final_height = o.height;
-  if (o.tap > 0) {
-    const gd::sheet floor = gd::select_sheet(sim, "tap_floor", 2, 0.0, 2 * R);
-    gd::io::progress_bar bar("tapping");
-    const double t0 = sim.time();
-    counter tw;
-    gd::tap(sim, floor.mask, {.amplitude = 5e-4, .frequency = 30, .duration = o.tap}, [&](const auto& s) {
-      tw(s);
-      bar.update((s.time() - t0) / o.tap, s.time(), tw.work);
-    });
-    bar.finish(sim.time(), tw.work);
-    const auto trimmed = gd::trim_above(sim, o.tap_height);
-    final_height = o.tap_height;
-    report << "tapping: floor sheet of " << floor.members << " particles, A = 0.5 mm, f = 30 Hz, " << o.tap
-           << " s; trim to " << o.tap_height << " m: " << trimmed.size() << " removed, " << sim.state().size()
-           << " remain (" << tw.work / bar.elapsed() / 1e6 << " M particle-steps/s)\n";
-  }
-
-  // settle: zero velocities every 25 ms until the mean force criterion
-  gd::io::progress_bar bar("settling");
-  const double t_settle = sim.time();
-  counter sw;
-  std::ofstream settle_csv(fs::path(o.out) / "settle.csv");
-  settle_csv << "time_s,mean_force_N,max_force_N,kinetic_energy_J\n";
-  const gd::settle_result sr = gd::settle(
-      sim, {.zero_every = 0.025, .threshold = o.threshold, .time_limit = o.settle_limit},
-      [&](const auto& s, const gd::settle_sample& x) {
-        sw.work += double(s.state().size()) * 0.025 / s.dt();
-        settle_csv << x.time << ',' << x.mean_force << ',' << x.max_force << ',' << x.kinetic_energy << '\n';
-        bar.update((s.time() - t_settle) / o.settle_limit, s.time(), sw.work);
-        return true;
-      });
-  bar.finish(sim.time(), sw.work);
-  settle_csv.close();
-  report << "settling: " << (sr.settled ? "reached" : "did not reach") << " mean |f| < " << o.threshold << " N after "
-         << sr.elapsed << " s; last mean |f| " << sr.history.back().mean_force << " N, max "
-         << sr.history.back().max_force << " N\n";
-
-  // the prepared bed
-  {
-    gd::io::checkpoint_writer w;
-    sim.save_state(w.section("simulation"));
-    std::ostringstream m;
-    m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
-      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap << "\n";
-    w.section("meta").put_string(m.str());
-    w.write((fs::path(o.out) / "bed.gdck").string());
-    gd::io::dump_writer dump((fs::path(o.out) / "bed.dump").string());
-    dump.write(sim.state(), sim.box(), sim.step_count());
-  }
-
-  // packing fraction on the 0.5 cm yz grid and delta0 against depth
+// Packing fraction and overlaps of the prepared bed, and the report's last
+// lines; returns the interior packing fraction.
+double analyse(const gd::particles& bed, const gd::domain& box, const options& o, const preset& pre,
+               double final_height, std::size_t lost, std::ostringstream& report) {
   namespace ga = gd::analyze;
-  const ga::packing_report all = ga::packing_fraction(sim.state(), {.y_lo = 0, .y_hi = o.length, .z_lo = 0,
-                                                                    .z_hi = final_height, .bin = 0.005, .width = o.width});
+  const ga::packing_report all = ga::packing_fraction(bed, {.y_lo = 0, .y_hi = o.length, .z_lo = 0,
+                                                            .z_hi = final_height, .bin = 0.005, .width = o.width});
   const ga::packing_report inner = ga::packing_fraction(
-      sim.state(), {.y_lo = 0, .y_hi = o.length, .z_lo = 0, .z_hi = final_height, .bin = 0.005, .width = o.width}, 2);
-  const ga::overlap_profile ov = ga::overlap_by_depth(sim.state(), sim.box(), 0.0, final_height, 0.005,
-                                                      gd::paper::youngs_modulus, gd::paper::poisson_ratio,
-                                                      gd::paper::density, inner.mean, gd::paper::lunar_gravity);
+      bed, {.y_lo = 0, .y_hi = o.length, .z_lo = 0, .z_hi = final_height, .bin = 0.005, .width = o.width}, 2);
+  const ga::overlap_profile ov = ga::overlap_by_depth(bed, box, 0.0, final_height, 0.005, gd::paper::youngs_modulus,
+                                                      gd::paper::poisson_ratio, gd::paper::density, inner.mean,
+                                                      gd::paper::lunar_gravity);
   {
     std::ofstream csv(fs::path(o.out) / "packing.csv");
     csv << "depth_m,z_m,phi_mean,phi_sigma,phi_interior_mean,delta0_mean_m,delta0_coste_m,contacts,coordination\n";
@@ -343,17 +216,214 @@ int main(int argc, char** argv) try {
                 "away from the end walls%s\nmean overlap delta0: %.3f um over %zu contacts\n",
                 100 * all.mean, 100 * all.sigma, 100 * inner.mean, 100 * inner.sigma, ref, dn ? 1e6 * dsum / double(dn) : 0.0,
                 dn);
-  report << line << "particles: " << sim.state().size() << ", lost: " << sim.lost().size() << "\n"
+  report << line << "particles: " << bed.size() << ", lost: " << lost << "\n"
          << "files: " << o.out << "/{bed.gdck,poured.gdck,bed.dump,packing.csv,packing_grid.csv,settle.csv,report.txt"
          << (o.plot ? ",packing.png" : "") << "}\n";
+  return inner.mean;
+}
+
+}  // namespace
+
+namespace {
+
+// The preparation; `sim` is an empty channel (serial or distributed).
+template <class Sim>
+int prepare(Sim& sim, const options& o) {
+  const whole_bed<Sim> whole{sim};
+  const bool root = whole.root();
+  if (root) fs::create_directories(o.out);
+  const preset& pre = find_preset(o.preset);
+  const double floor_area = o.length * o.width;
+  const double rate = o.rate > 0 ? o.rate : pre.rate * floor_area / paper_floor;
+  const std::size_t total = o.particles > 0 ? std::size_t(o.particles)
+                                            : std::size_t(std::ceil(pre.particles * floor_area * o.height / paper_volume *
+                                                                    (1 + o.margin)));
+  std::map<std::string, std::string> meta;
+  std::ostringstream report;
+  report << "graindem prepare: " << o.length << " m x " << o.width << " m channel, fill height " << o.height
+         << " m, seed " << o.seed << "\n";
+  counter work;
+  const double R = gd::paper::radius;
+
+  gd::stream_insertion<gd::monodisperse> pour(
+      {.x_lo = 0, .x_hi = o.width, .y_lo = 0, .y_hi = o.length, .z_face = o.height + 0.10, .extrude = 0.20,
+       .velocity = {0, 0, -2}, .total = total, .rate = rate, .density = gd::paper::density, .seed = o.seed},
+      gd::monodisperse(R));
+
+  if (!o.resume.empty()) {
+    gd::io::checkpoint_reader r(o.resume);
+    auto s = r.section("simulation");
+    sim.load_state(s);
+    auto i = r.section("insertion");
+    pour.load_state(i);
+    report << "resumed pouring from " << o.resume << " at t = " << sim.time() << " s, " << pour.inserted()
+           << " particles inserted\n";
+  }
+  if (o.from.empty()) {
+    report << "pouring: " << total << " particles at " << rate << " particles/s (preset " << pre.name
+           << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s\n";
+    // pour until every batch is in and the bed has come to rest (e = 0 stops it quickly)
+    gd::io::progress_bar bar("pouring", root ? stderr : nullptr);
+    // time for a particle crossing the insertion face to reach the floor
+    const double z_top = o.height + 0.10, v0 = 2.0, g = gd::paper::lunar_gravity;
+    const double fall_time = (-v0 + std::sqrt(v0 * v0 + 2 * g * z_top)) / g;
+    const double expected = pour.end_time() + fall_time + 0.05;
+    const std::int64_t check = std::llround(0.005 / o.dt);
+    double t_rest = -1;
+    while (true) {
+      sim.run(check, [&](auto& s) {
+        pour.step(s);
+        work(s);
+      });
+      const double done_work = whole.sum(work.work);
+      bar.update(std::min(1.0, sim.time() / expected), sim.time(), done_work);
+      // process 0's clock decides, so every process stops at the same step
+      if (o.stop_after > 0 && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after) {
+        gd::io::checkpoint_writer w;
+        sim.save_state(w.section("simulation"));
+        pour.save_state(w.section("insertion"));
+        const std::string path = (fs::path(o.out) / "partial.gdck").string();
+        const std::size_t now = sim.total_count();
+        if (!root) return 0;
+        w.write(path);
+        const double rate_now = done_work / bar.elapsed();
+        const double pour_steps = expected / o.dt, settle_steps = o.settle_limit / o.dt;
+        std::printf("\nstopped after %.0f s of wall time at t = %.4f s with %zu particles (%zu inserted of %zu): %.2f M "
+                    "particle-steps/s.\nProjected at this throughput with all %zu particles: pouring ~%.1f h, settling "
+                    "%.2f s ~%.1f h. Continue with --resume %s\n",
+                    bar.elapsed(), sim.time(), now, pour.inserted(), total, rate_now / 1e6, total,
+                    double(total) * (pour_steps - sim.time() / o.dt) / rate_now / 3600, o.settle_limit,
+                    double(total) * settle_steps / rate_now / 3600, path.c_str());
+        return 0;
+      }
+      if (!pour.done()) continue;
+      // landed: the last batch has had time to fall to the floor and the
+      // bed's mean speed is below 5 mm/s (a few particles still rolling on
+      // the surface do not hold the preparation up)
+      double vsum = 0, vmax = 0;
+      const gd::particles& p = sim.state();
+      for (std::size_t i = 0; i < sim.owned_count(); ++i) {
+        const double v = gd::norm(p.velocity(i));
+        vsum += v;
+        vmax = std::max(vmax, v);
+      }
+      const double count = whole.sum(double(sim.owned_count()));
+      vsum = whole.sum(vsum);
+      vmax = whole.max(vmax);
+      const double vmean = count > 0 ? vsum / count : 0;
+      if (sim.time() > pour.end_time() + fall_time && vmean < 0.005) {
+        t_rest = sim.time();
+        report << "  landed: mean speed " << vmean << " m/s, max " << vmax << " m/s\n";
+        break;
+      }
+      if (sim.time() > pour.end_time() + fall_time + 1.0) {
+        t_rest = sim.time();
+        report << "  (the bed was still moving, mean speed " << vmean << " m/s, max " << vmax
+               << " m/s, 1 s after the last particles landed)\n";
+        break;
+      }
+    }
+    const double poured_work = whole.sum(work.work);
+    bar.finish(sim.time(), poured_work);
+    report << "  poured in " << t_rest << " s of simulated time, " << bar.elapsed() << " s of wall time, "
+           << poured_work / bar.elapsed() / 1e6 << " M particle-steps/s\n";
+    sim.set_materials(gd::paper::materials());
+    const double trimmed = whole.sum(double(gd::trim_above(sim, o.height).size()));
+    report << "trim to " << o.height << " m: " << trimmed << " particles removed, " << sim.total_count()
+           << " remain\n";
+    gd::io::checkpoint_writer w;
+    sim.save_state(w.section("simulation"));
+    pour.save_state(w.section("insertion"));
+    if (root) w.write((fs::path(o.out) / "poured.gdck").string());
+  } else {
+    gd::io::checkpoint_reader r(o.from);
+    auto s = r.section("simulation");
+    sim.load_state(s);
+    report << "start: " << o.from << " (" << sim.total_count() << " particles at t = " << sim.time() << " s)\n";
+  }
+
+  double final_height = o.height;
+  if (o.tap > 0) {
+    const gd::sheet floor = gd::select_sheet(sim, "tap_floor", 2, 0.0, 2 * R);
+    gd::io::progress_bar bar("tapping", root ? stderr : nullptr);
+    const double t0 = sim.time();
+    // the count does not change while tapping: the whole bed's work without a reduction per step
+    const double n = double(sim.total_count());
+    double tw = 0;
+    gd::tap(sim, floor.mask, {.amplitude = 5e-4, .frequency = 30, .duration = o.tap}, [&](const auto& s) {
+      tw += n;
+      bar.update((s.time() - t0) / o.tap, s.time(), tw);
+    });
+    bar.finish(sim.time(), tw);
+    const double trimmed = whole.sum(double(gd::trim_above(sim, o.tap_height).size()));
+    final_height = o.tap_height;
+    report << "tapping: floor sheet of " << floor.members << " particles, A = 0.5 mm, f = 30 Hz, " << o.tap
+           << " s; trim to " << o.tap_height << " m: " << trimmed << " removed, " << sim.total_count()
+           << " remain (" << tw / bar.elapsed() / 1e6 << " M particle-steps/s)\n";
+  }
+
+  // settle: zero velocities every 25 ms until the mean force criterion
+  gd::io::progress_bar bar("settling", root ? stderr : nullptr);
+  const double t_settle = sim.time();
+  const double settling = double(sim.total_count());
+  double sw = 0;
+  std::ofstream settle_csv;
+  if (root) settle_csv.open(fs::path(o.out) / "settle.csv");
+  settle_csv << "time_s,mean_force_N,max_force_N,kinetic_energy_J\n";
+  const gd::settle_result sr = gd::settle(
+      sim, {.zero_every = 0.025, .threshold = o.threshold, .time_limit = o.settle_limit},
+      [&](const auto& s, const gd::settle_sample& x) {
+        sw += settling * 0.025 / s.dt();
+        settle_csv << x.time << ',' << x.mean_force << ',' << x.max_force << ',' << x.kinetic_energy << '\n';
+        bar.update((s.time() - t_settle) / o.settle_limit, s.time(), sw);
+        return true;
+      });
+  bar.finish(sim.time(), sw);
+  if (root) settle_csv.close();
+  report << "settling: " << (sr.settled ? "reached" : "did not reach") << " mean |f| < " << o.threshold << " N after "
+         << sr.elapsed << " s; last mean |f| " << sr.history.back().mean_force << " N, max "
+         << sr.history.back().max_force << " N\n";
+
+  // the prepared bed
+  const std::string bed_path = (fs::path(o.out) / "bed.gdck").string();
+  {
+    gd::io::checkpoint_writer w;
+    sim.save_state(w.section("simulation"));
+    std::ostringstream m;
+    m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
+      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap << "\n";
+    w.section("meta").put_string(m.str());
+    if (root) w.write(bed_path);
+  }
+  const std::size_t lost = std::size_t(whole.sum(double(sim.lost().size())));
+  if (!root) return 0;
+
+  // packing fraction on the 0.5 cm yz grid and delta0 against depth, of the
+  // bed as written (a distributed run's process 0 reads the whole of it back)
+  double phi = 0;
+  auto finish = [&](const gd::particles& bed, const gd::domain& box, std::int64_t step) {
+    gd::io::dump_writer dump((fs::path(o.out) / "bed.dump").string());
+    dump.write(bed, box, step);
+    phi = analyse(bed, box, o, pre, final_height, lost, report);
+  };
+  if constexpr (Sim::distributed) {
+    auto whole_run = gd::channel::make(gd::particles{}, {.length = o.length, .width = o.width}, gd::paper::materials(),
+                                       sim.options());
+    const gd::io::checkpoint_reader r(bed_path);
+    gd::io::binary_reader s = r.section("simulation");
+    whole_run.load_state(s);
+    finish(whole_run.state(), whole_run.box(), whole_run.step_count());
+  } else {
+    finish(sim.state(), sim.box(), sim.step_count());
+  }
   std::ofstream(fs::path(o.out) / "report.txt") << report.str();
   std::fputs(report.str().c_str(), stdout);
 
   int status = 0;
   if (o.expect_phi > 0) {
-    const double off = 100 * inner.mean - o.expect_phi;
+    const double off = 100 * phi - o.expect_phi;
     std::printf("interior packing fraction %.2f %% against the expected %.2f %%: %+.2f points (tolerance %.2f)\n",
-                100 * inner.mean, o.expect_phi, off, o.tolerance);
+                100 * phi, o.expect_phi, off, o.tolerance);
     status = std::fabs(off) <= o.tolerance ? 0 : 3;
   }
   if (o.plot) {
@@ -362,7 +432,38 @@ int main(int argc, char** argv) try {
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "prepare: gnuplot failed; the CSV files are written\n");
   }
   return status;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "%s\n", e.what());
-  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#if defined(GRAINDEM_PREPARE_MPI)
+  MPI_Init(&argc, &argv);
+#endif
+  int status = 1;
+  try {
+    const options o = parse(argc, argv);
+    const gd::channel::geometry geo{.length = o.length, .width = o.width};
+    const gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+#if defined(GRAINDEM_PREPARE_MPI)
+    auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo,
+                                 gd::paper::pouring_materials(), so);
+#else
+    auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(), so);
+#endif
+    status = prepare(sim, o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+#if defined(GRAINDEM_PREPARE_MPI)
+    // a failure on one process only (a file it cannot write) must not leave the others waiting
+    MPI_Abort(MPI_COMM_WORLD, 1);
+#endif
+  }
+#if defined(GRAINDEM_PREPARE_MPI)
+  int worst = 0;
+  MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  status = worst;
+#endif
+  return status;
 }
