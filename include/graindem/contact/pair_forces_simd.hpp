@@ -93,6 +93,15 @@ class pair_workspace {
   fresh_contacts& fresh(int t) { return fresh_[std::size_t(t)]; }
   const fresh_contacts& fresh(int t) const { return fresh_[std::size_t(t)]; }
 
+  // Derived once per neighbour list (verlet_list::version): whether radius
+  // and mass are uniform, and where each thread's rows start, chosen so the
+  // threads get equal estimated work (listed pairs to test, pairs with
+  // history to evaluate). A bed under gravity has more contacts per particle
+  // at depth, so equal row counts leave one thread waiting.
+  std::uint64_t derived_for = ~std::uint64_t(0);
+  bool uniform = false;
+  std::vector<std::size_t> row_start;
+
   void prepare(std::size_t rows, int threads) {
     if (sums.size() < 6 * rows) sums.resize(6 * rows, 0.0);
     found_.resize(std::size_t(threads));
@@ -118,6 +127,35 @@ inline bool uniform_radius_and_mass(const particles& p) {
   bool same = true;
   for (std::size_t i = 0; i < n; ++i) same &= (r[i] == r0) & (m[i] == m0);
   return same;
+}
+
+// Where each of `threads` threads' rows start (and, last, the row count):
+// equal shares of the estimated cost, 1 per listed pair tested and 4 per
+// pair with history (nearly all of them touching) evaluated, as measured on
+// the paper's bed; starts at multiples of particles::pad, so the caller's
+// per-row work can go a SIMD batch at a time. Any split gives the same
+// results; this one only balances the time.
+inline void balance_rows(const verlet_list& list, const std::uint32_t* slot, int threads,
+                         std::vector<std::size_t>& start) {
+  const std::size_t rows = list.rows();
+  start.assign(std::size_t(threads) + 1, rows);
+  start[0] = 0;
+  if (threads == 1) return;
+  double total = 0;
+  std::vector<double> cost(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    double c = 0;
+    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) c += slot[k] != 0 ? 5.0 : 1.0;
+    cost[i] = c;
+    total += c;
+  }
+  double sum = 0;
+  std::size_t i = 0;
+  for (int t = 1; t < threads; ++t) {
+    const double target = total * double(t) / double(threads);
+    while (i < rows && sum + cost[i] <= target) sum += cost[i++];
+    start[std::size_t(t)] = std::max(start[std::size_t(t) - 1], i / particles::pad * particles::pad);
+  }
 }
 
 inline bool any_driven(const particles& p) {
@@ -417,6 +455,14 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   constexpr std::size_t W = B::size, H = Law::history_size;
   constexpr bool reset_history = shape::reset_history;
   static_assert(I::size == W, "[graindem] index and value batches must have the same width");
+  const std::size_t rows = list.rows();
+  const int nthreads = thread_count(threads);
+  if (work.derived_for != list.version() || work.row_start.size() != std::size_t(nthreads) + 1 ||
+      work.row_start.back() != rows) {
+    work.uniform = detail::uniform_radius_and_mass(p);
+    detail::balance_rows(list, history.slots(), nthreads, work.row_start);
+    work.derived_for = list.version();
+  }
 
   // the image shifts side by side, four doubles a code, so one cache line serves a lookup
   const image_shifts shifts(d);
@@ -434,10 +480,8 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
       materials.type_count() == 1,
       // Monodisperse beds (the paper's) broadcast radius and mass; beds
       // without driven particles skip the effective-mass selection.
-      p.size() > 0 && detail::uniform_radius_and_mass(p), detail::any_driven(p), dt, update_history};
+      p.size() > 0 && work.uniform, detail::any_driven(p), dt, update_history};
   double* f[6] = {p[field::fx], p[field::fy], p[field::fz], p[field::tx], p[field::ty], p[field::tz]};
-  const std::size_t rows = list.rows();
-  const int nthreads = thread_count(threads);
   work.prepare(rows, nthreads);
   for (std::size_t c = 0; c < H; ++c) hist[c] = history.slot_values(c);
 
@@ -448,8 +492,9 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     t = omp_get_thread_num();
     nt = omp_get_num_threads();
 #endif
-    // aligned, so the tail's integrator can work a SIMD batch at a time
+    // (a team smaller than asked for splits the rows evenly)
     const auto row_start = [&](int q) {
+      if (nt == nthreads) return work.row_start[std::size_t(q)];
       return q >= nt ? rows : rows * std::size_t(q) / std::size_t(nt) / particles::pad * particles::pad;
     };
     const std::size_t r0 = row_start(t), r1 = row_start(t + 1);

@@ -121,6 +121,7 @@ class verlet_list {
       hold_[3 * i + 2] = p[field::z][i];
     }
     ++builds_;
+    ++version_;
   }
 
   // True if every partner has a lower index than its row, as build() makes
@@ -140,6 +141,7 @@ class verlet_list {
   // does, keeping the positions of the build. The entries move: the caller
   // moves the history with them (pair_history::rearrange).
   std::vector<entry_move> reorient() {
+    ++version_;
     parts_.resize(1);
     pair_part& all = parts_[0];
     if (all.pairs.size() < partner_.size()) all.pairs.resize(partner_.size());
@@ -204,6 +206,9 @@ class verlet_list {
   double skin() const { return skin_; }
   double cutoff() const { return cutoff_; }
   std::size_t build_count() const { return builds_; }
+  // Changes whenever the list does (build, reorient, load), so a loop can
+  // keep what it derived from the list and its particles until then.
+  std::uint64_t version() const { return version_; }
   const cell_grid& grid() const { return grid_; }
 
   // The list itself and the positions it was built from, so a restored
@@ -226,6 +231,7 @@ class verlet_list {
     skin_ = r.get<double>("neighbour skin");
     cutoff_ = r.get<double>("neighbour cutoff");
     builds_ = std::size_t(r.get<std::uint64_t>("build count"));
+    ++version_;
     r.get_array(offset_, "list offsets");
     r.get_array(partner_, "list partners");
     r.get_array(image_, "list images");
@@ -390,6 +396,7 @@ class verlet_list {
   std::vector<double> hold_;
   cell_grid grid_;
   std::size_t builds_ = 0;
+  std::uint64_t version_ = 0;
 };
 
 }  // namespace graindem
