@@ -5,11 +5,19 @@
 # setup (bench_run.cpp, liggghts/in.bench_data). Prints the throughputs in
 # million particle-steps per second and the ratios.
 #
-# usage: bench/compare_liggghts.sh [STEPS] [BED.dump or BED.dump.xz]
+# graindem's 1- and 2-thread runs alternate REPEATS times (default 3) and the
+# medians are compared: the machine this was written on is shared, and a
+# single run of either can be slowed by a quarter from outside. Every run's
+# figure is printed, and so is one thread pinned to each core in turn: on
+# a shared virtual machine the cores can differ in speed, and two threads
+# can give at most their sum.
+#
+# usage: bench/compare_liggghts.sh [STEPS] [BED.dump or BED.dump.xz] [REPEATS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 steps="${1:-10000}"
 bed="${2:-$root/bench/beds/paper_bed_28973.dump.xz}"
+repeats="${3:-3}"
 "$root/scripts/setup.sh"
 build="$root/build-bench"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DGRAINDEM_BUILD_TESTS=OFF \
@@ -45,12 +53,30 @@ if command -v liggghts >/dev/null; then
   have_liggghts=1
   "$build/bench/dump_to_data" "$work/bed.dump" "$work/bed.data" >/dev/null
 fi
-g1=$(graindem 1)
+median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+runs1=""
+runs2=""
+for ((r = 0; r < repeats; ++r)); do
+  runs1="$runs1 $(graindem 1)"
+  runs2="$runs2 $(graindem 2)"
+done
+g1=$(echo "$runs1" | median)
+g2=$(echo "$runs2" | median)
+# what each core gives alone at this moment (the cores of a shared virtual
+# machine need not be equally fast): one thread pinned to each
+percpu=""
+if command -v taskset >/dev/null; then
+  for ((c = 0; c < $(nproc); ++c)); do
+    percpu="$percpu $(taskset -c "$c" "$build/bench/bench_run" "$work/bed.dump" "$steps" --threads 1 |
+                      sed -n 's/.* \([0-9.]*\) million particle-steps\/s.*/\1/p')"
+  done
+fi
 l1=-
 [ $have_liggghts = 1 ] && l1=$(liggghts_run 1)
-g2=$(graindem 2)
 l2=-
 [ $have_liggghts = 1 ] && command -v mpirun >/dev/null && l2=$(liggghts_run 2)
+echo "graindem runs, 1 thread:$runs1; 2 threads:$runs2 (alternated; the table takes the medians)"
+[ -n "$percpu" ] && echo "1 thread pinned to each core in turn:$percpu (together $(echo "$percpu" | awk '{ s = 0; for (i = 1; i <= NF; ++i) s += $i; printf "%.3f", s }'): the most two threads could give now)"
 
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b == "-" || b == 0) print "-"; else printf "%.2f", a / b }'; }
 printf "\n%-28s %12s %12s %10s\n" "million particle-steps/s" "graindem" "LIGGGHTS" "ratio"

@@ -558,7 +558,9 @@ class basic_simulation {
     for (const lost_particle& q : lost_) pack_lost(q, lost);
     const std::vector<double> all_particles = dec_.gather(mine), all_records = dec_.gather(records),
                               all_lost = dec_.gather(lost);
-    if (dec_.rank() == 0) write_whole(w, all_particles, all_records, all_lost, rec);
+    // the next free id of the whole run (a process's own may be lower)
+    const auto next_id = std::int64_t(dec_.max(double(p_.next_id())));
+    if (dec_.rank() == 0) write_whole(w, all_particles, all_records, all_lost, rec, next_id);
     // the walls go on as before: their history was only copied out
     {
       std::size_t k = 0;
@@ -567,17 +569,18 @@ class basic_simulation {
   }
 
   void write_whole(io::binary_writer& w, const std::vector<double>& all_particles,
-                   const std::vector<double>& all_records, const std::vector<double>& all_lost, std::size_t rec) {
+                   const std::vector<double>& all_records, const std::vector<double>& all_lost, std::size_t rec,
+                   std::int64_t next_id) {
     const std::size_t H = Law::history_size;
 
     particles whole = p_;
     whole.truncate(0);
+    whole.reserve_ids_below(next_id);
     whole.reserve(all_particles.size() / rec);
     for (std::size_t k = 0; k < all_particles.size(); k += rec) whole.append_packed(&all_particles[k]);
     serial_type s = std::apply(
         [&](const auto&... e) { return serial_type(std::move(whole), d_, m_, law_, integ_, o_, e...); }, ext_);
     std::apply([&](auto&... e) { (s.rebuild_one(e), ...); }, s.ext_);  // walls from the parked history
-    // one record per pair (a pair across a boundary was kept on both sides)
     // one record per pair (a pair across a boundary was kept on both sides)
     s.pending_ = saved_from_records(all_records, {}, H);
     s.rebuild_due_ = true;
@@ -848,11 +851,7 @@ class basic_simulation {
       const int nt = thread_count(o_.threads);
       GRAINDEM_OMP(parallel num_threads(nt) reduction(|| : moved))
       {
-        int t = 0, k = 1;
-#if defined(_OPENMP)
-        t = omp_get_thread_num();
-        k = omp_get_num_threads();
-#endif
+        const auto [t, k] = this_thread();
         const std::size_t b = blocks * std::size_t(t) / std::size_t(k) * particles::pad,
                           e = blocks * std::size_t(t + 1) / std::size_t(k) * particles::pad;
         integ_.initial_integrate_range(p_, o_.dt, b, e);

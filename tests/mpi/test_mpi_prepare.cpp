@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -25,19 +26,13 @@
 #include <graindem/graindem.hpp>
 
 #include "against_serial.hpp"
+#include "test_report.hpp"
 
 namespace gd = graindem;
 
 namespace {
 
-int failures = 0;
-
-void expect(bool ok, int rank, const std::string& what) {
-  if (!ok) {
-    std::fprintf(stderr, "FAILED on process %d: %s\n", rank, what.c_str());
-    ++failures;
-  }
-}
+using mpi_test::expect;
 
 const gd::channel::geometry shape{.length = 0.06};
 
@@ -135,12 +130,28 @@ int main(int argc, char** argv) {
     expect(d.within(tolerance), rank, "the distributed preparation differs from the serial one beyond " +
                                           std::to_string(tolerance));
     expect(criterion <= std::max(1e-10, 10 * criterion_ref), rank, "the reduced settle criterion differs");
+
+    // the prepared bed's checkpoint, written by every process and read back
+    // serially on process 0: the whole bed, and the run's next free id
+    gd::io::checkpoint_writer w;
+    parallel.save_state(w.section("simulation"));
+    if (rank == 0) {
+      const std::string path =
+          (std::filesystem::temp_directory_path() / ("graindem_mpi_prepare_np" + std::to_string(size) + ".gdck")).string();
+      w.write(path);
+      auto back = gd::channel::make(gd::particles{}, shape, gd::paper::materials(), o);
+      const gd::io::checkpoint_reader file(path);
+      gd::io::binary_reader r = file.section("simulation");
+      back.load_state(r);
+      std::filesystem::remove(path);
+      expect(back.state().size() == serial.state().size(), rank, "the checkpoint holds another particle count");
+      expect(back.state().next_id() == serial.state().next_id(), rank,
+             "the checkpoint's next id " + std::to_string(back.state().next_id()) + ", the serial run's " +
+                 std::to_string(serial.state().next_id()));
+      back.run(10);
+    }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "process %d: %s\n", rank, e.what());
-    ++failures;
+    mpi_test::failed(rank, e);
   }
-  int all = 0;
-  MPI_Allreduce(&failures, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return all == 0 ? 0 : 1;
+  return mpi_test::finish();
 }

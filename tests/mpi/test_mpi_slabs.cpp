@@ -29,20 +29,14 @@
 #include <graindem/graindem.hpp>
 
 #include "against_serial.hpp"
+#include "test_report.hpp"
 #include "benchmark_bed.hpp"
 
 namespace gd = graindem;
 
 namespace {
 
-int failures = 0;
-
-void expect(bool ok, int rank, const std::string& what) {
-  if (!ok) {
-    std::fprintf(stderr, "FAILED on process %d: %s\n", rank, what.c_str());
-    ++failures;
-  }
-}
+using mpi_test::expect;
 
 }  // namespace
 
@@ -95,10 +89,7 @@ int main(int argc, char** argv) {
                "the owner's message does not name the particle: " + message);
       if (rank == 0) std::printf("NaN on process %d: every process stopped; process 0 says: %s\n", size - 1,
                                  message.c_str());
-      int all = 0;
-      MPI_Allreduce(&failures, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-      MPI_Finalize();
-      return all == 0 ? 0 : 1;
+      return mpi_test::finish();
     }
     const long stages[] = {1, 10, steps / 2, steps};
     long done = 0;
@@ -193,11 +184,7 @@ int main(int argc, char** argv) {
       std::printf(" m\n");
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "process %d: %s\n", rank, e.what());
-    ++failures;
+    mpi_test::failed(rank, e);
   }
-  int all = 0;
-  MPI_Allreduce(&failures, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return all == 0 ? 0 : 1;
+  return mpi_test::finish();
 }

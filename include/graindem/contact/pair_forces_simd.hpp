@@ -487,11 +487,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
-    int t = 0, nt = 1;
-#if defined(_OPENMP)
-    t = omp_get_thread_num();
-    nt = omp_get_num_threads();
-#endif
+    const auto [t, nt] = this_thread();
     // (a team smaller than asked for splits the rows evenly)
     const auto row_start = [&](int q) {
       if (nt == nthreads) return work.row_start[std::size_t(q)];

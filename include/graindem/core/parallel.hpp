@@ -37,6 +37,19 @@ inline int thread_count_for(int threads, std::size_t items, std::size_t min_item
   return useful < 2 ? 1 : (useful < std::size_t(nt) ? int(useful) : nt);
 }
 
+// The calling thread's place in its team: (thread number, team size); (0,
+// 1) outside a parallel region or without OpenMP.
+struct team_place {
+  int thread = 0, threads = 1;
+};
+inline team_place this_thread() {
+#if defined(_OPENMP)
+  return {omp_get_thread_num(), omp_get_num_threads()};
+#else
+  return {};
+#endif
+}
+
 // Runs f(begin, end, thread) on `threads` threads (thread_count), each for
 // its contiguous share of [0, n), in thread order.
 template <class F>
@@ -44,11 +57,7 @@ void split_among_threads(int threads, std::size_t n, F&& f) {
   const int nt = thread_count(threads);
   GRAINDEM_OMP(parallel num_threads(nt))
   {
-    int t = 0, k = 1;
-#if defined(_OPENMP)
-    t = omp_get_thread_num();
-    k = omp_get_num_threads();
-#endif
+    const auto [t, k] = this_thread();
     f(n * std::size_t(t) / std::size_t(k), n * std::size_t(t + 1) / std::size_t(k), t);
   }
 }

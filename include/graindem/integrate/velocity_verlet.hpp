@@ -88,11 +88,7 @@ void verlet_all(particles& p, double dt, int threads) {
   const int nt = thread_count(threads);
   GRAINDEM_OMP(parallel num_threads(nt))
   {
-    int t = 0, n = 1;
-#if defined(_OPENMP)
-    t = omp_get_thread_num();
-    n = omp_get_num_threads();
-#endif
+    const auto [t, n] = this_thread();
     const std::size_t b0 = blocks * std::size_t(t) / std::size_t(n), b1 = blocks * std::size_t(t + 1) / std::size_t(n);
     verlet_batch<Drift>(p, b0 * W, b1 * W, dt);
   }

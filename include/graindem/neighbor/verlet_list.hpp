@@ -157,18 +157,9 @@ class verlet_list {
   bool needs_rebuild(const particles& p, int threads = 1) const {
     if (!built_for(p)) return true;
     const std::size_t n = p.size();
-    bool flag = false;
-    const int nt = thread_count(threads);
-    GRAINDEM_OMP(parallel num_threads(nt) reduction(|| : flag))
-    {
-      int t = 0, k = 1;
-#if defined(_OPENMP)
-      t = omp_get_thread_num();
-      k = omp_get_num_threads();
-#endif
-      flag = moved_too_far(p, n * std::size_t(t) / std::size_t(k), n * std::size_t(t + 1) / std::size_t(k));
-    }
-    return flag;
+    std::vector<std::uint8_t> moved(std::size_t(thread_count(threads)), 0);
+    split_among_threads(threads, n, [&](std::size_t b, std::size_t e, int t) { moved[std::size_t(t)] = moved_too_far(p, b, e); });
+    return std::find(moved.begin(), moved.end(), 1) != moved.end();
   }
   // Whether the list was built for this many particles (needs_rebuild's
   // first test; moved_too_far assumes it).
