@@ -113,7 +113,8 @@ class verlet_list {
     for (int t = 0; t < nt; ++t)
       find_pairs(layer[std::size_t(t)], layer[std::size_t(t) + 1], order, len, per, skin, parts_[std::size_t(t)]);
 
-    arrange_rows(n);
+    if (nt > 1) arrange_rows_in_threads(n);
+    else arrange_rows(n);
     hold_.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
       hold_[3 * i] = p[field::x][i];
@@ -342,6 +343,57 @@ class verlet_list {
   // the other side is the opposite shift, code 26 - c. A stable counting
   // sort, so the build is deterministic.
   // With `moves`, also records where each new entry came from (its place among the pairs found).
+  // arrange_rows with one thread per part (as many as found the pairs):
+  // each counts its pairs per row and stores them from where the parts
+  // before it end in that row, so the rows come out exactly as arrange_rows
+  // makes them.
+  void arrange_rows_in_threads(std::size_t n) {
+    const std::size_t parts = parts_.size();
+    std::size_t total = 0;
+    for (const pair_part& part : parts_) total += part.count;
+    std::vector<std::vector<std::uint32_t>> row_counts(parts);
+    GRAINDEM_OMP(parallel for num_threads(int(parts)) schedule(static, 1))
+    for (long t = 0; t < long(parts); ++t) {
+      pair_part& part = parts_[std::size_t(t)];
+      std::vector<std::uint32_t>& count = row_counts[std::size_t(t)];
+      count.assign(n, 0);
+      for (std::size_t r = 0; r < part.count; ++r) {
+        found_pair& e = part.pairs[r];
+        if (e.j > e.i) {
+          std::swap(e.i, e.j);
+          e.image = std::uint8_t(26 - e.image);
+        }
+        ++count[e.i];
+      }
+    }
+    // each part's start in each row, and the row offsets
+    offset_.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t at = offset_[i];
+      for (std::size_t t = 0; t < parts; ++t) {
+        const std::uint32_t c = row_counts[t][i];
+        row_counts[t][i] = at;
+        at += c;
+      }
+      offset_[i + 1] = at;
+    }
+    partner_.resize(total);
+    owner_.resize(total);
+    image_.resize(total);
+    GRAINDEM_OMP(parallel for num_threads(int(parts)) schedule(static, 1))
+    for (long t = 0; t < long(parts); ++t) {
+      const pair_part& part = parts_[std::size_t(t)];
+      std::vector<std::uint32_t>& fill = row_counts[std::size_t(t)];
+      for (std::size_t r = 0; r < part.count; ++r) {
+        const found_pair& e = part.pairs[r];
+        const std::uint32_t k = fill[e.i]++;
+        partner_[k] = e.j;
+        owner_[k] = e.i;
+        image_[k] = e.image;
+      }
+    }
+  }
+
   void arrange_rows(std::size_t n, std::vector<entry_move>* moves = nullptr) {
     std::size_t total = 0;
     for (const pair_part& part : parts_) total += part.count;
