@@ -98,6 +98,13 @@ if(MPI_CXX_FOUND)
   graindem_mpi_test(test_mpi_slabs_np3_nan 3 test_mpi_slabs ${_mpi_bed} 20 1 nan PROPERTIES TIMEOUT 120)
   # hybrid: 2 processes of 2 threads each
   graindem_mpi_test(test_mpi_slabs_np2_threads2 2 test_mpi_slabs ${_mpi_bed} 300 1 plain 2)
+  # process grids: the periodic x cut (2 along it: each process is both neighbours of the other; 3: a ring),
+  # x and y (corner ghosts), y and z (the layout for many processes)
+  foreach(layout "2;2x1x1" "3;3x1x1" "4;2x2x1" "4;1x2x2")
+    list(GET layout 0 np)
+    list(GET layout 1 grid)
+    graindem_mpi_test(test_mpi_grid_np${np}_${grid} ${np} test_mpi_slabs ${_mpi_bed} 1000 1 plain 1 ${grid})
+  endforeach()
   # a checkpoint written by 3 processes, read by 3 (write) and by 2 (read), each against a serial run reading it
   set(_mpi_ckpt ${CMAKE_CURRENT_BINARY_DIR}/mpi/three_processes.ckpt)
   graindem_mpi_test(test_mpi_checkpoint_write_np3 3 test_mpi_checkpoint ${_mpi_bed} 300 write ${_mpi_ckpt}

@@ -3,7 +3,11 @@
 // Every process also runs the whole bed serially and compares its owned
 // particles with the serial ones by id after each stage.
 //
-// usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY] [plain|jump|nan] [THREADS]
+// usage: test_mpi_slabs BED.dump STEPS [REBALANCE_EVERY] [plain|jump|nan] [THREADS] [GRID]
+//
+// GRID (e.g. 2x1x1) cuts the bed into a grid of boxes instead of slabs along
+// y: along the periodic x, each end box takes ghosts from the box at the
+// other end; with 2 along x each process is both neighbours of the other.
 //
 // With `jump`, half way the slab boundaries move by 2 cm (far more than a
 // ghost layer), so particles touching the floor move to processes that never
@@ -19,6 +23,7 @@
 // at the next rebuild, none may hang in a collective call.
 #include <mpi.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -55,14 +60,27 @@ int main(int argc, char** argv) {
   const bool jump = argc > 4 && std::string(argv[4]) == "jump";
   const bool nan = argc > 4 && std::string(argv[4]) == "nan";
   const int threads = argc > 5 ? std::atoi(argv[5]) : 1;
+  std::array<int, 3> grid{0, 0, 0};
+  if (argc > 6 && std::sscanf(argv[6], "%dx%dx%d", &grid[0], &grid[1], &grid[2]) != 3) {
+    if (rank == 0) std::fprintf(stderr, "test_mpi_slabs: GRID must read like 2x1x1, not %s\n", argv[6]);
+    MPI_Finalize();
+    return 2;
+  }
   const double tolerance = jump ? 1e-10 : 1e-12;
   try {
+    try {
+      gd::mpi_slabs wrong(MPI_COMM_WORLD, {.grid = {size + 1, 1, 1}});
+      expect(false, rank, "a grid of size + 1 processes was accepted");
+    } catch (const gd::configuration_error& e) {
+      expect(std::string(e.what()).find("multiply to " + std::to_string(size)) != std::string::npos, rank,
+             std::string("the wrong grid's message does not say what is needed: ") + e.what());
+    }
     const bench::benchmark_bed bed = bench::read_bed(argv[1], {});
     const gd::simulation_options o{.dt = 1e-6, .skin = 5e-4, .sort_every = 1};
     auto serial = bench::make_run(bed.particles, bed, o);
     gd::simulation_options po = o;
     po.threads = threads;  // the vectorised loop is bit-identical for any thread count
-    auto parallel = bench::make_run(gd::mpi_slabs(MPI_COMM_WORLD, {.rebalance_every = rebalance}), bed.particles, bed, po);
+    auto parallel = bench::make_run(gd::mpi_slabs(MPI_COMM_WORLD, {.grid = grid, .rebalance_every = rebalance}), bed.particles, bed, po);
     const double diameter = 2 * bed.particles.max_radius();
     const std::size_t n = bed.particles.size();
     std::int64_t top_id = 0;
@@ -180,7 +198,12 @@ int main(int argc, char** argv) {
                   migrated);
     if (size > 1) expect(migrated > 0, rank, "no particle changed process: migration is untested by this run");
     if (rank == 0) {
-      for (int r = 1; r < size; ++r) std::printf(" %.4f", dec.bounds()[std::size_t(r)]);
+      for (const gd::axis a : {gd::axis::x, gd::axis::y, gd::axis::z}) {
+        const std::vector<double>& b = dec.bounds(a);
+        if (b.size() < 3) continue;
+        std::printf(" %c", "xyz"[int(a)]);
+        for (std::size_t r = 1; r + 1 < b.size(); ++r) std::printf(" %.4f", b[r]);
+      }
       std::printf(" m\n");
     }
   } catch (const std::exception& e) {

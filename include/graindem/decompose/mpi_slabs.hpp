@@ -1,19 +1,22 @@
 #pragma once
 // MPI domain decomposition into slabs along one axis (by default y, the
-// channel's length), one slab per process, as LIGGGHTS' `processors 1 P 1`.
+// channel's length), one slab per process, as LIGGGHTS' `processors 1 P 1`;
+// or into a grid of boxes, Px x Py x Pz processes (`grid`), as `processors
+// Px Py Pz`. Any axis may be cut, periodic ones included (the channel's x):
+// a box at one end of a periodic axis takes ghosts from the box at the other.
 //
-// A process owns the particles in its slab and keeps, after them, ghosts:
+// A process owns the particles in its box and keeps, after them, ghosts:
 // copies of the other processes' particles within one neighbour cutoff
-// (largest diameter plus skin) of its slab. It lists and evaluates every pair
+// (largest diameter plus skin) of its box. It lists and evaluates every pair
 // with at least one owned particle, so an owned particle's force is complete
 // without sending forces back (pairs across a boundary are evaluated on both
 // sides, as LAMMPS' `newton off`); pairs of two ghosts are not listed. At
 // the end of each step the ghosts take their owners' velocities, forces and
 // torques (12 values each) and are integrated like them. At a rebuild ghosts are dropped, particles that left the slab move
 // to their new owner with all of their contact history (keyed by particle
-// ids), and ghosts are made again. Every `rebalance_every` rebuilds the slab
-// boundaries move so that each process owns about the same number of
-// particles.
+// ids), and ghosts are made again. Every `rebalance_every` rebuilds the
+// boundaries move so that each slab (along each cut axis) holds about the
+// same number of particles.
 //
 // Results against the serial run: each particle's contacts are summed in the
 // order of its storage index, which differs between a slab and the whole
@@ -34,6 +37,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -52,7 +56,10 @@
 namespace graindem {
 
 struct slab_options {
-  axis along = axis::y;                        // the axis cut into slabs (not a periodic one)
+  axis along = axis::y;                        // the axis cut into slabs when no grid is given
+  // Processes along x, y and z (their product is the communicator's size);
+  // all 0: every process along `along`.
+  std::array<int, 3> grid{0, 0, 0};
   std::size_t rebalance_every = 10;            // rebuilds between moves of the boundaries (0: never)
   slab_start initial = slab_start::replicated;
 };
@@ -74,9 +81,21 @@ class mpi_slabs {
   explicit mpi_slabs(MPI_Comm comm = MPI_COMM_WORLD, options o = {}) : comm_(comm), o_(o) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
-    bounds_.assign(std::size_t(size_) + 1, 0.0);
-    bounds_.front() = -std::numeric_limits<double>::infinity();
-    bounds_.back() = std::numeric_limits<double>::infinity();
+    grid_ = o_.grid;
+    if (grid_ == std::array<int, 3>{0, 0, 0}) {
+      grid_ = {1, 1, 1};
+      grid_[std::size_t(o_.along)] = size_;
+    }
+    if (grid_[0] < 1 || grid_[1] < 1 || grid_[2] < 1 || grid_[0] * grid_[1] * grid_[2] != size_)
+      throw configuration_error(detail::message("mpi_slabs: a grid of ", grid_[0], " x ", grid_[1], " x ", grid_[2],
+                                                " processes for a communicator of ", size_,
+                                                "; the three counts must be at least 1 and multiply to ", size_));
+    place_ = {rank_ % grid_[0], (rank_ / grid_[0]) % grid_[1], rank_ / (grid_[0] * grid_[1])};
+    for (std::size_t a = 0; a < 3; ++a) {
+      bounds_[a].assign(std::size_t(grid_[a]) + 1, 0.0);
+      bounds_[a].front() = -std::numeric_limits<double>::infinity();
+      bounds_[a].back() = std::numeric_limits<double>::infinity();
+    }
   }
 
   int rank() const { return rank_; }
@@ -86,22 +105,33 @@ class mpi_slabs {
   // True before the first rebuild of a run whose processes were each given the whole bed.
   bool holds_whole_bed() const { return !started_ && o_.initial == start::replicated; }
   std::size_t ghosts() const { return ghosts_; }
-  // Slab r is [bounds()[r], bounds()[r + 1]) along the axis (the outer two are infinite).
-  const std::vector<double>& bounds() const { return bounds_; }
+  // Processes along x, y and z, and this process's place among them
+  // (rank = place[0] + grid[0] * (place[1] + grid[1] * place[2])).
+  const std::array<int, 3>& grid() const { return grid_; }
+  const std::array<int, 3>& place() const { return place_; }
+  // Slab r along axis a is [bounds(a)[r], bounds(a)[r + 1]) (the outer two
+  // are infinite; on a periodic axis they stand for its ends).
+  const std::vector<double>& bounds(axis a) const { return bounds_[std::size_t(a)]; }
+  // The slab axis's (the layout without a grid).
+  const std::vector<double>& bounds() const { return bounds(o_.along); }
   const traffic& sent() const { return sent_; }
 
-  // Moves the inner boundaries (size() - 1 of them, increasing) at the next
-  // rebuild instead of the balanced ones; every process must pass the same.
-  void set_bounds(const std::vector<double>& inner) {
-    if (inner.size() + 1 != std::size_t(size_))
-      throw configuration_error(detail::message("mpi_slabs::set_bounds: ", inner.size(), " boundaries for ", size_,
-                                                " processes; give ", size_ - 1));
+  // Moves the inner boundaries along axis a (one fewer than the processes
+  // along it, increasing) at the next rebuild instead of the balanced ones;
+  // every process must pass the same.
+  void set_bounds(axis a, const std::vector<double>& inner) {
+    const int along = grid_[std::size_t(a)];
+    if (inner.size() + 1 != std::size_t(along))
+      throw configuration_error(detail::message("mpi_slabs::set_bounds: ", inner.size(), " boundaries along ",
+                                                "xyz"[int(a)], " for ", along, " processes; give ", along - 1));
     for (std::size_t k = 0; k < inner.size(); ++k)
       if (!std::isfinite(inner[k]) || (k > 0 && !(inner[k] >= inner[k - 1])))
-        throw configuration_error(detail::message("mpi_slabs::set_bounds: boundary ", k, " = ", inner[k],
-                                                  " is not finite or not above the one before"));
-    requested_ = inner;
+        throw configuration_error(detail::message("mpi_slabs::set_bounds: boundary ", k, " along ", "xyz"[int(a)],
+                                                  " = ", inner[k], " is not finite or not above the one before"));
+    requested_[std::size_t(a)] = inner;
+    bounds_requested_ = true;
   }
+  void set_bounds(const std::vector<double>& inner) { set_bounds(o_.along, inner); }
 
   // ---- reductions -------------------------------------------------------------
   bool any(bool local) const {
@@ -151,7 +181,8 @@ class mpi_slabs {
     owned_ = ghosts_ = 0;
     send_.clear();
     recv_ghosts_.clear();
-    requested_.clear();
+    requested_ = {};
+    bounds_requested_ = false;
   }
 
   // Element-wise sums over the processes, in place.
@@ -168,10 +199,9 @@ class mpi_slabs {
     return all;
   }
 
-  // The process whose slab holds coordinate c along the axis.
-  int owner(double c) const {
-    const auto first = bounds_.begin() + 1, last = bounds_.end() - 1;
-    return int(std::upper_bound(first, last, c) - first);
+  // The process whose box holds the point (x, y, z).
+  int owner(double x, double y, double z) const {
+    return rank_of({slab_of(0, x), slab_of(1, y), slab_of(2, z)});
   }
 
   // ---- the decomposition's hooks ----------------------------------------------
@@ -228,30 +258,28 @@ class mpi_slabs {
   // Moves every owned particle outside this slab to its owner, with the
   // contact history of its pairs; `s` (the history saved before the
   // rebuild, rows by particle id) is completed with what arrives.
-  void migrate(particles& p, pair_history::saved& s, const domain& d) {
-    const int a = static_cast<int>(o_.along);
-    if (d.periodic(a) && size_ > 1)
-      throw configuration_error(detail::message("mpi_slabs: the slab axis ", "xyz"[a],
-                                                " is periodic; cut a bounded axis (the channel's y)"));
+  void migrate(particles& p, pair_history::saved& s, const domain&) {
     ++rebuilds_;
     if (!started_) {
       started_ = true;
-      if (o_.initial == start::replicated) return keep_initial_slab(p, a);
-      rebalance(p, a);
-    } else if (!requested_.empty()) {
-      std::copy(requested_.begin(), requested_.end(), bounds_.begin() + 1);
-      requested_.clear();
+      if (o_.initial == start::replicated) return keep_initial_share(p);
+      rebalance(p);
+    } else if (bounds_requested_) {
+      for (std::size_t a = 0; a < 3; ++a)
+        if (!requested_[a].empty()) std::copy(requested_[a].begin(), requested_[a].end(), bounds_[a].begin() + 1);
+      requested_ = {};
+      bounds_requested_ = false;
     } else if (o_.rebalance_every > 0 && rebuilds_ % o_.rebalance_every == 0) {
-      rebalance(p, a);
+      rebalance(p);
     }
-    const double* c = p[static_cast<field>(a)];
+    const double *x = p[field::x], *y = p[field::y], *z = p[field::z];
     const std::size_t n = p.size(), rec = p.record_size();
     std::vector<int> dest(n, rank_);
     std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
     std::vector<std::int64_t> leaving;
     std::vector<int> leaving_to;
     for (std::size_t i = 0; i < n; ++i) {
-      dest[i] = owner(c[i]);
+      dest[i] = owner(x[i], y[i], z[i]);
       if (dest[i] == rank_) continue;
       std::vector<double>& b = out[std::size_t(dest[i])];
       b.resize(b.size() + rec);
@@ -279,18 +307,22 @@ class mpi_slabs {
   }
 
   // Appends, after the owned particles, a copy of every other process's
-  // particle within `width` of this slab, and remembers which particles
-  // each process wants each step.
-  void add_ghosts(particles& p, const domain&, double width) {
-    const int a = static_cast<int>(o_.along);
-    const double* c = p[static_cast<field>(a)];
+  // particle within `width` of this box (along each axis; on a periodic
+  // axis across its ends too), and remembers which particles each process
+  // wants each step. A ghost keeps its owner's coordinates: the neighbour
+  // list pairs it with the nearest periodic image, as it does any particle.
+  void add_ghosts(particles& p, const domain& d, double width) {
+    const double* c[3] = {p[field::x], p[field::y], p[field::z]};
     const std::size_t rec = p.record_size();
     send_.assign(std::size_t(size_), {});
     std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+    std::array<std::vector<int>, 3> near;
     for (std::size_t i = 0; i < owned_; ++i) {
-      const double x = c[i];
-      for (int q = rank_ - 1; q >= 0 && x < bounds_[std::size_t(q) + 1] + width; --q) send_to(p, i, q, rec, out);
-      for (int q = rank_ + 1; q < size_ && x >= bounds_[std::size_t(q)] - width; ++q) send_to(p, i, q, rec, out);
+      for (std::size_t a = 0; a < 3; ++a) slabs_near(int(a), c[a][i], width, d, near[a]);
+      for (const int kz : near[2])
+        for (const int ky : near[1])
+          for (const int kx : near[0])
+            if (const int q = rank_of({kx, ky, kz}); q != rank_) send_to(p, i, q, rec, out);
     }
     const std::vector<double> in = alltoallv(out, sent_.rebuilds);
     ghosts_ = in.size() / rec;
@@ -308,25 +340,72 @@ class mpi_slabs {
     p.pack(i, b.data() + b.size() - rec);
   }
 
-  // Every process holds the same bed: cut it at equal counts and keep this slab's share.
-  void keep_initial_slab(particles& p, int a) {
+  int rank_of(const std::array<int, 3>& k) const { return k[0] + grid_[0] * (k[1] + grid_[1] * k[2]); }
+
+  // The slab along axis a holding coordinate c.
+  int slab_of(int a, double c) const {
+    const std::vector<double>& b = bounds_[std::size_t(a)];
+    const auto first = b.begin() + 1, last = b.end() - 1;
+    return int(std::upper_bound(first, last, c) - first);
+  }
+
+  // The slabs along axis a within `width` of coordinate c (this process's
+  // own among them), walking outwards from this process's; on a periodic
+  // axis the walk goes on across the ends, each slab taken once.
+  void slabs_near(int a, double c, double width, const domain& d, std::vector<int>& near) const {
+    const int along = grid_[std::size_t(a)], own = place_[std::size_t(a)];
+    near.assign(1, own);
+    if (along == 1) return;
+    const bool periodic = d.periodic(a);
+    const axis_bounds& ends = d.axes[std::size_t(a)];
+    const std::vector<double>& b = bounds_[std::size_t(a)];
+    auto gap = [&](int k) {
+      const double lo = periodic && k == 0 ? ends.lo : b[std::size_t(k)];
+      const double hi = periodic && k == along - 1 ? ends.hi : b[std::size_t(k) + 1];
+      auto outside = [&](double v) { return v < lo ? lo - v : v >= hi ? v - hi : 0.0; };
+      if (!periodic) return outside(c);
+      const double period = ends.length();
+      return std::min({outside(c), outside(c - period), outside(c + period)});
+    };
+    for (const int step : {-1, 1})
+      for (int k = own + step;; k += step) {
+        if (periodic)
+          k = (k + along) % along;
+        else if (k < 0 || k >= along)
+          break;
+        if (std::find(near.begin(), near.end(), k) != near.end() || gap(k) > width) break;
+        near.push_back(k);
+      }
+  }
+
+  // Every process holds the same bed: cut each axis at equal counts and keep
+  // this box's share.
+  void keep_initial_share(particles& p) {
     const double lo = min(double(p.size())), hi = max(double(p.size()));
     if (lo != hi)
       throw configuration_error(detail::message(
           "mpi_slabs: the processes were given ", lo, " to ", hi,
           " particles; with start::replicated each must be given the same bed (or use start::partitioned)"));
-    const double* c = p[static_cast<field>(a)];
-    std::vector<double> sorted(c, c + p.size());
-    std::sort(sorted.begin(), sorted.end());
-    for (int r = 1; r < size_; ++r)
-      bounds_[std::size_t(r)] = sorted.empty() ? 0.0 : sorted[sorted.size() * std::size_t(r) / std::size_t(size_)];
-    p.remove_if([&](std::size_t i) { return owner(c[i]) != rank_; });
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (grid_[a] == 1) continue;
+      const double* c = p[static_cast<field>(a)];
+      std::vector<double> sorted(c, c + p.size());
+      std::sort(sorted.begin(), sorted.end());
+      for (std::size_t r = 1; r < std::size_t(grid_[a]); ++r)
+        bounds_[a][r] = sorted.empty() ? 0.0 : sorted[sorted.size() * r / std::size_t(grid_[a])];
+    }
+    const double *x = p[field::x], *y = p[field::y], *z = p[field::z];
+    p.remove_if([&](std::size_t i) { return owner(x[i], y[i], z[i]) != rank_; });
     owned_ = p.size();
   }
 
-  // New boundaries at equal particle counts, from a histogram of every
-  // process's particles along the axis.
-  void rebalance(const particles& p, int a) {
+  // New boundaries along each cut axis at equal particle counts, from a
+  // histogram of every process's particles along it.
+  void rebalance(const particles& p) {
+    for (std::size_t a = 0; a < 3; ++a)
+      if (grid_[a] > 1) rebalance_along(p, a);
+  }
+  void rebalance_along(const particles& p, std::size_t a) {
     const double* c = p[static_cast<field>(a)];
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -343,12 +422,13 @@ class mpi_slabs {
       ++local[std::min(bins - 1, std::size_t((c[i] - lo) * scale))];
     MPI_Allreduce(local.data(), total.data(), int(bins), MPI_UINT64_T, MPI_SUM, comm_);
     const std::uint64_t n = std::accumulate(total.begin(), total.end(), std::uint64_t(0));
+    const std::uint64_t slabs = std::uint64_t(grid_[a]);
     std::uint64_t below = 0;
     std::size_t b = 0;
-    for (int r = 1; r < size_; ++r) {
-      const std::uint64_t target = n * std::uint64_t(r) / std::uint64_t(size_);
+    for (std::uint64_t r = 1; r < slabs; ++r) {
+      const std::uint64_t target = n * r / slabs;
       while (b < bins && below + total[b] <= target) below += total[b++];
-      bounds_[std::size_t(r)] = lo + double(b) / scale;
+      bounds_[a][r] = lo + double(b) / scale;
     }
   }
 
@@ -435,7 +515,9 @@ class mpi_slabs {
   MPI_Comm comm_;
   options o_;
   int rank_ = 0, size_ = 1;
-  std::vector<double> bounds_, requested_;
+  std::array<int, 3> grid_{1, 1, 1}, place_{0, 0, 0};
+  std::array<std::vector<double>, 3> bounds_, requested_;
+  bool bounds_requested_ = false;
   std::size_t owned_ = 0, ghosts_ = 0, rebuilds_ = 0;
   bool started_ = false;
   std::vector<std::vector<std::uint32_t>> send_;  // per process: the owned particles it keeps as ghosts
