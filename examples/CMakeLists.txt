@@ -75,16 +75,48 @@ if(GRAINDEM_BUILD_TESTS)
   # analysed wave speeds agree.
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
-    add_executable(mpi_shock channel/mpi_shock.cpp)
-    target_link_libraries(mpi_shock PRIVATE graindem::graindem MPI::MPI_CXX)
-    target_compile_options(mpi_shock PRIVATE -Wall -Wextra)
-    foreach(np 1 2)
-      add_test(NAME example_mpi_shock_np${np}
+    # mpi_shock, mpi_sweep: shock and sweep built with MPI (every run distributed, process 0 writes the files)
+    foreach(_p shock sweep)
+      add_executable(mpi_${_p} channel/${_p}.cpp)
+      target_link_libraries(mpi_${_p} PRIVATE graindem::graindem MPI::MPI_CXX)
+      target_compile_options(mpi_${_p} PRIVATE -Wall -Wextra)
+      string(TOUPPER ${_p} _P)
+      target_compile_definitions(mpi_${_p} PRIVATE GRAINDEM_${_P}_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                                                   GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+    endforeach()
+    # 1 process, 2 slabs along y, 2 boxes along z: the same c_w and c_p, the same dumps to round-off
+    foreach(layout "1;0,0,0" "2;0,0,0" "2;1,1,2")
+      list(GET layout 0 np)
+      list(GET layout 1 grid)
+      string(REPLACE "," "" _g ${grid})
+      set(_name example_mpi_shock_np${np}_${_g})
+      add_test(NAME ${_name}
                COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
                        $<TARGET_FILE:mpi_shock> --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.01
-                       --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np${np})
-      set_tests_properties(example_mpi_shock_np${np} PROPERTIES DEPENDS example_prepare_resume LABELS "example;mpi"
+                       --grid ${grid} --dump-at 0.004 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np${np}_${_g} --no-plot)
+      set_tests_properties(${_name} PROPERTIES DEPENDS example_prepare_resume LABELS "example;mpi"
                            ENVIRONMENT "OMP_NUM_THREADS=1")
+    endforeach()
+    foreach(_g 000 112)
+      add_test(NAME example_mpi_shock_dumps_np2_${_g}
+               COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np1_000/dump_0.004000.dump
+                       ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np2_${_g}/dump_0.004000.dump --tolerance 1e-9)
+      set_tests_properties(example_mpi_shock_dumps_np2_${_g} PROPERTIES
+                           DEPENDS "example_mpi_shock_np1_000;example_mpi_shock_np2_${_g}" LABELS "example;mpi")
+    endforeach()
+    # a sweep of two speeds on 2 processes against the serial sweep's rows (example_sweep)
+    add_test(NAME example_mpi_sweep
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
+                     $<TARGET_FILE:mpi_sweep> --beds ${_smoke}/bed.gdck,${_smoke}_tapped/bed.gdck --speeds 0.5,2 --dt 4e-6
+                     --duration 0.005 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep_smoke --no-plot)
+    set_tests_properties(example_mpi_sweep PROPERTIES DEPENDS example_prepare_tap LABELS "example;mpi"
+                         ENVIRONMENT "OMP_NUM_THREADS=1")
+    foreach(_run bed0_vp0.5 bed1_vp2)
+      add_test(NAME example_mpi_sweep_${_run}
+               COMMAND shock --compare ${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke/${_run}
+                       ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep_smoke/${_run})
+      set_tests_properties(example_mpi_sweep_${_run} PROPERTIES DEPENDS "example_mpi_sweep;example_sweep"
+                           LABELS "example;mpi")
     endforeach()
     # The preparation on 2 processes (mpi_prepare: prepare's source built with MPI):
     # pour, stop and resume, trim, settle, within 2 points of the serial smoke
@@ -102,15 +134,17 @@ if(GRAINDEM_BUILD_TESTS)
                      --resume ${_mpi_smoke}/partial.gdck --expect-phi 53.3 --tolerance 2)
     add_test(NAME example_mpi_prepare_shock
              COMMAND ${_mpirun2} $<TARGET_FILE:mpi_shock> --bed ${_mpi_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.01
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_shock)
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_shock --no-plot)
     set_tests_properties(example_mpi_prepare_resume PROPERTIES DEPENDS example_mpi_prepare_stop)
     set_tests_properties(example_mpi_prepare_shock PROPERTIES DEPENDS example_mpi_prepare_resume)
     set_tests_properties(example_mpi_prepare_stop example_mpi_prepare_resume example_mpi_prepare_shock PROPERTIES
                          LABELS "example;mpi" ENVIRONMENT "OMP_NUM_THREADS=1")
-    add_test(NAME example_mpi_shock_compare
-             COMMAND mpi_shock --compare ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np1 ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np2)
-    set_tests_properties(example_mpi_shock_compare PROPERTIES DEPENDS "example_mpi_shock_np1;example_mpi_shock_np2"
-                         LABELS "example;mpi")
+    foreach(_g 000 112)
+      add_test(NAME example_mpi_shock_compare_np2_${_g}
+               COMMAND shock --compare ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np1_000 ${CMAKE_CURRENT_BINARY_DIR}/mpi_shock_np2_${_g})
+      set_tests_properties(example_mpi_shock_compare_np2_${_g} PROPERTIES
+                           DEPENDS "example_mpi_shock_np1_000;example_mpi_shock_np2_${_g}" LABELS "example;mpi")
+    endforeach()
   endif()
 
   # The bundled compact bed (data/beds): the acoustic limit in the default

@@ -51,6 +51,8 @@
 #include <graindem/io/progress.hpp>
 #include <graindem/prepare/channel.hpp>
 
+#include "whole_bed.hpp"
+
 namespace gd = graindem;
 namespace fs = std::filesystem;
 
@@ -148,34 +150,8 @@ const preset& find_preset(const std::string& name) {
   usage("unknown preset '" + name + "' (loose, medium or compact)");
 }
 
-// Reductions over the processes of a distributed run (nothing to reduce in
-// a serial one). Every process must make the same calls.
-template <class Sim>
-struct whole_bed {
-  const Sim& sim;
-  double sum(double x) const {
-    if constexpr (Sim::distributed) return sim.decomposition().sum(x);
-    else return x;
-  }
-  double max(double x) const {
-    if constexpr (Sim::distributed) return sim.decomposition().max(x);
-    else return x;
-  }
-  bool root() const {
-    if constexpr (Sim::distributed) return sim.decomposition().rank() == 0;
-    else return true;
-  }
-};
-
-// Particle-steps counted as the run goes (this process's particles; the
-// whole bed's work is the sum over the processes), for the throughput.
-struct counter {
-  double work = 0;
-  template <class Sim>
-  void operator()(const Sim& s) {
-    work += double(s.owned_count());
-  }
-};
+using channel_example::counter;
+using channel_example::whole_bed;
 
 // Packing fraction and overlaps of the prepared bed, and the report's last
 // lines; returns the interior packing fraction.
@@ -302,12 +278,12 @@ int prepare(Sim& sim, const options& o) {
       // the surface do not hold the preparation up)
       double vsum = 0, vmax = 0;
       const gd::particles& p = sim.state();
-      for (std::size_t i = 0; i < sim.owned_count(); ++i) {
+      for (std::size_t i = 0; i < sim.share_count(); ++i) {
         const double v = gd::norm(p.velocity(i));
         vsum += v;
         vmax = std::max(vmax, v);
       }
-      const double count = whole.sum(double(sim.owned_count()));
+      const double count = whole.sum(double(sim.share_count()));
       vsum = whole.sum(vsum);
       vmax = whole.max(vmax);
       const double vmean = count > 0 ? vsum / count : 0;

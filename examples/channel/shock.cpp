@@ -26,8 +26,23 @@
 // The --expect options make the exit status 3 (for tests) unless c_w is
 // within TOL (a fraction) of the acoustic prediction (sqrt(3)/2) c0(delta0),
 // or Delta z, two standard errors to the safe side, is above / below MM.
+//        shock --compare DIR_A DIR_B [TOLERANCE]
+// compares two runs' summary.csv: exit 1 unless their packing fraction,
+// delta0, c_w and c_p agree to TOLERANCE (relative, 1e-6 by default) and
+// their particle counts are equal.
+//
+// mpi_shock is this program built with MPI: `mpirun -np P mpi_shock ...`
+// takes the same options and --grid PX,PY,PZ (processes along x, y and z;
+// slabs along y by default); process 0 writes every file.
+#if defined(GRAINDEM_SHOCK_MPI)
+#include <mpi.h>
+#include <graindem/decompose/mpi_slabs.hpp>
+#endif
+
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cli.hpp"
@@ -36,10 +51,56 @@
 namespace {
 const char* const program = "shock";
 [[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
-}  // namespace
 
-int main(int argc, char** argv) try {
+// A run's summary.csv, by column name (nan where the run could not
+// measure a value, e.g. c_p of a run too short for the front to be fitted).
+struct summary {
+  std::vector<std::string> names, values;
+  double operator[](const std::string& name) const {
+    for (std::size_t k = 0; k < names.size() && k < values.size(); ++k)
+      if (names[k] == name) return std::strtod(values[k].c_str(), nullptr);
+    throw graindem::io_error(graindem::detail::message("shock --compare: the summary has no column ", name));
+  }
+};
+summary read_summary(const std::string& dir) {
+  std::ifstream in(dir + "/summary.csv");
+  std::string header, row;
+  if (!std::getline(in, header) || !std::getline(in, row))
+    throw graindem::io_error(graindem::detail::message("shock --compare: cannot read ", dir, "/summary.csv"));
+  return {channel_cli::split(header), channel_cli::split(row)};
+}
+// Exit status 0 when the two runs' packing fraction, delta0, c_w and c_p
+// agree to `tolerance` (relative; two nan agree) and their particle counts
+// are equal.
+int compare(const std::string& a, const std::string& b, double tolerance) {
+  const summary x = read_summary(a), y = read_summary(b);
+  bool same = x["particles"] == y["particles"];
+  std::printf("%.0f and %.0f particles", x["particles"], y["particles"]);
+  for (const char* name : {"phi0_pct", "delta0_um", "cw_mean", "cp_mean"}) {
+    const double u = x[name], v = y[name];
+    const double apart = std::isnan(u) && std::isnan(v) ? 0.0 : std::fabs(u - v) / std::fabs(u);
+    same = same && apart <= tolerance;
+    std::printf(", %s %.6g and %.6g (%.2g apart)", name, u, v, apart);
+  }
+  std::printf("\n");
+  return same ? 0 : 1;
+}
+
+bool is_root() {
+#if defined(GRAINDEM_SHOCK_MPI)
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank == 0;
+#else
+  return true;
+#endif
+}
+
+int shock_program(int argc, char** argv) {
   shock_example::shock_options o;
+#if defined(GRAINDEM_SHOCK_MPI)
+  std::array<int, 3> grid{0, 0, 0};  // processes along x, y, z (0, 0, 0: slabs along y)
+#endif
   bool plot = true, sampling_given = false;
   double expect_acoustic = 0, expect_dz_above = std::nan(""), expect_dz_below = std::nan("");
   channel_cli::arguments args(program, argc, argv);
@@ -88,6 +149,13 @@ int main(int argc, char** argv) try {
     else if (a == "--expect-acoustic") expect_acoustic = args.number();
     else if (a == "--expect-dz-above") expect_dz_above = args.number();
     else if (a == "--expect-dz-below") expect_dz_below = args.number();
+#if defined(GRAINDEM_SHOCK_MPI)
+    else if (a == "--grid") {
+      const std::vector<double> g = args.list();
+      if (g.size() != 3) usage("--grid takes three process counts, PX,PY,PZ");
+      for (std::size_t k = 0; k < 3; ++k) grid[k] = int(g[k]);
+    }
+#endif
     else usage("unknown option " + a);
   }
   if (o.bed.empty()) usage("--bed is required (a prepare checkpoint bed.gdck or a dump of a settled bed)");
@@ -96,7 +164,13 @@ int main(int argc, char** argv) try {
   if (sampling_given && !(o.when.fine_every > 0 && o.when.coarse_every > 0 && o.when.fine_until >= 0))
     usage("--fine-every and --coarse-every must be positive, --fine-until non-negative");
 
+#if defined(GRAINDEM_SHOCK_MPI)
+  const shock_example::shock_outcome r =
+      shock_example::run_shock(o, graindem::mpi_slabs(MPI_COMM_WORLD, {.grid = grid}));
+#else
   const shock_example::shock_outcome r = shock_example::run_shock(o);
+#endif
+  if (!is_root()) return 0;
   const std::string report = shock_example::write_results(r, o, o.out);
   std::fputs(report.c_str(), stdout);
   std::printf("  files: %s/{sensors.gdsn,arrivals.csv,depth.csv,profile.csv,dilation.csv,summary.csv,report.txt,"
@@ -135,7 +209,39 @@ int main(int argc, char** argv) try {
     return 4;
   }
   return status;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "%s\n", e.what());
-  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if ((argc == 4 || argc == 5) && std::string(argv[1]) == "--compare") {
+    try {
+      return compare(argv[2], argv[3], argc == 5 ? channel_cli::to_number(program, "--compare", argv[4]) : 1e-6);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+  }
+#if defined(GRAINDEM_SHOCK_MPI)
+  MPI_Init(&argc, &argv);
+  int status = 1;
+  try {
+    status = shock_program(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    // a failure on one process only (a file it cannot write) must not leave the others waiting
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  int worst = 0;
+  MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return worst;
+#else
+  try {
+    return shock_program(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+#endif
 }

@@ -3,7 +3,9 @@
 // load a prepared bed (a prepare checkpoint, or a LAMMPS/LIGGGHTS dump of a
 // settled bed), start a P wave (virtual piston) or an S wave (virtual
 // bender) at y = 0, record the in-situ sensors as the wave crosses the
-// channel and the bed comes to rest, and analyse the record.
+// channel and the bed comes to rest, and analyse the record. The run is a
+// template over the decomposition: the same code runs serially or on MPI
+// processes (every process calls it; process 0 writes the files).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +25,8 @@
 #include <graindem/io/vtk.hpp>
 #include <graindem/prepare/channel.hpp>
 #include <graindem/prepare/settle.hpp>
+
+#include "whole_bed.hpp"
 
 namespace shock_example {
 
@@ -129,11 +133,51 @@ inline ga::bed_material paper_bed_material() {
           .gravity = gd::paper::lunar_gravity};
 }
 
-inline shock_outcome run_shock(shock_options o) {
+// The whole bed's particles and dump columns on process 0 (`all`, `all_f`;
+// true there); a serial run's are its own.
+template <class Sim>
+bool gather_for_dump(const Sim& sim, const dump_fields& f, gd::particles& all, dump_fields& all_f) {
+  if constexpr (Sim::distributed) {
+    const gd::particles& p = sim.state();
+    const std::size_t n = sim.share_count(), rec = p.record_size();
+    constexpr std::size_t F = 10;  // f_mag, six stresses, dx, dy, dz
+    std::vector<double> mine(n * rec), extra(n * F);
+    for (std::size_t i = 0; i < n; ++i) {
+      p.pack(i, mine.data() + i * rec);
+      const double row[F] = {f.fmag[i],      f.stress[0][i], f.stress[1][i], f.stress[2][i], f.stress[3][i],
+                             f.stress[4][i], f.stress[5][i], f.dx[i],        f.dy[i],        f.dz[i]};
+      std::copy(row, row + F, extra.begin() + std::ptrdiff_t(i * F));
+    }
+    const std::vector<double> records = sim.decomposition().gather(mine), values = sim.decomposition().gather(extra);
+    if (sim.decomposition().rank() != 0) return false;
+    all = p;
+    all.truncate(0);
+    const std::size_t total = records.size() / rec;
+    all.reserve(total);
+    for (auto* v : {&all_f.fmag, &all_f.dx, &all_f.dy, &all_f.dz}) v->assign(total, 0.0);
+    for (auto& v : all_f.stress) v.assign(total, 0.0);
+    for (std::size_t k = 0; k < total; ++k) {
+      all.append_packed(&records[k * rec]);
+      const double* row = &values[k * F];
+      all_f.fmag[k] = row[0];
+      for (std::size_t c = 0; c < 6; ++c) all_f.stress[c][k] = row[1 + c];
+      all_f.dx[k] = row[7];
+      all_f.dy[k] = row[8];
+      all_f.dz[k] = row[9];
+    }
+    return true;
+  } else {
+    all = sim.state();
+    all_f = f;
+    return true;
+  }
+}
+
+template <class Decomposition = gd::serial_decomposition>
+shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   if (o.wave != 'P' && o.wave != 'S')
     throw gd::configuration_error(gd::detail::message("shock: wave '", o.wave, "' is not P or S"));
   if (!(o.duration > 0)) throw gd::configuration_error(gd::detail::message("shock: duration ", o.duration, " s"));
-  fs::create_directories(o.out);
   shock_outcome out;
   bed_info& bed = out.bed;
   bed.source = o.bed;
@@ -165,26 +209,35 @@ inline shock_outcome run_shock(shock_options o) {
       throw gd::configuration_error(gd::detail::message("shock: the dump's box starts at x = ", frame->lo[0], ", y = ",
                                                         frame->lo[1], "; the channel runs from 0"));
   }
-  auto sim = gd::channel::make(frame ? gd::io::to_particles(*frame) : gd::particles{},
+  auto sim = gd::channel::make(std::move(decomposition), frame ? gd::io::to_particles(*frame) : gd::particles{},
                                {.length = bed.length, .width = bed.width}, gd::paper::materials(), so);
+  const channel_example::whole_bed<decltype(sim)> whole{sim};
+  const bool root = whole.root();
+  if (root) fs::create_directories(o.out);
   if (ck) {
     auto s = ck->section("simulation");
     sim.load_state(s);
+    // each process keeps its share and lists its contacts, with a setup
+    // evaluation, before the sensors look at them (a serial run keeps the
+    // checkpoint's list and forces)
+    if constexpr (decltype(sim)::distributed) {
+      sim.invalidate();
+      sim.run(0);
+    }
   } else if (o.resettle > 0) {
     // no contact history in a dump: let the tangential springs load again
     gd::settle(sim, {.zero_every = std::min(0.005, o.resettle), .threshold = 1e-11, .time_limit = o.resettle});
   } else {
     sim.run(1);  // forces and contacts of the dump's state (as LIGGGHTS' setup computes them)
   }
-  bed.particles = sim.state().size();
+  bed.particles = sim.total_count();
   if (!ck)
     bed.height = o.height > 0 ? o.height
                               : ga::sensor_columns({.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width})
-                                    .surface_height(sim.state());
+                                    .surface_height_of(sim);
   {
-    const ga::packing_report inner = ga::packing_fraction(
-        sim.state(), {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = bed.height, .bin = 0.005, .width = bed.width},
-        2);
+    const ga::packing_report inner = ga::packing_fraction_of(
+        sim, {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = bed.height, .bin = 0.005, .width = bed.width}, 2);
     bed.phi = inner.mean;
   }
 
@@ -207,8 +260,15 @@ inline shock_outcome run_shock(shock_options o) {
       .columns = {.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width},
       .tracer_ids = o.tracer_ids,
       .meta = meta.str()};
+  // N_h from the whole bed's mean radius (a process of a distributed run may hold only its share)
+  {
+    double rsum = 0;
+    for (std::size_t i = 0; i < sim.share_count(); ++i) rsum += sim.state().radius(i);
+    layout.columns.top = ga::sensor_columns(layout.columns)
+                             .top_count(bed.particles ? whole.sum(rsum) / double(bed.particles) : R);
+  }
   out.record_path = (fs::path(o.out) / "sensors.gdsn").string();
-  ga::sensor_set sensors(layout, sim.state(), when, out.record_path);
+  ga::sensor_set sensors(layout, sim.state(), when, root ? out.record_path : std::string{});
 
   std::map<std::int64_t, gd::vec3d> start;
   for (std::size_t i = 0; i < sim.state().size(); ++i) start[sim.state().id()[i]] = sim.state().position(i);
@@ -219,13 +279,15 @@ inline shock_outcome run_shock(shock_options o) {
   std::sort(dumps.begin(), dumps.end());
   std::size_t next_dump = 0;
   auto write_dump = [&](const auto& s) {
-    const dump_fields f = fields_of(s, start, bed.width);
+    gd::particles all;
+    dump_fields f;
+    if (!gather_for_dump(s, fields_of(s, start, bed.width), all, f)) return;
     char name[64];
     std::snprintf(name, sizeof name, "dump_%.6f", s.time() - t0);
     gd::io::dump_writer w((fs::path(o.out) / (std::string(name) + ".dump")).string(),
                           {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"});
-    w.write(s.state(), s.box(), s.step_count(), f.columns());
-    if (o.vtk) gd::io::write_vtk((fs::path(o.out) / (std::string(name) + ".vtk")).string(), s.state(), s.time() - t0,
+    w.write(all, s.box(), s.step_count(), f.columns());
+    if (o.vtk) gd::io::write_vtk((fs::path(o.out) / (std::string(name) + ".vtk")).string(), all, s.time() - t0,
                                  f.columns());
   };
 
@@ -241,29 +303,32 @@ inline shock_outcome run_shock(shock_options o) {
 
   const std::int64_t steps = std::llround(o.duration / sim.dt());
   const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
-  gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave");
+  gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr);
   const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt()));
+  channel_example::counter work;
   for (std::int64_t done = 0; done < steps;) {
     const std::int64_t n = std::min(chunk, steps - done);
     gd::run_guarded(sim, n, guard, (fs::path(o.out) / "stopped.gdck").string(), [&](auto& s) {
       sensors.observe(s, t0);
-      out.work += double(s.state().size());
+      work(s);
       while (next_dump < dumps.size() && s.time() - t0 >= dumps[next_dump] - 0.5 * s.dt()) {
         write_dump(s);
         ++next_dump;
       }
     });
     done += n;
-    if (o.progress) bar.update(double(done) / double(steps), sim.time() - t0, out.work);
+    // the whole bed's particle-steps: the processes' shares at the start of the run
+    if (o.progress) bar.update(double(done) / double(steps), sim.time() - t0, double(bed.particles) * double(done));
   }
+  out.work = whole.sum(work.work);
   if (o.progress) bar.finish(sim.time() - t0, out.work);
-  out.wall = bar.elapsed();
-  out.lost = sim.lost().size();
+  out.wall = whole.max(bar.elapsed());
+  out.lost = std::size_t(whole.sum(double(sim.lost().size())));
   {
     gd::io::checkpoint_writer w;
     sim.save_state(w.section("simulation"));
     w.section("meta").put_string(layout.meta);
-    w.write((fs::path(o.out) / "final.gdck").string());
+    if (root) w.write((fs::path(o.out) / "final.gdck").string());
   }
 
   out.record = sensors.record();

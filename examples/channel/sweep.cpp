@@ -15,6 +15,15 @@
 // DIR/sweep.png, DIR/exponent.txt (a in c_w ~ v_p^a over v_p >= --strong-from,
 // 1 m/s by default), and each run's files under DIR/bed<i>_vp<v_p>/.
 // --expect-exponent makes the exit status 3 unless a lies in [LO, HI] (tests).
+//
+// mpi_sweep is this program built with MPI: `mpirun -np P mpi_sweep ...`
+// takes the same options and --grid PX,PY,PZ; every run is distributed over
+// the processes and process 0 writes every file.
+#if defined(GRAINDEM_SWEEP_MPI)
+#include <mpi.h>
+#include <graindem/decompose/mpi_slabs.hpp>
+#endif
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -33,9 +42,21 @@ struct row {
   double cw, cp, vm, dm, vm_cp, dz, dzs, cws, cps, vms, dms, c0, mach, soliton, zloft, delta0;
 };
 
-}  // namespace
+bool is_root() {
+#if defined(GRAINDEM_SWEEP_MPI)
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank == 0;
+#else
+  return true;
+#endif
+}
 
-int main(int argc, char** argv) try {
+int sweep_program(int argc, char** argv) {
+  const bool root = is_root();
+#if defined(GRAINDEM_SWEEP_MPI)
+  std::array<int, 3> grid{0, 0, 0};  // processes along x, y, z (0, 0, 0: slabs along y)
+#endif
   shock_example::shock_options base;
   std::vector<std::string> beds;
   std::vector<double> speeds, exponents{-2, -1, -0.5, -0.25, 0, 0.25, 0.5, 0.75, 1};
@@ -65,16 +86,27 @@ int main(int argc, char** argv) try {
     else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
     else if (a == "--margin") base.analysis.margin = args.number();
     else if (a == "--no-plot") plot = false;
+#if defined(GRAINDEM_SWEEP_MPI)
+    else if (a == "--grid") {
+      const std::vector<double> g = args.list();
+      if (g.size() != 3) usage("--grid takes three process counts, PX,PY,PZ");
+      for (std::size_t k = 0; k < 3; ++k) grid[k] = int(g[k]);
+    }
+#endif
     else usage("unknown option " + a);
   }
   if (beds.empty()) usage("--beds is required");
   base.scale_sampling = !sampling_given;
   if (speeds.empty())
     for (double n : exponents) speeds.push_back(std::pow(10.0, n));
-  std::filesystem::create_directories(out);
-  std::ofstream runs(std::filesystem::path(out) / "runs.csv");
+  // the files are process 0's (the streams of the other processes stay closed)
+  std::ofstream runs, sweep;
+  if (root) {
+    std::filesystem::create_directories(out);
+    runs.open(std::filesystem::path(out) / "runs.csv");
+    sweep.open(std::filesystem::path(out) / "sweep.csv");
+  }
   runs << "bed," << shock_example::summary_header() << '\n';
-  std::ofstream sweep(std::filesystem::path(out) / "sweep.csv");
   sweep << "bed,n,v_p_m_s,beds,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,delta_m_sigma,"
            "vm_over_cp_e3,dz_mm,dz_sigma_mm,delta0_um,c0_predicted_m_s,mach,soliton_m_s,z_loft_m\n";
   int status = 0;
@@ -88,9 +120,15 @@ int main(int argc, char** argv) try {
       char dir[64];
       std::snprintf(dir, sizeof dir, "bed%zu_vp%.4g", b, v);
       o.out = (std::filesystem::path(out) / dir).string();
-      std::fprintf(stderr, "sweep: v_p = %g m/s on %s\n", v, o.bed.c_str());
+      if (root) std::fprintf(stderr, "sweep: v_p = %g m/s on %s\n", v, o.bed.c_str());
+      o.progress = root;
+#if defined(GRAINDEM_SWEEP_MPI)
+      const shock_example::shock_outcome r =
+          shock_example::run_shock(o, graindem::mpi_slabs(MPI_COMM_WORLD, {.grid = grid}));
+#else
       const shock_example::shock_outcome r = shock_example::run_shock(o);
-      shock_example::write_results(r, o, o.out);
+#endif
+      if (root) shock_example::write_results(r, o, o.out);
       runs << beds[b] << ',' << shock_example::summary_row(r, o.wave, v) << '\n';
       runs.flush();
       if (r.lost) status = 4;
@@ -123,25 +161,27 @@ int main(int argc, char** argv) try {
       log_v.push_back(std::log(v));
       log_cw.push_back(std::log(cw.mean));
     }
-    std::printf("%s\n", line);
+    if (root) std::printf("%s\n", line);
   }
   sweep.close();
   if (log_v.size() >= 2) {
     const graindem::analyze::line_fit f = graindem::analyze::fit_line(log_v, log_cw);
-    std::printf("c_w ~ v_p^a over v_p >= %g m/s (%zu speeds): a = %.3f +- %.3f (Nesterenko's solitary wave: 1/5)\n",
+    if (root) std::printf("c_w ~ v_p^a over v_p >= %g m/s (%zu speeds): a = %.3f +- %.3f (Nesterenko's solitary wave: 1/5)\n",
                 strong, log_v.size(), f.slope, f.slope_error);
-    std::ofstream(std::filesystem::path(out) / "exponent.txt")
-        << "v_p_min " << strong << "\nspeeds " << log_v.size() << "\nexponent " << f.slope << "\nerror "
+    if (root)
+      std::ofstream(std::filesystem::path(out) / "exponent.txt")
+          << "v_p_min " << strong << "\nspeeds " << log_v.size() << "\nexponent " << f.slope << "\nerror "
         << f.slope_error << "\n";
 
     if (std::isfinite(expect[0]) && !(f.slope >= expect[0] && f.slope <= expect[1])) {
-      std::printf("the exponent %.3f is outside the expected [%g, %g]\n", f.slope, expect[0], expect[1]);
+      if (root) std::printf("the exponent %.3f is outside the expected [%g, %g]\n", f.slope, expect[0], expect[1]);
       status = 3;
     }
   } else if (std::isfinite(expect[0])) {
-    std::printf("fewer than two speeds at or above %g m/s: no exponent to check\n", strong);
+    if (root) std::printf("fewer than two speeds at or above %g m/s: no exponent to check\n", strong);
     status = 3;
   }
+  if (!root) return status;
   std::printf("files: %s/{runs.csv,sweep.csv%s} and one folder per run\n", out.c_str(), plot ? ",sweep.png" : "");
   if (plot) {
     const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_sweep.gp";
@@ -150,7 +190,31 @@ int main(int argc, char** argv) try {
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "sweep: gnuplot failed; the CSV files are written\n");
   }
   return status;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "%s\n", e.what());
-  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#if defined(GRAINDEM_SWEEP_MPI)
+  MPI_Init(&argc, &argv);
+  int status = 1;
+  try {
+    status = sweep_program(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    // a failure on one process only (a file it cannot write) must not leave the others waiting
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  int worst = 0;
+  MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return worst;
+#else
+  try {
+    return sweep_program(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+#endif
 }

@@ -311,6 +311,15 @@ class basic_simulation {
     if constexpr (distributed) return dec_.ghosts() > 0 ? dec_.owned() : p_.size();
     else return p_.size();
   }
+  // The particles this process adds to a sum over the whole bed, [0,
+  // share_count()): its owned ones; before the first step of a replicated
+  // start, when every process holds the whole bed, all of them on process 0
+  // and none on the others.
+  std::size_t share_count() const {
+    if constexpr (distributed)
+      return dec_.ghosts() == 0 && dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0) : owned_count();
+    else return p_.size();
+  }
   // The particles of the whole run, on every process (collective when distributed).
   std::size_t total_count() const {
     if constexpr (distributed)
@@ -549,9 +558,7 @@ class basic_simulation {
     // Before the first rebuild every process may hold the whole bed (then
     // process 0 writes it); once ghosts exist they follow the owned ones.
     const std::size_t rec = p_.record_size();
-    const std::size_t owned = dec_.ghosts() > 0 ? dec_.owned()
-                              : dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0)
-                                                       : p_.size();
+    const std::size_t owned = share_count();
     std::vector<double> mine(owned * rec);
     for (std::size_t i = 0; i < owned; ++i) p_.pack(i, mine.data() + i * rec);
     std::vector<double> lost;

@@ -130,21 +130,25 @@ struct packing_report {
   double at(std::size_t j, std::size_t k) const { return phi[k * ny + j]; }
 };
 
-// Packing fraction per bin; the top row (the surface bin) is reported but
-// left out of mean and sigma, as in the paper. Rows or columns listed in
-// `skip_y` bins from either end can be left out too.
-inline packing_report packing_fraction(const particles& p, const packing_grid& g, std::size_t skip_y = 0) {
+// The volume of particles [0, n) inside each bin of the grid (row-major in
+// z), and the grid's rows and columns.
+struct packing_volumes {
+  std::size_t ny = 0, nz = 0;
+  std::vector<double> volume;  // [m^3] per bin, [k * ny + j]
+};
+inline packing_volumes volumes_in_bins(const particles& p, std::size_t n, const packing_grid& g) {
   if (!(g.bin > 0) || !(g.y_hi > g.y_lo) || !(g.z_hi > g.z_lo) || !(g.width > 0))
     throw configuration_error(graindem::detail::message("packing grid: bin ", g.bin, " m, y [", g.y_lo, ", ", g.y_hi,
                                                         "], z [", g.z_lo, ", ", g.z_hi, "], width ", g.width,
                                                         " m must be non-empty"));
-  packing_report r;
+  packing_volumes r;
   r.ny = std::size_t(std::ceil((g.y_hi - g.y_lo) / g.bin - 1e-9));
   r.nz = std::size_t(std::ceil((g.z_hi - g.z_lo) / g.bin - 1e-9));
-  std::vector<double> vol(r.ny * r.nz, 0.0);
+  std::vector<double>& vol = r.volume;
+  vol.assign(r.ny * r.nz, 0.0);
   auto edge_y = [&](std::size_t j) { return std::min(g.y_hi, g.y_lo + double(j) * g.bin); };
   auto edge_z = [&](std::size_t k) { return std::min(g.z_hi, g.z_lo + double(k) * g.bin); };
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const vec3d c = p.position(i);
     const double rad = p.radius(i);
     const long j0 = std::max(0L, graindem::detail::clamped_floor((c.y - rad - g.y_lo) / g.bin, -1, long(r.ny)));
@@ -157,6 +161,19 @@ inline packing_report packing_fraction(const particles& p, const packing_grid& g
             ball_in_rectangle(rad, c.y, c.z, edge_y(std::size_t(j)), edge_y(std::size_t(j) + 1), edge_z(std::size_t(k)),
                               edge_z(std::size_t(k) + 1));
   }
+  return r;
+}
+
+// Packing fraction per bin from the volumes in the bins; the top row (the
+// surface bin) is reported but left out of mean and sigma, as in the paper.
+// Rows or columns listed in `skip_y` bins from either end can be left out too.
+inline packing_report packing_from_volumes(const packing_volumes& v, const packing_grid& g, std::size_t skip_y = 0) {
+  packing_report r;
+  r.ny = v.ny;
+  r.nz = v.nz;
+  const std::vector<double>& vol = v.volume;
+  auto edge_y = [&](std::size_t j) { return std::min(g.y_hi, g.y_lo + double(j) * g.bin); };
+  auto edge_z = [&](std::size_t k) { return std::min(g.z_hi, g.z_lo + double(k) * g.bin); };
   r.phi.resize(vol.size());
   r.z_center.resize(r.nz);
   r.row_mean.assign(r.nz, 0.0);
@@ -191,6 +208,26 @@ inline packing_report packing_fraction(const particles& p, const packing_grid& g
     r.sigma = std::sqrt(std::max(0.0, sum2 / double(r.bins_used) - r.mean * r.mean));
   }
   return r;
+}
+
+// Packing fraction per bin of the particles (see packing_from_volumes).
+inline packing_report packing_fraction(const particles& p, const packing_grid& g, std::size_t skip_y = 0) {
+  return packing_from_volumes(volumes_in_bins(p, p.size(), g), g, skip_y);
+}
+
+// The packing fraction of a simulation's whole bed; under a distributed
+// decomposition every process calls it: each sums the volumes of its own
+// particles in the bins, the sums are reduced, and every process gets the
+// whole bed's report.
+template <class Sim>
+packing_report packing_fraction_of(const Sim& sim, const packing_grid& g, std::size_t skip_y = 0) {
+  if constexpr (requires { requires Sim::distributed; }) {
+    packing_volumes v = volumes_in_bins(sim.state(), sim.share_count(), g);
+    sim.decomposition().sum_in_place(v.volume);
+    return packing_from_volumes(v, g, skip_y);
+  } else {
+    return packing_fraction(sim.state(), g, skip_y);
+  }
 }
 
 struct overlap_profile {

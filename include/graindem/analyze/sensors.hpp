@@ -136,29 +136,31 @@ class sensor_grid {
   template <class Sim>
   grid_sample sample(const Sim& sim) const {
     if constexpr (requires { requires Sim::distributed; }) {
-      if (g_.packing)
-        throw configuration_error("sensor grid: the exact packing fraction is not available in a distributed run");
       const particles& p = sim.state();
       const particle_measures pm = contact_measures(sim);
       grid_sample s;
       std::vector<double> ocnt;
-      accumulate(p, pm, sim.owned_count(), s, ocnt);
+      accumulate(p, pm, sim.share_count(), s, ocnt);
+      // the exact packing fraction from each process's volumes in the bins, in the same reduction
+      packing_volumes pv;
+      if (g_.packing) pv = volumes_in_bins(p, sim.share_count(), packing_grid_of());
       std::vector<double> all;
       std::vector<double> count(s.count.begin(), s.count.end());
       for (const std::vector<double>* v : {&count, &s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed,
                                            &s.stress[0], &s.stress[1], &s.stress[2], &s.stress[3], &s.stress[4],
-                                           &s.stress[5], &ocnt})
+                                           &s.stress[5], &ocnt, &pv.volume})
         all.insert(all.end(), v->begin(), v->end());
       sim.decomposition().sum_in_place(all);
       std::size_t at = 0;
       for (std::vector<double>* v : {&count, &s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed,
                                      &s.stress[0], &s.stress[1], &s.stress[2], &s.stress[3], &s.stress[4],
-                                     &s.stress[5], &ocnt}) {
+                                     &s.stress[5], &ocnt, &pv.volume}) {
         std::copy(all.begin() + std::ptrdiff_t(at), all.begin() + std::ptrdiff_t(at + v->size()), v->begin());
         at += v->size();
       }
       for (std::size_t q = 0; q < count.size(); ++q) s.count[q] = std::uint32_t(count[q]);
       normalise(s, ocnt);
+      if (g_.packing) s.phi = packing_from_volumes(pv, packing_grid_of()).phi;
       s.time = sim.time();
       return s;
     } else {
@@ -177,16 +179,15 @@ class sensor_grid {
     accumulate(p, pm, p.size(), s, ocnt);
     normalise(s, ocnt);
     s.time = time;
-    if (g_.packing) {
-      const packing_report r =
-          packing_fraction(p, {.y_lo = g_.y_lo, .y_hi = g_.y_hi, .z_lo = g_.z_lo, .z_hi = g_.z_hi, .bin = g_.bin,
-                               .width = g_.width});
-      s.phi = r.phi;
-    }
+    if (g_.packing) s.phi = packing_fraction(p, packing_grid_of()).phi;
     return s;
   }
 
  private:
+  packing_grid packing_grid_of() const {
+    return {.y_lo = g_.y_lo, .y_hi = g_.y_hi, .z_lo = g_.z_lo, .z_hi = g_.z_hi, .bin = g_.bin, .width = g_.width};
+  }
+
   // The sums per bin over particles [0, n), and the contact counts behind
   // the overlaps, before they become means.
   void accumulate(const particles& p, const particle_measures& pm, std::size_t n, grid_sample& s,
@@ -268,7 +269,7 @@ class sensor_columns {
   template <class Sim>
   std::vector<double> sample_of(const Sim& sim, std::size_t nh) const {
     if constexpr (requires { requires Sim::distributed; }) {
-      std::vector<std::vector<double>> z = tops(sim.state(), sim.owned_count(), nh);
+      std::vector<std::vector<double>> z = tops(sim.state(), sim.share_count(), nh);
       std::vector<double> mine(n_ * nh, std::nan(""));
       for (std::size_t c = 0; c < n_; ++c) std::copy(z[c].begin(), z[c].end(), mine.begin() + std::ptrdiff_t(c * nh));
       const std::vector<double> all = sim.decomposition().allgather(mine);
@@ -327,14 +328,37 @@ class sensor_columns {
   // The fill height of a resting bed: the mean over the columns of their
   // top-layer centre height, plus the largest radius (0 without particles).
   double surface_height(const particles& p) const {
-    double s = 0;
-    std::size_t n = 0;
-    for (double v : sample(p))
-      if (std::isfinite(v)) s += v, ++n;
-    return n ? s / double(n) + p.max_radius() : 0.0;
+    const double h = mean_height(sample(p));
+    return std::isnan(h) ? 0.0 : h + p.max_radius();
+  }
+  // The same for a simulation's whole bed (collective when distributed).
+  template <class Sim>
+  double surface_height_of(const Sim& sim) const {
+    if constexpr (requires { requires Sim::distributed; }) {
+      const double rsum = sim.decomposition().sum([&] {
+        double r = 0;
+        for (std::size_t i = 0; i < sim.share_count(); ++i) r += sim.state().radius(i);
+        return r;
+      }());
+      const double n = double(sim.total_count());
+      const double h = mean_height(sample_of(sim, top_count(n > 0 ? rsum / n : 1.0)));
+      const double radius = sim.decomposition().max(sim.state().max_radius());
+      return std::isnan(h) ? 0.0 : h + radius;
+    } else {
+      return surface_height(sim.state());
+    }
   }
 
  private:
+  // The mean over the columns holding particles, NaN if none does.
+  static double mean_height(const std::vector<double>& heights) {
+    double s = 0;
+    std::size_t n = 0;
+    for (double v : heights)
+      if (std::isfinite(v)) s += v, ++n;
+    return n ? s / double(n) : std::nan("");
+  }
+
   column_spec c_;
   std::size_t n_ = 0;
 };
@@ -359,7 +383,7 @@ class tracers {
       std::vector<double> v(10 * ids_.size(), 0.0);
       for (std::size_t k = 0; k < ids_.size(); ++k) {
         const std::ptrdiff_t i = p.index_of(ids_[k]);
-        if (i < 0 || std::size_t(i) >= sim.owned_count()) continue;
+        if (i < 0 || std::size_t(i) >= sim.share_count()) continue;
         const vec3d a = p.position(std::size_t(i)), b = p.velocity(std::size_t(i)), c = p.force(std::size_t(i));
         const double row[10] = {1, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z};
         std::copy(row, row + 10, v.begin() + std::ptrdiff_t(10 * k));

@@ -34,9 +34,38 @@ class stability_guard {
   const stability_limits& limits() const { return l_; }
 
   // Throws instability_error naming the pair, step, time, positions and the
-  // time step against the Rayleigh and Hertz times if a contact overlaps too much.
+  // time step against the Rayleigh and Hertz times if a contact overlaps too
+  // much. Under a distributed decomposition every process calls it and all
+  // throw together (the others saying that another process found the pair).
   template <class Sim>
   void check(const Sim& sim) const {
+    std::string why;
+    try {
+      check_here(sim);
+    } catch (const instability_error& e) {
+      if constexpr (!requires { requires Sim::distributed; }) throw;
+      why = e.what();
+    }
+    if constexpr (requires { requires Sim::distributed; }) {
+      if (!sim.decomposition().any(!why.empty())) return;
+      if (why.empty())
+        why = detail::message("another process found a contact overlapping by more than ", l_.max_overlap,
+                              " of the smaller radius at step ", sim.step_count(), " (its message says which)");
+      else
+        why = why.substr(11);  // without "[graindem] ", which message() puts back
+      throw instability_error(why);
+    }
+  }
+
+  // As a per-step observer.
+  template <class Sim>
+  void operator()(const Sim& sim) const {
+    if (sim.step_count() % l_.every == 0) check(sim);
+  }
+
+ private:
+  template <class Sim>
+  void check_here(const Sim& sim) const {
     const particles& p = sim.state();
     sim.visit_contacts([&](std::size_t a, std::size_t b, std::size_t, const contact<double, particle_pair>& c) {
       const double r = std::min(p.radius(a), p.radius(b));
@@ -54,13 +83,6 @@ class stability_guard {
     });
   }
 
-  // As a per-step observer.
-  template <class Sim>
-  void operator()(const Sim& sim) const {
-    if (sim.step_count() % l_.every == 0) check(sim);
-  }
-
- private:
   stability_limits l_;
 };
 

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <graindem/core/error.hpp>
@@ -146,10 +147,14 @@ class checkpoint_reader {
 };
 
 // Writes a simulation (and nothing else) to a checkpoint file.
+// (A distributed simulation's save is collective: every process calls it.)
 template <class Sim>
-void save_checkpoint(const std::string& path, const Sim& sim) {
+void save_checkpoint(const std::string& path, Sim&& sim) {
   checkpoint_writer w;
   sim.save_state(w.section("simulation"));
+  // a distributed simulation gathers the whole bed on process 0, which writes it
+  if constexpr (requires { requires std::remove_cvref_t<Sim>::distributed; })
+    if (sim.decomposition().rank() != 0) return;
   w.write(path);
 }
 

@@ -67,7 +67,7 @@ template <class Sim>
 settle_sample force_sample(const Sim& sim, std::uint32_t ignore) {
   if constexpr (Sim::distributed) {
     std::size_t n = 0;
-    settle_sample s = force_sums(sim.state(), sim.owned_count(), ignore, sim.time(), n);
+    settle_sample s = force_sums(sim.state(), sim.share_count(), ignore, sim.time(), n);
     std::vector<double> sums{s.mean_force, s.kinetic_energy, double(n)};
     sim.decomposition().sum_in_place(sums);
     s.mean_force = sums[2] > 0 ? sums[0] / sums[2] : 0.0;

@@ -40,7 +40,7 @@ sheet select_sheet(Sim& sim, const std::string& name, int axis, double lo, doubl
   if constexpr (Sim::distributed) {
     // ghosts joined too (they are copies), but only owners count
     std::size_t mine = 0;
-    for (std::size_t i = 0; i < sim.owned_count(); ++i) mine += (sim.state().groups()[i] & s.mask) != 0;
+    for (std::size_t i = 0; i < sim.share_count(); ++i) mine += (sim.state().groups()[i] & s.mask) != 0;
     s.members = std::size_t(sim.decomposition().sum(double(mine)));
   }
   return s;
