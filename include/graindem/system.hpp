@@ -370,9 +370,7 @@ class basic_simulation {
   // Whether a step runs fused (see advance_fused): the integrator and every
   // external interaction work range by range (range_integrator,
   // range_external) and the loop is the vectorised one.
-  bool fused_step() const {
-    return range_integrator<Integrator> && (range_external<Externals> && ...) && o_.loop == force_loop::vectorized;
-  }
+  bool fused_step() const { return range_composition && o_.loop == force_loop::vectorized; }
   const std::vector<lost_particle>& lost() const { return lost_; }
   const verlet_list& neighbors() const { return list_; }
   const pair_history& history() const { return history_; }
@@ -841,58 +839,47 @@ class basic_simulation {
 
   // The first half kick and drift, the prescribed motions at the new time,
   // and whether any particle moved far enough to need a rebuild, each
-  // thread for its own particles in one pass.
+  // thread for its own particles in one pass. (This and forces_and_kick()
+  // are reached, and so compiled, only for a range composition.)
   bool move_drive_and_check() {
-    if constexpr (range_composition) {
-      std::array<driver_now, 8> small;
-      std::vector<driver_now> many;
-      driver_now* now = small.data();
-      if (drivers_.size() > small.size()) {
-        many.resize(drivers_.size());
-        now = many.data();
+    drivers_now_.resize(drivers_.size());
+    for (std::size_t k = 0; k < drivers_.size(); ++k) drivers_now_[k] = resolve_driver(drivers_[k], time());
+    const std::size_t n = p_.size(), blocks = p_.padded_size() / particles::pad;
+    const bool listed = list_.built_for(p_);
+    bool moved = !listed;
+    const int nt = thread_count(o_.threads);
+    GRAINDEM_OMP(parallel num_threads(nt) reduction(|| : moved))
+    {
+      const auto [t, k] = this_thread();
+      const std::size_t b = blocks * std::size_t(t) / std::size_t(k) * particles::pad,
+                        e = blocks * std::size_t(t + 1) / std::size_t(k) * particles::pad;
+      integ_.initial_integrate_range(p_, o_.dt, b, e);
+      const std::size_t last = std::min(e, n);
+      if (b < last) {
+        apply_drivers(drivers_now_.data(), drivers_now_.size(), b, last);
+        if (listed) moved = moved || list_.moved_too_far(p_, b, last);
       }
-      for (std::size_t k = 0; k < drivers_.size(); ++k) now[k] = resolve_driver(drivers_[k], time());
-      const std::size_t n = p_.size(), blocks = p_.padded_size() / particles::pad, count = drivers_.size();
-      const bool listed = list_.built_for(p_);
-      bool moved = !listed;
-      const int nt = thread_count(o_.threads);
-      GRAINDEM_OMP(parallel num_threads(nt) reduction(|| : moved))
-      {
-        const auto [t, k] = this_thread();
-        const std::size_t b = blocks * std::size_t(t) / std::size_t(k) * particles::pad,
-                          e = blocks * std::size_t(t + 1) / std::size_t(k) * particles::pad;
-        integ_.initial_integrate_range(p_, o_.dt, b, e);
-        const std::size_t last = std::min(e, n);
-        if (b < last) {
-          apply_drivers(now, count, b, last);
-          if (listed) moved = moved || list_.moved_too_far(p_, b, last);
-        }
-      }
-      return moved;
-    } else {
-      return true;
     }
+    return moved;
   }
 
   // Pair forces, and in each thread's pass over its finished rows the
   // external forces and the second half kick (the last thread also takes
   // the particles after the rows, a distributed run's ghosts, and the padding).
   void forces_and_kick() {
-    if constexpr (range_composition) {
-      force_context ctx{p_, m_, o_.dt, true, o_.threads};
-      const int nt = thread_count(o_.threads);
-      std::apply([&](auto&... e) { (detail::begin_ranges(e, ctx, nt), ...); }, ext_);
-      contacts_ = compute_pair_forces_simd(
-                      p_, list_, history_, m_, law_, d_, o_.dt, true, work_, o_.threads,
-                      [&](std::size_t r0, std::size_t r1, int t, int k) {
-                        const bool last = t == k - 1;
-                        const std::size_t end = last ? p_.size() : r1;
-                        std::apply([&](auto&... e) { (e.add_forces_range(ctx, r0, end, t), ...); }, ext_);
-                        integ_.final_integrate_range(p_, o_.dt, r0, last ? p_.padded_size() : r1);
-                      })
-                      .contacts;
-      std::apply([&](auto&... e) { (detail::end_ranges(e), ...); }, ext_);
-    }
+    force_context ctx{p_, m_, o_.dt, true, o_.threads};
+    const int nt = thread_count(o_.threads);
+    std::apply([&](auto&... e) { (detail::begin_ranges(e, ctx, nt), ...); }, ext_);
+    contacts_ = compute_pair_forces_simd(
+                    p_, list_, history_, m_, law_, d_, o_.dt, true, work_, o_.threads,
+                    [&](std::size_t r0, std::size_t r1, int t, int k) {
+                      const bool last = t == k - 1;
+                      const std::size_t end = last ? p_.size() : r1;
+                      std::apply([&](auto&... e) { (e.add_forces_range(ctx, r0, end, t), ...); }, ext_);
+                      integ_.final_integrate_range(p_, o_.dt, r0, last ? p_.padded_size() : r1);
+                    })
+                    .contacts;
+    std::apply([&](auto&... e) { (detail::end_ranges(e), ...); }, ext_);
   }
 
   // Every process rebuilds when any must.
@@ -1175,6 +1162,7 @@ class basic_simulation {
   bool profiling_ = false;
   step_profile profile_{};
   std::vector<driver> drivers_;
+  std::vector<driver_now> drivers_now_;  // drivers_ resolved at the current step (fused step)
   std::vector<lost_particle> lost_;
   std::optional<pair_history::saved> pending_;
   pair_history::saved saved_;  // the history across a rebuild (scratch, kept for its buffers)

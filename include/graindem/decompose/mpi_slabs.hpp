@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
@@ -54,6 +55,32 @@
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
+
+namespace detail {
+// A duplicate of a communicator, owned: the decomposition talks on its own,
+// so its messages never meet the program's. Copying duplicates again (a
+// collective call, as the construction is); moving hands it over; it is
+// freed on destruction unless MPI has been finalized by then.
+class duplicated_communicator {
+ public:
+  explicit duplicated_communicator(MPI_Comm of) { MPI_Comm_dup(of, &comm_); }
+  duplicated_communicator(const duplicated_communicator& o) { MPI_Comm_dup(o.comm_, &comm_); }
+  duplicated_communicator(duplicated_communicator&& o) noexcept : comm_(std::exchange(o.comm_, MPI_COMM_NULL)) {}
+  duplicated_communicator& operator=(duplicated_communicator o) noexcept {
+    std::swap(comm_, o.comm_);
+    return *this;
+  }
+  ~duplicated_communicator() {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (comm_ != MPI_COMM_NULL && !finalized) MPI_Comm_free(&comm_);
+  }
+  operator MPI_Comm() const { return comm_; }
+
+ private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+};
+}  // namespace detail
 
 struct slab_options {
   axis along = axis::y;                        // the axis cut into slabs when no grid is given
@@ -78,6 +105,7 @@ class mpi_slabs {
     std::uint64_t migrated = 0;        // particles sent to a new owner
   };
 
+  // Collective over `comm` (the decomposition works on a duplicate of it).
   explicit mpi_slabs(MPI_Comm comm = MPI_COMM_WORLD, options o = {}) : comm_(comm), o_(o) {
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
@@ -512,7 +540,7 @@ class mpi_slabs {
     return flat_in_;
   }
 
-  MPI_Comm comm_;
+  detail::duplicated_communicator comm_;
   options o_;
   int rank_ = 0, size_ = 1;
   std::array<int, 3> grid_{1, 1, 1}, place_{0, 0, 0};
