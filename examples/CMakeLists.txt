@@ -104,17 +104,19 @@ if(GRAINDEM_BUILD_TESTS)
       set_tests_properties(example_mpi_shock_dumps_np2_${_g} PROPERTIES
                            DEPENDS "example_mpi_shock_np1_000;example_mpi_shock_np2_${_g}" LABELS "example;mpi")
     endforeach()
-    # a sweep of two speeds on 2 processes against the serial sweep's rows (example_sweep)
+    # a sweep of two speeds on 2 processes against the serial sweep's rows (example_sweep): its 5 ms runs
+    # fit c_p over one or two depths, so c_p can be found on one side and not the other; phi0, delta0 and
+    # c_w are compared (the shock tests above compare c_p)
     add_test(NAME example_mpi_sweep
              COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2
                      $<TARGET_FILE:mpi_sweep> --beds ${_smoke}/bed.gdck,${_smoke}_tapped/bed.gdck --speeds 0.5,2 --dt 4e-6
                      --duration 0.005 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep_smoke --no-plot)
     set_tests_properties(example_mpi_sweep PROPERTIES DEPENDS example_prepare_tap LABELS "example;mpi"
                          ENVIRONMENT "OMP_NUM_THREADS=1")
-    foreach(_run bed0_vp0.5 bed1_vp2)
+    foreach(_run bed0_vp0.5 bed0_vp2 bed1_vp0.5 bed1_vp2)
       add_test(NAME example_mpi_sweep_${_run}
                COMMAND shock --compare ${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke/${_run}
-                       ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep_smoke/${_run})
+                       ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep_smoke/${_run} 1e-6 phi0_pct,delta0_um,cw_mean)
       set_tests_properties(example_mpi_sweep_${_run} PROPERTIES DEPENDS "example_mpi_sweep;example_sweep"
                            LABELS "example;mpi")
     endforeach()

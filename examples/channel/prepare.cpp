@@ -153,6 +153,27 @@ const preset& find_preset(const std::string& name) {
 using channel_example::counter;
 using channel_example::whole_bed;
 
+// The whole bed's mean and largest particle speed [m/s].
+struct speeds {
+  double mean = 0, max = 0;
+};
+template <class Sim>
+speeds bed_speeds(const Sim& sim, const whole_bed<Sim>& whole) {
+  double vsum = 0, vmax = 0;
+  const gd::particles& p = sim.state();
+  for (std::size_t i = 0; i < sim.share_count(); ++i) {
+    const double v = gd::norm(p.velocity(i));
+    vsum += v;
+    vmax = std::max(vmax, v);
+  }
+  const double count = whole.sum(double(sim.share_count()));
+  return {count > 0 ? whole.sum(vsum) / count : 0.0, whole.max(vmax)};
+}
+
+// The bed has landed when its mean speed is below 5 mm/s (a few particles
+// still rolling on the surface do not hold the preparation up).
+constexpr double landed_speed = 0.005;
+
 // Packing fraction and overlaps of the prepared bed, and the report's last
 // lines; returns the interior packing fraction.
 double analyse(const gd::particles& bed, const gd::domain& box, const options& o, const preset& pre,
@@ -273,21 +294,10 @@ int prepare(Sim& sim, const options& o) {
         return 0;
       }
       if (!pour.done()) continue;
-      // landed: the last batch has had time to fall to the floor and the
-      // bed's mean speed is below 5 mm/s (a few particles still rolling on
-      // the surface do not hold the preparation up)
-      double vsum = 0, vmax = 0;
-      const gd::particles& p = sim.state();
-      for (std::size_t i = 0; i < sim.share_count(); ++i) {
-        const double v = gd::norm(p.velocity(i));
-        vsum += v;
-        vmax = std::max(vmax, v);
-      }
-      const double count = whole.sum(double(sim.share_count()));
-      vsum = whole.sum(vsum);
-      vmax = whole.max(vmax);
-      const double vmean = count > 0 ? vsum / count : 0;
-      if (sim.time() > pour.end_time() + fall_time && vmean < 0.005) {
+      // landed: the last batch has had time to fall to the floor and the bed is nearly still
+      const speeds v = bed_speeds(sim, whole);
+      const double vmean = v.mean, vmax = v.max;
+      if (sim.time() > pour.end_time() + fall_time && vmean < landed_speed) {
         t_rest = sim.time();
         report << "  landed: mean speed " << vmean << " m/s, max " << vmax << " m/s\n";
         break;
@@ -331,11 +341,23 @@ int prepare(Sim& sim, const options& o) {
       bar.update((s.time() - t0) / o.tap, s.time(), tw);
     });
     bar.finish(sim.time(), tw);
+    report << "tapping: floor sheet of " << floor.members << " particles, A = 0.5 mm, f = 30 Hz, " << o.tap << " s ("
+           << tw / bar.elapsed() / 1e6 << " M particle-steps/s)\n";
+    // The taps throw the bed up (peak acceleration A (2 pi f)^2, 11 times
+    // lunar gravity): it lands before its top is trimmed, or particles still
+    // in the air would be cut away. Checked every 5 ms, for at most 1 s.
+    const double t_tap = sim.time();
+    speeds v = bed_speeds(sim, whole);
+    while (v.mean >= landed_speed && sim.time() - t_tap < 1.0) {
+      sim.run(std::llround(0.005 / o.dt));
+      v = bed_speeds(sim, whole);
+    }
+    report << "  " << (v.mean < landed_speed ? "landed" : "still moving (trimmed anyway)") << " "
+           << sim.time() - t_tap << " s after the last tap: mean speed " << v.mean << " m/s, max " << v.max
+           << " m/s\n";
     const double trimmed = whole.sum(double(gd::trim_above(sim, o.tap_height).size()));
     final_height = o.tap_height;
-    report << "tapping: floor sheet of " << floor.members << " particles, A = 0.5 mm, f = 30 Hz, " << o.tap
-           << " s; trim to " << o.tap_height << " m: " << trimmed << " removed, " << sim.total_count()
-           << " remain (" << tw / bar.elapsed() / 1e6 << " M particle-steps/s)\n";
+    report << "  trim to " << o.tap_height << " m: " << trimmed << " removed, " << sim.total_count() << " remain\n";
   }
 
   // settle: zero velocities every 25 ms until the mean force criterion

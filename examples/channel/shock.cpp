@@ -26,10 +26,10 @@
 // The --expect options make the exit status 3 (for tests) unless c_w is
 // within TOL (a fraction) of the acoustic prediction (sqrt(3)/2) c0(delta0),
 // or Delta z, two standard errors to the safe side, is above / below MM.
-//        shock --compare DIR_A DIR_B [TOLERANCE]
-// compares two runs' summary.csv: exit 1 unless their packing fraction,
-// delta0, c_w and c_p agree to TOLERANCE (relative, 1e-6 by default) and
-// their particle counts are equal.
+//        shock --compare DIR_A DIR_B [TOLERANCE [COLUMNS]]
+// compares two runs' summary.csv: exit 1 unless their particle counts are
+// equal and the COLUMNS (comma-separated; phi0_pct,delta0_um,cw_mean,cp_mean
+// by default) agree to TOLERANCE (relative, 1e-6 by default).
 //
 // mpi_shock is this program built with MPI: `mpirun -np P mpi_shock ...`
 // takes the same options and --grid PX,PY,PZ (processes along x, y and z;
@@ -69,18 +69,17 @@ summary read_summary(const std::string& dir) {
     throw graindem::io_error(graindem::detail::message("shock --compare: cannot read ", dir, "/summary.csv"));
   return {channel_cli::split(header), channel_cli::split(row)};
 }
-// Exit status 0 when the two runs' packing fraction, delta0, c_w and c_p
-// agree to `tolerance` (relative; two nan agree) and their particle counts
-// are equal.
-int compare(const std::string& a, const std::string& b, double tolerance) {
+// Exit status 0 when the two runs' columns agree to `tolerance` (relative;
+// two nan agree) and their particle counts are equal.
+int compare(const std::string& a, const std::string& b, double tolerance, const std::vector<std::string>& columns) {
   const summary x = read_summary(a), y = read_summary(b);
   bool same = x["particles"] == y["particles"];
   std::printf("%.0f and %.0f particles", x["particles"], y["particles"]);
-  for (const char* name : {"phi0_pct", "delta0_um", "cw_mean", "cp_mean"}) {
+  for (const std::string& name : columns) {
     const double u = x[name], v = y[name];
     const double apart = std::isnan(u) && std::isnan(v) ? 0.0 : std::fabs(u - v) / std::fabs(u);
     same = same && apart <= tolerance;
-    std::printf(", %s %.6g and %.6g (%.2g apart)", name, u, v, apart);
+    std::printf(", %s %.6g and %.6g (%.2g apart)", name.c_str(), u, v, apart);
   }
   std::printf("\n");
   return same ? 0 : 1;
@@ -214,9 +213,10 @@ int shock_program(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if ((argc == 4 || argc == 5) && std::string(argv[1]) == "--compare") {
+  if (argc >= 4 && argc <= 6 && std::string(argv[1]) == "--compare") {
     try {
-      return compare(argv[2], argv[3], argc == 5 ? channel_cli::to_number(program, "--compare", argv[4]) : 1e-6);
+      return compare(argv[2], argv[3], argc >= 5 ? channel_cli::to_number(program, "--compare", argv[4]) : 1e-6,
+                     channel_cli::split(argc == 6 ? argv[5] : "phi0_pct,delta0_um,cw_mean,cp_mean"));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s\n", e.what());
       return 1;
