@@ -191,6 +191,7 @@ class mpi_slabs {
   // Process 0 receives every process's `mine`, in process order; the
   // others receive nothing.
   std::vector<double> gather(const std::vector<double>& mine) const {
+    fits_in_a_message(mine.size());
     const int count = int(mine.size());
     std::vector<int> counts(std::size_t(size_), 0), displs;
     MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
@@ -219,6 +220,7 @@ class mpi_slabs {
   }
   // Every process's `mine`, in process order, on every process.
   std::vector<double> allgather(const std::vector<double>& mine) const {
+    fits_in_a_message(mine.size());
     const int count = int(mine.size());
     std::vector<int> counts(std::size_t(size_), 0), displs;
     MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
@@ -499,6 +501,16 @@ class mpi_slabs {
     s = saved_from_records(in, mine, H);
   }
 
+  // MPI counts and displacements are ints: a collective whose values,
+  // over all processes, pass that is refused on every process (collective;
+  // every count and displacement of the call is then below the limit).
+  void fits_in_a_message(std::size_t mine) const {
+    const std::uint64_t all = sum(std::uint64_t(mine));
+    if (all > std::uint64_t(std::numeric_limits<int>::max()))
+      throw error(detail::message("mpi_slabs: ", all, " values in one exchange, more than MPI's ",
+                                  std::numeric_limits<int>::max(), " (messages are not split yet)"));
+  }
+
   // Where each process's values start when `counts` are laid end to end;
   // returns the total.
   static std::size_t displacements(const std::vector<int>& counts, std::vector<int>& displs) {
@@ -520,11 +532,10 @@ class mpi_slabs {
     send_displs_.assign(P, 0);
     recv_displs_.assign(P, 0);
     std::size_t total_out = 0;
+    for (const std::vector<double>& o : out) total_out += o.size();
+    fits_in_a_message(total_out);  // what any process sends or receives is at most the sum
     for (std::size_t q = 0; q < P; ++q) {
-      if (out[q].size() > std::size_t(std::numeric_limits<int>::max()))
-        throw error(detail::message("mpi_slabs: a message of ", out[q].size(), " values is too long"));
       send_counts_[q] = int(out[q].size());
-      total_out += out[q].size();
       if (int(q) != rank_) bytes += 8 * out[q].size();
     }
     flat_out_.resize(total_out);
