@@ -12,6 +12,10 @@
 # a shared virtual machine the cores can differ in speed, and two threads
 # can give at most their sum.
 #
+# When MPI is found, graindem's MPI slabs (bench_mpi_run) with 1 and 2
+# processes alternate REPEATS times as well, and their medians stand next to
+# LIGGGHTS' `mpirun -np 2`.
+#
 # usage: bench/compare_liggghts.sh [STEPS] [BED.dump or BED.dump.xz] [REPEATS]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -23,6 +27,11 @@ build="$root/build-bench"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DGRAINDEM_BUILD_TESTS=OFF \
       -DGRAINDEM_BUILD_EXAMPLES=OFF -DGRAINDEM_BUILD_BENCH=ON >/dev/null
 cmake --build "$build" --target bench_run dump_to_data -j "$(nproc)" >/dev/null
+have_mpi=0
+if cmake --build "$build" --target help | grep bench_mpi_run >/dev/null && command -v mpirun >/dev/null; then
+  have_mpi=1
+  cmake --build "$build" --target bench_mpi_run -j "$(nproc)" >/dev/null
+fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 case "$bed" in
@@ -35,6 +44,10 @@ echo "bed: $bed, $steps steps, dt 1e-6 s, 10 m/s piston"
 graindem() {  # threads
   "$build/bench/bench_run" "$work/bed.dump" "$steps" --threads "$1" | tee -a "$work/graindem.log" |
     sed -n 's/.* \([0-9.]*\) million particle-steps\/s.*/\1/p' | head -1
+}
+graindem_mpi() {  # processes
+  mpirun --allow-run-as-root --oversubscribe -np "$1" "$build/bench/bench_mpi_run" "$work/bed.dump" "$steps" |
+    tee -a "$work/graindem.log" | sed -n 's/.* \([0-9.]*\) million particle-steps\/s.*/\1/p' | head -1
 }
 liggghts_run() {  # processes
   local log="$work/liggghts_$1.log"
@@ -62,6 +75,18 @@ for ((r = 0; r < repeats; ++r)); do
 done
 g1=$(echo "$runs1" | median)
 g2=$(echo "$runs2" | median)
+mruns1=""
+mruns2=""
+m1=-
+m2=-
+if [ $have_mpi = 1 ]; then
+  for ((r = 0; r < repeats; ++r)); do
+    mruns1="$mruns1 $(graindem_mpi 1)"
+    mruns2="$mruns2 $(graindem_mpi 2)"
+  done
+  m1=$(echo "$mruns1" | median)
+  m2=$(echo "$mruns2" | median)
+fi
 # what each core gives alone at this moment (the cores of a shared virtual
 # machine need not be equally fast): one thread pinned to each
 percpu=""
@@ -76,6 +101,7 @@ l1=-
 l2=-
 [ $have_liggghts = 1 ] && command -v mpirun >/dev/null && l2=$(liggghts_run 2)
 echo "graindem runs, 1 thread:$runs1; 2 threads:$runs2 (alternated; the table takes the medians)"
+[ $have_mpi = 1 ] && echo "graindem MPI slabs, 1 process:$mruns1; 2 processes:$mruns2 (alternated, medians below)"
 [ -n "$percpu" ] && echo "1 thread pinned to each core in turn:$percpu (together $(echo "$percpu" | awk '{ s = 0; for (i = 1; i <= NF; ++i) s += $i; printf "%.3f", s }'): the most two threads could give now)"
 
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b == "-" || b == 0) print "-"; else printf "%.2f", a / b }'; }
@@ -83,5 +109,10 @@ printf "\n%-28s %12s %12s %10s\n" "million particle-steps/s" "graindem" "LIGGGHT
 printf "%-28s %12s %12s %10s\n" "1 thread / 1 process" "$g1" "$l1" "$(ratio "$g1" "$l1")"
 printf "%-28s %12s %12s %10s\n" "2 threads / 2 processes" "$g2" "$l2" "$(ratio "$g2" "$l2")"
 printf "%-28s %12s %12s\n" "2 over 1" "$(ratio "$g2" "$g1")" "$(ratio "$l2" "$l1")"
+if [ $have_mpi = 1 ]; then
+  printf "%-28s %12s %12s %10s\n" "MPI, 1 process" "$m1" "$l1" "$(ratio "$m1" "$l1")"
+  printf "%-28s %12s %12s %10s\n" "MPI, 2 processes" "$m2" "$l2" "$(ratio "$m2" "$l2")"
+  printf "%-28s %12s %12s\n" "MPI, 2 over 1" "$(ratio "$m2" "$m1")" "$(ratio "$l2" "$l1")"
+fi
 echo
 sed 's/^/  /' "$work/graindem.log"

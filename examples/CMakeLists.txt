@@ -80,8 +80,7 @@ if(GRAINDEM_BUILD_TESTS)
       add_executable(mpi_${_p} channel/${_p}.cpp)
       target_link_libraries(mpi_${_p} PRIVATE graindem::graindem MPI::MPI_CXX)
       target_compile_options(mpi_${_p} PRIVATE -Wall -Wextra)
-      string(TOUPPER ${_p} _P)
-      target_compile_definitions(mpi_${_p} PRIVATE GRAINDEM_${_P}_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+      target_compile_definitions(mpi_${_p} PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
                                                    GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
     endforeach()
     # 1 process, 2 slabs along y, 2 boxes along z: the same c_w and c_p, the same dumps to round-off
@@ -126,7 +125,7 @@ if(GRAINDEM_BUILD_TESTS)
     add_executable(mpi_prepare channel/prepare.cpp)
     target_link_libraries(mpi_prepare PRIVATE graindem::graindem MPI::MPI_CXX)
     target_compile_options(mpi_prepare PRIVATE -Wall -Wextra)
-    target_compile_definitions(mpi_prepare PRIVATE GRAINDEM_PREPARE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+    target_compile_definitions(mpi_prepare PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
     set(_mpi_smoke ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_smoke)
     set(_mpirun2 ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2)
     add_test(NAME example_mpi_prepare_stop

@@ -33,11 +33,6 @@
 // (decompose/mpi_slabs.hpp), every process runs the same pour, the settling
 // criterion and all counts are the whole bed's, process 0 writes the files
 // and analyses the bed it wrote.
-#if defined(GRAINDEM_PREPARE_MPI)
-#include <mpi.h>
-#include <graindem/decompose/mpi_slabs.hpp>
-#endif
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -51,6 +46,7 @@
 #include <graindem/io/progress.hpp>
 #include <graindem/prepare/channel.hpp>
 
+#include "program_main.hpp"
 #include "whole_bed.hpp"
 
 namespace gd = graindem;
@@ -435,33 +431,16 @@ int prepare(Sim& sim, const options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#if defined(GRAINDEM_PREPARE_MPI)
-  MPI_Init(&argc, &argv);
-#endif
-  int status = 1;
-  try {
+  return channel_example::run_main(argc, argv, [](int argc, char** argv) {
     const options o = parse(argc, argv);
     const gd::channel::geometry geo{.length = o.length, .width = o.width};
     const gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
-#if defined(GRAINDEM_PREPARE_MPI)
+#if defined(GRAINDEM_EXAMPLE_MPI)
     auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo,
                                  gd::paper::pouring_materials(), so);
 #else
     auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(), so);
 #endif
-    status = prepare(sim, o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-#if defined(GRAINDEM_PREPARE_MPI)
-    // a failure on one process only (a file it cannot write) must not leave the others waiting
-    MPI_Abort(MPI_COMM_WORLD, 1);
-#endif
-  }
-#if defined(GRAINDEM_PREPARE_MPI)
-  int worst = 0;
-  MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  status = worst;
-#endif
-  return status;
+    return prepare(sim, o);
+  });
 }

@@ -34,11 +34,6 @@
 // mpi_shock is this program built with MPI: `mpirun -np P mpi_shock ...`
 // takes the same options and --grid PX,PY,PZ (processes along x, y and z;
 // slabs along y by default); process 0 writes every file.
-#if defined(GRAINDEM_SHOCK_MPI)
-#include <mpi.h>
-#include <graindem/decompose/mpi_slabs.hpp>
-#endif
-
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -46,6 +41,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "program_main.hpp"
 #include "shock_run.hpp"
 
 namespace {
@@ -85,19 +81,11 @@ int compare(const std::string& a, const std::string& b, double tolerance, const 
   return same ? 0 : 1;
 }
 
-bool is_root() {
-#if defined(GRAINDEM_SHOCK_MPI)
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank == 0;
-#else
-  return true;
-#endif
-}
+using channel_example::is_root;
 
 int shock_program(int argc, char** argv) {
   shock_example::shock_options o;
-#if defined(GRAINDEM_SHOCK_MPI)
+#if defined(GRAINDEM_EXAMPLE_MPI)
   std::array<int, 3> grid{0, 0, 0};  // processes along x, y, z (0, 0, 0: slabs along y)
 #endif
   bool plot = true, sampling_given = false;
@@ -148,7 +136,7 @@ int shock_program(int argc, char** argv) {
     else if (a == "--expect-acoustic") expect_acoustic = args.number();
     else if (a == "--expect-dz-above") expect_dz_above = args.number();
     else if (a == "--expect-dz-below") expect_dz_below = args.number();
-#if defined(GRAINDEM_SHOCK_MPI)
+#if defined(GRAINDEM_EXAMPLE_MPI)
     else if (a == "--grid") {
       const std::vector<double> g = args.list();
       if (g.size() != 3) usage("--grid takes three process counts, PX,PY,PZ");
@@ -163,7 +151,7 @@ int shock_program(int argc, char** argv) {
   if (sampling_given && !(o.when.fine_every > 0 && o.when.coarse_every > 0 && o.when.fine_until >= 0))
     usage("--fine-every and --coarse-every must be positive, --fine-until non-negative");
 
-#if defined(GRAINDEM_SHOCK_MPI)
+#if defined(GRAINDEM_EXAMPLE_MPI)
   const shock_example::shock_outcome r =
       shock_example::run_shock(o, graindem::mpi_slabs(MPI_COMM_WORLD, {.grid = grid}));
 #else
@@ -222,26 +210,5 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-#if defined(GRAINDEM_SHOCK_MPI)
-  MPI_Init(&argc, &argv);
-  int status = 1;
-  try {
-    status = shock_program(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    // a failure on one process only (a file it cannot write) must not leave the others waiting
-    MPI_Abort(MPI_COMM_WORLD, 1);
-  }
-  int worst = 0;
-  MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
-#else
-  try {
-    return shock_program(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
-#endif
+  return channel_example::run_main(argc, argv, shock_program);
 }

@@ -19,17 +19,13 @@
 // mpi_sweep is this program built with MPI: `mpirun -np P mpi_sweep ...`
 // takes the same options and --grid PX,PY,PZ; every run is distributed over
 // the processes and process 0 writes every file.
-#if defined(GRAINDEM_SWEEP_MPI)
-#include <mpi.h>
-#include <graindem/decompose/mpi_slabs.hpp>
-#endif
-
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include "cli.hpp"
+#include "program_main.hpp"
 #include "shock_run.hpp"
 
 namespace {
@@ -42,19 +38,11 @@ struct row {
   double cw, cp, vm, dm, vm_cp, dz, dzs, cws, cps, vms, dms, c0, mach, soliton, zloft, delta0;
 };
 
-bool is_root() {
-#if defined(GRAINDEM_SWEEP_MPI)
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank == 0;
-#else
-  return true;
-#endif
-}
+using channel_example::is_root;
 
 int sweep_program(int argc, char** argv) {
   const bool root = is_root();
-#if defined(GRAINDEM_SWEEP_MPI)
+#if defined(GRAINDEM_EXAMPLE_MPI)
   std::array<int, 3> grid{0, 0, 0};  // processes along x, y, z (0, 0, 0: slabs along y)
 #endif
   shock_example::shock_options base;
@@ -86,7 +74,7 @@ int sweep_program(int argc, char** argv) {
     else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
     else if (a == "--margin") base.analysis.margin = args.number();
     else if (a == "--no-plot") plot = false;
-#if defined(GRAINDEM_SWEEP_MPI)
+#if defined(GRAINDEM_EXAMPLE_MPI)
     else if (a == "--grid") {
       const std::vector<double> g = args.list();
       if (g.size() != 3) usage("--grid takes three process counts, PX,PY,PZ");
@@ -122,7 +110,7 @@ int sweep_program(int argc, char** argv) {
       o.out = (std::filesystem::path(out) / dir).string();
       if (root) std::fprintf(stderr, "sweep: v_p = %g m/s on %s\n", v, o.bed.c_str());
       o.progress = root;
-#if defined(GRAINDEM_SWEEP_MPI)
+#if defined(GRAINDEM_EXAMPLE_MPI)
       const shock_example::shock_outcome r =
           shock_example::run_shock(o, graindem::mpi_slabs(MPI_COMM_WORLD, {.grid = grid}));
 #else
@@ -195,26 +183,5 @@ int sweep_program(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#if defined(GRAINDEM_SWEEP_MPI)
-  MPI_Init(&argc, &argv);
-  int status = 1;
-  try {
-    status = sweep_program(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    // a failure on one process only (a file it cannot write) must not leave the others waiting
-    MPI_Abort(MPI_COMM_WORLD, 1);
-  }
-  int worst = 0;
-  MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return worst;
-#else
-  try {
-    return sweep_program(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
-#endif
+  return channel_example::run_main(argc, argv, sweep_program);
 }
