@@ -66,6 +66,17 @@ class arguments {
     if (v.size() != 2) usage(program_, option_ + " takes two numbers, A,B");
     return {v[0], v[1]};
   }
+  // Processes along x, y and z, PX,PY,PZ (0,0,0: slabs along y).
+  std::array<int, 3> process_grid() {
+    const std::vector<double> v = list();
+    if (v.size() != 3) usage(program_, option_ + " takes three process counts, PX,PY,PZ");
+    std::array<int, 3> g{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!(v[k] >= 0) || v[k] != std::floor(v[k])) usage(program_, option_ + ": process counts are whole numbers");
+      g[k] = int(v[k]);
+    }
+    return g;
+  }
 
  private:
   const char* program_;

@@ -137,11 +137,7 @@ int shock_program(int argc, char** argv) {
     else if (a == "--expect-dz-above") expect_dz_above = args.number();
     else if (a == "--expect-dz-below") expect_dz_below = args.number();
 #if defined(GRAINDEM_EXAMPLE_MPI)
-    else if (a == "--grid") {
-      const std::vector<double> g = args.list();
-      if (g.size() != 3) usage("--grid takes three process counts, PX,PY,PZ");
-      for (std::size_t k = 0; k < 3; ++k) grid[k] = int(g[k]);
-    }
+    else if (a == "--grid") grid = args.process_grid();
 #endif
     else usage("unknown option " + a);
   }

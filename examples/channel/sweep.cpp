@@ -75,11 +75,7 @@ int sweep_program(int argc, char** argv) {
     else if (a == "--margin") base.analysis.margin = args.number();
     else if (a == "--no-plot") plot = false;
 #if defined(GRAINDEM_EXAMPLE_MPI)
-    else if (a == "--grid") {
-      const std::vector<double> g = args.list();
-      if (g.size() != 3) usage("--grid takes three process counts, PX,PY,PZ");
-      for (std::size_t k = 0; k < 3; ++k) grid[k] = int(g[k]);
-    }
+    else if (a == "--grid") grid = args.process_grid();
 #endif
     else usage("unknown option " + a);
   }
