@@ -67,12 +67,17 @@ if command -v liggghts >/dev/null; then
   "$build/bench/dump_to_data" "$work/bed.dump" "$work/bed.data" >/dev/null
 fi
 median() { tr ' ' '\n' | grep . | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-runs1=""
-runs2=""
-for ((r = 0; r < repeats; ++r)); do
-  runs1="$runs1 $(graindem 1)"
-  runs2="$runs2 $(graindem 2)"
-done
+# REPEATS alternated runs of `$1 1` and `$1 2` into runs_a and runs_b
+alternate() {
+  runs_a=""
+  runs_b=""
+  for ((r = 0; r < repeats; ++r)); do
+    runs_a="$runs_a $("$1" 1)"
+    runs_b="$runs_b $("$1" 2)"
+  done
+}
+alternate graindem
+runs1=$runs_a runs2=$runs_b
 g1=$(echo "$runs1" | median)
 g2=$(echo "$runs2" | median)
 mruns1=""
@@ -80,10 +85,8 @@ mruns2=""
 m1=-
 m2=-
 if [ $have_mpi = 1 ]; then
-  for ((r = 0; r < repeats; ++r)); do
-    mruns1="$mruns1 $(graindem_mpi 1)"
-    mruns2="$mruns2 $(graindem_mpi 2)"
-  done
+  alternate graindem_mpi
+  mruns1=$runs_a mruns2=$runs_b
   m1=$(echo "$mruns1" | median)
   m2=$(echo "$mruns2" | median)
 fi

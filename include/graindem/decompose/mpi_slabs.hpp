@@ -157,7 +157,6 @@ class mpi_slabs {
         throw configuration_error(detail::message("mpi_slabs::set_bounds: boundary ", k, " along ", "xyz"[int(a)],
                                                   " = ", inner[k], " is not finite or not above the one before"));
     requested_[std::size_t(a)] = inner;
-    bounds_requested_ = true;
   }
   void set_bounds(const std::vector<double>& inner) { set_bounds(o_.along, inner); }
 
@@ -211,7 +210,6 @@ class mpi_slabs {
     send_.clear();
     recv_ghosts_.clear();
     requested_ = {};
-    bounds_requested_ = false;
   }
 
   // Element-wise sums over the processes, in place.
@@ -294,11 +292,9 @@ class mpi_slabs {
       started_ = true;
       if (o_.initial == start::replicated) return keep_initial_share(p);
       rebalance(p);
-    } else if (bounds_requested_) {
-      for (std::size_t a = 0; a < 3; ++a)
-        if (!requested_[a].empty()) std::copy(requested_[a].begin(), requested_[a].end(), bounds_[a].begin() + 1);
+    } else if (std::any_of(requested_.begin(), requested_.end(), [](const auto& r) { return !r.empty(); })) {
+      for (std::size_t a = 0; a < 3; ++a) std::copy(requested_[a].begin(), requested_[a].end(), bounds_[a].begin() + 1);
       requested_ = {};
-      bounds_requested_ = false;
     } else if (o_.rebalance_every > 0 && rebuilds_ % o_.rebalance_every == 0) {
       rebalance(p);
     }
@@ -555,8 +551,7 @@ class mpi_slabs {
   options o_;
   int rank_ = 0, size_ = 1;
   std::array<int, 3> grid_{1, 1, 1}, place_{0, 0, 0};
-  std::array<std::vector<double>, 3> bounds_, requested_;
-  bool bounds_requested_ = false;
+  std::array<std::vector<double>, 3> bounds_, requested_;  // requested_: set_bounds' inner boundaries, per axis
   std::size_t owned_ = 0, ghosts_ = 0, rebuilds_ = 0;
   bool started_ = false;
   std::vector<std::vector<std::uint32_t>> send_;  // per process: the owned particles it keeps as ghosts
