@@ -24,13 +24,13 @@ namespace gd = graindem;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference] [--skin S] [--profile] "
-                         "[--length L] [--density RHO]\n");
+    std::fprintf(stderr, "usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference] [--skin S] [--near F] "
+                         "[--profile] [--length L] [--density RHO]\n");
     return 2;
   }
   const std::string path = argv[1];
   const long steps = std::atol(argv[2]);
-  double length = 0.2, density = 2500, skin = 5e-4;
+  double length = 0.2, density = 2500, skin = 5e-4, near = gd::simulation_options{}.near_skin_fraction;
   int threads = 1, replicate = 1;
   bool check = false, profile = false;
   std::size_t sort_every = 1;
@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     if (a == "--length") length = std::atof(v.c_str());
     else if (a == "--density") density = std::atof(v.c_str());
     else if (a == "--skin") skin = std::atof(v.c_str());
+    else if (a == "--near") near = std::atof(v.c_str());
     else if (a == "--threads") threads = std::atoi(v.c_str());
     else if (a == "--sort-every") sort_every = std::size_t(std::atol(v.c_str()));
     else if (a == "--replicate") replicate = std::max(1, std::atoi(v.c_str()));
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
       std::printf("bench_run --check: after one step the vectorized and reference forces differ by at most %.3g "
                   "of the particle's force (%.3g of the largest force)\n", worst, worst_abs);
     }
-    auto sim = bench::make_run(p, bed, {.dt = 1e-6, .skin = skin, .sort_every = sort_every, .loop = loop, .threads = threads});
+    auto sim = bench::make_run(p, bed, {.dt = 1e-6, .skin = skin, .near_skin_fraction = near, .sort_every = sort_every, .loop = loop, .threads = threads});
     sim.run(0);
     sim.set_profiling(profile);
     const auto t0 = std::chrono::steady_clock::now();
@@ -88,10 +89,10 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double n = double(sim.state().size());
     std::printf("bench_run: %.0f particles, %ld steps, %d thread%s, %s loop, SIMD width %zu: %.3f s, "
-                "%.3f million particle-steps/s (%zu contacts, %zu neighbour builds)\n",
+                "%.3f million particle-steps/s (%zu contacts, %zu neighbour builds, %zu near-pair measurements)\n",
                 n, steps, gd::thread_count(threads), gd::thread_count(threads) == 1 ? "" : "s",
                 loop == gd::force_loop::vectorized ? "vectorized" : "reference", xsimd::batch<double>::size, wall,
-                n * double(steps) / wall / 1e6, sim.contact_count(), sim.rebuild_count());
+                n * double(steps) / wall / 1e6, sim.contact_count(), sim.rebuild_count(), sim.near_pair_measurements());
     if (profile) {
       const gd::step_profile pr = sim.profile();
       const double per = 1e3 / double(pr.steps);

@@ -243,3 +243,76 @@ TEST_CASE("the fused step equals the step done part by part, bit for bit") {
     CHECK(fused.template external<1>().touching() > 0);
   }
 }
+
+namespace {
+using reset_law = gd::contact_law<gd::hertz, gd::tangential_history<gd::coulomb::total_force>, gd::sjkr, gd::epsd,
+                                  gd::reset_on_separation>;
+
+template <class L>
+auto make_near(const gd::particles& p, double box, double near_fraction, int threads) {
+  return gd::make_simulation(p, cell(box), gd::test::paper_materials(), L{}, gd::velocity_verlet{},
+                             {.dt = 1e-6, .near_skin_fraction = near_fraction, .sort_every = 4, .threads = threads},
+                             gd::gravity::lunar(), gd::plane_wall<L>({.normal = gd::axis::z}));
+}
+}  // namespace
+
+TEST_CASE_TEMPLATE("the near pairs change the time, never the result", L, law, reset_law) {
+  // A polydisperse bed still falling onto the floor, with a fast piston
+  // driven into it, so the near pairs are measured again and again and
+  // pairs come and go between the measurements.
+  const double box = 0.04;
+  auto start = make_near<L>(falling_bed(1000, box, 8), box, 0.0, 1);
+  start.run(8000);
+  REQUIRE(start.contact_count() > 100);
+  auto run = [&](double fraction, int threads) {
+    auto s = make_near<L>(start.state(), box, fraction, threads);
+    const std::uint32_t piston = s.define_group("piston");
+    REQUIRE(s.add_to_group(piston, [&](std::size_t i) { return s.state().position(i).z < 3 * radius; }) > 20);
+    s.drive(piston, gd::prescribed_velocity{.velocity = {0, 0, 2.0}});
+    s.run(3000);
+    return s;
+  };
+  auto every_pair = run(0.0, 1);
+  CHECK(every_pair.near_pair_measurements() == 0);
+  for (const auto& [fraction, threads] : {std::pair{0.3, 1}, {0.3, 3}, {0.05, 2}, {1.0, 1}}) {
+    CAPTURE(fraction);
+    CAPTURE(threads);
+    auto near = run(fraction, threads);
+    const std::size_t measured = near.near_pair_measurements();
+    std::printf("  near_skin_fraction %.2f, %d thread(s): near pairs measured %zu times in 3000 steps, %zu rebuilds\n",
+                fraction, threads, measured, near.rebuild_count());
+    // measured at every rebuild and, unless the near skin is the whole
+    // skin, in between, but not at every step
+    CHECK(measured >= near.rebuild_count());
+    if (fraction < 1) CHECK(measured > near.rebuild_count());
+    CHECK(measured < 3000);
+    const gd::particles& a = every_pair.state();
+    const gd::particles& b = near.state();
+    REQUIRE(a.size() == b.size());
+    for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vy, gd::field::vz,
+                        gd::field::wx, gd::field::wy, gd::field::wz, gd::field::fx, gd::field::fz, gd::field::tx})
+      CHECK(std::memcmp(a[f], b[f], a.size() * sizeof(double)) == 0);
+    CHECK(every_pair.contact_count() == near.contact_count());
+    REQUIRE(every_pair.history().size() == near.history().size());
+    std::size_t same = 0;
+    for (std::size_t k = 0; k < near.history().size(); ++k) {
+      bool equal = every_pair.history().slot(k) == near.history().slot(k);
+      for (std::size_t c = 0; c < L::history_size; ++c) {
+        const double u = every_pair.history().value(k, c), v = near.history().value(k, c);
+        equal = equal && std::memcmp(&u, &v, sizeof(double)) == 0;
+      }
+      same += equal;
+    }
+    CHECK(same == near.history().size());
+  }
+}
+
+TEST_CASE("a near_skin_fraction outside [0, 1] is refused, naming the value") {
+  const double box = 0.04;
+  const gd::particles p = falling_bed(10, box, 9);
+  for (double bad : {-0.1, 1.5, std::nan("")}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH_AS(make_near<law>(p, box, bad, 1), doctest::Contains("near_skin_fraction"),
+                         gd::configuration_error);
+  }
+}

@@ -78,6 +78,11 @@ struct step_profile {
 struct simulation_options {
   double dt = 1e-6;             // [s]
   double skin = 5e-4;           // [m] neighbour skin (LIGGGHTS `neighbor <skin> bin`)
+  // Between rebuilds the vectorized loop tests only the listed pairs within
+  // near_skin_fraction * skin of touching, measured again once a particle
+  // has moved half that (0: every listed pair, every step). The forces are
+  // the same for any value in [0, 1]; only the time differs.
+  double near_skin_fraction = 0.15;
   time_step_guard guard{};      // refuses unsafe time steps at the start of a run
   std::size_t sort_every = 0;   // reorder particles spatially every N rebuilds (0: never)
   force_loop loop = force_loop::vectorized;
@@ -140,6 +145,10 @@ class basic_simulation {
       throw configuration_error(detail::message("neighbour skin ", o_.skin, " m must be non-negative"));
     if (!(o_.dt > 0) || !std::isfinite(o_.dt))
       throw configuration_error(detail::message("time step ", o_.dt, " s must be positive and finite"));
+    if (!(o_.near_skin_fraction >= 0 && o_.near_skin_fraction <= 1))
+      throw configuration_error(
+          detail::message("near_skin_fraction ", o_.near_skin_fraction, " must be in [0, 1] (a fraction of the skin)"));
+    work_.near_skin = o_.near_skin_fraction * o_.skin;
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
     std::size_t k = 0;
     std::apply([&](auto&... e) { (attach_one(e, k), ...); }, ext_);
@@ -352,6 +361,8 @@ class basic_simulation {
   }
 
   std::size_t rebuild_count() const { return list_.build_count(); }
+  // How often the vectorized loop measured its near pairs (see near_skin_fraction).
+  std::size_t near_pair_measurements() const { return work_.near_passes; }
   std::size_t contact_count() const { return contacts_; }
 
   // Wall time per part of the step, accumulated while profiling is on

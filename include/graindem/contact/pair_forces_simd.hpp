@@ -93,6 +93,26 @@ class pair_workspace {
   fresh_contacts& fresh(int t) { return fresh_[std::size_t(t)]; }
   const fresh_contacts& fresh(int t) const { return fresh_[std::size_t(t)]; }
 
+  // The near pairs: listed pairs within `near_skin` of touching when they
+  // were last measured, each thread's in entry order. Between two
+  // measurements only these are tested. A pair left out was at least
+  // near_skin apart, and until some particle has moved near_skin / 2 since
+  // the measurement it cannot touch, so the same contacts are found in the
+  // same order: the forces do not depend on near_skin, only the time does.
+  // near_skin = 0 tests every listed pair every step.
+  double near_skin = 0.0;
+  std::uint64_t near_for = ~std::uint64_t(0);  // the neighbour list they were measured on
+  aligned_vector<double> near_at;              // positions at the measurement, 3 per row
+  std::size_t near_passes = 0;                 // measurements so far
+  std::vector<std::uint32_t>& near(int t) { return near_[std::size_t(t)].entry; }
+  std::pair<std::size_t, std::size_t>& near_rows(int t) { return near_[std::size_t(t)].rows; }
+  std::uint8_t& near_moved(int t) { return near_[std::size_t(t)].moved; }
+  bool any_near_moved(int threads) const {
+    for (int t = 0; t < threads; ++t)
+      if (near_[std::size_t(t)].moved) return true;
+    return false;
+  }
+
   // Derived once per neighbour list (verlet_list::version): whether radius
   // and mass are uniform, and where each thread's rows start, chosen so the
   // threads get equal estimated work (listed pairs to test, pairs with
@@ -107,9 +127,16 @@ class pair_workspace {
     found_.resize(std::size_t(threads));
     deferred_.resize(std::size_t(threads));
     fresh_.resize(std::size_t(threads));
+    near_.resize(std::size_t(threads));
   }
 
  private:
+  struct near_pairs {
+    std::vector<std::uint32_t> entry;
+    std::pair<std::size_t, std::size_t> rows{0, 0};  // the thread's rows when measured
+    std::uint8_t moved = 0;                         // this step: measure again
+  };
+  std::vector<near_pairs> near_;
   std::vector<found_contacts> found_;
   std::vector<std::vector<deferred_contact>> deferred_;
   std::vector<fresh_contacts> fresh_;
@@ -165,33 +192,50 @@ inline bool any_driven(const particles& p) {
   return any;
 }
 
+// Which listed pairs a search tests, and whether it measures the near pairs.
+enum class search_scope {
+  every_pair,         // all listed pairs of the rows
+  every_pair_and_near,  // all of them, and the near pairs into `near`
+  near_pairs          // only `near`, as last measured
+};
+
 // The overlapping pairs of rows [r0, r1), in row order, into `found`, whose
 // buffers keep `lanes` entries past the last contact for the padded last
 // batch; a pair without a history slot keeps pair_history::no_slot. With
-// reset_history, a pair found apart loses its history. The loop
-// runs over list entries, not rows, so it has no branch on the row lengths;
-// and it is a function of its own, so the compiler has every register for it.
-template <bool reset_history, std::size_t lanes, bool uniform>
+// reset_history, a pair found apart loses its history (a pair left out of
+// the near pairs was found apart when they were measured). The loop runs
+// over list entries, not rows, so it has no branch on the row lengths; and
+// it is a function of its own, so the compiler has every register for it.
+template <bool reset_history, std::size_t lanes, bool uniform, search_scope scope>
 [[gnu::noinline]] std::size_t find_contacts(std::size_t r0, std::size_t r1, const verlet_list& list,
                                             const double* __restrict x, const double* __restrict y,
                                             const double* __restrict z, const double* __restrict rad,
-                                            const double* __restrict shift, pair_workspace::found_contacts& found,
+                                            const double* __restrict shift, double near_skin,
+                                            std::vector<std::uint32_t>& near,
+                                            pair_workspace::found_contacts& found,
                                             std::uint32_t* __restrict slots) {
   if (r1 <= r0) return 0;
+  constexpr bool measure = scope == search_scope::every_pair_and_near;
   // uniform: every radius is rad[0], so the contact distance is one number
   const double contact_sq = uniform ? 4 * rad[0] * rad[0] : 0.0;
+  const double near_sq = uniform ? (2 * rad[0] + near_skin) * (2 * rad[0] + near_skin) : 0.0;
   const std::uint32_t* __restrict owner = list.owners();
   const std::uint32_t* __restrict partner = list.partners();
   const std::uint8_t* __restrict image = list.images();
-  std::size_t m = 0;
+  const std::uint32_t first = list.begin(r0);
+  const std::uint32_t count =
+      scope == search_scope::near_pairs ? std::uint32_t(near.size()) : list.begin(r1) - first;
+  if constexpr (measure) near.resize(count);
+  const std::uint32_t* __restrict selected = near.data();
+  std::uint32_t* __restrict near_out = near.data();
+  std::size_t m = 0, n = 0;
   // Entries are taken in blocks, and the buffers grown before each block to
   // hold it whole, so they stay near the number of contacts (a third of the
   // listed pairs) instead of the number of listed pairs.
   constexpr std::uint32_t block = 4096;
-  const std::uint32_t kend = list.begin(r1);
-  for (std::uint32_t k0 = list.begin(r0); k0 < kend; k0 += block) {
-    const std::uint32_t k1 = std::min(kend, k0 + block);
-    found.reserve(m + (k1 - k0) + (m + (k1 - k0)) / 4, lanes);
+  for (std::uint32_t q0 = 0; q0 < count; q0 += block) {
+    const std::uint32_t q1 = std::min(count, q0 + block);
+    found.reserve(m + (q1 - q0) + (m + (q1 - q0)) / 4, lanes);
     std::int64_t* __restrict fe = found.entry.data();
     std::int64_t* __restrict fs = found.slot.data();
     std::int64_t* __restrict fi = found.i.data();
@@ -199,17 +243,20 @@ template <bool reset_history, std::size_t lanes, bool uniform>
     double* __restrict fx = found.dx.data();
     double* __restrict fy = found.dy.data();
     double* __restrict fz = found.dz.data();
-    for (std::uint32_t k = k0; k < k1; ++k) {
+    for (std::uint32_t q = q0; q < q1; ++q) {
+      const std::uint32_t k = scope == search_scope::near_pairs ? selected[q] : first + q;
       const std::uint32_t i = owner[k], j = partner[k];
       const std::uint8_t code = image[k];
       const double* sh = shift + 4 * code;
       const double dx = x[i] - (x[j] + sh[0]), dy = y[i] - (y[j] + sh[1]), dz = z[i] - (z[j] + sh[2]);
-      double reach_sq = contact_sq;
+      double reach_sq = contact_sq, near_reach_sq = near_sq;
       if constexpr (!uniform) {
         const double radsum = rad[i] + rad[j];
         reach_sq = radsum * radsum;
+        near_reach_sq = (radsum + near_skin) * (radsum + near_skin);
       }
-      const bool hit = dx * dx + dy * dy + dz * dz < reach_sq;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const bool hit = d2 < reach_sq;
       // written whether or not it is a contact, so the loop has no branch
       const std::uint32_t slot = slots[k];
       fe[m] = k;
@@ -220,11 +267,29 @@ template <bool reset_history, std::size_t lanes, bool uniform>
       fy[m] = dy;
       fz[m] = dz;
       m += hit;
+      if constexpr (measure) {
+        near_out[n] = k;
+        n += d2 < near_reach_sq;
+      }
       // a pair found apart loses its record (its slot is not reused before the rebuild)
       if constexpr (reset_history) slots[k] = hit ? slot : pair_history::no_slot;
     }
   }
+  if constexpr (measure) near.resize(n);
   return m;
+}
+
+// Whether a particle of rows [r0, r1) has moved more than near_skin / 2
+// since the near pairs were measured (or has a non-finite position).
+inline bool moved_from_near(std::size_t r0, std::size_t r1, const double* __restrict x, const double* __restrict y,
+                            const double* __restrict z, const double* __restrict at, double near_skin) {
+  const double trigger = 0.25 * near_skin * near_skin;
+  bool moved = false;
+  for (std::size_t i = r0; i < r1; ++i) {
+    const double dx = x[i] - at[3 * i], dy = y[i] - at[3 * i + 1], dz = z[i] - at[3 * i + 2];
+    moved |= !(dx * dx + dy * dy + dz * dz <= trigger);
+  }
+  return moved;
 }
 
 // The index batch and the history rule every stage of the loop works with.
@@ -250,11 +315,12 @@ struct pair_loop_view {
 
 // Evaluates contacts [0, m) of `found` (rows of [r0, ...)), W at a time,
 // updating the history, and adds each to its particles' sums in `acc` (six
-// per particle, zero for every row not yet reached): the own row's
-// contacts are summed in registers and stored when the row ends, a partner
-// in [r0, ...) is added to directly, one before r0 goes to `deferred`. A
-// function of its own, so the compiler has every register for this loop.
-template <contact_law_type Law, class B>
+// per particle, zero for every row not yet reached): to the own row's and,
+// for a partner in [r0, ...), to the partner's; a partner before r0 goes to
+// `deferred`. With `uniform`, every radius and mass is rad[0] and mass[0],
+// so what depends on them alone is computed once. A function of its own, so
+// the compiler has every register for this loop.
+template <bool uniform, contact_law_type Law, class B>
 [[gnu::noinline]] void evaluate_contacts(const pair_loop_view<B>& v, const Law& law,
                                          const pair_workspace::found_contacts& found, std::size_t m,
                                          std::size_t r0, double* __restrict acc,
@@ -263,14 +329,19 @@ template <contact_law_type Law, class B>
   using shape = detail::loop_shape<Law, B>;
   using I = typename shape::index;
   constexpr std::size_t W = B::size, H = Law::history_size;
-  // the running sums of the current own row
-  std::size_t row = m > 0 ? std::size_t(found.i[0]) : 0;
-  double own[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const I offsets = lane_offsets<I>();
   constexpr std::size_t prefetch_distance = 8 * W;
-  const B r_all(v.uniform ? v.rad[0] : 0.0), m_all(v.uniform ? v.mass[0] : 0.0);
+  const B r_all(uniform ? v.rad[0] : 0.0), m_all(uniform ? v.mass[0] : 0.0);
   const B meff_all = m_all * m_all / (m_all + m_all);
-  for (std::size_t c0 = 0; c0 < m; c0 += W) {
+  // Contacts go a block at a time: first every batch of the block is
+  // evaluated, then the block is summed lane by lane. Two short loops, so
+  // the evaluation of one batch overlaps the next instead of waiting on the
+  // sums.
+  constexpr std::size_t R = 9, block = 8 * W;
+  alignas(storage_alignment) std::array<std::array<double, block>, R> out;
+  for (std::size_t b0 = 0; b0 < m; b0 += block) {
+  const std::size_t b1 = std::min(m, b0 + block);
+  for (std::size_t c0 = b0; c0 < b1; c0 += W) {
     const I slot = I::load_aligned(found.slot.data() + c0), ii = I::load_aligned(found.i.data() + c0),
             jj = I::load_aligned(found.j.data() + c0);
     auto gi = [&](const double* a) { return gather<B>(a, ii); };
@@ -281,8 +352,13 @@ template <contact_law_type Law, class B>
     c.delta = {B::load_aligned(found.dx.data() + c0), B::load_aligned(found.dy.data() + c0),
                B::load_aligned(found.dz.data() + c0)};
     const B rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
-    const B ri = v.uniform ? r_all : gi(v.rad), rj = v.uniform ? r_all : gj(v.rad);
-    const B mi = v.uniform ? m_all : gi(v.mass), mj = v.uniform ? m_all : gj(v.mass);
+    B ri = r_all, rj = r_all, mi = m_all, mj = m_all;
+    if constexpr (!uniform) {
+      ri = gi(v.rad);
+      rj = gj(v.rad);
+      mi = gi(v.mass);
+      mj = gj(v.mass);
+    }
     c.r = lanes::sqrt(rsq);
     c.rinv = B(1.0) / c.r;
     c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
@@ -292,7 +368,7 @@ template <contact_law_type Law, class B>
     c.reff = ri * rj / (ri + rj);
     c.mi = mi;
     c.mj = mj;
-    const B meff = v.uniform ? meff_all : mi * mj / (mi + mj);
+    const B meff = uniform ? meff_all : mi * mj / (mi + mj);
     if (v.driven) {
       alignas(storage_alignment) std::array<double, W> di{}, dj{};
       for (std::size_t l = 0; l < W; ++l) {
@@ -358,23 +434,17 @@ template <contact_law_type Law, class B>
         for (std::size_t q = 0; q < H; ++q) fresh.values.push_back(kept[q][l]);
       }
     }
-    constexpr std::size_t R = 9;
     const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
                           &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
-    alignas(storage_alignment) std::array<std::array<double, W>, R> out;
-    for (std::size_t q = 0; q < R; ++q) values[q]->store_aligned(out[q].data());
-    // lane by lane, in contact order (the lanes past m are padding)
-    const std::size_t used = std::min(W, m - c0);
-    for (std::size_t l = 0; l < used; ++l) {
-      const std::size_t i = std::size_t(found.i[c0 + l]), j = std::size_t(found.j[c0 + l]);
-      if (i != row) {
-        // row `row` is complete; no contact has added to its sums yet
-        for (std::size_t a = 0; a < 6; ++a) {
-          acc[6 * row + a] = own[a];
-          own[a] = 0.0;
-        }
-        row = i;
-      }
+    for (std::size_t q = 0; q < R; ++q) values[q]->store_aligned(out[q].data() + (c0 - b0));
+  }
+  // contact by contact, in contact order (the lanes past m are padding)
+  for (std::size_t c = b0; c < b1; ++c) {
+      const std::size_t l = c - b0;
+      const std::size_t i = std::size_t(found.i[c]), j = std::size_t(found.j[c]);
+      // the own row's sums: no contact in which i is the partner has been
+      // reached yet, so they start from zero
+      double* own = acc + 6 * i;
       for (std::size_t a = 0; a < 6; ++a) own[a] += out[a][l];
       if (j >= r0) {
         double* s = acc + 6 * j;
@@ -387,10 +457,8 @@ template <contact_law_type Law, class B>
       } else {
         deferred.push_back({j, {out[0][l], out[1][l], out[2][l]}, {out[6][l], out[7][l], out[8][l]}});
       }
-    }
   }
-  if (m > 0)
-    for (std::size_t a = 0; a < 6; ++a) acc[6 * row + a] = own[a];
+  }
 }
 
 // Completes the sums of particles [r0, r1), the rows of thread t, with the
@@ -484,6 +552,12 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   double* f[6] = {p[field::fx], p[field::fy], p[field::fz], p[field::tx], p[field::ty], p[field::tz]};
   work.prepare(rows, nthreads);
   for (std::size_t c = 0; c < H; ++c) hist[c] = history.slot_values(c);
+  const bool near = work.near_skin > 0;
+  const bool new_list = work.near_for != list.version();
+  if (near) {
+    if (work.near_at.size() < 3 * rows) work.near_at.resize(3 * rows);
+    work.near_for = list.version();
+  }
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
@@ -506,11 +580,43 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     };
     // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
     pair_workspace::found_contacts& found = work.found(t);
-    const auto search = [&]<bool uniform>() {
-      return detail::find_contacts<reset_history, W, uniform>(r0, r1, list, p[field::x], p[field::y], p[field::z],
-                                                              p[field::radius], shift.data(), found, history.slots());
+    const double* x = p[field::x];
+    const double* y = p[field::y];
+    const double* z = p[field::z];
+    // Measure the near pairs again when the list or the rows are new, or
+    // once any particle has moved near_skin / 2 since they were measured.
+    auto scope = detail::search_scope::every_pair;
+    if (near) {
+      const bool same_rows = !new_list && work.near_rows(t) == std::pair{r0, r1};
+      work.near_moved(t) = !same_rows || detail::moved_from_near(r0, r1, x, y, z, work.near_at.data(), work.near_skin);
+      GRAINDEM_OMP(barrier)
+      scope = work.any_near_moved(nt) ? detail::search_scope::every_pair_and_near : detail::search_scope::near_pairs;
+      // (every thread has read every flag before any thread writes its own next step)
+    }
+    const auto search = [&]<bool uniform, detail::search_scope s>() {
+      return detail::find_contacts<reset_history, W, uniform, s>(r0, r1, list, x, y, z, p[field::radius],
+                                                                 shift.data(), work.near_skin, work.near(t), found,
+                                                                 history.slots());
     };
-    const std::size_t m = view.uniform ? search.template operator()<true>() : search.template operator()<false>();
+    const auto search_in = [&]<detail::search_scope s>() {
+      return view.uniform ? search.template operator()<true, s>() : search.template operator()<false, s>();
+    };
+    std::size_t m = 0;
+    if (scope == detail::search_scope::every_pair)
+      m = search_in.template operator()<detail::search_scope::every_pair>();
+    else if (scope == detail::search_scope::near_pairs)
+      m = search_in.template operator()<detail::search_scope::near_pairs>();
+    else {
+      m = search_in.template operator()<detail::search_scope::every_pair_and_near>();
+      double* at = work.near_at.data();
+      for (std::size_t i = r0; i < r1; ++i) {
+        at[3 * i] = x[i];
+        at[3 * i + 1] = y[i];
+        at[3 * i + 2] = z[i];
+      }
+      work.near_rows(t) = {r0, r1};
+      if (t == 0) ++work.near_passes;
+    }
     // pad the last batch with copies of the last contact that store to the spare slot
     found.reserve(m, W);
     if (m > 0)
@@ -529,7 +635,10 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     deferred.clear();
     pair_workspace::fresh_contacts& fresh = work.fresh(t);
     fresh.clear();
-    detail::evaluate_contacts(view, law, found, m, r0, work.sums.data(), deferred, fresh);
+    if (view.uniform)
+      detail::evaluate_contacts<true>(view, law, found, m, r0, work.sums.data(), deferred, fresh);
+    else
+      detail::evaluate_contacts<false>(view, law, found, m, r0, work.sums.data(), deferred, fresh);
     lap(1);
     GRAINDEM_OMP(barrier)
     // ---- phase 2: the contacts deferred to this thread's particles ----
