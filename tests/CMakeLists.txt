@@ -6,13 +6,22 @@ target_link_libraries(graindem_test_main PUBLIC doctest::doctest)
 # One executable per test file; `labels` chooses the ctest labels
 # (default: unit). The heavy physics runs carry `slow` and stay out of the
 # default suite (ctest -LE slow).
+# NATIVE builds SOURCE (default: name.cpp) for the build machine's own
+# instruction set (graindem::native), so its widest SIMD path is tested too.
 function(graindem_test name)
-  cmake_parse_arguments(T "" "" "LABELS" ${ARGN})
+  cmake_parse_arguments(T "NATIVE" "SOURCE" "LABELS" ${ARGN})
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE graindem::graindem graindem_test_main)
+  if(NOT T_SOURCE)
+    set(T_SOURCE ${name}.cpp)
+  endif()
+  add_executable(${name} ${T_SOURCE})
+  if(T_NATIVE)
+    target_link_libraries(${name} PRIVATE graindem::native graindem_test_main)
+  else()
+    target_link_libraries(${name} PRIVATE graindem::graindem graindem_test_main)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE GRAINDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
@@ -52,6 +61,7 @@ graindem_test(test_lanes)
 
 graindem_test(test_chain1d LABELS physics)
 graindem_test(test_threads)
+graindem_test(test_threads_native SOURCE test_threads.cpp NATIVE)
 
 graindem_test(test_prepare)
 graindem_test(test_packing)

@@ -60,8 +60,9 @@ TEST_CASE("the vectorized loop gives bit-identical results for 1, 2 and 3 thread
   auto start = make(falling_bed(1000, box, 5), box, gd::force_loop::vectorized, 1);
   start.run(50000);
   REQUIRE(start.contact_count() > 300);
-  std::printf("  %zu particles, %zu contacts; OpenMP %s\n", start.state().size(), start.contact_count(),
-              gd::has_openmp() ? "on" : "off (all runs use one thread)");
+  std::printf("  %zu particles, %zu contacts; OpenMP %s; SIMD width %zu\n", start.state().size(),
+              start.contact_count(), gd::has_openmp() ? "on" : "off (all runs use one thread)",
+              xsimd::batch<double>::size);
   auto one = make(start.state(), box, gd::force_loop::vectorized, 1);
   one.run(2000);
   for (int threads : {2, 3}) {
@@ -112,8 +113,15 @@ TEST_CASE("the vectorized and reference loops agree to round-off (bit for bit wh
   // Both loops sum a particle's contacts in one order (its own row, then
   // the rows that have it as partner, in row order), so they agree bit for
   // bit unless the compiler contracts the slot arithmetic differently in the
-  // scalar and the vectorised code; round-off is all that is allowed.
+  // scalar and the vectorised code; round-off is all that is allowed. With
+  // fused multiply-adds (a native build) the two loops contract differently,
+  // and a force that is the small sum of large contact forces keeps a few
+  // more ulps of the largest.
+#if defined(__FMA__)
+  CHECK(worst < 1e-12);
+#else
   CHECK(worst < 1e-13);
+#endif
   // Trajectories stay together: at round-off over a short run; over a longer
   // one a round-off difference may tip a contact across one of the model's
   // switches (the EPSD dashpot acts only below the rolling limit, the

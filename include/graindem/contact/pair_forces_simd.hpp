@@ -280,16 +280,18 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
 }
 
 // Whether a particle of rows [r0, r1) has moved more than near_skin / 2
-// since the near pairs were measured (or has a non-finite position).
+// since the near pairs were measured (or has a non-finite position). An
+// unsigned flag and explicit fma, so the loop vectorizes and every particle
+// gets the same arithmetic whichever thread's rows it is in.
 inline bool moved_from_near(std::size_t r0, std::size_t r1, const double* __restrict x, const double* __restrict y,
                             const double* __restrict z, const double* __restrict at, double near_skin) {
   const double trigger = 0.25 * near_skin * near_skin;
-  bool moved = false;
+  unsigned moved = 0;
   for (std::size_t i = r0; i < r1; ++i) {
     const double dx = x[i] - at[3 * i], dy = y[i] - at[3 * i + 1], dz = z[i] - at[3 * i + 2];
-    moved |= !(dx * dx + dy * dy + dz * dz <= trigger);
+    moved |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger));
   }
-  return moved;
+  return moved != 0;
 }
 
 // The index batch and the history rule every stage of the loop works with.

@@ -173,16 +173,19 @@ class verlet_list {
     const double* x = p[field::x];
     const double* y = p[field::y];
     const double* z = p[field::z];
-    bool flag = false;
+    const double* hold = hold_.data();
+    // an unsigned flag and explicit fma, so the loop vectorizes and every
+    // particle gets the same arithmetic whichever range it falls in
+    unsigned flag = 0;
     for (std::size_t i = begin; i < end; ++i) {
-      const double dx = x[i] - hold_[3 * i];
-      const double dy = y[i] - hold_[3 * i + 1];
-      const double dz = z[i] - hold_[3 * i + 2];
+      const double dx = x[i] - hold[3 * i];
+      const double dy = y[i] - hold[3 * i + 1];
+      const double dz = z[i] - hold[3 * i + 2];
       // written so that a non-finite position also asks for a rebuild, whose
       // check of the state then stops the run naming the particle
-      flag |= !(dx * dx + dy * dy + dz * dz <= trigger);
+      flag |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger));
     }
-    return flag;
+    return flag != 0;
   }
 
   std::size_t rows() const { return offset_.empty() ? 0 : offset_.size() - 1; }
