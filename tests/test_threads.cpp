@@ -324,3 +324,31 @@ TEST_CASE("a near_skin_fraction outside [0, 1] is refused, naming the value") {
                          gd::configuration_error);
   }
 }
+
+TEST_CASE("the threads' shares of the rows follow their measured speed") {
+  // 1,000 rows of equal estimated cost; thread 0 took twice as long as
+  // thread 1 for the same cost
+  gd::pair_workspace w;
+  w.cost_before.resize(1001);
+  for (std::size_t i = 0; i <= 1000; ++i) w.cost_before[i] = double(i);
+  w.share = {0.5, 0.5};
+  gd::detail::split_rows(w.cost_before, w.share, w.row_start);
+  REQUIRE(w.row_start == std::vector<std::size_t>{0, 496, 1000});
+  w.busy = {2.0, 1.0};
+  // nothing changes until enough calls have been timed
+  for (int c = 1; c < gd::pair_workspace::calls_per_share_update; ++c) gd::detail::update_shares(w);
+  CHECK(w.share[0] == 0.5);
+  gd::detail::update_shares(w);
+  // speeds 496/2 and 504/1: thread 0 should take 0.330 of the work; the
+  // share moves half way there
+  const double target = (496.0 / 2) / (496.0 / 2 + 504.0);
+  CHECK(w.share[0] == doctest::Approx(0.5 * (0.5 + target)));
+  CHECK(w.share[0] + w.share[1] == doctest::Approx(1.0));
+  CHECK(w.row_start[1] == 408);  // 0.4148 of 1,000 rows, down to a multiple of particles::pad
+  CHECK(w.row_start[1] % gd::particles::pad == 0);
+  CHECK(w.busy == std::vector<double>{0.0, 0.0});
+  // a thread that was not timed (no work) leaves the split alone
+  w.busy = {1.0, 0.0};
+  for (int c = 0; c < gd::pair_workspace::calls_per_share_update; ++c) gd::detail::update_shares(w);
+  CHECK(w.row_start[1] == 408);
+}

@@ -114,13 +114,23 @@ class pair_workspace {
   }
 
   // Derived once per neighbour list (verlet_list::version): whether radius
-  // and mass are uniform, and where each thread's rows start, chosen so the
-  // threads get equal estimated work (listed pairs to test, pairs with
-  // history to evaluate). A bed under gravity has more contacts per particle
-  // at depth, so equal row counts leave one thread waiting.
+  // and mass are uniform, and the estimated cost of the rows up to each row
+  // (listed pairs to test, pairs with history to evaluate). A bed under
+  // gravity has more contacts per particle at depth, so equal row counts
+  // leave one thread waiting.
   std::uint64_t derived_for = ~std::uint64_t(0);
   bool uniform = false;
+  std::vector<double> cost_before;  // rows + 1 entries
+  // Where each thread's rows start: each thread gets its share of the
+  // estimated cost. The shares follow the threads' measured speed (busy
+  // seconds in the search and evaluation per unit of estimated cost), since
+  // neither the estimate nor the cores of a shared machine are exact. Any
+  // split gives the same results, so the shares change the time only.
   std::vector<std::size_t> row_start;
+  std::vector<double> share;  // sums to 1
+  std::vector<double> busy;   // per thread, since the shares were last set
+  int calls_since_shares = 0;
+  static constexpr int calls_per_share_update = 32;
 
   void prepare(std::size_t rows, int threads) {
     if (sums.size() < 6 * rows) sums.resize(6 * rows, 0.0);
@@ -156,33 +166,54 @@ inline bool uniform_radius_and_mass(const particles& p) {
   return same;
 }
 
-// Where each of `threads` threads' rows start (and, last, the row count):
-// equal shares of the estimated cost, 1 per listed pair tested and 4 per
-// pair with history (nearly all of them touching) evaluated, as measured on
-// the paper's bed; starts at multiples of particles::pad, so the caller's
-// per-row work can go a SIMD batch at a time. Any split gives the same
-// results; this one only balances the time.
-inline void balance_rows(const verlet_list& list, const std::uint32_t* slot, int threads,
-                         std::vector<std::size_t>& start) {
+// The estimated cost of rows [0, i) for every i: 1 per listed pair tested
+// and 4 more per pair with history (nearly all of them touching) evaluated,
+// as measured on the paper's bed.
+inline void row_costs(const verlet_list& list, const std::uint32_t* slot, std::vector<double>& before) {
   const std::size_t rows = list.rows();
-  start.assign(std::size_t(threads) + 1, rows);
-  start[0] = 0;
-  if (threads == 1) return;
-  double total = 0;
-  std::vector<double> cost(rows);
+  before.assign(rows + 1, 0.0);
   for (std::size_t i = 0; i < rows; ++i) {
     double c = 0;
     for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) c += slot[k] != 0 ? 5.0 : 1.0;
-    cost[i] = c;
-    total += c;
+    before[i + 1] = before[i] + c;
   }
-  double sum = 0;
+}
+
+// Where each thread's rows start (and, last, the row count): thread t gets
+// share[t] of the estimated cost; starts at multiples of particles::pad, so
+// the caller's per-row work can go a SIMD batch at a time.
+inline void split_rows(const std::vector<double>& before, const std::vector<double>& share,
+                       std::vector<std::size_t>& start) {
+  const std::size_t rows = before.size() - 1, threads = share.size();
+  start.assign(threads + 1, rows);
+  start[0] = 0;
+  double target = 0;
   std::size_t i = 0;
-  for (int t = 1; t < threads; ++t) {
-    const double target = total * double(t) / double(threads);
-    while (i < rows && sum + cost[i] <= target) sum += cost[i++];
-    start[std::size_t(t)] = std::max(start[std::size_t(t) - 1], i / particles::pad * particles::pad);
+  for (std::size_t t = 1; t < threads; ++t) {
+    target += share[t - 1] * before[rows];
+    while (i < rows && before[i + 1] <= target) ++i;
+    start[t] = std::max(start[t - 1], i / particles::pad * particles::pad);
   }
+}
+
+// Every few calls, moves each thread's share towards its measured speed
+// (half way, so one noisy interval does not swing the split) and splits the
+// rows again.
+inline void update_shares(pair_workspace& work) {
+  const std::size_t threads = work.share.size();
+  if (threads < 2 || ++work.calls_since_shares < pair_workspace::calls_per_share_update) return;
+  std::vector<double> speed(threads, 0.0);
+  double total = 0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const double cost = work.cost_before[work.row_start[t + 1]] - work.cost_before[work.row_start[t]];
+    if (!(work.busy[t] > 0) || !(cost > 0)) return;  // a thread without work: keep the split
+    speed[t] = cost / work.busy[t];
+    total += speed[t];
+  }
+  for (std::size_t t = 0; t < threads; ++t) work.share[t] = 0.5 * (work.share[t] + speed[t] / total);
+  split_rows(work.cost_before, work.share, work.row_start);
+  work.busy.assign(threads, 0.0);
+  work.calls_since_shares = 0;
 }
 
 inline bool any_driven(const particles& p) {
@@ -527,11 +558,19 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   static_assert(I::size == W, "[graindem] index and value batches must have the same width");
   const std::size_t rows = list.rows();
   const int nthreads = thread_count(threads);
-  if (work.derived_for != list.version() || work.row_start.size() != std::size_t(nthreads) + 1 ||
-      work.row_start.back() != rows) {
+  if (work.share.size() != std::size_t(nthreads)) {
+    work.share.assign(std::size_t(nthreads), 1.0 / nthreads);
+    work.busy.assign(std::size_t(nthreads), 0.0);
+    work.calls_since_shares = 0;
+    work.derived_for = ~std::uint64_t(0);
+  }
+  if (work.derived_for != list.version() || work.row_start.empty() || work.row_start.back() != rows) {
     work.uniform = detail::uniform_radius_and_mass(p);
-    detail::balance_rows(list, history.slots(), nthreads, work.row_start);
+    detail::row_costs(list, history.slots(), work.cost_before);
+    detail::split_rows(work.cost_before, work.share, work.row_start);
     work.derived_for = list.version();
+  } else {
+    detail::update_shares(work);
   }
 
   // the image shifts side by side, four doubles a code, so one cache line serves a lookup
@@ -573,6 +612,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
 
     using clock = std::chrono::steady_clock;
     const bool timing = work.profile && t == 0;
+    const clock::time_point started = clock::now();
     clock::time_point mark = timing ? clock::now() : clock::time_point{};
     auto lap = [&](std::size_t phase) {
       if (!timing) return;
@@ -642,6 +682,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     else
       detail::evaluate_contacts<false>(view, law, found, m, r0, work.sums.data(), deferred, fresh);
     lap(1);
+    if (nt == nthreads) work.busy[std::size_t(t)] += std::chrono::duration<double>(clock::now() - started).count();
     GRAINDEM_OMP(barrier)
     // ---- phase 2: the contacts deferred to this thread's particles ----
     detail::finish_sums(r0, r1, t, work, nt, work.sums.data(), f);
