@@ -260,13 +260,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       .columns = {.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width},
       .tracer_ids = o.tracer_ids,
       .meta = meta.str()};
-  // N_h from the whole bed's mean radius (a process of a distributed run may hold only its share)
-  {
-    double rsum = 0;
-    for (std::size_t i = 0; i < sim.share_count(); ++i) rsum += sim.state().radius(i);
-    layout.columns.top = ga::sensor_columns(layout.columns)
-                             .top_count(bed.particles ? whole.sum(rsum) / double(bed.particles) : R);
-  }
+  // N_h from the whole bed's mean radius
+  layout.columns.top = ga::sensor_columns(layout.columns).top_count_of(sim);
   out.record_path = (fs::path(o.out) / "sensors.gdsn").string();
   ga::sensor_set sensors(layout, sim.state(), when, root ? out.record_path : std::string{});
 

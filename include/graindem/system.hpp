@@ -326,7 +326,7 @@ class basic_simulation {
   // and none on the others.
   std::size_t share_count() const {
     if constexpr (distributed)
-      return dec_.ghosts() == 0 && dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0) : owned_count();
+      return dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0) : owned_count();
     else return p_.size();
   }
   // The particles of the whole run, on every process (collective when distributed).

@@ -263,6 +263,23 @@ class sensor_columns {
     return top_count(rsum / double(p.size()));
   }
 
+  // N_h for a simulation's whole bed: the spec's, or from the whole bed's
+  // mean radius (collective when distributed: a process may hold only its share).
+  template <class Sim>
+  std::size_t top_count_of(const Sim& sim) const {
+    if constexpr (requires { requires Sim::distributed; }) {
+      const double rsum = sim.decomposition().sum([&] {
+        double r = 0;
+        for (std::size_t i = 0; i < sim.share_count(); ++i) r += sim.state().radius(i);
+        return r;
+      }());
+      const double n = double(sim.total_count());
+      return top_count(n > 0 ? rsum / n : 1.0);
+    } else {
+      return top_count(sim.state());
+    }
+  }
+
   // Heights [m] per column of a simulation's particles; under a
   // distributed decomposition every process calls it and gets the heights
   // of the whole bed (each process's highest N_h per column are gathered).
@@ -335,13 +352,7 @@ class sensor_columns {
   template <class Sim>
   double surface_height_of(const Sim& sim) const {
     if constexpr (requires { requires Sim::distributed; }) {
-      const double rsum = sim.decomposition().sum([&] {
-        double r = 0;
-        for (std::size_t i = 0; i < sim.share_count(); ++i) r += sim.state().radius(i);
-        return r;
-      }());
-      const double n = double(sim.total_count());
-      const double h = mean_height(sample_of(sim, top_count(n > 0 ? rsum / n : 1.0)));
+      const double h = mean_height(sample_of(sim, top_count_of(sim)));
       const double radius = sim.decomposition().max(sim.state().max_radius());
       return std::isnan(h) ? 0.0 : h + radius;
     } else {
