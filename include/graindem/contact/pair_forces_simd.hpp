@@ -256,9 +256,7 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
   const std::uint32_t first = list.begin(r0);
   const std::uint32_t count =
       scope == search_scope::near_pairs ? std::uint32_t(near.size()) : list.begin(r1) - first;
-  if constexpr (measure) near.resize(count);
   const std::uint32_t* __restrict selected = near.data();
-  std::uint32_t* __restrict near_out = near.data();
   std::size_t m = 0, n = 0;
   // Entries are taken in blocks, and the buffers grown before each block to
   // hold it whole, so they stay near the number of contacts (a third of the
@@ -267,6 +265,10 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
   for (std::uint32_t q0 = 0; q0 < count; q0 += block) {
     const std::uint32_t q1 = std::min(count, q0 + block);
     found.reserve(m + (q1 - q0) + (m + (q1 - q0)) / 4, lanes);
+    // (the near pairs grow block by block too)
+    if constexpr (measure)
+      if (near.size() < n + (q1 - q0)) near.resize(n + (q1 - q0));
+    std::uint32_t* __restrict near_out = near.data();
     std::int64_t* __restrict fe = found.entry.data();
     std::int64_t* __restrict fs = found.slot.data();
     std::int64_t* __restrict fi = found.i.data();
