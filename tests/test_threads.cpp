@@ -52,6 +52,34 @@ auto make(const gd::particles& p, double box, gd::force_loop loop, int threads) 
                              gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}));
 }
 
+// Two runs ended in the same state, bit for bit: positions, velocities,
+// forces, ids, contacts and the history, entry by entry (and the slots it is
+// kept in, which are handed out in entry order whatever the thread count).
+template <class SimA, class SimB>
+void check_same_state(const SimA& one, const SimB& other, std::size_t history_size) {
+  const gd::particles& a = one.state();
+  const gd::particles& b = other.state();
+  REQUIRE(a.size() == b.size());
+  for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vy, gd::field::vz,
+                      gd::field::wx, gd::field::wy, gd::field::wz, gd::field::fx, gd::field::fz, gd::field::tx,
+                      gd::field::tz})
+    CHECK(std::memcmp(a[f], b[f], a.size() * sizeof(double)) == 0);
+  CHECK(std::memcmp(a.id(), b.id(), a.size() * sizeof(std::int64_t)) == 0);
+  CHECK(one.contact_count() == other.contact_count());
+  REQUIRE(one.history().size() == other.history().size());
+  CHECK(one.history().slots_in_use() == other.history().slots_in_use());
+  std::size_t same = 0;
+  for (std::size_t k = 0; k < one.history().size(); ++k) {
+    bool equal = one.history().slot(k) == other.history().slot(k);
+    for (std::size_t c = 0; c < history_size; ++c) {
+      const double u = one.history().value(k, c), v = other.history().value(k, c);
+      equal = equal && std::memcmp(&u, &v, sizeof(double)) == 0;
+    }
+    same += equal;
+  }
+  CHECK(same == one.history().size());
+}
+
 }  // namespace
 
 TEST_CASE("the vectorized loop gives bit-identical results for 1, 2 and 3 threads") {
@@ -69,28 +97,7 @@ TEST_CASE("the vectorized loop gives bit-identical results for 1, 2 and 3 thread
     CAPTURE(threads);
     auto many = make(start.state(), box, gd::force_loop::vectorized, threads);
     many.run(2000);
-    const gd::particles& a = one.state();
-    const gd::particles& b = many.state();
-    REQUIRE(a.size() == b.size());
-    for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vy, gd::field::vz,
-                        gd::field::wx, gd::field::wy, gd::field::wz, gd::field::fx, gd::field::tz})
-      CHECK(std::memcmp(a[f], b[f], a.size() * sizeof(double)) == 0);
-    CHECK(std::memcmp(a.id(), b.id(), a.size() * sizeof(std::int64_t)) == 0);
-    CHECK(one.contact_count() == many.contact_count());
-    // the history, entry by entry (and the slots it is kept in, which are
-    // handed out in entry order whatever the thread count)
-    REQUIRE(one.history().size() == many.history().size());
-    CHECK(one.history().slots_in_use() == many.history().slots_in_use());
-    std::size_t same = 0;
-    for (std::size_t k = 0; k < one.history().size(); ++k) {
-      bool equal = one.history().slot(k) == many.history().slot(k);
-      for (std::size_t c = 0; c < law::history_size; ++c) {
-        const double u = one.history().value(k, c), v = many.history().value(k, c);
-        equal = equal && std::memcmp(&u, &v, sizeof(double)) == 0;
-      }
-      same += equal;
-    }
-    CHECK(same == one.history().size());
+    check_same_state(one, many, law::history_size);
   }
 }
 
@@ -294,24 +301,7 @@ TEST_CASE_TEMPLATE("the near pairs change the time, never the result", L, law, r
     CHECK(measured >= near.rebuild_count());
     if (fraction < 1) CHECK(measured > near.rebuild_count());
     CHECK(measured < 3000);
-    const gd::particles& a = every_pair.state();
-    const gd::particles& b = near.state();
-    REQUIRE(a.size() == b.size());
-    for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vy, gd::field::vz,
-                        gd::field::wx, gd::field::wy, gd::field::wz, gd::field::fx, gd::field::fz, gd::field::tx})
-      CHECK(std::memcmp(a[f], b[f], a.size() * sizeof(double)) == 0);
-    CHECK(every_pair.contact_count() == near.contact_count());
-    REQUIRE(every_pair.history().size() == near.history().size());
-    std::size_t same = 0;
-    for (std::size_t k = 0; k < near.history().size(); ++k) {
-      bool equal = every_pair.history().slot(k) == near.history().slot(k);
-      for (std::size_t c = 0; c < L::history_size; ++c) {
-        const double u = every_pair.history().value(k, c), v = near.history().value(k, c);
-        equal = equal && std::memcmp(&u, &v, sizeof(double)) == 0;
-      }
-      same += equal;
-    }
-    CHECK(same == near.history().size());
+    check_same_state(every_pair, near, L::history_size);
   }
 }
 
