@@ -101,7 +101,6 @@ class pair_workspace {
   // same order: the forces do not depend on near_skin, only the time does.
   // near_skin = 0 tests every listed pair every step.
   double near_skin = 0.0;
-  std::uint64_t near_for = ~std::uint64_t(0);  // the neighbour list they were measured on
   aligned_vector<double> near_at;              // positions at the measurement, 3 per row
   std::size_t near_passes = 0;                 // measurements so far
   std::vector<std::uint32_t>& near(int t) { return near_[std::size_t(t)].entry; }
@@ -312,21 +311,6 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
   return m;
 }
 
-// Whether a particle of rows [r0, r1) has moved more than near_skin / 2
-// since the near pairs were measured (or has a non-finite position). An
-// unsigned flag and explicit fma, so the loop vectorizes and every particle
-// gets the same arithmetic whichever thread's rows it is in.
-inline bool moved_from_near(std::size_t r0, std::size_t r1, const double* __restrict x, const double* __restrict y,
-                            const double* __restrict z, const double* __restrict at, double near_skin) {
-  const double trigger = 0.25 * near_skin * near_skin;
-  unsigned moved = 0;
-  for (std::size_t i = r0; i < r1; ++i) {
-    const double dx = x[i] - at[3 * i], dy = y[i] - at[3 * i + 1], dz = z[i] - at[3 * i + 2];
-    moved |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger));
-  }
-  return moved != 0;
-}
-
 // The index batch and the history rule every stage of the loop works with.
 template <class Law, class B>
 struct loop_shape {
@@ -375,106 +359,106 @@ template <bool uniform, contact_law_type Law, class B>
   constexpr std::size_t R = 9, block = 8 * W;
   alignas(storage_alignment) std::array<std::array<double, block>, R> out;
   for (std::size_t b0 = 0; b0 < m; b0 += block) {
-  const std::size_t b1 = std::min(m, b0 + block);
-  for (std::size_t c0 = b0; c0 < b1; c0 += W) {
-    const I slot = I::load_aligned(found.slot.data() + c0), ii = I::load_aligned(found.i.data() + c0),
-            jj = I::load_aligned(found.j.data() + c0);
-    auto gi = [&](const double* a) { return gather<B>(a, ii); };
-    auto gj = [&](const double* a) { return gather<B>(a, jj); };
-    contact<B, particle_pair> c;
-    c.dt = v.dt;
-    c.update_history = v.update_history;
-    c.delta = {B::load_aligned(found.dx.data() + c0), B::load_aligned(found.dy.data() + c0),
-               B::load_aligned(found.dz.data() + c0)};
-    const B rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
-    B ri = r_all, rj = r_all, mi = m_all, mj = m_all;
-    if constexpr (!uniform) {
-      ri = gi(v.rad);
-      rj = gj(v.rad);
-      mi = gi(v.mass);
-      mj = gj(v.mass);
-    }
-    c.r = lanes::sqrt(rsq);
-    c.rinv = B(1.0) / c.r;
-    c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
-    c.deltan = (ri + rj) - c.r;
-    c.radi = ri;
-    c.radj = rj;
-    c.reff = ri * rj / (ri + rj);
-    c.mi = mi;
-    c.mj = mj;
-    const B meff = uniform ? meff_all : mi * mj / (mi + mj);
-    if (v.driven) {
-      alignas(storage_alignment) std::array<double, W> di{}, dj{};
-      for (std::size_t l = 0; l < W; ++l) {
-        di[l] = v.mo[found.i[c0 + l]] == motion::driven ? 1.0 : 0.0;
-        dj[l] = v.mo[found.j[c0 + l]] == motion::driven ? 1.0 : 0.0;
+    const std::size_t b1 = std::min(m, b0 + block);
+    for (std::size_t c0 = b0; c0 < b1; c0 += W) {
+      const I slot = I::load_aligned(found.slot.data() + c0), ii = I::load_aligned(found.i.data() + c0),
+              jj = I::load_aligned(found.j.data() + c0);
+      auto gi = [&](const double* a) { return gather<B>(a, ii); };
+      auto gj = [&](const double* a) { return gather<B>(a, jj); };
+      contact<B, particle_pair> c;
+      c.dt = v.dt;
+      c.update_history = v.update_history;
+      c.delta = {B::load_aligned(found.dx.data() + c0), B::load_aligned(found.dy.data() + c0),
+                 B::load_aligned(found.dz.data() + c0)};
+      const B rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
+      B ri = r_all, rj = r_all, mi = m_all, mj = m_all;
+      if constexpr (!uniform) {
+        ri = gi(v.rad);
+        rj = gj(v.rad);
+        mi = gi(v.mass);
+        mj = gj(v.mass);
       }
-      c.meff = lanes::select(B::load_aligned(dj.data()) != B(0.0), mi,
-                             lanes::select(B::load_aligned(di.data()) != B(0.0), mj, meff));
-    } else {
-      c.meff = meff;
-    }
-    const std::array<const double*, 6> motion_fields{v.vx, v.vy, v.vz, v.wx, v.wy, v.wz};
-    const std::array<B, 6> ui = gather_fields<B>(motion_fields, found.i.data() + c0);
-    const std::array<B, 6> uj = gather_fields<B>(motion_fields, found.j.data() + c0);
-    c.omega_i = {ui[3], ui[4], ui[5]};
-    c.omega_j = {uj[3], uj[4], uj[5]};
-    contact_kinematics(c, vec3<B>{ui[0], ui[1], ui[2]}, vec3<B>{uj[0], uj[1], uj[2]});
-    std::array<B, H == 0 ? 1 : H> h{};
-    // A contact new since the rebuild has no slot yet: it starts from zero
-    // history, reads and writes the spare slot, and its history is kept in
-    // `fresh` until it gets one.
-    const auto is_fresh = slot == I(std::int64_t(pair_history::no_slot));
-    const bool any_fresh = xsimd::any(is_fresh);
-    const I e = any_fresh ? xsimd::select(is_fresh, I(0), slot) : slot;
-    // Slots are handed out in entry order at a rebuild, so a batch's records
-    // are mostly side by side: then one load, not W.
-    const bool side_by_side = !any_fresh && xsimd::all(e == I(found.slot[c0]) + offsets);
-    // the records of a batch some way ahead, which the hardware does not
-    // see coming among the other streams of this loop
-    if (c0 + prefetch_distance < m)
-      for (std::size_t q = 0; q < H; ++q) __builtin_prefetch(v.hist[q] + found.slot[c0 + prefetch_distance], 1);
-    for (std::size_t q = 0; q < H; ++q)
-      h[q] = side_by_side ? B::load_unaligned(v.hist[q] + found.slot[c0]) : gather<B>(v.hist[q], e);
-    if (any_fresh && H > 0) {
-      alignas(storage_alignment) std::array<double, W> keep;
-      for (std::size_t l = 0; l < W; ++l)
-        keep[l] = found.slot[c0 + l] == std::int64_t(pair_history::no_slot) ? 0.0 : 1.0;
-      const B kept = B::load_aligned(keep.data());
-      for (std::size_t q = 0; q < H; ++q) h[q] = xsimd::select(kept != B(0.0), h[q], B(0.0));
-    }
-    if (v.one_type) {
-      law.apply(c, v.broadcast, h.data());
-    } else {
-      const pair_coefficients<B> kb = gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
-        return v.materials->coefficients(v.type[found.i[c0 + l]], v.type[found.j[c0 + l]]);
-      });
-      law.apply(c, kb, h.data());
-    }
-    for (std::size_t q = 0; q < H; ++q) {
-      if (side_by_side)
-        h[q].store_unaligned(v.hist[q] + found.slot[c0]);
-      else
-        scatter(h[q], v.hist[q], e);
-    }
-    if (any_fresh) {
-      alignas(storage_alignment) std::array<std::array<double, W>, H == 0 ? 1 : H> kept;
-      for (std::size_t q = 0; q < H; ++q) h[q].store_aligned(kept[q].data());
-      // the padding lanes past m are copies of contact m - 1, not contacts
-      const std::size_t real = std::min(W, m - c0);
-      for (std::size_t l = 0; l < real; ++l) {
-        if (found.slot[c0 + l] != std::int64_t(pair_history::no_slot)) continue;
-        fresh.entry.push_back(std::uint32_t(found.entry[c0 + l]));
-        for (std::size_t q = 0; q < H; ++q) fresh.values.push_back(kept[q][l]);
+      c.r = lanes::sqrt(rsq);
+      c.rinv = B(1.0) / c.r;
+      c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
+      c.deltan = (ri + rj) - c.r;
+      c.radi = ri;
+      c.radj = rj;
+      c.reff = ri * rj / (ri + rj);
+      c.mi = mi;
+      c.mj = mj;
+      const B meff = uniform ? meff_all : mi * mj / (mi + mj);
+      if (v.driven) {
+        alignas(storage_alignment) std::array<double, W> di{}, dj{};
+        for (std::size_t l = 0; l < W; ++l) {
+          di[l] = v.mo[found.i[c0 + l]] == motion::driven ? 1.0 : 0.0;
+          dj[l] = v.mo[found.j[c0 + l]] == motion::driven ? 1.0 : 0.0;
+        }
+        c.meff = lanes::select(B::load_aligned(dj.data()) != B(0.0), mi,
+                               lanes::select(B::load_aligned(di.data()) != B(0.0), mj, meff));
+      } else {
+        c.meff = meff;
       }
+      const std::array<const double*, 6> motion_fields{v.vx, v.vy, v.vz, v.wx, v.wy, v.wz};
+      const std::array<B, 6> ui = gather_fields<B>(motion_fields, found.i.data() + c0);
+      const std::array<B, 6> uj = gather_fields<B>(motion_fields, found.j.data() + c0);
+      c.omega_i = {ui[3], ui[4], ui[5]};
+      c.omega_j = {uj[3], uj[4], uj[5]};
+      contact_kinematics(c, vec3<B>{ui[0], ui[1], ui[2]}, vec3<B>{uj[0], uj[1], uj[2]});
+      std::array<B, H == 0 ? 1 : H> h{};
+      // A contact new since the rebuild has no slot yet: it starts from zero
+      // history, reads and writes the spare slot, and its history is kept in
+      // `fresh` until it gets one.
+      const auto is_fresh = slot == I(std::int64_t(pair_history::no_slot));
+      const bool any_fresh = xsimd::any(is_fresh);
+      const I e = any_fresh ? xsimd::select(is_fresh, I(0), slot) : slot;
+      // Slots are handed out in entry order at a rebuild, so a batch's records
+      // are mostly side by side: then one load, not W.
+      const bool side_by_side = !any_fresh && xsimd::all(e == I(found.slot[c0]) + offsets);
+      // the records of a batch some way ahead, which the hardware does not
+      // see coming among the other streams of this loop
+      if (c0 + prefetch_distance < m)
+        for (std::size_t q = 0; q < H; ++q) __builtin_prefetch(v.hist[q] + found.slot[c0 + prefetch_distance], 1);
+      for (std::size_t q = 0; q < H; ++q)
+        h[q] = side_by_side ? B::load_unaligned(v.hist[q] + found.slot[c0]) : gather<B>(v.hist[q], e);
+      if (any_fresh && H > 0) {
+        alignas(storage_alignment) std::array<double, W> keep;
+        for (std::size_t l = 0; l < W; ++l)
+          keep[l] = found.slot[c0 + l] == std::int64_t(pair_history::no_slot) ? 0.0 : 1.0;
+        const B kept = B::load_aligned(keep.data());
+        for (std::size_t q = 0; q < H; ++q) h[q] = xsimd::select(kept != B(0.0), h[q], B(0.0));
+      }
+      if (v.one_type) {
+        law.apply(c, v.broadcast, h.data());
+      } else {
+        const pair_coefficients<B> kb = gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
+          return v.materials->coefficients(v.type[found.i[c0 + l]], v.type[found.j[c0 + l]]);
+        });
+        law.apply(c, kb, h.data());
+      }
+      for (std::size_t q = 0; q < H; ++q) {
+        if (side_by_side)
+          h[q].store_unaligned(v.hist[q] + found.slot[c0]);
+        else
+          scatter(h[q], v.hist[q], e);
+      }
+      if (any_fresh) {
+        alignas(storage_alignment) std::array<std::array<double, W>, H == 0 ? 1 : H> kept;
+        for (std::size_t q = 0; q < H; ++q) h[q].store_aligned(kept[q].data());
+        // the padding lanes past m are copies of contact m - 1, not contacts
+        const std::size_t real = std::min(W, m - c0);
+        for (std::size_t l = 0; l < real; ++l) {
+          if (found.slot[c0 + l] != std::int64_t(pair_history::no_slot)) continue;
+          fresh.entry.push_back(std::uint32_t(found.entry[c0 + l]));
+          for (std::size_t q = 0; q < H; ++q) fresh.values.push_back(kept[q][l]);
+        }
+      }
+      const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
+                            &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
+      for (std::size_t q = 0; q < R; ++q) values[q]->store_aligned(out[q].data() + (c0 - b0));
     }
-    const B* values[R] = {&c.force_i.x, &c.force_i.y, &c.force_i.z, &c.torque_i.x, &c.torque_i.y,
-                          &c.torque_i.z, &c.torque_j.x, &c.torque_j.y, &c.torque_j.z};
-    for (std::size_t q = 0; q < R; ++q) values[q]->store_aligned(out[q].data() + (c0 - b0));
-  }
-  // contact by contact, in contact order (the lanes past m are padding)
-  for (std::size_t c = b0; c < b1; ++c) {
+    // contact by contact, in contact order (the lanes past m are padding)
+    for (std::size_t c = b0; c < b1; ++c) {
       const std::size_t l = c - b0;
       const std::size_t i = std::size_t(found.i[c]), j = std::size_t(found.j[c]);
       // the own row's sums: no contact in which i is the partner has been
@@ -492,7 +476,7 @@ template <bool uniform, contact_law_type Law, class B>
       } else {
         deferred.push_back({j, {out[0][l], out[1][l], out[2][l]}, {out[6][l], out[7][l], out[8][l]}});
       }
-  }
+    }
   }
 }
 
@@ -566,7 +550,9 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     work.calls_since_shares = 0;
     work.derived_for = ~std::uint64_t(0);
   }
-  if (work.derived_for != list.version() || work.row_start.empty() || work.row_start.back() != rows) {
+  // (a new list, or new rows: the near pairs are measured again too)
+  const bool new_list = work.derived_for != list.version() || work.row_start.empty() || work.row_start.back() != rows;
+  if (new_list) {
     work.uniform = detail::uniform_radius_and_mass(p);
     detail::row_costs(list, history.slots(), work.cost_before);
     detail::split_rows(work.cost_before, work.share, work.row_start);
@@ -596,11 +582,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   work.prepare(rows, nthreads);
   for (std::size_t c = 0; c < H; ++c) hist[c] = history.slot_values(c);
   const bool near = work.near_skin > 0;
-  const bool new_list = work.near_for != list.version();
-  if (near) {
-    if (work.near_at.size() < 3 * rows) work.near_at.resize(3 * rows);
-    work.near_for = list.version();
-  }
+  if (near && work.near_at.size() < 3 * rows) work.near_at.resize(3 * rows);
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
@@ -614,7 +596,6 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
 
     using clock = std::chrono::steady_clock;
     const bool timing = work.profile && t == 0;
-    const clock::time_point started = clock::now();
     clock::time_point mark = timing ? clock::now() : clock::time_point{};
     auto lap = [&](std::size_t phase) {
       if (!timing) return;
@@ -632,11 +613,13 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     auto scope = detail::search_scope::every_pair;
     if (near) {
       const bool same_rows = !new_list && work.near_rows(t) == std::pair{r0, r1};
-      work.near_moved(t) = !same_rows || detail::moved_from_near(r0, r1, x, y, z, work.near_at.data(), work.near_skin);
+      work.near_moved(t) = !same_rows || detail::moved_beyond(p, work.near_at.data(), 0.5 * work.near_skin, r0, r1);
       GRAINDEM_OMP(barrier)
       scope = work.any_near_moved(nt) ? detail::search_scope::every_pair_and_near : detail::search_scope::near_pairs;
       // (every thread has read every flag before any thread writes its own next step)
     }
+    // this thread's busy time for its share: from here to the end of the evaluation
+    const clock::time_point started = clock::now();
     const auto search = [&]<bool uniform, detail::search_scope s>() {
       return detail::find_contacts<reset_history, W, uniform, s>(r0, r1, list, x, y, z, p[field::radius],
                                                                  shift.data(), work.near_skin, work.near(t), found,

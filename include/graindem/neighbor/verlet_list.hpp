@@ -51,6 +51,24 @@ inline int minimum_image(double xi, double xj, double length) {
   if (d < -0.5 * length) return -1;
   return 0;
 }
+
+// Whether a particle of [begin, end) is more than `distance` from where `at`
+// (3 doubles per particle) has it, or has a non-finite position. An unsigned
+// flag and explicit fma, so the loop vectorizes and every particle gets the
+// same arithmetic whichever thread's range it falls in.
+inline bool moved_beyond(const particles& p, const double* __restrict at, double distance, std::size_t begin,
+                         std::size_t end) {
+  const double trigger = distance * distance;
+  const double* __restrict x = p[field::x];
+  const double* __restrict y = p[field::y];
+  const double* __restrict z = p[field::z];
+  unsigned flag = 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double dx = x[i] - at[3 * i], dy = y[i] - at[3 * i + 1], dz = z[i] - at[3 * i + 2];
+    flag |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger));
+  }
+  return flag != 0;
+}
 }  // namespace detail
 
 class verlet_list {
@@ -169,23 +187,9 @@ class verlet_list {
   // build (or has a non-finite position): the part of needs_rebuild a step
   // can do for its own range of particles right after moving them.
   bool moved_too_far(const particles& p, std::size_t begin, std::size_t end) const {
-    const double trigger = 0.25 * skin_ * skin_;
-    const double* x = p[field::x];
-    const double* y = p[field::y];
-    const double* z = p[field::z];
-    const double* hold = hold_.data();
-    // an unsigned flag and explicit fma, so the loop vectorizes and every
-    // particle gets the same arithmetic whichever range it falls in
-    unsigned flag = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const double dx = x[i] - hold[3 * i];
-      const double dy = y[i] - hold[3 * i + 1];
-      const double dz = z[i] - hold[3 * i + 2];
-      // written so that a non-finite position also asks for a rebuild, whose
-      // check of the state then stops the run naming the particle
-      flag |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger));
-    }
-    return flag != 0;
+    // (a non-finite position also asks for a rebuild, whose check of the
+    // state then stops the run naming the particle)
+    return detail::moved_beyond(p, hold_.data(), 0.5 * skin_, begin, end);
   }
 
   std::size_t rows() const { return offset_.empty() ? 0 : offset_.size() - 1; }
