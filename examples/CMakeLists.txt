@@ -1,7 +1,16 @@
+# The example programs are portable by default (results equal on every x86-64
+# machine); long campaigns build them for the machine they run on.
+option(GRAINDEM_EXAMPLES_NATIVE "build the example programs with -march=native (faster, round-off differs)" OFF)
+if(GRAINDEM_EXAMPLES_NATIVE)
+  set(_graindem_example_target graindem::native)
+else()
+  set(_graindem_example_target graindem::graindem)
+endif()
+
 # An example program: one source file, linked against the library.
 function(graindem_example name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE graindem::graindem)
+  target_link_libraries(${name} PRIVATE ${_graindem_example_target})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
@@ -78,7 +87,7 @@ if(GRAINDEM_BUILD_TESTS)
     # mpi_shock, mpi_sweep: shock and sweep built with MPI (every run distributed, process 0 writes the files)
     foreach(_p shock sweep)
       add_executable(mpi_${_p} channel/${_p}.cpp)
-      target_link_libraries(mpi_${_p} PRIVATE graindem::graindem MPI::MPI_CXX)
+      target_link_libraries(mpi_${_p} PRIVATE ${_graindem_example_target} MPI::MPI_CXX)
       target_compile_options(mpi_${_p} PRIVATE -Wall -Wextra)
       target_compile_definitions(mpi_${_p} PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
                                                    GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -123,7 +132,7 @@ if(GRAINDEM_BUILD_TESTS)
     # pour, stop and resume, trim, settle, within 2 points of the serial smoke
     # bed's interior packing fraction (53.28 %); then the P wave through its bed
     add_executable(mpi_prepare channel/prepare.cpp)
-    target_link_libraries(mpi_prepare PRIVATE graindem::graindem MPI::MPI_CXX)
+    target_link_libraries(mpi_prepare PRIVATE ${_graindem_example_target} MPI::MPI_CXX)
     target_compile_options(mpi_prepare PRIVATE -Wall -Wextra)
     target_compile_definitions(mpi_prepare PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
     set(_mpi_smoke ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_smoke)

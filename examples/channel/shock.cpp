@@ -15,8 +15,13 @@
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
-// --dt must be the checkpoint's (the paper's 1e-6 s by default). The run
-// stops, leaving DIR/stopped.gdck, if a contact overlaps by more than
+//              [--stop-after WALL_SECONDS] [--resume]
+// --dt is the shock's step (the paper's 1e-6 s by default); a checkpoint
+// prepared with another step is loaded with its own and goes on with this
+// one. --stop-after ends the run after that much wall time with
+// DIR/resume.gdck; the same command with --resume continues it (the sensor
+// record is cut back to the checkpoint and appended to), and the finished
+// run equals an unbroken one bit for bit. The run stops, leaving DIR/stopped.gdck, if a contact overlaps by more than
 // --max-overlap (0.3) of the radius, checked every --guard-every (1000) steps. A dump (no contact history) is settled for --resettle seconds first. The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
 // to the channel length (give --fine-every to set it yourself).
@@ -48,23 +53,9 @@ namespace {
 const char* const program = "shock";
 [[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
 
-// A run's summary.csv, by column name (nan where the run could not
-// measure a value, e.g. c_p of a run too short for the front to be fitted).
-struct summary {
-  std::vector<std::string> names, values;
-  double operator[](const std::string& name) const {
-    for (std::size_t k = 0; k < names.size() && k < values.size(); ++k)
-      if (names[k] == name) return std::strtod(values[k].c_str(), nullptr);
-    throw graindem::io_error(graindem::detail::message("shock --compare: the summary has no column ", name));
-  }
-};
-summary read_summary(const std::string& dir) {
-  std::ifstream in(dir + "/summary.csv");
-  std::string header, row;
-  if (!std::getline(in, header) || !std::getline(in, row))
-    throw graindem::io_error(graindem::detail::message("shock --compare: cannot read ", dir, "/summary.csv"));
-  return {channel_cli::split(header), channel_cli::split(row)};
-}
+using shock_example::read_summary;
+using shock_example::summary;
+
 // Exit status 0 when the two runs' columns agree to `tolerance` (relative;
 // two nan agree) and their particle counts are equal.
 int compare(const std::string& a, const std::string& b, double tolerance, const std::vector<std::string>& columns) {
@@ -133,6 +124,8 @@ int shock_program(int argc, char** argv) {
     else if (a == "--tracers") {
       for (double id : args.list()) o.tracer_ids.push_back(std::int64_t(id));
     } else if (a == "--no-plot") plot = false;
+    else if (a == "--stop-after") o.stop_after = args.number();
+    else if (a == "--resume") o.resume = true;
     else if (a == "--expect-acoustic") expect_acoustic = args.number();
     else if (a == "--expect-dz-above") expect_dz_above = args.number();
     else if (a == "--expect-dz-below") expect_dz_below = args.number();
@@ -154,6 +147,12 @@ int shock_program(int argc, char** argv) {
   const shock_example::shock_outcome r = shock_example::run_shock(o);
 #endif
   if (!is_root()) return 0;
+  if (r.stopped) {
+    std::printf("shock: stopped after %.0f s of wall time, %.1f %% of the run, with %s; continue with the same "
+                "options and --resume\n",
+                r.wall, 100 * r.progress_fraction, r.resume_path.c_str());
+    return 0;
+  }
   const std::string report = shock_example::write_results(r, o, o.out);
   std::fputs(report.c_str(), stdout);
   std::printf("  files: %s/{sensors.gdsn,arrivals.csv,depth.csv,profile.csv,dilation.csv,summary.csv,report.txt,"

@@ -26,6 +26,7 @@
 #include <graindem/prepare/channel.hpp>
 #include <graindem/prepare/settle.hpp>
 
+#include "cli.hpp"
 #include "whole_bed.hpp"
 
 namespace shock_example {
@@ -53,15 +54,20 @@ struct shock_options {
   // than this fraction of the radius, checked every guard_every steps
   double max_overlap = 0.3;
   long guard_every = 1000;
-  double dt = graindem::paper::time_step;  // [s] must match a checkpoint's
+  double dt = graindem::paper::time_step;  // [s] of the shock; a checkpoint of another step goes on with this one
   bool progress = true;
   std::vector<std::int64_t> tracer_ids;
+  // long runs in pieces: stop after this much wall time (0: never) with
+  // DIR/resume.gdck, which a run with the same options and `resume` continues
+  double stop_after = 0;  // [s]
+  bool resume = false;
 };
 
 struct bed_info {
   double length = 0, width = 0, height = 0;
   std::size_t particles = 0;
   double phi = 0;  // interior packing fraction at the start
+  double dt = 0;   // [s] the step the bed was prepared with (0: a dump)
   std::string source;
 };
 
@@ -73,7 +79,99 @@ struct shock_outcome {
   std::size_t lost = 0;
   double wall = 0, work = 0;  // [s], particle-steps
   std::string record_path;
+  // stopped at the wall-time budget: nothing analysed, continue from resume_path
+  bool stopped = false;
+  std::string resume_path;
+  double progress_fraction = 0;
 };
+
+// Where a run stopped at its wall-time budget stands, beside its checkpoint:
+// what the sensors, dumps and clock had reached, and the options that make
+// the run, so that it is continued only as it was started.
+struct resume_point {
+  bed_info bed;
+  gd::wave::started started;
+  double t0 = 0;
+  std::int64_t done = 0;         // steps since the source started
+  std::size_t next_dump = 0;
+  std::size_t samples = 0;       // in the sensor record
+  double wall = 0, work = 0;     // [s], particle-steps so far
+  std::map<std::int64_t, gd::vec3d> start;  // positions at t = 0 (dump displacements)
+};
+
+// The options that decide the run itself (not its analysis), as "key value" lines.
+inline std::string run_fingerprint(const shock_options& o) {
+  std::ostringstream f;
+  f.precision(17);
+  f << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nsheet " << int(o.source.sheet)
+    << "\nends " << int(o.source.where) << "\nfrozen_floor " << o.source.freeze_floor << "\nhalf_depth "
+    << o.source.half_depth << "\nfrequency " << o.frequency << "\nduration " << o.duration << "\nresettle "
+    << o.resettle << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
+    << "\nsampling " << o.scale_sampling << ' ' << o.when.fine_every << ' ' << o.when.fine_until << ' '
+    << o.when.coarse_every << "\nmax_overlap " << o.max_overlap << "\nguard_every " << o.guard_every << "\nvtk "
+    << o.vtk << "\ndump_at";
+  for (double t : o.dump_at) f << ' ' << t;
+  f << "\ntracers";
+  for (std::int64_t id : o.tracer_ids) f << ' ' << id;
+  f << '\n';
+  return f.str();
+}
+
+inline void write_resume_point(gd::io::binary_writer& w, const resume_point& r, const shock_options& o) {
+  w.put_string(run_fingerprint(o));
+  for (double v : {r.bed.length, r.bed.width, r.bed.height, r.bed.phi, r.bed.dt, r.t0, r.wall, r.work}) w.put(v);
+  w.put_string(r.bed.source);
+  w.put(std::uint64_t(r.bed.particles));
+  w.put(r.started.source_mask);
+  w.put(r.started.far_source_mask);
+  w.put(r.started.floor_mask);
+  for (std::size_t v : {r.started.source_particles, r.started.far_source_particles, r.started.floor_particles,
+                        r.next_dump, r.samples})
+    w.put(std::uint64_t(v));
+  w.put(r.done);
+  std::vector<std::int64_t> ids;
+  std::vector<double> xyz;
+  for (const auto& [id, x] : r.start) {
+    ids.push_back(id);
+    xyz.insert(xyz.end(), {x.x, x.y, x.z});
+  }
+  w.put_array(ids);
+  w.put_array(xyz);
+}
+
+inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const shock_options& o) {
+  if (!ck.has("shock"))
+    throw gd::configuration_error("shock --resume: the checkpoint is not a stopped shock run's (no shock section)");
+  auto r = ck.section("shock");
+  const std::string saved = r.get_string("options"), given = run_fingerprint(o);
+  if (saved != given) {
+    const auto a = ga::parse_meta(saved), b = ga::parse_meta(given);
+    std::string differ;
+    for (const auto& [k, v] : a)
+      if (!b.count(k) || b.at(k) != v) differ += "\n  " + k + ": started with '" + v + "', now '" + (b.count(k) ? b.at(k) : "") + "'";
+    throw gd::configuration_error(gd::detail::message(
+        "shock --resume: give the options the run was started with; these differ:", differ));
+  }
+  resume_point p;
+  for (double* v : {&p.bed.length, &p.bed.width, &p.bed.height, &p.bed.phi, &p.bed.dt, &p.t0, &p.wall, &p.work})
+    *v = r.get<double>("resume point");
+  p.bed.source = r.get_string("bed");
+  p.bed.particles = std::size_t(r.get<std::uint64_t>("particles"));
+  p.started.source_mask = r.get<std::uint32_t>("source mask");
+  p.started.far_source_mask = r.get<std::uint32_t>("far source mask");
+  p.started.floor_mask = r.get<std::uint32_t>("floor mask");
+  for (std::size_t* v : {&p.started.source_particles, &p.started.far_source_particles, &p.started.floor_particles,
+                         &p.next_dump, &p.samples})
+    *v = std::size_t(r.get<std::uint64_t>("resume counts"));
+  p.done = r.get<std::int64_t>("steps done");
+  std::vector<std::int64_t> ids;
+  std::vector<double> xyz;
+  r.get_array(ids, "start ids");
+  r.get_array(xyz, "start positions");
+  if (xyz.size() != 3 * ids.size()) r.fail("the start positions do not match their ids");
+  for (std::size_t k = 0; k < ids.size(); ++k) p.start[ids[k]] = {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+  return p;
+}
 
 inline bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -181,14 +279,26 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   shock_outcome out;
   bed_info& bed = out.bed;
   bed.source = o.bed;
-  const gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+  gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
   const double R = gd::paper::radius;
 
-  // the bed and its geometry
+  // the bed and its geometry (a resumed run: from its own checkpoint)
+  const std::string resume_path = (fs::path(o.out) / "resume.gdck").string();
   std::optional<gd::io::checkpoint_reader> ck;
   std::optional<gd::io::dump_frame> frame;
-  if (ends_with(o.bed, ".gdck")) {
+  std::optional<resume_point> resumed;
+  if (o.resume) {
+    if (!fs::exists(resume_path))
+      throw gd::configuration_error(gd::detail::message("shock --resume: ", resume_path,
+                                                        " does not exist (the run was not stopped, or finished)"));
+    ck.emplace(resume_path);
+    resumed = read_resume_point(*ck, o);
+    bed = resumed->bed;
+    so.dt = gd::saved_time_step(ck->section("simulation"));
+  } else if (ends_with(o.bed, ".gdck")) {
     ck.emplace(o.bed);
+    // loaded with the step it was prepared with, then run with the shock's
+    bed.dt = so.dt = gd::saved_time_step(ck->section("simulation"));
     const auto meta = read_meta(*ck);
     auto from_meta = [&](const char* key, double given) {
       if (given > 0) return given;
@@ -224,18 +334,19 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       sim.invalidate();
       sim.run(0);
     }
+    if (o.dt != sim.dt()) sim.set_time_step(o.dt);
   } else if (o.resettle > 0) {
     // no contact history in a dump: let the tangential springs load again
     gd::settle(sim, {.zero_every = std::min(0.005, o.resettle), .threshold = 1e-11, .time_limit = o.resettle});
   } else {
     sim.run(1);  // forces and contacts of the dump's state (as LIGGGHTS' setup computes them)
   }
-  bed.particles = sim.total_count();
-  if (!ck)
-    bed.height = o.height > 0 ? o.height
-                              : ga::sensor_columns({.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width})
-                                    .surface_height_of(sim);
-  {
+  if (!resumed) {
+    bed.particles = sim.total_count();
+    if (!ck)
+      bed.height = o.height > 0 ? o.height
+                                : ga::sensor_columns({.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width})
+                                      .surface_height_of(sim);
     const ga::packing_report inner = ga::packing_fraction_of(
         sim, {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = bed.height, .bin = 0.005, .width = bed.width}, 2);
     bed.phi = inner.mean;
@@ -260,19 +371,35 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       .columns = {.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width},
       .tracer_ids = o.tracer_ids,
       .meta = meta.str()};
-  // N_h from the whole bed's mean radius
-  layout.columns.top = ga::sensor_columns(layout.columns).top_count_of(sim);
   out.record_path = (fs::path(o.out) / "sensors.gdsn").string();
-  ga::sensor_set sensors(layout, sim.state(), when, root ? out.record_path : std::string{});
-
+  std::optional<ga::sensor_set> sensor_store;
   std::map<std::int64_t, gd::vec3d> start;
-  for (std::size_t i = 0; i < sim.state().size(); ++i) start[sim.state().id()[i]] = sim.state().position(i);
-  const double t0 = sim.time();
-  sensors.take(sim, t0);  // t = 0: the settled bed before the source moves
-
+  double t0 = sim.time();
   std::vector<double> dumps = o.dump_at;
   std::sort(dumps.begin(), dumps.end());
   std::size_t next_dump = 0;
+  std::int64_t done = 0;
+  double wall_before = 0, work_before = 0;
+  if (resumed) {
+    // every process reads the record so far (the analysis runs everywhere); process 0 appends to it
+    sensor_store.emplace(root ? ga::sensor_set::resume(out.record_path, when, resumed->samples)
+                              : ga::sensor_set::read_only(out.record_path, when, resumed->samples));
+    start = resumed->start;
+    t0 = resumed->t0;
+    next_dump = resumed->next_dump;
+    done = resumed->done;
+    wall_before = resumed->wall;
+    work_before = resumed->work;
+    out.started = resumed->started;
+  } else {
+    // N_h from the whole bed's mean radius
+    layout.columns.top = ga::sensor_columns(layout.columns).top_count_of(sim);
+    sensor_store.emplace(layout, sim.state(), when, root ? out.record_path : std::string{});
+    for (std::size_t i = 0; i < sim.state().size(); ++i) start[sim.state().id()[i]] = sim.state().position(i);
+  }
+  ga::sensor_set& sensors = *sensor_store;
+  if (!resumed) sensors.take(sim, t0);  // t = 0: the settled bed before the source moves
+
   auto write_dump = [&](const auto& s) {
     gd::particles all;
     dump_fields f;
@@ -286,22 +413,24 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
                                  f.columns());
   };
 
-  // a dump at t = 0 shows the bed before the source moves
-  while (next_dump < dumps.size() && dumps[next_dump] <= 0.5 * sim.dt()) {
-    write_dump(sim);
-    ++next_dump;
+  if (!resumed) {
+    // a dump at t = 0 shows the bed before the source moves
+    while (next_dump < dumps.size() && dumps[next_dump] <= 0.5 * sim.dt()) {
+      write_dump(sim);
+      ++next_dump;
+    }
+    const gd::wave::channel_frame cf{.length = bed.length, .surface = bed.height, .radius = R, .x_origin = 0,
+                                     .width = bed.width};
+    if (o.wave == 'P') out.started = gd::wave::virtual_piston{o.source}.start(sim, cf);
+    else out.started = gd::wave::virtual_bender{o.source, o.frequency}.start(sim, cf);
   }
-  const gd::wave::channel_frame cf{.length = bed.length, .surface = bed.height, .radius = R, .x_origin = 0,
-                                   .width = bed.width};
-  if (o.wave == 'P') out.started = gd::wave::virtual_piston{o.source}.start(sim, cf);
-  else out.started = gd::wave::virtual_bender{o.source, o.frequency}.start(sim, cf);
 
   const std::int64_t steps = std::llround(o.duration / sim.dt());
   const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr);
   const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt()));
   channel_example::counter work;
-  for (std::int64_t done = 0; done < steps;) {
+  while (done < steps) {
     const std::int64_t n = std::min(chunk, steps - done);
     gd::run_guarded(sim, n, guard, (fs::path(o.out) / "stopped.gdck").string(), [&](auto& s) {
       sensors.observe(s, t0);
@@ -314,10 +443,27 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     done += n;
     // the whole bed's particle-steps: the processes' shares at the start of the run
     if (o.progress) bar.update(double(done) / double(steps), sim.time() - t0, double(bed.particles) * double(done));
+    // process 0's clock decides, so every process stops at the same step
+    if (o.stop_after > 0 && done < steps && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after) {
+      const resume_point at{.bed = bed, .started = out.started, .t0 = t0, .done = done, .next_dump = next_dump,
+                            .samples = sensors.record().samples(), .wall = wall_before + whole.max(bar.elapsed()),
+                            .work = work_before + whole.sum(work.work), .start = start};
+      gd::io::checkpoint_writer w;
+      sim.save_state(w.section("simulation"));
+      write_resume_point(w.section("shock"), at, o);
+      if (root) w.write(resume_path);
+      out.stopped = true;
+      out.bed = bed;
+      out.wall = at.wall;
+      out.resume_path = resume_path;
+      out.progress_fraction = double(done) / double(steps);
+      if (o.progress) bar.finish(sim.time() - t0, double(bed.particles) * double(done));
+      return out;
+    }
   }
-  out.work = whole.sum(work.work);
-  if (o.progress) bar.finish(sim.time() - t0, out.work);
-  out.wall = whole.max(bar.elapsed());
+  out.work = work_before + whole.sum(work.work);
+  if (o.progress) bar.finish(sim.time() - t0, whole.sum(work.work));
+  out.wall = wall_before + whole.max(bar.elapsed());
   out.lost = std::size_t(whole.sum(double(sim.lost().size())));
   {
     gd::io::checkpoint_writer w;
@@ -325,6 +471,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     w.section("meta").put_string(layout.meta);
     if (root) w.write((fs::path(o.out) / "final.gdck").string());
   }
+  if (root && resumed) fs::remove(resume_path);
 
   out.record = sensors.record();
   ga::shock_analysis_params ap = o.analysis;
@@ -355,6 +502,23 @@ inline std::string summary_row(const shock_outcome& o, char wave, double speed) 
   return line;
 }
 
+// A run's summary.csv, by column name (nan where the run could not
+// measure a value, e.g. c_p of a run too short for the front to be fitted).
+struct summary {
+  std::vector<std::string> names, values;
+  double operator[](const std::string& name) const {
+    for (std::size_t k = 0; k < names.size() && k < values.size(); ++k)
+      if (names[k] == name) return std::strtod(values[k].c_str(), nullptr);
+    throw gd::io_error(gd::detail::message("summary.csv has no column ", name));
+  }
+};
+inline summary read_summary(const std::string& dir) {
+  std::ifstream in(dir + "/summary.csv");
+  std::string header, row;
+  if (!std::getline(in, header) || !std::getline(in, row))
+    throw gd::io_error(gd::detail::message("cannot read ", dir, "/summary.csv"));
+  return {channel_cli::split(header), channel_cli::split(row)};
+}
 // CSVs and the report of one run, in dir.
 inline std::string write_results(const shock_outcome& o, const shock_options& opt, const std::string& dir) {
   const ga::shock_result& r = o.result;
@@ -437,6 +601,11 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
     std::snprintf(line, sizeof line, "  %zu samples over %.4g s\n", rec.samples(), rec.times().back());
     t << line;
   }
+  if (o.bed.dt > 0 && o.bed.dt != opt.dt)
+    std::snprintf(line, sizeof line, "  time step %g s (the bed was prepared with %g s)\n", opt.dt, o.bed.dt);
+  else
+    std::snprintf(line, sizeof line, "  time step %g s\n", opt.dt);
+  t << line;
   std::snprintf(line, sizeof line,
                 "  windows: c_w over y in [%.3g, %.3g] m, c_p over [%.3g, %.3g] m; measurement region %.3g m from each "
                 "end; %zu depth rows\n",

@@ -6,6 +6,7 @@
 // usage: sweep --beds A.gdck[,B.gdck,...] [--out DIR] [--exponents -2,-1,...]
 //              [--speeds V1,V2,...] [--wave P|S] [--duration S] [--threads T] [--dt S]
 //              [--label NAME] [--strong-from V] [--expect-exponent LO,HI] [--no-plot]
+//              [--stop-after WALL_SECONDS] [--resume]
 //              (and shock's --fine-every etc.)
 // v_p = 10^n m/s for the exponents (default the paper's: -2 -1 -0.5 -0.25 0
 // 0.25 0.5 0.75 1), or the speeds given.
@@ -15,10 +16,14 @@
 // DIR/sweep.png, DIR/exponent.txt (a in c_w ~ v_p^a over v_p >= --strong-from,
 // 1 m/s by default), and each run's files under DIR/bed<i>_vp<v_p>/.
 // --expect-exponent makes the exit status 3 unless a lies in [LO, HI] (tests).
+// --stop-after S ends the sweep after S seconds of wall time (the run in
+// progress leaves its resume.gdck); the same command with --resume takes the
+// finished runs from their folders, continues the stopped one and goes on.
 //
 // mpi_sweep is this program built with MPI: `mpirun -np P mpi_sweep ...`
 // takes the same options and --grid PX,PY,PZ; every run is distributed over
 // the processes and process 0 writes every file.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -40,6 +45,15 @@ struct row {
 
 using channel_example::is_root;
 
+// Wall time since `from`, the same on every process (the largest).
+double agreed_elapsed(std::chrono::steady_clock::time_point from) {
+  double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
+#if defined(GRAINDEM_EXAMPLE_MPI)
+  MPI_Allreduce(MPI_IN_PLACE, &t, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+#endif
+  return t;
+}
+
 int sweep_program(int argc, char** argv) {
   const bool root = is_root();
 #if defined(GRAINDEM_EXAMPLE_MPI)
@@ -51,7 +65,8 @@ int sweep_program(int argc, char** argv) {
   std::string out = "out/sweep", label = "bed";
   double strong = 1.0;  // [m/s] the v_p from which impacts count as strong for the exponent fit
   std::array<double, 2> expect{std::nan(""), std::nan("")};
-  bool plot = true, sampling_given = false;
+  bool plot = true, sampling_given = false, resume = false;
+  double stop_after = 0;  // [s] of wall time for this invocation (0: no limit)
   channel_cli::arguments args(program, argc, argv);
   while (args.next()) {
     const std::string& a = args.option();
@@ -74,6 +89,8 @@ int sweep_program(int argc, char** argv) {
     else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
     else if (a == "--margin") base.analysis.margin = args.number();
     else if (a == "--no-plot") plot = false;
+    else if (a == "--stop-after") stop_after = args.number();
+    else if (a == "--resume") resume = true;
 #if defined(GRAINDEM_EXAMPLE_MPI)
     else if (a == "--grid") grid = args.process_grid();
 #endif
@@ -94,6 +111,7 @@ int sweep_program(int argc, char** argv) {
   sweep << "bed,n,v_p_m_s,beds,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,delta_m_sigma,"
            "vm_over_cp_e3,dz_mm,dz_sigma_mm,delta0_um,c0_predicted_m_s,mach,soliton_m_s,z_loft_m\n";
   int status = 0;
+  const auto started = std::chrono::steady_clock::now();
   std::vector<double> log_v, log_cw;  // for c_w ~ v_p^a over the strong impacts
   for (double v : speeds) {
     std::vector<row> rows;
@@ -104,7 +122,34 @@ int sweep_program(int argc, char** argv) {
       char dir[64];
       std::snprintf(dir, sizeof dir, "bed%zu_vp%.4g", b, v);
       o.out = (std::filesystem::path(out) / dir).string();
-      if (root) std::fprintf(stderr, "sweep: v_p = %g m/s on %s\n", v, o.bed.c_str());
+      const std::filesystem::path dir_path(o.out);
+      const bool stopped_before = std::filesystem::exists(dir_path / "resume.gdck");
+      if (resume && !stopped_before && std::filesystem::exists(dir_path / "report.txt")) {
+        // finished in an earlier piece: its summary is its row
+        const shock_example::summary f = shock_example::read_summary(o.out);
+        std::string line;
+        for (std::size_t k = 0; k < f.values.size(); ++k) line += (k ? "," : "") + f.values[k];
+        runs << beds[b] << ',' << line << '\n';
+        runs.flush();
+        if (f["lost"] > 0) status = 4;
+        rows.push_back({f["cw_mean"], f["cp_mean"], 1e-3 * f["vm_mm_s"], 1e-6 * f["delta_m_um"],
+                        1e-3 * f["vm_over_cp_e3"], 1e-3 * f["dz_mm"], 1e-3 * f["dz_sigma_mm"], f["cw_sigma"],
+                        f["cp_sigma"], 1e-3 * f["vm_sigma"], 1e-6 * f["delta_m_sigma"], f["c0_predicted_m_s"], f["mach"],
+                        f["soliton_m_s"], f["z_loft_m"], 1e-6 * f["delta0_um"]});
+        continue;
+      }
+      o.resume = resume && stopped_before;
+      if (stop_after > 0) {
+        o.stop_after = stop_after - agreed_elapsed(started);
+        if (o.stop_after <= 0) {
+          if (root)
+            std::printf("sweep: stopped after %.0f s of wall time before v_p = %g m/s on %s; continue with the same "
+                        "options and --resume\n",
+                        agreed_elapsed(started), v, o.bed.c_str());
+          return 0;
+        }
+      }
+      if (root) std::fprintf(stderr, "sweep: v_p = %g m/s on %s%s\n", v, o.bed.c_str(), o.resume ? " (resumed)" : "");
       o.progress = root;
 #if defined(GRAINDEM_EXAMPLE_MPI)
       const shock_example::shock_outcome r =
@@ -112,6 +157,13 @@ int sweep_program(int argc, char** argv) {
 #else
       const shock_example::shock_outcome r = shock_example::run_shock(o);
 #endif
+      if (r.stopped) {
+        if (root)
+          std::printf("sweep: stopped after %.0f s of wall time in v_p = %g m/s on %s (%.1f %% of that run); continue "
+                      "with the same options and --resume\n",
+                      agreed_elapsed(started), v, o.bed.c_str(), 100 * r.progress_fraction);
+        return 0;
+      }
       if (root) shock_example::write_results(r, o, o.out);
       runs << beds[b] << ',' << shock_example::summary_row(r, o.wave, v) << '\n';
       runs.flush();

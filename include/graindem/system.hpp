@@ -359,6 +359,17 @@ class basic_simulation {
     step_ = step0_ = step;
     time0_ = time;
   }
+  // Changes the time step between runs, as LIGGGHTS' `timestep` does: the
+  // clock keeps its time and counts on in steps of the new dt. The state
+  // between two steps (full-step velocities, forces at the positions, spring
+  // displacements) does not depend on dt, so a bed prepared with one step
+  // can be shocked with another. The guard checks the new step at once.
+  void set_time_step(double dt) {
+    o_.guard.check(p_, m_, dt);
+    time0_ = time();
+    step0_ = step_;
+    o_.dt = dt;
+  }
 
   std::size_t rebuild_count() const { return list_.build_count(); }
   // How often the vectorized loop measured its near pairs (see near_skin_fraction).
@@ -1195,6 +1206,16 @@ auto make_simulation(particles p, domain d, material_table m, Law law, Integrato
   return simulation<Law, Integrator, Externals...>(std::move(p), std::move(d), std::move(m),
                                                    std::move(law), std::move(integ), o,
                                                    std::move(ext)...);
+}
+
+// The time step of the run a checkpoint's "simulation" section was written
+// by (reads a copy of the reader): construct with it to load the section,
+// then set_time_step to go on with another.
+inline double saved_time_step(io::binary_reader r) {
+  r.expect_tag("simulation");
+  (void)r.get<std::uint64_t>("history size");
+  (void)r.get<std::uint64_t>("external count");
+  return r.get<double>("time step");
 }
 
 // The same simulation over a decomposition (e.g. mpi_slabs).

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -280,6 +281,23 @@ class sensor_record {
   // The meta text as a map ("key value" per line).
   std::map<std::string, std::string> meta() const { return parse_meta(layout_.meta); }
 
+  // Keeps the first n samples (a run resumed from a checkpoint taken then).
+  void keep_first(std::size_t n) {
+    if (n > samples())
+      throw configuration_error(graindem::detail::message("sensor record: ", n, " samples asked for, it holds ", samples()));
+    times_.resize(n);
+    grid_.resize(n * names_.size() * bins());
+    heights_.resize(n * nc_);
+    tracers_.resize(n * layout_.tracer_ids.size());
+  }
+  // Bytes of the file up to and including sample n - 1 (every sample block
+  // has the same size: the layout fixes it).
+  std::uint64_t file_size_through(std::size_t n) const {
+    std::uint64_t size = 16 + 16 + header_bytes().bytes().size();
+    if (n > 0) size += std::uint64_t(n) * (16 + sample_bytes(0).bytes().size());
+    return size;
+  }
+
  private:
   record_layout layout_;
   std::size_t ny_ = 0, nz_ = 0, nc_ = 0;
@@ -308,6 +326,30 @@ class sensor_set {
 
   // Samples when due. Times in the record are measured from t0, the shock's
   // start (simulation time t0 is sample time 0).
+  // Goes on with the record at `path` of a run resumed from a checkpoint
+  // taken when it held `samples` samples: those are read back (checksums
+  // verified), anything the file holds after them is cut away, and new
+  // samples are appended, so the file is the one an unbroken run writes.
+  static sensor_set resume(const std::string& path, sampling when, std::size_t samples) {
+    sensor_record r = sensor_record::read(path, true);
+    if (r.samples() < samples)
+      throw io_error(graindem::detail::message("sensor record '", path, "' holds ", r.samples(),
+                                               " complete samples; the checkpoint it is resumed with was taken after ",
+                                               samples));
+    r.keep_first(samples);
+    std::filesystem::resize_file(path, r.file_size_through(samples));
+    return sensor_set(std::move(r), when, path);
+  }
+  // The same record, in memory only (the processes of a distributed run that do not write it).
+  static sensor_set read_only(const std::string& path, sampling when, std::size_t samples) {
+    sensor_record r = sensor_record::read(path, true);
+    if (r.samples() < samples)
+      throw io_error(graindem::detail::message("sensor record '", path, "' holds ", r.samples(),
+                                               " complete samples, fewer than the checkpoint's ", samples));
+    r.keep_first(samples);
+    return sensor_set(std::move(r), when, std::string{});
+  }
+
   template <class Sim>
   bool observe(const Sim& sim, double t0) {
     if (!when_.due(sim.time() - t0, sim.dt())) return false;
@@ -329,6 +371,13 @@ class sensor_set {
   const sensor_columns& columns() const { return columns_; }
 
  private:
+  sensor_set(sensor_record r, sampling when, std::string path)
+      : grid_(r.layout().grid), columns_(r.layout().columns), tracers_(r.layout().tracer_ids), when_(when),
+        record_(std::move(r)), path_(std::move(path)) {
+    if (path_.empty()) return;
+    out_ = std::make_unique<std::ofstream>(path_, std::ios::binary | std::ios::app);
+    if (!*out_) throw io_error(graindem::detail::message("cannot open '", path_, "' to append to it"));
+  }
   static column_spec fixed_top(record_layout& l, const particles& p) {
     l.top = sensor_columns(l.columns).top_count(p);
     l.columns.top = l.top;

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# A metre-scale bed of the seed paper's channel, made in stages that each
+# leave a checkpoint (so a session can stop between them and the next one
+# goes on): pour at dt = 1e-5 s (docs/metre.md shows the preparation is
+# converged in dt there), trim, then settle in stages of 0.5 s of simulated
+# time, velocities zeroed every 25 ms, until the mean net force per particle
+# is below THRESHOLD.
+#
+# usage: scripts/metre/prepare_bed.sh OUT [PRESET] [LENGTH] [HEIGHT] [SEED] [THRESHOLD] [THREADS]
+#   defaults: loose, 1 m, 0.1 m, seed 1, 1e-9 N, 1 thread
+# Stages: OUT/stage0 (poured, trimmed, 0.5 s settled), OUT/stage1, ...; the
+# last stage whose report says "reached" is the bed (OUT/bed -> that stage).
+# The programs are those of build-native (cmake -DGRAINDEM_EXAMPLES_NATIVE=ON).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+out="$1"; preset="${2:-loose}"; length="${3:-1}"; height="${4:-0.1}"; seed="${5:-1}"
+threshold="${6:-1e-9}"; threads="${7:-1}"
+prepare="${PREPARE:-$root/build-native/examples/prepare}"
+common=(--length "$length" --height "$height" --preset "$preset" --seed "$seed" --dt 1e-5
+        --threshold "$threshold" --settle-limit 0.5 --threads "$threads" --no-plot)
+mkdir -p "$out"
+if [ ! -f "$out/stage0/bed.gdck" ]; then
+  if [ -f "$out/stage0/partial.gdck" ]; then
+    "$prepare" --out "$out/stage0" "${common[@]}" --resume "$out/stage0/partial.gdck" --stop-after "${STOP_AFTER:-1e9}"
+  else
+    "$prepare" --out "$out/stage0" "${common[@]}" --stop-after "${STOP_AFTER:-1e9}"
+  fi
+  [ -f "$out/stage0/bed.gdck" ] || { echo "pouring stopped: run the same command again to go on"; exit 0; }
+fi
+k=0
+while ! grep -q "^settling: reached" "$out/stage$k/report.txt"; do
+  next=$((k + 1))
+  if [ ! -f "$out/stage$next/bed.gdck" ]; then
+    "$prepare" --out "$out/stage$next" "${common[@]}" --from "$out/stage$k/bed.gdck"
+  fi
+  k=$next
+done
+ln -sfn "stage$k" "$out/bed"
+echo "bed: $out/bed ($(grep '^settling' "$out/stage$k/report.txt"))"
