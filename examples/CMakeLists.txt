@@ -67,6 +67,12 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME example_sweep
            COMMAND sweep --beds ${_smoke}/bed.gdck,${_smoke}_tapped/bed.gdck --speeds 0.5,2 --dt 4e-6 --duration 0.005
                    --out ${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke --no-plot)
+  # Long runs in pieces: shock and sweep stopped at a tiny wall-time budget and
+  # resumed until done equal the unbroken runs bit for bit.
+  add_test(NAME example_shock_sweep_resume
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_resume.sh $<TARGET_FILE:shock> $<TARGET_FILE:sweep>
+                   ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/resume_smoke)
+  set_tests_properties(example_shock_sweep_resume PROPERTIES DEPENDS example_prepare_resume LABELS example)
   set_tests_properties(example_shock_checkpoint example_shock_dump PROPERTIES DEPENDS example_prepare_resume)
   set_tests_properties(example_sweep PROPERTIES DEPENDS example_prepare_tap)
   set(_shock ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke)

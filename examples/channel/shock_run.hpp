@@ -7,6 +7,7 @@
 // template over the decomposition: the same code runs serially or on MPI
 // processes (every process calls it; process 0 writes the files).
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -425,7 +426,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     else out.started = gd::wave::virtual_bender{o.source, o.frequency}.start(sim, cf);
   }
 
-  const std::int64_t steps = std::llround(o.duration / sim.dt());
+  const std::int64_t steps = std::llround(o.duration / sim.dt()), done_before = done;
   const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr);
   const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt()));
@@ -442,7 +443,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     });
     done += n;
     // the whole bed's particle-steps: the processes' shares at the start of the run
-    if (o.progress) bar.update(double(done) / double(steps), sim.time() - t0, double(bed.particles) * double(done));
+    if (o.progress)
+      bar.update(double(done) / double(steps), sim.time() - t0, double(bed.particles) * double(done - done_before));
     // process 0's clock decides, so every process stops at the same step
     if (o.stop_after > 0 && done < steps && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after) {
       const resume_point at{.bed = bed, .started = out.started, .t0 = t0, .done = done, .next_dump = next_dump,
@@ -457,7 +459,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       out.wall = at.wall;
       out.resume_path = resume_path;
       out.progress_fraction = double(done) / double(steps);
-      if (o.progress) bar.finish(sim.time() - t0, double(bed.particles) * double(done));
+      if (o.progress) bar.finish(sim.time() - t0, double(bed.particles) * double(done - done_before));
       return out;
     }
   }
@@ -489,19 +491,26 @@ inline const char* summary_header() {
          "delta_m_sigma,vm_over_cp_e3,dz_mm,dz_sigma_mm,drho_pct,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,"
          "particles,lost,dz_drift_mm,at_rest";
 }
+// The shortest text that reads back as the same double ("nan" for NaN), so
+// that a table rebuilt from summary.csv equals the one computed in memory.
+inline std::string exact(double v) {
+  if (std::isnan(v)) return "nan";
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
 inline std::string summary_row(const shock_outcome& o, char wave, double speed) {
   const ga::shock_result& r = o.result;
-  char line[1024];
-  std::snprintf(line, sizeof line,
-                "%c,%.6g,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%zu,%zu,"
-                "%.4f,%d",
-                wave, speed, 100 * o.bed.phi, 1e6 * r.delta0.mean, r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma,
-                1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma,
-                1e3 * r.v_m_mean.mean / r.cp.mean, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.density_change,
-                r.c0_predicted, r.mach, r.soliton, r.z_loft, o.bed.particles, o.lost, 1e3 * r.dz.drift, int(r.dz.at_rest));
+  std::string line(1, wave);
+  for (double v : {speed, 100 * o.bed.phi, 1e6 * r.delta0.mean, r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma,
+                   1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e6 * r.delta_m_mean.mean,
+                   1e6 * r.delta_m_mean.sigma, 1e3 * r.v_m_mean.mean / r.cp.mean, 1e3 * r.dz.mean, 1e3 * r.dz.sigma,
+                   r.dz.density_change, r.c0_predicted, r.mach, r.soliton, r.z_loft})
+    line += "," + exact(v);
+  line += "," + std::to_string(o.bed.particles) + "," + std::to_string(o.lost) + "," + exact(1e3 * r.dz.drift) + "," +
+          std::to_string(int(r.dz.at_rest));
   return line;
 }
-
 // A run's summary.csv, by column name (nan where the run could not
 // measure a value, e.g. c_p of a run too short for the front to be fitted).
 struct summary {
@@ -518,6 +527,10 @@ inline summary read_summary(const std::string& dir) {
   if (!std::getline(in, header) || !std::getline(in, row))
     throw gd::io_error(gd::detail::message("cannot read ", dir, "/summary.csv"));
   return {channel_cli::split(header), channel_cli::split(row)};
+}
+// The summary of a run in memory, read as its summary.csv would be.
+inline summary summary_of(const shock_outcome& o, char wave, double speed) {
+  return {channel_cli::split(summary_header()), channel_cli::split(summary_row(o, wave, speed))};
 }
 // CSVs and the report of one run, in dir.
 inline std::string write_results(const shock_outcome& o, const shock_options& opt, const std::string& dir) {

@@ -39,6 +39,7 @@ const char* const program = "sweep";
 [[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
 using channel_cli::split;
 
+// One run's depth-averaged values, in summary.csv's units (mm/s, um, mm).
 struct row {
   double cw, cp, vm, dm, vm_cp, dz, dzs, cws, cps, vms, dms, c0, mach, soliton, zloft, delta0;
 };
@@ -115,6 +116,18 @@ int sweep_program(int argc, char** argv) {
   std::vector<double> log_v, log_cw;  // for c_w ~ v_p^a over the strong impacts
   for (double v : speeds) {
     std::vector<row> rows;
+    // a run's row of runs.csv and its values for the sweep table, from its
+    // summary (in memory, or read back: the same numbers either way)
+    auto add_run = [&](const std::string& bed, const shock_example::summary& f) {
+      std::string line;
+      for (std::size_t k = 0; k < f.values.size(); ++k) line += (k ? "," : "") + f.values[k];
+      runs << bed << ',' << line << '\n';
+      runs.flush();
+      if (f["lost"] > 0) status = 4;
+      rows.push_back({f["cw_mean"], f["cp_mean"], f["vm_mm_s"], f["delta_m_um"], f["vm_over_cp_e3"], f["dz_mm"],
+                      f["dz_sigma_mm"], f["cw_sigma"], f["cp_sigma"], f["vm_sigma"], f["delta_m_sigma"],
+                      f["c0_predicted_m_s"], f["mach"], f["soliton_m_s"], f["z_loft_m"], f["delta0_um"]});
+    };
     for (std::size_t b = 0; b < beds.size(); ++b) {
       shock_example::shock_options o = base;
       o.bed = beds[b];
@@ -127,15 +140,7 @@ int sweep_program(int argc, char** argv) {
       if (resume && !stopped_before && std::filesystem::exists(dir_path / "report.txt")) {
         // finished in an earlier piece: its summary is its row
         const shock_example::summary f = shock_example::read_summary(o.out);
-        std::string line;
-        for (std::size_t k = 0; k < f.values.size(); ++k) line += (k ? "," : "") + f.values[k];
-        runs << beds[b] << ',' << line << '\n';
-        runs.flush();
-        if (f["lost"] > 0) status = 4;
-        rows.push_back({f["cw_mean"], f["cp_mean"], 1e-3 * f["vm_mm_s"], 1e-6 * f["delta_m_um"],
-                        1e-3 * f["vm_over_cp_e3"], 1e-3 * f["dz_mm"], 1e-3 * f["dz_sigma_mm"], f["cw_sigma"],
-                        f["cp_sigma"], 1e-3 * f["vm_sigma"], 1e-6 * f["delta_m_sigma"], f["c0_predicted_m_s"], f["mach"],
-                        f["soliton_m_s"], f["z_loft_m"], 1e-6 * f["delta0_um"]});
+        add_run(beds[b], f);
         continue;
       }
       o.resume = resume && stopped_before;
@@ -165,13 +170,7 @@ int sweep_program(int argc, char** argv) {
         return 0;
       }
       if (root) shock_example::write_results(r, o, o.out);
-      runs << beds[b] << ',' << shock_example::summary_row(r, o.wave, v) << '\n';
-      runs.flush();
-      if (r.lost) status = 4;
-      const auto& s = r.result;
-      rows.push_back({s.cw.mean, s.cp.mean, s.v_m_mean.mean, s.delta_m_mean.mean, s.v_m_mean.mean / s.cp.mean,
-                      s.dz.mean, s.dz.sigma, s.cw.sigma, s.cp.sigma, s.v_m_mean.sigma, s.delta_m_mean.sigma,
-                      s.c0_predicted, s.mach, s.soliton, s.z_loft, s.delta0.mean});
+      add_run(beds[b], shock_example::summary_of(r, o.wave, v));
     }
     // one bed: its own sigmas (over depths, over columns); several: the spread across beds
     auto stat = [&](double row::*m, double row::*own) {
@@ -187,9 +186,9 @@ int sweep_program(int argc, char** argv) {
     char line[1024];
     std::snprintf(line, sizeof line,
                   "%s,%.4g,%.6g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g",
-                  label.c_str(), std::log10(v), v, rows.size(), cw.mean, cw.sigma, cp.mean, cp.sigma, 1e3 * vm.mean,
-                  1e3 * vm.sigma, 1e6 * dm.mean, 1e6 * dm.sigma, 1e3 * mean(&row::vm_cp), 1e3 * dz.mean,
-                  1e3 * dz.sigma, 1e6 * mean(&row::delta0), mean(&row::c0), mean(&row::mach), mean(&row::soliton),
+                  label.c_str(), std::log10(v), v, rows.size(), cw.mean, cw.sigma, cp.mean, cp.sigma, vm.mean,
+                  vm.sigma, dm.mean, dm.sigma, mean(&row::vm_cp), dz.mean, dz.sigma, mean(&row::delta0),
+                  mean(&row::c0), mean(&row::mach), mean(&row::soliton),
                   mean(&row::zloft));
     sweep << line << '\n';
     sweep.flush();
