@@ -155,6 +155,20 @@ TEST_CASE("shock analysis recovers the speeds, peaks and dilation of a synthetic
   std::size_t rejected = 0;
   for (const ga::depth_row& row : r.rows) rejected += row.cw.rejected + row.cp.rejected;
   CHECK(rejected > 0);
+  CHECK(r.cw_depths == r.rows.size());
+  // a window of three bins gives no reliable fit at any depth: no c_w at all
+  ga::shock_analysis_params narrow = s.params();
+  narrow.cw_window = {0.0, 0.015};
+  const ga::shock_result u = ga::analyze_shock(s.rec, narrow);
+  CHECK(u.cw_depths == 0);
+  CHECK(std::isnan(u.cw.mean));
+  CHECK(u.cp.mean == doctest::Approx(s.c_far).epsilon(0.02));
+  // the baseline rule finds the same fronts on this record
+  ga::shock_analysis_params base = s.params();
+  base.arrival = ga::arrival_rule::baseline;
+  const ga::shock_result b = ga::analyze_shock(s.rec, base);
+  CHECK(b.cw.mean == doctest::Approx(s.c_near).epsilon(0.02));
+  CHECK(b.cp.mean == doctest::Approx(s.c_far).epsilon(0.02));
   // sampled peaks: within the sampling's reach of the true ones
   CHECK(r.v_m_mean.mean == doctest::Approx(s.v_m).epsilon(0.02));
   CHECK(r.delta_m_mean.mean == doctest::Approx(s.delta_m).epsilon(0.02));

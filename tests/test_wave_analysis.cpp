@@ -25,6 +25,59 @@ TEST_CASE("arrival: the first local maximum at least 10x the initial value") {
   CHECK_THROWS_AS(ga::arrival_time(t, std::vector<double>(3, 1.0)), graindem::configuration_error);
 }
 
+// A bin's force: a steady pre-wave level with noise, the wave (30x the level)
+// peaking at t_arrival, then a decay.
+std::vector<double> bin_force(const std::vector<double>& t, double level, double t_arrival, double first_sample,
+                              double bump_at = -1, double bump = 0) {
+  graindem::random_stream rng(11);
+  std::vector<double> f;
+  for (double x : t) {
+    double v = level * (1 + 0.2 * (rng.uniform() - 0.5)) + 29 * level * std::exp(-std::pow((x - t_arrival) / 0.003, 2));
+    if (bump_at > 0) v += bump * level * std::exp(-std::pow((x - bump_at) / 0.001, 2));
+    f.push_back(v);
+  }
+  f[0] = first_sample * level;
+  return f;
+}
+
+TEST_CASE("arrival rules: the t = 0 sample against a baseline over the first samples, on known arrivals") {
+  std::vector<double> t;
+  for (int k = 0; k < 300; ++k) t.push_back(5e-4 * k);
+  const ga::arrival_params initial{.rule = ga::arrival_rule::initial_sample, .factor = 10};
+  const ga::arrival_params baseline{.rule = ga::arrival_rule::baseline, .factor = 10, .baseline_samples = 8};
+  SUBCASE("a clean bin: both rules find the wave") {
+    const auto f = bin_force(t, 1e-10, 0.0735, 1.0);
+    CHECK(ga::arrival_time(t, f, initial) == doctest::Approx(0.0735));
+    CHECK(ga::arrival_time(t, f, baseline) == doctest::Approx(0.0735));
+  }
+  SUBCASE("a quiet sample at t = 0 (a tenth of the level): the first rule takes pre-wave noise for the wave") {
+    const auto f = bin_force(t, 1e-10, 0.0735, 0.1, 0.02, 3.0);
+    CHECK(ga::arrival_time(t, f, initial) < 0.025);
+    CHECK(ga::arrival_time(t, f, baseline) == doctest::Approx(0.0735));
+  }
+  SUBCASE("a loud sample at t = 0 (five times the level): the first rule misses the wave") {
+    const auto f = bin_force(t, 1e-10, 0.0735, 5.0);
+    CHECK(std::isnan(ga::arrival_time(t, f, initial)));
+    CHECK(ga::arrival_time(t, f, baseline) == doctest::Approx(0.0735));
+  }
+  SUBCASE("a wave below the factor over the baseline: no arrival under either rule") {
+    auto f = bin_force(t, 1e-10, 0.0735, 1.0);
+    for (double& v : f) v = 1e-10 + (v - 1e-10) * 0.2;  // a 6x peak
+    CHECK(std::isnan(ga::arrival_time(t, f, initial)));
+    CHECK(std::isnan(ga::arrival_time(t, f, baseline)));
+  }
+  CHECK_THROWS_AS(ga::arrival_time(t, bin_force(t, 1, 0.05, 1), ga::arrival_params{.factor = 0}),
+                  graindem::configuration_error);
+}
+
+TEST_CASE("fit reliability: too few points or too large an error is not a speed") {
+  const ga::fit_rules rules{};
+  CHECK(ga::reliable({.speed = 7, .speed_error = 0.5, .points = 12}, rules));
+  CHECK_FALSE(ga::reliable({.speed = 7, .speed_error = 0.5, .points = 4}, rules));
+  CHECK_FALSE(ga::reliable({.speed = 90, .speed_error = 124, .points = 12}, rules));
+  CHECK_FALSE(ga::reliable({}, rules));
+}
+
 TEST_CASE("wave speed: a line through the window, outliers rejected") {
   graindem::random_stream rng(4);
   std::vector<double> y, t;

@@ -321,6 +321,10 @@ int prepare(Sim& sim, const options& o) {
     gd::io::checkpoint_reader r(o.from);
     auto s = r.section("simulation");
     sim.load_state(s);
+    if (sim.dt() != o.dt) {
+      report << "time step: the bed was made with " << sim.dt() << " s, it goes on with " << o.dt << " s\n";
+      sim.set_time_step(o.dt);
+    }
     report << "start: " << o.from << " (" << sim.total_count() << " particles at t = " << sim.time() << " s)\n";
   }
 
@@ -434,7 +438,9 @@ int main(int argc, char** argv) {
   return channel_example::run_main(argc, argv, [](int argc, char** argv) {
     const options o = parse(argc, argv);
     const gd::channel::geometry geo{.length = o.length, .width = o.width};
-    const gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+    gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+    // a bed from --from is loaded with the step it was made with, then goes on with --dt
+    if (!o.from.empty()) so.dt = gd::saved_time_step(gd::io::checkpoint_reader(o.from).section("simulation"));
 #if defined(GRAINDEM_EXAMPLE_MPI)
     auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo,
                                  gd::paper::pouring_materials(), so);

@@ -8,11 +8,12 @@
 //
 // usage: shock --bed BED.gdck|BED.dump [--out DIR] [--wave P|S] [--speed V]
 //              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor]
-//              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S]
+//              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S] [--resettle-threshold N]
 //              [--length M] [--width M] [--height M] [--threads T] [--dt S]
 //              [--max-overlap F] [--guard-every N]
 //              [--fine-every S --fine-until S --coarse-every S]
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
+//              [--arrival initial|baseline] [--baseline-samples N]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
 //              [--stop-after WALL_SECONDS] [--resume]
@@ -22,12 +23,20 @@
 // DIR/resume.gdck; the same command with --resume continues it (the sensor
 // record is cut back to the checkpoint and appended to), and the finished
 // run equals an unbroken one bit for bit. The run stops, leaving DIR/stopped.gdck, if a contact overlaps by more than
-// --max-overlap (0.3) of the radius, checked every --guard-every (1000) steps. A dump (no contact history) is settled for --resettle seconds first. The
+// --max-overlap (0.3) of the radius, checked every --guard-every (1000) steps. A dump (no contact history) is settled first as prepare
+// settles (velocities zeroed every 25 ms) until the mean net force per
+// particle is below --resettle-threshold (1e-11 N) or for at most --resettle
+// (1) seconds; the report gives the bed's mean net force when the wave starts. The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
 // to the channel length (give --fine-every to set it yourself).
 // writes DIR/sensors.gdsn (the sensor record, docs/sensors.md), arrivals.csv,
 // depth.csv, profile.csv, dilation.csv, summary.csv, report.txt, final.gdck,
 // shock.png, and dump_T.dump (.vtk) at the --dump-at times.
+// --arrival picks each bin's arrival as the first maximum of its mean force
+// at >= 10x its t = 0 value (initial, the default) or > 10x above its mean
+// over the first --baseline-samples (5) samples (baseline, the authors'
+// MATLAB); c_w and c_p are means over the depths whose fit kept >= 5 points
+// with an error within 25 %, and "unreliable" with fewer than 3 such depths.
 // The --expect options make the exit status 3 (for tests) unless c_w is
 // within TOL (a fraction) of the acoustic prediction (sqrt(3)/2) c0(delta0),
 // or Delta z, two standard errors to the safe side, is above / below MM.
@@ -105,6 +114,7 @@ int shock_program(int argc, char** argv) {
     else if (a == "--frequency") o.frequency = args.number();
     else if (a == "--duration") o.duration = args.number();
     else if (a == "--resettle") o.resettle = args.number();
+    else if (a == "--resettle-threshold") o.resettle_threshold = args.number();
     else if (a == "--length") o.length = args.number();
     else if (a == "--width") o.width = args.number();
     else if (a == "--height") o.height = args.number();
@@ -119,6 +129,16 @@ int shock_program(int argc, char** argv) {
     else if (a == "--cp-window") o.analysis.cp_window = args.window();
     else if (a == "--margin") o.analysis.margin = args.number();
     else if (a == "--c0") o.analysis.c0 = args.number();
+    else if (a == "--arrival") {
+      const std::string v = args.text();
+      if (v == "initial") o.analysis.arrival = graindem::analyze::arrival_rule::initial_sample;
+      else if (v == "baseline") o.analysis.arrival = graindem::analyze::arrival_rule::baseline;
+      else usage("--arrival is initial or baseline, not '" + v + "'");
+    } else if (a == "--baseline-samples") {
+      const double n = args.number();
+      if (!(n >= 1) || n != std::floor(n)) usage("--baseline-samples is a whole number of at least 1");
+      o.analysis.baseline_samples = std::size_t(n);
+    }
     else if (a == "--dump-at") o.dump_at = args.list();
     else if (a == "--vtk") o.vtk = true;
     else if (a == "--tracers") {

@@ -43,7 +43,11 @@ struct shock_options {
   gd::wave::source_params source{.speed = 10};
   double frequency = 50e3;         // [Hz] bender
   double duration = 0.3;           // [s] after the shock starts
-  double resettle = 0.02;          // [s] for a dump (no contact history): settle this long first (0: one step)
+  // a dump (no contact history) is settled first, as prepare settles a bed:
+  // velocities zeroed every 25 ms until the mean net force per particle is
+  // below resettle_threshold, for at most resettle seconds (0: one step only)
+  double resettle = 1.0;             // [s]
+  double resettle_threshold = 1e-11;  // [N] the paper's criterion
   double length = 0, width = 0, height = 0;  // [m] 0: from the bed
   ga::sampling when{};             // fine_every <= 0: scaled from the paper's for the channel length
   bool scale_sampling = true;
@@ -69,6 +73,10 @@ struct bed_info {
   std::size_t particles = 0;
   double phi = 0;  // interior packing fraction at the start
   double dt = 0;   // [s] the step the bed was prepared with (0: a dump)
+  // how settled it was when the wave started: mean net force per particle [N]
+  double rest_force = std::nan("");
+  double resettled = 0;        // [s] of settling a dump got here (0: none)
+  bool resettle_reached = false;
   std::string source;
 };
 
@@ -107,7 +115,7 @@ inline std::string run_fingerprint(const shock_options& o) {
   f << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nsheet " << int(o.source.sheet)
     << "\nends " << int(o.source.where) << "\nfrozen_floor " << o.source.freeze_floor << "\nhalf_depth "
     << o.source.half_depth << "\nfrequency " << o.frequency << "\nduration " << o.duration << "\nresettle "
-    << o.resettle << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
+    << o.resettle << ' ' << o.resettle_threshold << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
     << "\nsampling " << o.scale_sampling << ' ' << o.when.fine_every << ' ' << o.when.fine_until << ' '
     << o.when.coarse_every << "\nmax_overlap " << o.max_overlap << "\nguard_every " << o.guard_every << "\nvtk "
     << o.vtk << "\ndump_at";
@@ -120,7 +128,9 @@ inline std::string run_fingerprint(const shock_options& o) {
 
 inline void write_resume_point(gd::io::binary_writer& w, const resume_point& r, const shock_options& o) {
   w.put_string(run_fingerprint(o));
-  for (double v : {r.bed.length, r.bed.width, r.bed.height, r.bed.phi, r.bed.dt, r.t0, r.wall, r.work}) w.put(v);
+  for (double v : {r.bed.length, r.bed.width, r.bed.height, r.bed.phi, r.bed.dt, r.t0, r.wall, r.work,
+                   r.bed.rest_force, r.bed.resettled, double(r.bed.resettle_reached)})
+    w.put(v);
   w.put_string(r.bed.source);
   w.put(std::uint64_t(r.bed.particles));
   w.put(r.started.source_mask);
@@ -154,8 +164,11 @@ inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const
         "shock --resume: give the options the run was started with; these differ:", differ));
   }
   resume_point p;
-  for (double* v : {&p.bed.length, &p.bed.width, &p.bed.height, &p.bed.phi, &p.bed.dt, &p.t0, &p.wall, &p.work})
+  double reached = 0;
+  for (double* v : {&p.bed.length, &p.bed.width, &p.bed.height, &p.bed.phi, &p.bed.dt, &p.t0, &p.wall, &p.work,
+                    &p.bed.rest_force, &p.bed.resettled, &reached})
     *v = r.get<double>("resume point");
+  p.bed.resettle_reached = reached != 0;
   p.bed.source = r.get_string("bed");
   p.bed.particles = std::size_t(r.get<std::uint64_t>("particles"));
   p.started.source_mask = r.get<std::uint32_t>("source mask");
@@ -337,8 +350,12 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     }
     if (o.dt != sim.dt()) sim.set_time_step(o.dt);
   } else if (o.resettle > 0) {
-    // no contact history in a dump: let the tangential springs load again
-    gd::settle(sim, {.zero_every = std::min(0.005, o.resettle), .threshold = 1e-11, .time_limit = o.resettle});
+    // no contact history in a dump: the tangential springs load again while
+    // the bed settles to the criterion
+    const gd::settle_result sr = gd::settle(
+        sim, {.zero_every = std::min(0.025, o.resettle), .threshold = o.resettle_threshold, .time_limit = o.resettle});
+    bed.resettled = sr.elapsed;
+    bed.resettle_reached = sr.settled;
   } else {
     sim.run(1);  // forces and contacts of the dump's state (as LIGGGHTS' setup computes them)
   }
@@ -351,6 +368,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     const ga::packing_report inner = ga::packing_fraction_of(
         sim, {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = bed.height, .bin = 0.005, .width = bed.width}, 2);
     bed.phi = inner.mean;
+    bed.rest_force = gd::rest_level(sim).mean_force;
   }
 
   // sensors: the paper's 1 ms / 10 ms schedule for 2 m, finer in proportion
@@ -489,7 +507,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
 inline const char* summary_header() {
   return "wave,v_p_m_s,phi0_pct,delta0_um,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,"
          "delta_m_sigma,vm_over_cp_e3,dz_mm,dz_sigma_mm,drho_pct,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,"
-         "particles,lost,dz_drift_mm,at_rest";
+         "particles,lost,dz_drift_mm,at_rest,cw_depths,cp_depths,rest_force_N";
 }
 // The shortest text that reads back as the same double ("nan" for NaN), so
 // that a table rebuilt from summary.csv equals the one computed in memory.
@@ -508,7 +526,8 @@ inline std::string summary_row(const shock_outcome& o, char wave, double speed) 
                    r.dz.density_change, r.c0_predicted, r.mach, r.soliton, r.z_loft})
     line += "," + exact(v);
   line += "," + std::to_string(o.bed.particles) + "," + std::to_string(o.lost) + "," + exact(1e3 * r.dz.drift) + "," +
-          std::to_string(int(r.dz.at_rest));
+          std::to_string(int(r.dz.at_rest)) + "," + std::to_string(r.cw_depths) + "," + std::to_string(r.cp_depths) +
+          "," + exact(o.bed.rest_force);
   return line;
 }
 // A run's summary.csv, by column name (nan where the run could not
@@ -552,12 +571,13 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   {
     std::ofstream f(fs::path(dir) / "depth.csv");
     f << "depth_m,z_m,count0,arrivals,cw_m_s,cw_error_m_s,cw_points,cw_rejected,cp_m_s,cp_error_m_s,cp_points,"
-         "cp_rejected,delta0_m,delta_m_m,v_m_m_s,delta_m_over_delta0\n";
+         "cp_rejected,delta0_m,delta_m_m,v_m_m_s,delta_m_over_delta0,cw_reliable,cp_reliable\n";
+    f.precision(10);
     for (const ga::depth_row& d : r.rows)
       f << d.depth << ',' << d.z << ',' << d.count << ',' << d.arrivals << ',' << d.cw.speed << ',' << d.cw.speed_error
         << ',' << d.cw.points << ',' << d.cw.rejected << ',' << d.cp.speed << ',' << d.cp.speed_error << ','
         << d.cp.points << ',' << d.cp.rejected << ',' << d.delta0 << ',' << d.delta_m << ',' << d.v_m << ','
-        << d.delta_m / d.delta0 << '\n';
+        << d.delta_m / d.delta0 << ',' << d.cw.reliable << ',' << d.cp.reliable << '\n';
   }
   {
     // along y: mean delta_m over the rows used against their mean delta0
@@ -614,6 +634,17 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
     std::snprintf(line, sizeof line, "  %zu samples over %.4g s\n", rec.samples(), rec.times().back());
     t << line;
   }
+  {
+    char resettled[160] = "";
+    if (o.bed.resettled > 0)
+      std::snprintf(resettled, sizeof resettled, "; the dump was re-settled for %.3g s and %s %g N", o.bed.resettled,
+                    o.bed.resettle_reached ? "reached" : "did NOT reach", opt.resettle_threshold);
+    std::snprintf(line, sizeof line,
+                  "  bed at the wave start: mean net force %.3g N per particle (the paper's settling criterion: 1e-11 "
+                  "N)%s\n",
+                  o.bed.rest_force, resettled);
+    t << line;
+  }
   if (o.bed.dt > 0 && o.bed.dt != opt.dt)
     std::snprintf(line, sizeof line, "  time step %g s (the bed was prepared with %g s)\n", opt.dt, o.bed.dt);
   else
@@ -625,14 +656,27 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                 r.params.cw_window[0], r.params.cw_window[1], r.params.cp_window[0], r.params.cp_window[1],
                 r.params.margin, r.rows.size());
   t << line;
+  // a speed only where enough depths had a reliable fit (fit_rules)
+  auto speed_text = [&](const char* name, const ga::mean_sigma& m, std::size_t depths) {
+    char b[200];
+    if (std::isfinite(m.mean))
+      std::snprintf(b, sizeof b, "%s = %.3f +- %.3f m/s (%zu depths)", name, m.mean, m.sigma, depths);
+    else
+      std::snprintf(b, sizeof b, "%s unreliable (%zu depths with a fit of >= %zu points within %.0f %%, %zu needed)",
+                    name, depths, r.params.fits.min_points, 100 * r.params.fits.max_relative_error,
+                    r.params.fits.min_depths);
+    return std::string(b);
+  };
+  t << "  " << speed_text("c_w", r.cw, r.cw_depths) << "   " << speed_text("c_p", r.cp, r.cp_depths) << "   (arrivals: "
+    << (r.params.arrival == ga::arrival_rule::baseline ? "baseline over the first samples" : "10x the t = 0 value")
+    << ")\n";
   std::snprintf(line, sizeof line,
-                "  c_w = %.3f +- %.3f m/s   c_p = %.3f +- %.3f m/s   (over %zu and %zu depths)\n"
                 "  delta0 = %.3f um   delta_m = %.3f +- %.3f um (delta_m/delta0 %.2f)   v_m = %.3f +- %.3f mm/s\n"
                 "  Delta z = %.4f +- %.4f mm over %zu columns   Delta rho = %.4f %%   (%s: the surface moved %.4f mm over "
                 "the last %.3g s)\n"
                 "  theory: (sqrt(3)/2) c0(delta0) = %.3f m/s, Mach c_p/c0 = %.3f, soliton speed at v_m %.3f m/s, "
                 "z_loft %.4g m\n",
-                r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma, r.cw.n, r.cp.n, 1e6 * r.delta0.mean,
+                1e6 * r.delta0.mean,
                 1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma, r.delta_m_mean.mean / r.delta0.mean,
                 1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.columns,
                 r.dz.density_change, r.dz.at_rest ? "at rest" : "NOT at rest, run longer", 1e3 * r.dz.drift,

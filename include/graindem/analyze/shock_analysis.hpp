@@ -1,12 +1,15 @@
 #pragma once
 // The seed paper's analysis of a shock run, applied to a sensor record:
 //   per bin    arrival time (first maximum of the mean force >= 10x its value
-//              at t = 0), delta_m and v_m (the largest mean overlap and mean
+//              at t = 0, or above 10x a baseline averaged over the first
+//              samples: arrival_rule), delta_m and v_m (the largest mean overlap and mean
 //              speed from the arrival on)
 //   per depth  c_w and c_p from straight-line fits of arrival time against y
 //              over their windows with 2-sigma outlier rejection; the mean
 //              delta0 (t = 0), delta_m and v_m over the measurement region
-//   averages   over the depth rows: mean and sigma of c_w, c_p, delta_m, v_m
+//   averages   over the depth rows: mean and sigma of c_w, c_p (of the rows
+//              whose fit is reliable: fit_rules; none from too few rows),
+//              delta_m, v_m
 //   surface    Delta z per column (mean over the last 0.2 s minus the initial
 //              height), its mean and sigma over the measurement region,
 //              Delta rho = 100 Delta z / H
@@ -43,6 +46,9 @@ struct shock_analysis_params {
   std::array<double, 2> cp_window{std::nan(""), std::nan("")};
   double margin = std::nan("");  // [m] near each end wall; NaN: 0.25 x length
   double arrival_factor = 10;
+  arrival_rule arrival = arrival_rule::initial_sample;
+  std::size_t baseline_samples = 5;  // for arrival_rule::baseline
+  fit_rules fits{};
   double tail = 0.2;             // [s] at-rest average of the heights
   double min_fill = 0.5;         // rows used: mean count at t = 0 at least this x the fullest row's
   double c0 = 0;                 // [m/s] reference acoustic speed for Mach (0: the prediction)
@@ -62,7 +68,8 @@ struct shock_result {
   shock_analysis_params params;  // with the windows and margin resolved
   std::vector<double> arrival, delta_m, v_m;  // per bin (k * ny + j); NaN where none
   std::vector<depth_row> rows;                // the rows used, floor first
-  mean_sigma cw, cp, delta_m_mean, v_m_mean, delta0;
+  mean_sigma cw, cp, delta_m_mean, v_m_mean, delta0;  // cw, cp: NaN unless fits.min_depths depths were reliable
+  std::size_t cw_depths = 0, cp_depths = 0;            // depths with a reliable fit
   dilation dz;
   double c0_predicted = std::nan(""), mach = std::nan(""), soliton = std::nan(""), z_loft = std::nan("");
 };
@@ -111,7 +118,9 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   out.v_m.assign(nb, std::nan(""));
   for (std::size_t b = 0; b < nb; ++b) {
     if (!(r.value(0, q_count, b) > 0)) continue;
-    const double a = arrival_time(t, r.series(q_force, b), params.arrival_factor);
+    const double a = arrival_time(t, r.series(q_force, b),
+                                  {.rule = params.arrival, .factor = params.arrival_factor,
+                                   .baseline_samples = params.baseline_samples});
     out.arrival[b] = a;
     if (!std::isfinite(a)) continue;
     out.delta_m[b] = peak(t, r.series(q_overlap, b), a);
@@ -146,18 +155,25 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
     }
     row.cw = wave_speed(y, ta, params.cw_window[0], params.cw_window[1]);
     row.cp = wave_speed(y, ta, params.cp_window[0], params.cp_window[1]);
+    row.cw.reliable = reliable(row.cw, params.fits);
+    row.cp.reliable = reliable(row.cp, params.fits);
     row.delta0 = mean_and_sigma(d0).mean;
     row.delta_m = mean_and_sigma(dm).mean;
     row.v_m = mean_and_sigma(vm).mean;
-    cws.push_back(row.cw.speed);
-    cps.push_back(row.cp.speed);
+    if (row.cw.reliable) cws.push_back(row.cw.speed);
+    if (row.cp.reliable) cps.push_back(row.cp.speed);
     dms.push_back(row.delta_m);
     vms.push_back(row.v_m);
     d0s.push_back(row.delta0);
     out.rows.push_back(row);
   }
+  // only reliable depth fits enter the means, and too few of them give none
   out.cw = mean_and_sigma(cws);
   out.cp = mean_and_sigma(cps);
+  out.cw_depths = out.cw.n;
+  out.cp_depths = out.cp.n;
+  for (mean_sigma* m : {&out.cw, &out.cp})
+    if (m->n < params.fits.min_depths) m->mean = m->sigma = std::nan("");
   out.delta_m_mean = mean_and_sigma(dms);
   out.v_m_mean = mean_and_sigma(vms);
   out.delta0 = mean_and_sigma(d0s);

@@ -24,24 +24,75 @@ namespace graindem::analyze {
 
 inline constexpr double no_arrival = std::numeric_limits<double>::quiet_NaN();
 
-// Time of the first local maximum of `series` that reaches factor x its first
-// value; NaN if none (the wave never got there, or the bin was empty).
-inline double arrival_time(const std::vector<double>& times, const std::vector<double>& series, double factor = 10) {
+// How a bin's arrival is picked from its force series F(t):
+//   initial_sample  the first local maximum with F >= factor F(0) (the
+//                   paper's text: "ten times the value at t = 0")
+//   baseline        the first local maximum with (F - F0) / F0 > factor,
+//                   F0 the mean of the first `baseline_samples` samples (the
+//                   authors' MATLAB, which averages the first 1 to 25): one
+//                   quiet or noisy sample at t = 0 does not decide the pick
+// Either gives NaN when no sample qualifies (the authors' code then takes
+// the last peak; a bin the wave did not reach has no arrival here).
+enum class arrival_rule { initial_sample, baseline };
+
+struct arrival_params {
+  arrival_rule rule = arrival_rule::initial_sample;
+  double factor = 10;
+  std::size_t baseline_samples = 5;
+};
+
+// The level a series is compared with under the rule; NaN when it has none.
+inline double arrival_baseline(const std::vector<double>& series, const arrival_params& a) {
+  if (series.empty()) return std::nan("");
+  if (a.rule == arrival_rule::initial_sample) return series[0];
+  const std::size_t n = std::min(std::max<std::size_t>(1, a.baseline_samples), series.size());
+  double sum = 0;
+  for (std::size_t k = 0; k < n; ++k) sum += series[k];
+  return sum / double(n);
+}
+
+inline double arrival_time(const std::vector<double>& times, const std::vector<double>& series,
+                           const arrival_params& a) {
   if (times.size() != series.size())
     throw configuration_error(graindem::detail::message("arrival_time: ", times.size(), " times for ", series.size(),
                                                         " values"));
-  if (series.size() < 3 || !(series[0] > 0)) return no_arrival;
-  const double level = factor * series[0];
+  if (!(a.factor > 0))
+    throw configuration_error(graindem::detail::message("arrival_time: factor ", a.factor, " must be positive"));
+  const double f0 = arrival_baseline(series, a);
+  if (series.size() < 3 || !(f0 > 0)) return no_arrival;
+  const double level = a.rule == arrival_rule::initial_sample ? a.factor * f0 : (1 + a.factor) * f0;
   for (std::size_t k = 1; k + 1 < series.size(); ++k)
-    if (series[k] >= level && series[k] >= series[k - 1] && series[k] >= series[k + 1]) return times[k];
+    if (series[k] >= level && series[k] >= series[k - 1] && series[k] >= series[k + 1] &&
+        (a.rule == arrival_rule::initial_sample || series[k] > level))
+      return times[k];
   return no_arrival;
+}
+
+// Time of the first local maximum of `series` that reaches factor x its first
+// value; NaN if none (the wave never got there, or the bin was empty).
+inline double arrival_time(const std::vector<double>& times, const std::vector<double>& series, double factor = 10) {
+  return arrival_time(times, series, arrival_params{.rule = arrival_rule::initial_sample, .factor = factor});
 }
 
 struct speed_fit {
   double speed = std::numeric_limits<double>::quiet_NaN();  // [m/s]
   double speed_error = std::numeric_limits<double>::quiet_NaN();
   std::size_t points = 0, rejected = 0;
+  // enough points kept and a small enough error to count as a speed (see fit_rules)
+  bool reliable = false;
 };
+
+// When a fit counts as a measured speed, and a depth average as a result: a
+// line through three points rejects nothing, and "89.966 +- 124.112 m/s over
+// 4 depths" is not a speed.
+struct fit_rules {
+  std::size_t min_points = 5;     // kept after the outlier rejection
+  double max_relative_error = 0.25;
+  std::size_t min_depths = 3;     // reliable depth fits for a mean
+};
+inline bool reliable(const speed_fit& f, const fit_rules& r) {
+  return std::isfinite(f.speed) && f.points >= r.min_points && f.speed_error <= r.max_relative_error * f.speed;
+}
 
 // Speed from arrival times t(y) for y in [y_lo, y_hi], fitting t = y / c + t0.
 inline speed_fit wave_speed(const std::vector<double>& y, const std::vector<double>& t, double y_lo, double y_hi) {

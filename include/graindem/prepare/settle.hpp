@@ -80,6 +80,14 @@ settle_sample force_sample(const Sim& sim, std::uint32_t ignore) {
 }
 }  // namespace detail
 
+// How settled the bed is now, by the settling criterion: the mean and
+// largest net force per integrated particle (groups in `ignore` left out)
+// and its kinetic energy; the whole bed's under a distributed decomposition.
+template <class Sim>
+settle_sample rest_level(const Sim& sim, std::uint32_t ignore = 0) {
+  return detail::force_sample(sim, ignore);
+}
+
 // Runs the settling; on_sample(sim, sample) is called at each zeroing (for
 // progress output) and may return false to stop early.
 template <class Sim, class OnSample>
