@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <graindem/analyze/sensors.hpp>
+#include <graindem/analyze/tracked_columns.hpp>
 #include <graindem/graindem.hpp>
 #include <graindem/prepare/channel.hpp>
 
@@ -114,6 +115,47 @@ TEST_CASE("columns: mean height of the top N_h centres; N_h = w * bin / (pi R^2)
   const std::vector<double> hd = deflt.sample(sim.state());
   CHECK(deflt.top_count(sim.state()) == 20);
   for (double x : hd) CHECK(x == doctest::Approx((14 * ztop + 6 * znext) / 20).epsilon(1e-14));
+}
+
+TEST_CASE("tracked columns: the same top N_h particles from t = 0, two-sigma outliers left out") {
+  // two columns of 0.5 cm, four particles each at known heights
+  gd::particles p;
+  const double z0[4] = {0.010, 0.011, 0.012, 0.013};
+  for (int c = 0; c < 2; ++c)
+    for (int k = 0; k < 4; ++k)
+      p.add({.radius = R, .mass = 1e-5, .position = {0.01, 0.0025 + 0.005 * c, z0[k] + 0.001 * c}});
+  const ga::column_spec spec{.y_lo = 0, .y_hi = 0.01, .bin = 0.005, .top = 3, .width = W};
+  const std::size_t nc = 2;
+  const ga::tracked_columns t(spec, 3, ga::tracked_columns::choose(nc, 3, ga::tracked_columns::candidates(spec, 3, p, p.size())));
+  const ga::sensor_columns again(spec);
+  auto h = t.sample(p);
+  CHECK(h[0] == doctest::Approx(0.012));  // 11, 12, 13 mm
+  CHECK(h[1] == doctest::Approx(0.013));
+  // the top particle of column 0 is thrown up and lands in column 1, above
+  // everything: re-selection raises column 1 and keeps column 0's next-highest,
+  // the tracked heights follow the same three particles
+  p.set_position(3, {0.01, 0.0075, 0.020});
+  const auto re = again.sample(p);
+  h = t.sample(p);
+  CHECK(re[0] == doctest::Approx((0.010 + 0.011 + 0.012) / 3));
+  CHECK(re[1] == doctest::Approx((0.020 + 0.014 + 0.013) / 3));
+  CHECK(h[1] == doctest::Approx(0.013));  // column 1's own three have not moved
+  // column 0's three: 11, 12 and 20 mm; none is two sigma off with three
+  CHECK(h[0] == doctest::Approx((0.011 + 0.012 + 0.020) / 3));
+  // with nine tracked particles one far outlier is left out
+  gd::particles q;
+  for (int k = 0; k < 9; ++k) q.add({.radius = R, .mass = 1e-5, .position = {0.01, 0.0025, 0.010 + 1e-5 * k}});
+  const ga::column_spec one{.y_lo = 0, .y_hi = 0.005, .bin = 0.005, .top = 9, .width = W};
+  const ga::tracked_columns nine(one, 9, ga::tracked_columns::choose(1, 9, ga::tracked_columns::candidates(one, 9, q, q.size())));
+  q.set_position(0, {0.01, 0.0025, 0.030});
+  double mean8 = 0;
+  for (int k = 1; k < 9; ++k) mean8 += (0.010 + 1e-5 * k) / 8;
+  CHECK(nine.sample(q)[0] == doctest::Approx(mean8));
+  // a particle that left the bed (not present) is left out, not counted as 0
+  gd::particles fewer = q;
+  fewer.truncate(5);
+  CHECK(std::isfinite(nine.sample(fewer)[0]));
+  CHECK_THROWS_AS(ga::tracked_columns(one, 9, std::vector<std::int64_t>(3, 0)), gd::configuration_error);
 }
 
 TEST_CASE("sampling every 1 ms to 0.25 s, then every 10 ms; tracers by id") {

@@ -413,6 +413,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   } else {
     // N_h from the whole bed's mean radius
     layout.columns.top = ga::sensor_columns(layout.columns).top_count_of(sim);
+    // the authors' column heights: the same N_h particles all along the run
+    layout.tracked_ids = ga::tracked_columns::of(layout.columns, layout.columns.top, sim).ids();
     sensor_store.emplace(layout, sim.state(), when, root ? out.record_path : std::string{});
     for (std::size_t i = 0; i < sim.state().size(); ++i) start[sim.state().id()[i]] = sim.state().position(i);
   }
@@ -507,7 +509,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
 inline const char* summary_header() {
   return "wave,v_p_m_s,phi0_pct,delta0_um,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,"
          "delta_m_sigma,vm_over_cp_e3,dz_mm,dz_sigma_mm,drho_pct,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,"
-         "particles,lost,dz_drift_mm,at_rest,cw_depths,cp_depths,rest_force_N";
+         "particles,lost,dz_drift_mm,at_rest,cw_depths,cp_depths,rest_force_N,dz_reselected_mm,dz_reselected_sigma_mm";
 }
 // The shortest text that reads back as the same double ("nan" for NaN), so
 // that a table rebuilt from summary.csv equals the one computed in memory.
@@ -527,7 +529,8 @@ inline std::string summary_row(const shock_outcome& o, char wave, double speed) 
     line += "," + exact(v);
   line += "," + std::to_string(o.bed.particles) + "," + std::to_string(o.lost) + "," + exact(1e3 * r.dz.drift) + "," +
           std::to_string(int(r.dz.at_rest)) + "," + std::to_string(r.cw_depths) + "," + std::to_string(r.cp_depths) +
-          "," + exact(o.bed.rest_force);
+          "," + exact(o.bed.rest_force) + "," + exact(1e3 * r.dz_reselected.mean) + "," +
+          exact(1e3 * r.dz_reselected.sigma);
   return line;
 }
 // A run's summary.csv, by column name (nan where the run could not
@@ -603,11 +606,14 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   }
   {
     std::ofstream f(fs::path(dir) / "dilation.csv");
-    f << "y_m,h0_m,h_end_m,dz_m,in_region\n";
+    f << "y_m,h0_m,h_end_m,dz_m,in_region,dz_reselected_m\n";
+    f.precision(10);
+    const std::size_t last = rec.samples() - 1;
     for (std::size_t c = 0; c < rec.columns(); ++c) {
       const double y = rec.column_center(c);
-      f << y << ',' << rec.height(0, c) << ',' << rec.height(rec.samples() - 1, c) << ',' << r.dz.dz[c] << ','
-        << (y >= r.params.margin && y <= r.params.length - r.params.margin) << '\n';
+      f << y << ',' << (r.dz_tracked ? rec.tracked_height(0, c) : rec.height(0, c)) << ','
+        << (r.dz_tracked ? rec.tracked_height(last, c) : rec.height(last, c)) << ',' << r.dz.dz[c] << ','
+        << (y >= r.params.margin && y <= r.params.length - r.params.margin) << ',' << r.dz_reselected.dz[c] << '\n';
     }
   }
   {
@@ -672,14 +678,15 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
     << ")\n";
   std::snprintf(line, sizeof line,
                 "  delta0 = %.3f um   delta_m = %.3f +- %.3f um (delta_m/delta0 %.2f)   v_m = %.3f +- %.3f mm/s\n"
-                "  Delta z = %.4f +- %.4f mm over %zu columns   Delta rho = %.4f %%   (%s: the surface moved %.4f mm over "
-                "the last %.3g s)\n"
+                "  Delta z = %.4f +- %.4f mm over %zu columns (%s; top %zu re-selected at every sample: %.4f +- %.4f mm)"
+                "   Delta rho = %.4f %%   (%s: the surface moved %.4f mm over the last %.3g s)\n"
                 "  theory: (sqrt(3)/2) c0(delta0) = %.3f m/s, Mach c_p/c0 = %.3f, soliton speed at v_m %.3f m/s, "
                 "z_loft %.4g m\n",
                 1e6 * r.delta0.mean,
                 1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma, r.delta_m_mean.mean / r.delta0.mean,
                 1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.columns,
-                r.dz.density_change, r.dz.at_rest ? "at rest" : "NOT at rest, run longer", 1e3 * r.dz.drift,
+                r.dz_tracked ? "the same particles from t = 0" : "re-selected", rec.layout().top,
+                1e3 * r.dz_reselected.mean, 1e3 * r.dz_reselected.sigma, r.dz.density_change, r.dz.at_rest ? "at rest" : "NOT at rest, run longer", 1e3 * r.dz.drift,
                 std::min(r.params.tail, rec.times().back()), r.c0_predicted, r.mach, r.soliton, r.z_loft);
   t << line;
   std::ofstream(fs::path(dir) / "report.txt") << t.str();

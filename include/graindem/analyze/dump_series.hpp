@@ -90,6 +90,7 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
   sensor_record rec;
   std::unique_ptr<sensor_grid> grid;
   std::unique_ptr<sensor_columns> columns;
+  tracked_columns tracked;
   const tracers followed(layout.tracer_ids);
   std::int64_t start = o.start_step, last = std::numeric_limits<std::int64_t>::min();
   for (const std::string& path : files) {
@@ -106,10 +107,16 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
         layout.columns.top = layout.top;
         grid = std::make_unique<sensor_grid>(layout.grid);
         columns = std::make_unique<sensor_columns>(layout.columns);
+        const std::size_t nc = columns->columns();
+        tracked = tracked_columns(layout.columns, layout.top,
+                                  tracked_columns::choose(nc, layout.top,
+                                                          tracked_columns::candidates(layout.columns, layout.top, p,
+                                                                                      p.size())));
+        layout.tracked_ids = tracked.ids();
         rec = sensor_record(layout);
       }
       grid_sample g = grid->sample(p, frame_measures(p, d, *f), double(f->timestep - start) * o.dt);
-      rec.append(g, columns->sample(p), followed.sample(p));
+      rec.append(g, columns->sample(p), followed.sample(p), tracked.sample(p));
     }
   }
   if (!grid) throw io_error(graindem::detail::message("record_from_dumps: the files hold no frame"));

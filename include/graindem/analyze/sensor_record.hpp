@@ -29,6 +29,7 @@
 #include <vector>
 
 #include <graindem/analyze/sensors.hpp>
+#include <graindem/analyze/tracked_columns.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/io/binary_archive.hpp>
 #include <graindem/io/checkpoint.hpp>
@@ -48,7 +49,9 @@ inline std::map<std::string, std::string> parse_meta(const std::string& text) {
 }
 
 inline constexpr char sensor_magic[8] = {'G', 'D', 'S', 'E', 'N', 'S', 'O', 'R'};
-inline constexpr std::uint32_t sensor_version = 1;
+// 2: the header lists the tracked column ids and every sample their heights
+// (tracked_columns); version 1 files are still read (no tracked heights).
+inline constexpr std::uint32_t sensor_version = 2;
 
 // The grid quantities a record holds, in order (units in docs/sensors.md).
 inline std::vector<std::string> grid_quantity_names(bool packing) {
@@ -64,6 +67,9 @@ struct record_layout {
   std::size_t top = 0;                 // N_h used by the columns
   std::vector<std::int64_t> tracer_ids{};
   std::string meta{};                  // "key value" lines
+  // the ids whose heights each column follows (columns x N_h, -1 for none;
+  // empty: no tracked heights), chosen at t = 0 (tracked_columns)
+  std::vector<std::int64_t> tracked_ids{};
   std::size_t ny() const { return sensor_grid(grid).ny(); }
   std::size_t nz() const { return sensor_grid(grid).nz(); }
   std::size_t column_count() const { return sensor_columns(columns).columns(); }
@@ -115,17 +121,30 @@ class sensor_record {
     for (std::size_t k = 0; k < s.size(); ++k) s[k] = height(k, c);
     return s;
   }
+  // Heights of the same particles, chosen at t = 0 (tracked_columns); NaN
+  // without them (a version 1 record, or a layout without tracked ids).
+  bool has_tracked() const { return !layout_.tracked_ids.empty(); }
+  double tracked_height(std::size_t sample, std::size_t c) const {
+    return has_tracked() ? double(tracked_[sample * nc_ + c]) : std::nan("");
+  }
+  std::vector<double> tracked_height_series(std::size_t c) const {
+    std::vector<double> s(samples());
+    for (std::size_t k = 0; k < s.size(); ++k) s[k] = tracked_height(k, c);
+    return s;
+  }
   const tracer_sample& tracer(std::size_t sample, std::size_t t) const {
     return tracers_[sample * layout_.tracer_ids.size() + t];
   }
 
-  void append(const grid_sample& g, const std::vector<double>& heights, const std::vector<tracer_sample>& tr) {
+  void append(const grid_sample& g, const std::vector<double>& heights, const std::vector<tracer_sample>& tr,
+              const std::vector<double>& tracked = {}) {
     if (g.count.size() != bins() || heights.size() != nc_ || tr.size() != layout_.tracer_ids.size() ||
-        (layout_.grid.packing && g.phi.size() != bins()))
+        (layout_.grid.packing && g.phi.size() != bins()) || tracked.size() != (has_tracked() ? nc_ : 0))
       throw configuration_error(graindem::detail::message("sensor record: a sample of ", g.count.size(), " bins, ",
-                                                          heights.size(), " columns and ", tr.size(),
-                                                          " tracers does not fit the record's ", bins(), ", ", nc_,
-                                                          " and ", layout_.tracer_ids.size()));
+                                                          heights.size(), " columns, ", tr.size(), " tracers and ",
+                                                          tracked.size(), " tracked heights does not fit the record's ",
+                                                          bins(), ", ", nc_, ", ", layout_.tracer_ids.size(), " and ",
+                                                          has_tracked() ? nc_ : 0));
     times_.push_back(g.time);
     const std::size_t nb = bins();
     auto put = [&](const std::vector<double>& v) {
@@ -136,6 +155,7 @@ class sensor_record {
     for (const auto& v : g.stress) put(v);
     if (layout_.grid.packing) put(g.phi);
     for (double h : heights) heights_.push_back(float(h));
+    for (double h : tracked) tracked_.push_back(float(h));
     tracers_.insert(tracers_.end(), tr.begin(), tr.end());
   }
 
@@ -153,6 +173,7 @@ class sensor_record {
     w.put(std::uint64_t(names_.size()));
     for (const auto& n : names_) w.put_string(n);
     w.put_string(layout_.meta);
+    w.put_array(layout_.tracked_ids);
     return w;
   }
   io::binary_writer sample_bytes(std::size_t k) const {
@@ -168,6 +189,10 @@ class sensor_record {
       w.put(s.id);
       for (const vec3d& v : {s.position, s.velocity, s.force}) w.put(v);
       w.put(std::uint8_t(s.present));
+    }
+    if (has_tracked()) {
+      const auto* t = tracked_.data() + k * nc_;
+      w.put_array(std::vector<float>(t, t + nc_));
     }
     return w;
   }
@@ -207,8 +232,8 @@ class sensor_record {
     std::memcpy(&version, bytes.data() + 8, 4);
     std::memcpy(&bom, bytes.data() + 12, 4);
     if (bom != io::checkpoint_byte_order) fail("written on a machine of the other byte order");
-    if (version != sensor_version)
-      fail(graindem::detail::concat("format version ", version, ", this build reads version ", sensor_version));
+    if (version != sensor_version && version != 1)
+      fail(graindem::detail::concat("format version ", version, ", this build reads versions 1 to ", sensor_version));
     std::size_t pos = 16;
     // One block: size, payload, checksum; false at a truncated block.
     auto block = [&](const char* what, std::size_t index, const unsigned char*& data, std::uint64_t& n) {
@@ -240,7 +265,10 @@ class sensor_record {
     std::vector<std::string> names;
     for (std::uint64_t q = 0; q < nq && q < 64; ++q) names.push_back(h.get_string("quantity name"));
     l.meta = h.get_string("meta");
+    if (version >= 2) h.get_array(l.tracked_ids, "tracked column ids");
     sensor_record r(l);
+    if (!l.tracked_ids.empty() && l.tracked_ids.size() != r.nc_ * l.top)
+      fail(graindem::detail::concat("the header tracks ", l.tracked_ids.size(), " ids for ", r.nc_, " columns of ", l.top));
     if (names != r.names_) fail("the quantities in the header are not this version's");
     const std::size_t nb = r.bins(), nt = l.tracer_ids.size();
     std::size_t k = 0;
@@ -273,6 +301,13 @@ class sensor_record {
         ts.present = s.get<std::uint8_t>("tracer present") != 0;
         r.tracers_.push_back(ts);
       }
+      if (r.has_tracked()) {
+        std::vector<float> th;
+        s.get_array(th, "tracked heights");
+        if (th.size() != r.nc_)
+          fail(graindem::detail::concat("sample ", k, " holds ", th.size(), " tracked heights for ", r.nc_, " columns"));
+        r.tracked_.insert(r.tracked_.end(), th.begin(), th.end());
+      }
       ++k;
     }
     return r;
@@ -288,6 +323,7 @@ class sensor_record {
     times_.resize(n);
     grid_.resize(n * names_.size() * bins());
     heights_.resize(n * nc_);
+    tracked_.resize(has_tracked() ? n * nc_ : 0);
     tracers_.resize(n * layout_.tracer_ids.size());
   }
   // Bytes of the file up to and including sample n - 1 (every sample block
@@ -303,7 +339,7 @@ class sensor_record {
   std::size_t ny_ = 0, nz_ = 0, nc_ = 0;
   std::vector<std::string> names_;
   std::vector<double> times_;
-  std::vector<float> grid_, heights_;
+  std::vector<float> grid_, heights_, tracked_;
   std::vector<tracer_sample> tracers_;
 };
 
@@ -314,8 +350,8 @@ class sensor_set {
   // N_h is fixed here from the particles' mean radius (unless the layout's
   // columns name it), so it stays the same for the whole run.
   sensor_set(record_layout l, const particles& p, sampling when, std::string path = {})
-      : grid_(l.grid), columns_(fixed_top(l, p)), tracers_(l.tracer_ids), when_(when), record_(l),
-        path_(std::move(path)) {
+      : grid_(l.grid), columns_(fixed_top(l, p)), tracers_(l.tracer_ids), tracked_(tracked_of(l)), when_(when),
+        record_(l), path_(std::move(path)) {
     if (!path_.empty()) {
       out_ = std::make_unique<std::ofstream>(path_, std::ios::binary | std::ios::trunc);
       if (!*out_) throw io_error(graindem::detail::message("cannot open '", path_, "' for writing"));
@@ -360,7 +396,8 @@ class sensor_set {
   void take(const Sim& sim, double t0) {
     grid_sample g = grid_.sample(sim);
     g.time = sim.time() - t0;
-    record_.append(g, columns_.sample_of(sim, columns_.top_count(1.0)), tracers_.sample_of(sim));
+    record_.append(g, columns_.sample_of(sim, columns_.top_count(1.0)), tracers_.sample_of(sim),
+                   record_.has_tracked() ? tracked_.sample_of(sim) : std::vector<double>{});
     if (out_) {
       sensor_record::write_block(*out_, record_.sample_bytes(record_.samples() - 1));
       if (!out_->flush()) throw io_error(graindem::detail::message("writing sensor record '", path_, "' failed"));
@@ -372,11 +409,15 @@ class sensor_set {
 
  private:
   sensor_set(sensor_record r, sampling when, std::string path)
-      : grid_(r.layout().grid), columns_(r.layout().columns), tracers_(r.layout().tracer_ids), when_(when),
-        record_(std::move(r)), path_(std::move(path)) {
+      : grid_(r.layout().grid), columns_(r.layout().columns), tracers_(r.layout().tracer_ids),
+        tracked_(tracked_of(r.layout())), when_(when), record_(std::move(r)), path_(std::move(path)) {
     if (path_.empty()) return;
     out_ = std::make_unique<std::ofstream>(path_, std::ios::binary | std::ios::app);
     if (!*out_) throw io_error(graindem::detail::message("cannot open '", path_, "' to append to it"));
+  }
+  static tracked_columns tracked_of(const record_layout& l) {
+    if (l.tracked_ids.empty()) return {};
+    return tracked_columns(l.columns, l.tracked_ids.size() / sensor_columns(l.columns).columns(), l.tracked_ids);
   }
   static column_spec fixed_top(record_layout& l, const particles& p) {
     l.top = sensor_columns(l.columns).top_count(p);
@@ -387,6 +428,7 @@ class sensor_set {
   sensor_grid grid_;
   sensor_columns columns_;
   tracers tracers_;
+  tracked_columns tracked_;
   sampling when_;
   sensor_record record_;
   std::string path_;

@@ -11,7 +11,9 @@
 //              whose fit is reliable: fit_rules; none from too few rows),
 //              delta_m, v_m
 //   surface    Delta z per column (mean over the last 0.2 s minus the initial
-//              height), its mean and sigma over the measurement region,
+//              height of the same top N_h particles, or, in records without
+//              them, of the top N_h re-selected at each sample; both are
+//              given), its mean and sigma over the measurement region,
 //              Delta rho = 100 Delta z / H
 //   theory     the acoustic prediction (sqrt(3)/2) c0(delta0), Mach c_p/c0,
 //              Nesterenko's soliton speed at v_m, the lofting depth z_loft
@@ -70,7 +72,11 @@ struct shock_result {
   std::vector<depth_row> rows;                // the rows used, floor first
   mean_sigma cw, cp, delta_m_mean, v_m_mean, delta0;  // cw, cp: NaN unless fits.min_depths depths were reliable
   std::size_t cw_depths = 0, cp_depths = 0;            // depths with a reliable fit
-  dilation dz;
+  // Delta z from the same N_h particles per column, chosen at t = 0 (the
+  // authors' rule, where the record has them), and from the top N_h
+  // re-selected at every sample
+  dilation dz, dz_reselected;
+  bool dz_tracked = false;
   double c0_predicted = std::nan(""), mach = std::nan(""), soliton = std::nan(""), z_loft = std::nan("");
 };
 
@@ -178,15 +184,21 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   out.v_m_mean = mean_and_sigma(vms);
   out.delta0 = mean_and_sigma(d0s);
 
-  std::vector<std::vector<double>> heights(r.columns());
+  std::vector<std::vector<double>> heights(r.columns()), tracked(r.columns());
   std::vector<double> yc(r.columns());
   for (std::size_t c = 0; c < r.columns(); ++c) {
     heights[c] = r.height_series(c);
+    if (r.has_tracked()) tracked[c] = r.tracked_height_series(c);
     yc[c] = r.column_center(c);
   }
-  out.dz = surface_dilation(t, heights, yc, params.length, params.margin, params.fill_height,
+  auto dilation_of = [&](const std::vector<std::vector<double>>& h) {
+    return surface_dilation(t, h, yc, params.length, params.margin, params.fill_height,
                             std::min(params.tail, t.back() - t.front()),
                             params.material.radius > 0 ? params.material.radius : 1.25e-3);
+  };
+  out.dz_reselected = dilation_of(heights);
+  out.dz_tracked = r.has_tracked();
+  out.dz = out.dz_tracked ? dilation_of(tracked) : out.dz_reselected;
 
   const bed_material& m = params.material;
   if (m.youngs_modulus > 0 && m.radius > 0 && m.density > 0 && std::isfinite(out.delta0.mean)) {
