@@ -7,6 +7,7 @@
 // usage: analyze --record sensors.gdsn | --dumps a.dump[,b.dump,...]
 //                [--out DIR] [--length M] [--width M] [--height M] [--dt S] [--start-step N]
 //                [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V] [--phi PERCENT]
+//                [--arrival initial|baseline] [--baseline-samples N] [--keep-floor-row] [--no-frozen-floor]
 //                [--wave P|S] [--speed V] [--density RHO] [--keep-complete] [--no-plot]
 // For dumps: the channel length and width come from the box (y and x), the
 // fill height from the surface columns unless given; --dt is the run's time
@@ -46,15 +47,13 @@ int main(int argc, char** argv) try {
     else if (a == "--height") height = args.number();
     else if (a == "--dt") dt = args.number();
     else if (a == "--start-step") start_step = std::int64_t(args.number());
-    else if (a == "--cw-window") o.analysis.cw_window = args.window();
-    else if (a == "--cp-window") o.analysis.cp_window = args.window();
-    else if (a == "--margin") o.analysis.margin = args.number();
-    else if (a == "--c0") o.analysis.c0 = args.number();
+    else if (shock_example::analysis_option(args, a, o.analysis)) continue;
     else if (a == "--phi") phi = args.number() / 100;
     else if (a == "--density") density = args.number();
     else if (a == "--wave") o.wave = args.text()[0];
     else if (a == "--speed") o.source.speed = args.number();
     else if (a == "--keep-complete") keep = true;
+    else if (a == "--no-frozen-floor") o.source.freeze_floor = false;
     else if (a == "--no-plot") plot = false;
     else usage("unknown option " + a);
   }
@@ -106,6 +105,8 @@ int main(int argc, char** argv) try {
   ap.fill_height = height;
   ap.packing_fraction = phi;
   ap.material = shock_example::paper_bed_material();
+  // the frozen floor sheet's row is left out of the depth means, as shock does
+  ap.floor_sheet = ap.floor_sheet < 0 || !o.source.freeze_floor ? 0.0 : 2 * graindem::paper::radius;
   r.result = ga::analyze_shock(r.record, ap);
   o.duration = r.record.times().back();
   const std::string report = shock_example::write_results(r, o, out);

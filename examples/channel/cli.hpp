@@ -60,6 +60,8 @@ class arguments {
     return argv_[++i_];
   }
   double number() { return to_number(program_, option_, text()); }
+  // A usage error about the current option ("--arrival is initial or baseline ...").
+  [[noreturn]] void refuse(const std::string& why) const { usage(program_, option_ + " " + why); }
   std::vector<double> list() { return to_list(program_, option_, text()); }
   std::array<double, 2> window() {
     const std::vector<double> v = list();

@@ -13,7 +13,7 @@
 //              [--max-overlap F] [--guard-every N]
 //              [--fine-every S --fine-until S --coarse-every S]
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
-//              [--arrival initial|baseline] [--baseline-samples N]
+//              [--arrival initial|baseline] [--baseline-samples N] [--keep-floor-row]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
 //              [--stop-after WALL_SECONDS] [--resume]
@@ -37,6 +37,8 @@
 // over the first --baseline-samples (5) samples (baseline, the authors'
 // MATLAB); c_w and c_p are means over the depths whose fit kept >= 5 points
 // with an error within 25 %, and "unreliable" with fewer than 3 such depths.
+// The row of the frozen floor sheet (z < 2R) is left out of the depth means
+// unless --keep-floor-row is given (docs/metre.md says why).
 // The --expect options make the exit status 3 (for tests) unless c_w is
 // within TOL (a fraction) of the acoustic prediction (sqrt(3)/2) c0(delta0),
 // or Delta z, two standard errors to the safe side, is above / below MM.
@@ -125,20 +127,7 @@ int shock_program(int argc, char** argv) {
     else if (a == "--fine-every") o.when.fine_every = args.number(), sampling_given = true;
     else if (a == "--fine-until") o.when.fine_until = args.number(), sampling_given = true;
     else if (a == "--coarse-every") o.when.coarse_every = args.number(), sampling_given = true;
-    else if (a == "--cw-window") o.analysis.cw_window = args.window();
-    else if (a == "--cp-window") o.analysis.cp_window = args.window();
-    else if (a == "--margin") o.analysis.margin = args.number();
-    else if (a == "--c0") o.analysis.c0 = args.number();
-    else if (a == "--arrival") {
-      const std::string v = args.text();
-      if (v == "initial") o.analysis.arrival = graindem::analyze::arrival_rule::initial_sample;
-      else if (v == "baseline") o.analysis.arrival = graindem::analyze::arrival_rule::baseline;
-      else usage("--arrival is initial or baseline, not '" + v + "'");
-    } else if (a == "--baseline-samples") {
-      const double n = args.number();
-      if (!(n >= 1) || n != std::floor(n)) usage("--baseline-samples is a whole number of at least 1");
-      o.analysis.baseline_samples = std::size_t(n);
-    }
+    else if (shock_example::analysis_option(args, a, o.analysis)) continue;
     else if (a == "--dump-at") o.dump_at = args.list();
     else if (a == "--vtk") o.vtk = true;
     else if (a == "--tracers") {

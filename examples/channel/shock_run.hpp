@@ -233,6 +233,26 @@ dump_fields fields_of(const Sim& sim, const std::map<std::int64_t, gd::vec3d>& s
   return d;
 }
 
+// The analysis options shared by shock, sweep and analyze; true when `a` was one.
+inline bool analysis_option(channel_cli::arguments& args, const std::string& a, ga::shock_analysis_params& p) {
+  if (a == "--cw-window") p.cw_window = args.window();
+  else if (a == "--cp-window") p.cp_window = args.window();
+  else if (a == "--margin") p.margin = args.number();
+  else if (a == "--c0") p.c0 = args.number();
+  else if (a == "--arrival") {
+    const std::string v = args.text();
+    if (v == "initial") p.arrival = ga::arrival_rule::initial_sample;
+    else if (v == "baseline") p.arrival = ga::arrival_rule::baseline;
+    else args.refuse("is initial or baseline, not '" + v + "'");
+  } else if (a == "--baseline-samples") {
+    const double n = args.number();
+    if (!(n >= 1) || n != std::floor(n)) args.refuse("is a whole number of at least 1");
+    p.baseline_samples = std::size_t(n);
+  } else if (a == "--keep-floor-row") p.floor_sheet = -1;  // resolved to 0 below
+  else return false;
+  return true;
+}
+
 // The paper's material, for the theory beside the measurements.
 inline ga::bed_material paper_bed_material() {
   const gd::interaction_properties in = gd::paper::interaction();
@@ -501,6 +521,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   ap.fill_height = bed.height;
   ap.packing_fraction = bed.phi;
   ap.material = paper_bed_material();
+  // the frozen floor sheet's row is left out of the depth means unless asked for
+  ap.floor_sheet = ap.floor_sheet < 0 || !o.source.freeze_floor ? 0.0 : 2 * R;
   out.result = ga::analyze_shock(out.record, ap);
   return out;
 }

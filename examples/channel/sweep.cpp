@@ -88,7 +88,7 @@ int sweep_program(int argc, char** argv) {
     else if (a == "--fine-every") base.when.fine_every = args.number(), sampling_given = true;
     else if (a == "--fine-until") base.when.fine_until = args.number(), sampling_given = true;
     else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
-    else if (a == "--margin") base.analysis.margin = args.number();
+    else if (shock_example::analysis_option(args, a, base.analysis)) continue;
     else if (a == "--no-plot") plot = false;
     else if (a == "--stop-after") stop_after = args.number();
     else if (a == "--resume") resume = true;

@@ -53,6 +53,11 @@ struct shock_analysis_params {
   fit_rules fits{};
   double tail = 0.2;             // [s] at-rest average of the heights
   double min_fill = 0.5;         // rows used: mean count at t = 0 at least this x the fullest row's
+  // Rows reaching below this height are left out of the depth means [m]:
+  // the frozen floor sheet 0 <= z < 2R is a boundary, not bed (its particles
+  // do not move; LIGGGHTS dumps their force as 0, in-situ sensors as felt),
+  // and the authors' analysis drops the partial row at the floor. 0: keep all.
+  double floor_sheet = 0;
   double c0 = 0;                 // [m/s] reference acoustic speed for Mach (0: the prediction)
   double lofting_angle = theory::pi / 180;
 };
@@ -143,6 +148,7 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   std::vector<double> cws, cps, dms, vms, d0s;
   for (std::size_t k = 0; k < nz; ++k) {
     if (!(row_count[k] >= params.min_fill * fullest) || !(fullest > 0)) continue;
+    if (r.z_center(k) - 0.5 * r.layout().grid.bin < params.floor_sheet - 1e-12) continue;
     depth_row row;
     row.k = k;
     row.z = r.z_center(k);
