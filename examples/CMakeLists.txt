@@ -73,6 +73,11 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_resume.sh $<TARGET_FILE:shock> $<TARGET_FILE:sweep>
                    ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/resume_smoke)
   set_tests_properties(example_shock_sweep_resume PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  # The seed paper's sweep end to end at the smallest scale, with the table beside the paper's.
+  add_test(NAME reproduce_smoke
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reproduce.sh smoke ${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke 1)
+  set_tests_properties(reproduce_smoke PROPERTIES LABELS example ENVIRONMENT "GRAINDEM_BIN=$<TARGET_FILE_DIR:sweep>"
+                       PASS_REGULAR_EXPRESSION "\\| 1 \\| Delta z")
   set_tests_properties(example_shock_checkpoint example_shock_dump PROPERTIES DEPENDS example_prepare_resume)
   set_tests_properties(example_sweep PROPERTIES DEPENDS example_prepare_tap)
   set(_shock ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke)

@@ -23,6 +23,7 @@
 // mpi_sweep is this program built with MPI: `mpirun -np P mpi_sweep ...`
 // takes the same options and --grid PX,PY,PZ; every run is distributed over
 // the processes and process 0 writes every file.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -41,7 +42,7 @@ using channel_cli::split;
 
 // One run's depth-averaged values, in summary.csv's units (mm/s, um, mm).
 struct row {
-  double cw, cp, vm, dm, vm_cp, dz, dzs, cws, cps, vms, dms, c0, mach, soliton, zloft, delta0;
+  double cw, cp, vm, dm, vm_cp, dz, dzs, cws, cps, vms, dms, c0, mach, soliton, zloft, delta0, dz_re, at_rest;
 };
 
 using channel_example::is_root;
@@ -110,7 +111,8 @@ int sweep_program(int argc, char** argv) {
   }
   runs << "bed," << shock_example::summary_header() << '\n';
   sweep << "bed,n,v_p_m_s,beds,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,delta_m_sigma,"
-           "vm_over_cp_e3,dz_mm,dz_sigma_mm,delta0_um,c0_predicted_m_s,mach,soliton_m_s,z_loft_m\n";
+           "vm_over_cp_e3,dz_mm,dz_sigma_mm,delta0_um,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,dz_reselected_mm,"
+           "at_rest\n";
   int status = 0;
   const auto started = std::chrono::steady_clock::now();
   std::vector<double> log_v, log_cw;  // for c_w ~ v_p^a over the strong impacts
@@ -126,7 +128,8 @@ int sweep_program(int argc, char** argv) {
       if (f["lost"] > 0) status = 4;
       rows.push_back({f["cw_mean"], f["cp_mean"], f["vm_mm_s"], f["delta_m_um"], f["vm_over_cp_e3"], f["dz_mm"],
                       f["dz_sigma_mm"], f["cw_sigma"], f["cp_sigma"], f["vm_sigma"], f["delta_m_sigma"],
-                      f["c0_predicted_m_s"], f["mach"], f["soliton_m_s"], f["z_loft_m"], f["delta0_um"]});
+                      f["c0_predicted_m_s"], f["mach"], f["soliton_m_s"], f["z_loft_m"], f["delta0_um"],
+                      f["dz_reselected_mm"], f["at_rest"]});
     };
     for (std::size_t b = 0; b < beds.size(); ++b) {
       shock_example::shock_options o = base;
@@ -185,11 +188,12 @@ int sweep_program(int argc, char** argv) {
     auto mean = [&](double row::*m) { return stat(m, m).mean; };
     char line[1024];
     std::snprintf(line, sizeof line,
-                  "%s,%.4g,%.6g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g",
+                  "%s,%.4g,%.6g,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4g,%.4f,%d",
                   label.c_str(), std::log10(v), v, rows.size(), cw.mean, cw.sigma, cp.mean, cp.sigma, vm.mean,
                   vm.sigma, dm.mean, dm.sigma, mean(&row::vm_cp), dz.mean, dz.sigma, mean(&row::delta0),
                   mean(&row::c0), mean(&row::mach), mean(&row::soliton),
-                  mean(&row::zloft));
+                  mean(&row::zloft), mean(&row::dz_re),
+                  int(std::all_of(rows.begin(), rows.end(), [](const row& x) { return x.at_rest != 0; })));
     sweep << line << '\n';
     sweep.flush();
     if (v >= strong && cw.mean > 0) {
