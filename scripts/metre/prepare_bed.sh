@@ -2,9 +2,9 @@
 # A metre-scale bed of the seed paper's channel, made in stages that each
 # leave a checkpoint (so a session can stop between them and the next one
 # goes on): pour at dt = 1e-5 s (docs/metre.md shows the preparation is
-# converged in dt there), trim, then settle in stages of 0.5 s of simulated
-# time, velocities zeroed every 25 ms, until the mean net force per particle
-# is below THRESHOLD.
+# converged in dt there) and trim (stage 0, which also settles 0.5 s),
+# then settle in stages of 0.5 s of simulated time, velocities zeroed every
+# 25 ms, until the mean net force per particle is below THRESHOLD.
 #
 # usage: scripts/metre/prepare_bed.sh OUT [PRESET] [LENGTH] [HEIGHT] [SEED] [THRESHOLD] [THREADS]
 #   defaults: loose, 1 m, 0.1 m, seed 1, 1e-9 N, 1 thread
@@ -17,13 +17,16 @@ out="$1"; preset="${2:-loose}"; length="${3:-1}"; height="${4:-0.1}"; seed="${5:
 threshold="${6:-1e-9}"; threads="${7:-1}"
 prepare="${PREPARE:-$root/build-native/examples/prepare}"
 common=(--length "$length" --height "$height" --preset "$preset" --seed "$seed" --dt 1e-5
-        --threshold "$threshold" --settle-limit 0.5 --threads "$threads" --no-plot)
+        --threshold "$threshold" --threads "$threads" --no-plot)
 mkdir -p "$out"
 if [ ! -f "$out/stage0/bed.gdck" ]; then
   if [ -f "$out/stage0/partial.gdck" ]; then
-    "$prepare" --out "$out/stage0" "${common[@]}" --resume "$out/stage0/partial.gdck" --stop-after "${STOP_AFTER:-1e9}"
+    "$prepare" --out "$out/stage0" "${common[@]}" --settle-limit 0.5 --resume "$out/stage0/partial.gdck" \
+        --stop-after "${STOP_AFTER:-1e9}"
+  elif [ -f "$out/stage0/poured.gdck" ]; then
+    "$prepare" --out "$out/stage0" "${common[@]}" --settle-limit 0.5 --from "$out/stage0/poured.gdck"
   else
-    "$prepare" --out "$out/stage0" "${common[@]}" --stop-after "${STOP_AFTER:-1e9}"
+    "$prepare" --out "$out/stage0" "${common[@]}" --settle-limit 0.5 --stop-after "${STOP_AFTER:-1e9}"
   fi
   [ -f "$out/stage0/bed.gdck" ] || { echo "pouring stopped: run the same command again to go on"; exit 0; }
 fi
@@ -31,7 +34,7 @@ k=0
 while ! grep -q "^settling: reached" "$out/stage$k/report.txt"; do
   next=$((k + 1))
   if [ ! -f "$out/stage$next/bed.gdck" ]; then
-    "$prepare" --out "$out/stage$next" "${common[@]}" --from "$out/stage$k/bed.gdck"
+    "$prepare" --out "$out/stage$next" "${common[@]}" --settle-limit 0.5 --from "$out/stage$k/bed.gdck"
   fi
   k=$next
 done

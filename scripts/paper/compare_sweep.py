@@ -3,7 +3,8 @@
 
 usage: compare_sweep.py SWEEP.csv PAPER_WAVE_SWEEP.csv BED(L|M|C) [--title TEXT] > comparison.md
 
-SWEEP.csv is what examples/channel/sweep writes (sweep.csv); the paper's table
+SWEEP.csv is what examples/channel/sweep writes (sweep.csv), or one shock
+run's summary.csv; the paper's table
 is data/paper/wave_sweep.csv (2 m x 20 cm beds). For every v_p of the sweep
 that the paper also ran (same log10 v_p to 0.01), each quantity is given as
 graindem's value, the paper's mean +- sigma, and the difference in units of
@@ -51,7 +52,8 @@ def main(argv):
            "|---|---|---|---|---|"]
     matched = 0
     for r in ours:
-        n = number(r["n"])
+        # a sweep.csv row has n = log10 v_p; a shock run's summary.csv has v_p
+        n = number(r["n"]) if "n" in r else math.log10(number(r["v_p_m_s"]))
         match = [p for p in paper if abs(number(p["n"]) - n) < 0.01]
         if not match:
             continue
