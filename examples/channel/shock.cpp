@@ -13,7 +13,8 @@
 //              [--max-overlap F] [--guard-every N]
 //              [--fine-every S --fine-until S --coarse-every S]
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
-//              [--arrival initial|baseline] [--baseline-samples N] [--keep-floor-row]
+//              [--arrival initial|baseline] [--baseline-samples N] [--arrival-signal force|force_y]
+//              [--keep-floor-row]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
 //              [--stop-after WALL_SECONDS] [--resume]
@@ -35,7 +36,8 @@
 // --arrival picks each bin's arrival as the first maximum of its mean force
 // at >= 10x its t = 0 value (initial, the default) or > 10x above its mean
 // over the first --baseline-samples (5) samples (baseline, the authors'
-// MATLAB); c_w and c_p are means over the depths whose fit kept >= 5 points
+// MATLAB), of the bin's mean |F| or, with --arrival-signal force_y, of
+// |mean F_y| (the authors'); c_w and c_p are means over the depths whose fit kept >= 5 points
 // with an error within 25 %, and "unreliable" with fewer than 3 such depths.
 // The row of the frozen floor sheet (z < 2R) is left out of the depth means
 // unless --keep-floor-row is given (docs/metre.md says why).

@@ -248,6 +248,10 @@ inline bool analysis_option(channel_cli::arguments& args, const std::string& a, 
     const double n = args.number();
     if (!(n >= 1) || n != std::floor(n)) args.refuse("is a whole number of at least 1");
     p.baseline_samples = std::size_t(n);
+  } else if (a == "--arrival-signal") {
+    const std::string v = args.text();
+    if (v == "force" || v == "force_y") p.arrival_on_force_y = v == "force_y";
+    else args.refuse("is force (mean |F|) or force_y (|mean F_y|), not '" + v + "'");
   } else if (a == "--keep-floor-row") p.floor_sheet = -1;  // resolved to 0 below
   else return false;
   return true;
@@ -697,7 +701,7 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   };
   t << "  " << speed_text("c_w", r.cw, r.cw_depths) << "   " << speed_text("c_p", r.cp, r.cp_depths) << "   (arrivals: "
     << (r.params.arrival == ga::arrival_rule::baseline ? "baseline over the first samples" : "10x the t = 0 value")
-    << ")\n";
+    << " of " << (r.params.arrival_on_force_y ? "|mean F_y|" : "mean |F|") << ")\n";
   std::snprintf(line, sizeof line,
                 "  delta0 = %.3f um   delta_m = %.3f +- %.3f um (delta_m/delta0 %.2f)   v_m = %.3f +- %.3f mm/s\n"
                 "  Delta z = %.4f +- %.4f mm over %zu columns (%s; top %zu re-selected at every sample: %.4f +- %.4f mm)"

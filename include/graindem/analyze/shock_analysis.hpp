@@ -50,6 +50,10 @@ struct shock_analysis_params {
   double arrival_factor = 10;
   arrival_rule arrival = arrival_rule::initial_sample;
   std::size_t baseline_samples = 5;  // for arrival_rule::baseline
+  // the series arrivals are picked on: the bin's mean |F| (graindem), or
+  // |mean F_y|, the magnitude of the mean force along the channel (the
+  // authors' MATLAB); a bed at rest has both near zero
+  bool arrival_on_force_y = false;
   fit_rules fits{};
   double tail = 0.2;             // [s] at-rest average of the heights
   double min_fill = 0.5;         // rows used: mean count at t = 0 at least this x the fullest row's
@@ -122,14 +126,17 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   out.params = params = resolve(params, r.layout().grid.bin);
   const std::size_t ny = r.ny(), nz = r.nz(), nb = r.bins();
   const std::size_t q_count = r.quantity("count"), q_force = r.quantity("force"), q_overlap = r.quantity("overlap"),
-                    q_speed = r.quantity("speed");
+                    q_speed = r.quantity("speed"), q_force_y = r.quantity("force_y");
   const std::vector<double>& t = r.times();
   out.arrival.assign(nb, std::nan(""));
   out.delta_m.assign(nb, std::nan(""));
   out.v_m.assign(nb, std::nan(""));
   for (std::size_t b = 0; b < nb; ++b) {
     if (!(r.value(0, q_count, b) > 0)) continue;
-    const double a = arrival_time(t, r.series(q_force, b),
+    std::vector<double> signal = r.series(params.arrival_on_force_y ? q_force_y : q_force, b);
+    if (params.arrival_on_force_y)
+      for (double& v : signal) v = std::fabs(v);
+    const double a = arrival_time(t, signal,
                                   {.rule = params.arrival, .factor = params.arrival_factor,
                                    .baseline_samples = params.baseline_samples});
     out.arrival[b] = a;
