@@ -507,8 +507,10 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       return out;
     }
   }
-  out.work = work_before + whole.sum(work.work);
-  if (o.progress) bar.finish(sim.time() - t0, whole.sum(work.work));
+  // (collective: every process sums, whether or not it shows progress)
+  const double piece_work = whole.sum(work.work);
+  out.work = work_before + piece_work;
+  if (o.progress) bar.finish(sim.time() - t0, piece_work);
   out.wall = wall_before + whole.max(bar.elapsed());
   out.lost = std::size_t(whole.sum(double(sim.lost().size())));
   {
