@@ -23,10 +23,9 @@ namespace graindem::analyze {
 class tracked_columns {
  public:
   tracked_columns() = default;
-  // The ids of each column's top nh centres among particles [0, n); ties
-  // broken by id, so the choice does not depend on storage order.
+  // Columns following `ids` (columns x nh, -1 for an empty slot).
   tracked_columns(const column_spec& c, std::size_t nh, std::vector<std::int64_t> ids)
-      : c_(c), nh_(nh), ids_(std::move(ids)) {
+      : nh_(nh), ids_(std::move(ids)) {
     n_ = sensor_columns(c).columns();
     if (ids_.size() != n_ * nh_)
       throw configuration_error(graindem::detail::message("tracked columns: ", ids_.size(), " ids for ", n_,
@@ -34,8 +33,9 @@ class tracked_columns {
     index();
   }
 
-  // Chooses the ids from particles [0, n) of p (a distributed run's
-  // candidates: gather every process's choice with choose_from_candidates).
+  // Each column's top nh (height, id) among particles [0, n) of p, highest
+  // first, ties broken by id so the choice does not depend on storage order
+  // (a distributed run gathers every process's candidates and passes them to choose).
   static std::vector<std::pair<double, std::int64_t>> candidates(const column_spec& c, std::size_t nh,
                                                                  const particles& p, std::size_t n) {
     const std::size_t nc = sensor_columns(c).columns();
@@ -49,9 +49,7 @@ class tracked_columns {
     std::vector<std::pair<double, std::int64_t>> out(nc * nh, {std::nan(""), -1});
     for (std::size_t col = 0; col < nc; ++col) {
       auto& v = z[col];
-      std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first > b.first : a.second < b.second;
-      });
+      std::sort(v.begin(), v.end(), higher);
       for (std::size_t k = 0; k < std::min(nh, v.size()); ++k) out[col * nh + k] = v[k];
     }
     return out;
@@ -61,13 +59,12 @@ class tracked_columns {
                                           const std::vector<std::pair<double, std::int64_t>>& all) {
     std::vector<std::int64_t> ids(columns * nh, -1);
     const std::size_t per = columns * nh;
+    std::vector<std::vector<std::pair<double, std::int64_t>>> by_column(columns);
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (all[k].second >= 0) by_column[(k % per) / nh].push_back(all[k]);
     for (std::size_t col = 0; col < columns; ++col) {
-      std::vector<std::pair<double, std::int64_t>> v;
-      for (std::size_t k = 0; k < all.size(); ++k)
-        if ((k % per) / nh == col && all[k].second >= 0) v.push_back(all[k]);
-      std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first > b.first : a.second < b.second;
-      });
+      auto& v = by_column[col];
+      std::sort(v.begin(), v.end(), higher);
       for (std::size_t k = 0; k < std::min(nh, v.size()); ++k) ids[col * nh + k] = v[k].second;
     }
     return ids;
@@ -95,12 +92,7 @@ class tracked_columns {
   // collective when distributed (every process gets the whole bed's).
   template <class Sim>
   std::vector<double> sample_of(const Sim& sim) const {
-    std::vector<double> z(ids_.size(), std::nan(""));
-    const particles& p = sim.state();
-    for (std::size_t i = 0; i < sim.share_count(); ++i) {
-      const auto it = slot_.find(p.id()[i]);
-      if (it != slot_.end()) z[it->second] = p.position(i).z;
-    }
+    std::vector<double> z = slot_heights(sim.state(), sim.share_count());
     if constexpr (requires { requires Sim::distributed; }) {
       // each slot is filled on the one process that owns the particle
       std::vector<double> have(z.size());
@@ -143,22 +135,26 @@ class tracked_columns {
     }
     return h;
   }
-  std::vector<double> sample(const particles& p) const {
+  std::vector<double> sample(const particles& p) const { return heights(slot_heights(p, p.size())); }
+
+ private:
+  static bool higher(const std::pair<double, std::int64_t>& a, const std::pair<double, std::int64_t>& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  }
+  // The current height of each tracked id among particles [0, n) (NaN where absent).
+  std::vector<double> slot_heights(const particles& p, std::size_t n) const {
     std::vector<double> z(ids_.size(), std::nan(""));
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       const auto it = slot_.find(p.id()[i]);
       if (it != slot_.end()) z[it->second] = p.position(i).z;
     }
-    return heights(z);
+    return z;
   }
-
- private:
   void index() {
     slot_.clear();
     for (std::size_t k = 0; k < ids_.size(); ++k)
       if (ids_[k] >= 0) slot_[ids_[k]] = k;
   }
-  column_spec c_{};
   std::size_t n_ = 0, nh_ = 0;
   std::vector<std::int64_t> ids_;
   std::unordered_map<std::int64_t, std::size_t> slot_;
