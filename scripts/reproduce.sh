@@ -9,9 +9,12 @@
 #   small   20 cm x 2 cm x 5 cm, settled to 1e-9 N, v_p = 0.01 to 10 m/s,
 #           0.3 s each at dt 5e-6 s (about an hour on two cores)
 #   metre   1 m x 2 cm x 10 cm, settled to 1e-9 N (scripts/metre/prepare_bed.sh),
-#           the same speeds for 1 s each, in pieces of --stop-after STOP_AFTER
-#           seconds (default 3 h): run the command again to go on
-#   paper   2 m x 2 cm x 20 cm, the paper's scale (see docs/metre.md for the cost)
+#           the same speeds, strongest first (10, 1, 0.1, 0.01, 3.16 m/s), for
+#           0.75 s each (the paper's 1.5 s for 2 m, scaled with the length; the
+#           report's at-rest check says whether it sufficed), in pieces of
+#           --stop-after STOP_AFTER seconds (default 3 h): run the command again
+#           to go on
+#   paper   2 m x 2 cm x 20 cm, the paper's scale, 1.5 s runs (see docs/metre.md for the cost)
 # OUT defaults to out/reproduce_SCALE. Programs come from GRAINDEM_BIN, or
 # build/ (build-native/ when GRAINDEM_NATIVE=1), built when missing.
 # docs/metre.md gives the measured cost of each scale.
@@ -46,7 +49,8 @@ case "$scale" in
     if [ "$scale" = metre ]; then dims=(1 0.1); else dims=(2 0.2); fi
     PREPARE="$bin/prepare" "$root/scripts/metre/prepare_bed.sh" "$out/bed_stages" loose "${dims[@]}" 1 1e-9 "$threads"
     [ -e "$out/bed_stages/bed/bed.gdck" ] || { echo "the bed is not settled yet: run the same command again"; exit 0; }
-    sweep=(--beds "$out/bed_stages/bed/bed.gdck" --speeds "$speeds" --dt 5e-6 --duration 1.0
+    if [ "$scale" = metre ]; then duration=0.75; else duration=1.5; fi
+    sweep=(--beds "$out/bed_stages/bed/bed.gdck" --speeds 10,1,0.1,0.01,3.1623 --dt 5e-6 --duration "$duration"
            --stop-after "${STOP_AFTER:-10800}") ;;
   *) echo "reproduce: the scale is smoke, small, metre or paper, not '$scale'" >&2; exit 2 ;;
 esac
