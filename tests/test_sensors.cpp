@@ -69,6 +69,66 @@ TEST_CASE("grid means equal a brute-force recomputation from the particle data")
   CHECK(used > 20);
 }
 
+TEST_CASE("the authors' measures: wholly-inside particles and per-particle overlaps with contact-free ones as 0") {
+  gd::particles p = lattice();
+  // a lone particle without contacts, wholly inside one bin, above the lattice
+  p.add({.radius = R, .mass = gd::sphere_mass(R, 2500), .position = {0.01, 0.0125, 0.0275}});
+  gd::random_stream rng(3);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.set_velocity(i, {rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)});
+  auto sim = make(std::move(p));
+  sim.run(2);
+  const ga::sensor_grid grid(
+      {.y_lo = 0, .y_hi = L, .z_lo = 0, .z_hi = 0.03, .bin = 0.005, .width = W, .inside_bins = true});
+  const ga::grid_sample g = grid.sample(sim);
+  const ga::particle_measures pm = ga::contact_measures(sim);
+  const gd::particles& q = sim.state();
+  const std::size_t nb = grid.ny() * grid.nz();
+  REQUIRE(g.overlap_pp.size() == nb);
+  std::vector<double> n(nb), pp(nb), n_in(nb), f_in(nb), fy_in(nb), vx_in(nb), ov_in(nb), oc_in(nb), pp_in(nb);
+  std::size_t lone_bin = nb;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const gd::vec3d x = q.position(i), F = q.force(i), v = q.velocity(i);
+    const long j = long(std::floor(x.y / 0.005)), k = long(std::floor(x.z / 0.005));
+    if (j < 0 || k < 0 || j >= long(grid.ny()) || k >= long(grid.nz())) continue;
+    const std::size_t b = std::size_t(k) * grid.ny() + std::size_t(j);
+    const double own = pm.contacts[i] > 0 ? pm.overlap_sum[i] / pm.contacts[i] : 0.0;
+    if (pm.contacts[i] == 0) lone_bin = b;
+    n[b] += 1;
+    pp[b] += own;
+    const double y0 = double(j) * 0.005, z0 = double(k) * 0.005, r = q.radius(i);
+    if (x.y - r < y0 || x.y + r > y0 + 0.005 || x.z - r < z0 || x.z + r > z0 + 0.005) continue;
+    n_in[b] += 1;
+    f_in[b] += std::sqrt(F.x * F.x + F.y * F.y + F.z * F.z);
+    fy_in[b] += F.y;
+    vx_in[b] += v.x;
+    ov_in[b] += pm.overlap_sum[i];
+    oc_in[b] += pm.contacts[i];
+    pp_in[b] += own;
+  }
+  REQUIRE(lone_bin < nb);
+  // the lone particle counts as 0 in its bin's per-particle overlap; the per-contact mean has nothing to average
+  CHECK(g.overlap_pp[lone_bin] == 0);
+  CHECK(g.inside.count[lone_bin] == 1);
+  std::size_t inside = 0, partly = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    CHECK(g.inside.count[b] == n_in[b]);
+    CHECK(g.inside.count[b] <= double(g.count[b]));
+    if (n[b] > 0) CHECK(g.overlap_pp[b] == doctest::Approx(pp[b] / n[b]).epsilon(1e-12));
+    if (n_in[b] == 0) continue;
+    ++inside;
+    partly += n_in[b] < n[b];
+    CHECK(g.inside.force[b] == doctest::Approx(f_in[b] / n_in[b]).epsilon(1e-12));
+    CHECK(g.inside.force_y[b] == doctest::Approx(fy_in[b] / n_in[b]).epsilon(1e-9).scale(g.inside.force[b] + 1e-300));
+    CHECK(g.inside.vx[b] == doctest::Approx(vx_in[b] / n_in[b]).epsilon(1e-12).scale(0.1));
+    CHECK(g.inside.overlap_pp[b] == doctest::Approx(pp_in[b] / n_in[b]).epsilon(1e-12));
+    if (oc_in[b] > 0) CHECK(g.inside.overlap[b] == doctest::Approx(ov_in[b] / oc_in[b]).epsilon(1e-12));
+  }
+  // the lattice's spacing puts some centres within R of a bin edge: those bins hold fewer wholly-inside particles
+  CHECK(inside > 10);
+  CHECK(partly > 5);
+}
+
 TEST_CASE("overlap and virial stress of a compressed lattice at rest have their closed-form values") {
   // the force of one contact with overlap eps, from a two-sphere run
   gd::particles two;

@@ -32,9 +32,13 @@ struct synthetic {
   double c_near = 15, c_far = 9;  // [m/s] for y < 5 cm and beyond (a decaying front)
   double delta0 = 4e-6, delta_m = 12e-6, v_m = 0.05;
   double dz = 1e-3;              // [m] at-rest rise of the columns
+  // with_inside: the record also holds the authors' measures, whose wholly-inside
+  // particles peak lower (delta_m_in, v_m_in) than every centre's
+  double delta_m_in = 10e-6, v_m_in = 0.04;
   ga::sensor_record rec;
-  synthetic() {
-    ga::record_layout l{.grid = {.y_lo = 0, .y_hi = 0.2, .z_lo = 0, .z_hi = 0.04, .bin = 0.005, .width = 0.02},
+  explicit synthetic(bool with_inside = false) {
+    ga::record_layout l{.grid = {.y_lo = 0, .y_hi = 0.2, .z_lo = 0, .z_hi = 0.04, .bin = 0.005, .width = 0.02,
+                                 .inside_bins = with_inside},
                         .columns = {.y_lo = 0, .y_hi = 0.2, .bin = 0.005, .width = 0.02},
                         .top = 10,
                         .meta = "wave P\nspeed 1\n"};
@@ -68,6 +72,21 @@ struct synthetic {
                                     (1 - std::exp(-std::max(0.0, t - arrival[b]) / 1e-4));
         g.speed[b] = v_m * pulse;
         g.vy[b] = g.speed[b];
+      }
+      if (with_inside) {
+        g.overlap_pp = g.overlap;
+        for (auto* v : g.inside.all()) v->assign(nb, 0.0);
+        for (std::size_t b = 0; b < nb; ++b) {
+          const double scale = (delta_m_in - delta0) / (delta_m - delta0);
+          g.inside.count[b] = 3;
+          g.inside.force[b] = g.force[b];
+          g.inside.overlap[b] = g.overlap[b];
+          g.inside.overlap_pp[b] = delta0 + scale * (g.overlap[b] - delta0);
+          // the wholly-inside particles move less, and not all the same way along z
+          g.inside.vy[b] = v_m_in / v_m * g.vy[b];
+          g.inside.vz[b] = 0;
+          g.inside.speed[b] = 1.5 * g.inside.vy[b];
+        }
       }
       std::vector<double> h(rec.columns(), 0.04);
       if (t > 0.02)
@@ -176,6 +195,37 @@ TEST_CASE("shock analysis recovers the speeds, peaks and dilation of a synthetic
   CHECK(r.dz.sigma < 1e-9);
   CHECK(r.dz.density_change == doctest::Approx(100 * s.dz / 0.04).epsilon(1e-5));
   CHECK(r.dz.columns == 32);  // 0.2 m less 2 cm each end: 16 cm of 0.5 cm columns
+}
+
+TEST_CASE("shock analysis: the paper's measures where the record has them, graindem's first ones on request") {
+  const synthetic s(true);
+  const ga::shock_result r = ga::analyze_shock(s.rec, s.params());
+  CHECK(r.wholly_inside);
+  CHECK(r.overlap_per_particle);
+  CHECK(r.delta_m_mean.mean == doctest::Approx(s.delta_m_in).epsilon(0.02));
+  CHECK(r.v_m_mean.mean == doctest::Approx(s.v_m_in).epsilon(0.02));  // |mean v|, not the mean speed
+  CHECK(r.cp.mean == doctest::Approx(s.c_far).epsilon(0.02));
+  ga::shock_analysis_params p = s.params();
+  p.measures.speed_of_mean_velocity = false;
+  CHECK(ga::analyze_shock(s.rec, p).v_m_mean.mean == doctest::Approx(1.5 * s.v_m_in).epsilon(0.02));
+  p.measures = ga::centre_binned_measures();
+  const ga::shock_result c = ga::analyze_shock(s.rec, p);
+  CHECK_FALSE(c.wholly_inside);
+  CHECK_FALSE(c.overlap_per_particle);
+  CHECK(c.delta_m_mean.mean == doctest::Approx(s.delta_m).epsilon(0.02));
+  CHECK(c.v_m_mean.mean == doctest::Approx(s.v_m).epsilon(0.02));
+  // a record without them is measured over every centre, and says so
+  const synthetic old;
+  const ga::shock_result o = ga::analyze_shock(old.rec, old.params());
+  CHECK_FALSE(o.wholly_inside);
+  CHECK(o.delta_m_mean.mean == doctest::Approx(old.delta_m).epsilon(0.02));
+  // written and read back, the measures survive
+  const fs::path path = scratch("inside.gdsn");
+  s.rec.write(path.string());
+  const ga::sensor_record back = ga::sensor_record::read(path.string());
+  CHECK(back.layout().grid.inside_bins);
+  CHECK(back.value(100, back.quantity("overlap_pp_in"), 7) == s.rec.value(100, s.rec.quantity("overlap_pp_in"), 7));
+  fs::remove(path);
 }
 
 TEST_CASE("shock analysis: windows scale with the channel; impossible windows are refused") {
@@ -319,9 +369,10 @@ TEST_CASE("a small shocked channel loses no particle and its front arrives later
 
 TEST_CASE("the sensor record of a paper-scale 1.5 s run is under 1 GB") {
   // 2 m x 20 cm at 0.5 cm: 400 x 40 bins, 400 columns; the paper's schedule
-  const ga::record_layout l{.grid = {.y_lo = 0, .y_hi = 2.0, .z_lo = 0, .z_hi = 0.2, .bin = 0.005, .width = 0.02},
-                            .columns = {.y_lo = 0, .y_hi = 2.0, .bin = 0.005, .width = 0.02},
-                            .top = 20};
+  const ga::record_layout l{
+      .grid = {.y_lo = 0, .y_hi = 2.0, .z_lo = 0, .z_hi = 0.2, .bin = 0.005, .width = 0.02, .inside_bins = true},
+      .columns = {.y_lo = 0, .y_hi = 2.0, .bin = 0.005, .width = 0.02},
+      .top = 20};
   ga::sensor_record rec(l);
   REQUIRE(rec.bins() == 16000);
   const ga::sampling when{};
@@ -332,9 +383,12 @@ TEST_CASE("the sensor record of a paper-scale 1.5 s run is under 1 GB") {
   g.count.assign(rec.bins(), 0);
   for (auto* v : {&g.force, &g.force_y, &g.overlap, &g.vx, &g.vy, &g.vz, &g.speed}) v->assign(rec.bins(), 0.0);
   for (auto& v : g.stress) v.assign(rec.bins(), 0.0);
+  g.overlap_pp.assign(rec.bins(), 0.0);
+  for (auto* v : g.inside.all()) v->assign(rec.bins(), 0.0);
   rec.append(g, std::vector<double>(rec.columns(), 0.1), {});
   const double bytes = double(rec.header_bytes().bytes().size() + 32) + double(samples) * double(rec.sample_bytes(0).bytes().size() + 16);
   MESSAGE("paper-scale record: ", bytes / 1e6, " MB");
   CHECK(bytes < 1e9);
-  CHECK(bytes == doctest::Approx(376.0 * 16000 * 14 * 4).epsilon(0.01));
+  // 14 quantities over every centre, 10 of the authors' measures
+  CHECK(bytes == doctest::Approx(376.0 * 16000 * 24 * 4).epsilon(0.01));
 }

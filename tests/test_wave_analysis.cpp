@@ -94,6 +94,25 @@ TEST_CASE("wave speed: a line through the window, outliers rejected") {
   CHECK(std::isnan(ga::wave_speed(y, t, 1.0, 2.0).speed));
 }
 
+TEST_CASE("wave speed, position fitted against time: the same speed on clean data, lower on scattered times") {
+  graindem::random_stream rng(5);
+  std::vector<double> y, t, noisy;
+  for (int k = 0; k < 60; ++k) {
+    y.push_back(0.0025 + 0.005 * k);
+    t.push_back(0.001 + y.back() / 80.0 + 1e-7 * (rng.uniform() - 0.5));
+    noisy.push_back(t.back() + 4e-4 * (rng.uniform() - 0.5));
+  }
+  const ga::speed_fit a = ga::wave_speed(y, t, 0.0, 0.15), b = ga::wave_speed(y, t, 0.0, 0.15, ga::speed_fit_axis::position_on_time);
+  CHECK(b.speed == doctest::Approx(80).epsilon(1e-3));
+  CHECK(b.speed == doctest::Approx(a.speed).epsilon(1e-3));
+  CHECK(b.speed_error > 0);
+  // scatter in the times: regression dilution pulls the y-on-t slope down, not the t-on-y one
+  const ga::speed_fit c = ga::wave_speed(y, noisy, 0.0, 0.3), d =
+      ga::wave_speed(y, noisy, 0.0, 0.3, ga::speed_fit_axis::position_on_time);
+  CHECK(d.speed < c.speed);
+  CHECK(c.speed == doctest::Approx(80).epsilon(0.05));
+}
+
 TEST_CASE("surface dilation: last 0.2 s against the start, over the measurement region") {
   std::vector<double> times;
   for (int k = 0; k <= 150; ++k) times.push_back(0.01 * k);

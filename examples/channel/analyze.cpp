@@ -8,13 +8,17 @@
 //                [--out DIR] [--length M] [--width M] [--height M] [--dt S] [--start-step N]
 //                [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V] [--phi PERCENT]
 //                [--arrival initial|baseline] [--baseline-samples N] [--keep-floor-row] [--no-frozen-floor]
+//                [--measures paper|centre] [--bins inside|centre] [--overlap particle|contact]
+//                [--vm velocity|speed] [--maxima whole|after-arrival] [--fit position|time] [--choices]
 //                [--wave P|S] [--speed V] [--density RHO] [--keep-complete] [--no-plot]
 // For dumps: the channel length and width come from the box (y and x), the
 // fill height from the surface columns unless given; --dt is the run's time
 // step (1e-6 s), --start-step the step at which the source moved (default:
 // the first frame's); --density is for frames without mass or density
 // columns. --keep-complete reads a record whose last sample was
-// cut short (a run that stopped while writing).
+// cut short (a run that stopped while writing). --choices also analyses the
+// record under each definition the analysis offers (one changed at a time)
+// and writes the table to DIR/choices.md and choices.csv.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -34,7 +38,7 @@ int main(int argc, char** argv) try {
   std::vector<std::string> dumps;
   double length = 0, width = 0, height = 0, dt = 1e-6, phi = 0, density = 0;
   std::int64_t start_step = -1;
-  bool plot = true, keep = false;
+  bool plot = true, keep = false, choices = false;
   shock_example::shock_options o;
   channel_cli::arguments args(program, argc, argv);
   while (args.next()) {
@@ -53,6 +57,7 @@ int main(int argc, char** argv) try {
     else if (a == "--wave") o.wave = args.text()[0];
     else if (a == "--speed") o.source.speed = args.number();
     else if (a == "--keep-complete") keep = true;
+    else if (a == "--choices") choices = true;
     else if (a == "--no-frozen-floor") o.source.freeze_floor = false;
     else if (a == "--no-plot") plot = false;
     else usage("unknown option " + a);
@@ -84,7 +89,8 @@ int main(int argc, char** argv) try {
     const graindem::io::dump_frame first = graindem::io::read_last_frame(dumps.front());
     if (!(width > 0)) width = first.hi[0] - first.lo[0];
     if (!(length > 0)) length = first.hi[1] - first.lo[1];
-    ga::record_layout l{.grid = {.y_lo = 0, .y_hi = length, .z_lo = 0, .z_hi = 1.0, .bin = 0.005, .width = width},
+    ga::record_layout l{.grid = {.y_lo = 0, .y_hi = length, .z_lo = 0, .z_hi = 1.0, .bin = 0.005, .width = width,
+                                 .inside_bins = true},
                         .columns = {.y_lo = 0, .y_hi = length, .bin = 0.005, .width = width}};
     if (!(height > 0))  // the first frame's surface
       height = ga::sensor_columns(l.columns).surface_height(
@@ -111,6 +117,13 @@ int main(int argc, char** argv) try {
   o.duration = r.record.times().back();
   const std::string report = shock_example::write_results(r, o, out);
   std::fputs(report.c_str(), stdout);
+  if (choices) {
+    const std::string table =
+        shock_example::measurement_choices_table(r.record, ap, (std::filesystem::path(out) / "choices.csv").string());
+    std::ofstream(std::filesystem::path(out) / "choices.md") << table;
+    std::printf("\nthe same record under each definition (%s/choices.md, choices.csv):\n%s", out.c_str(),
+                table.c_str());
+  }
   if (plot) {
     const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_shock.gp";
     const std::string cmd = "gnuplot -e \"dir='" + out + "'; title='" + r.bed.source + "'; margin=" +

@@ -15,14 +15,15 @@
 //                [--preset loose|medium|compact | --rate N] [--particles N]
 //                [--seed S] [--tap SECONDS] [--tap-height H] [--settle-limit S]
 //                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT]
-//                [--stop-after WALL_SECONDS] [--resume CHECKPOINT]
+//                [--stop-after WALL_SECONDS] [--resume CHECKPOINT] [--pour-restitution E]
 //                [--expect-phi PERCENT --tolerance POINTS] [--no-plot]
 // --from starts from a poured and trimmed bed (poured.gdck) and skips the
 // pouring; --stop-after ends the pouring after that much wall time with a
 // checkpoint (partial.gdck) that --resume continues, and prints the
 // throughput and the projected time of the whole pour; --expect-phi makes the
 // exit status report whether the interior packing fraction is within
-// --tolerance points of PERCENT (for tests).
+// --tolerance points of PERCENT (for tests). --pour-restitution is e while
+// pouring (0, the paper's text, by default; its authors' script has 0.06).
 // writes DIR/bed.gdck (checkpoint), DIR/poured.gdck (after pouring and the
 // first trim, for --from), DIR/bed.dump (LAMMPS dump for OVITO),
 // DIR/packing.csv (per depth), DIR/packing_grid.csv (every bin),
@@ -86,6 +87,7 @@ struct options {
   double length = 0.2, width = 0.02, height = 0.05, rate = 0, particles = 0, margin = 0.03;
   double tap = 0, tap_height = 0, settle_limit = 1.0, threshold = 1e-11, dt = 1e-6;
   double stop_after = 0, expect_phi = 0, tolerance = 1.5;
+  double pour_restitution = 0;  // the paper's text; its authors' pour script has 0.06
   std::uint64_t seed = 1;
   int threads = 0;
   bool plot = true;
@@ -124,6 +126,11 @@ options parse(int argc, char** argv) {
     else if (a == "--tap-height") o.tap_height = number();
     else if (a == "--settle-limit") o.settle_limit = number();
     else if (a == "--threshold") o.threshold = number();
+    else if (a == "--pour-restitution") {
+      o.pour_restitution = number();
+      if (!(o.pour_restitution >= 0 && o.pour_restitution <= 1))
+        usage("--pour-restitution is a coefficient of restitution in [0, 1], not " + std::to_string(o.pour_restitution));
+    }
     else if (a == "--threads") o.threads = int(number());
     else if (a == "--dt") o.dt = number();
     else if (a == "--from") o.from = text();
@@ -254,7 +261,8 @@ int prepare(Sim& sim, const options& o) {
   }
   if (o.from.empty()) {
     report << "pouring: " << total << " particles at " << rate << " particles/s (preset " << pre.name
-           << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s\n";
+           << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s, e = "
+           << o.pour_restitution << " while pouring\n";
     // pour until every batch is in and the bed has come to rest (e = 0 stops it quickly)
     gd::io::progress_bar bar("pouring", root ? stderr : nullptr);
     // time for a particle crossing the insertion face to reach the floor
@@ -443,9 +451,9 @@ int main(int argc, char** argv) {
     if (!o.from.empty()) so.dt = gd::saved_time_step(gd::io::checkpoint_reader(o.from).section("simulation"));
 #if defined(GRAINDEM_EXAMPLE_MPI)
     auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo,
-                                 gd::paper::pouring_materials(), so);
+                                 gd::paper::pouring_materials(o.pour_restitution), so);
 #else
-    auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(), so);
+    auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(o.pour_restitution), so);
 #endif
     return prepare(sim, o);
   });

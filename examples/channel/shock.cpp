@@ -9,12 +9,15 @@
 // usage: shock --bed BED.gdck|BED.dump [--out DIR] [--wave P|S] [--speed V]
 //              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor]
 //              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S] [--resettle-threshold N]
+//              [--zero-velocities]
 //              [--length M] [--width M] [--height M] [--threads T] [--dt S]
 //              [--max-overlap F] [--guard-every N]
 //              [--fine-every S --fine-until S --coarse-every S]
 //              [--cw-window A,B] [--cp-window A,B] [--margin M] [--c0 V]
 //              [--arrival initial|baseline] [--baseline-samples N] [--arrival-signal force|force_y]
-//              [--keep-floor-row]
+//              [--keep-floor-row] [--measures paper|centre] [--bins inside|centre]
+//              [--overlap particle|contact] [--vm velocity|speed] [--maxima whole|after-arrival]
+//              [--fit position|time]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
 //              [--stop-after WALL_SECONDS] [--resume]
@@ -27,11 +30,13 @@
 // --max-overlap (0.3) of the radius, checked every --guard-every (1000) steps. A dump (no contact history) is settled first as prepare
 // settles (velocities zeroed every 25 ms) until the mean net force per
 // particle is below --resettle-threshold (1e-11 N) or for at most --resettle
-// (1) seconds; the report gives the bed's mean net force when the wave starts. The
+// (1) seconds; the report gives the bed's mean net force when the wave starts.
+// --zero-velocities sets every translational velocity to 0 and takes one
+// step before the wave, as the authors' shock script does. The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
 // to the channel length (give --fine-every to set it yourself).
 // writes DIR/sensors.gdsn (the sensor record, docs/sensors.md), arrivals.csv,
-// depth.csv, profile.csv, dilation.csv, summary.csv, report.txt, final.gdck,
+// depth.csv, profile.csv, dilation.csv, height_vs_time.csv, summary.csv, report.txt, final.gdck,
 // shock.png, and dump_T.dump (.vtk) at the --dump-at times.
 // --arrival picks each bin's arrival as the first maximum of its mean force
 // at >= 10x its t = 0 value (initial, the default) or > 10x above its mean
@@ -41,6 +46,14 @@
 // with an error within 25 %, and "unreliable" with fewer than 3 such depths.
 // The row of the frozen floor sheet (z < 2R) is left out of the depth means
 // unless --keep-floor-row is given (docs/metre.md says why).
+// The measurement follows the paper's definitions by default (--measures
+// paper): a bin's means are over the particles wholly inside it, overlaps
+// per particle (a particle without contact counting 0), v_m from |mean v|,
+// delta_m and v_m the maxima over the whole series, the speed the slope of
+// position fitted against time. --measures centre gives graindem's first
+// definitions (every centre in a bin, overlap per contact, mean |v|, maxima
+// after the arrival, time fitted against position); --bins, --overlap,
+// --vm, --maxima and --fit then change one each (docs/metre.md compares them).
 // The --expect options make the exit status 3 (for tests) unless c_w is
 // within TOL (a fraction) of the acoustic prediction (sqrt(3)/2) c0(delta0),
 // or Delta z, two standard errors to the safe side, is above / below MM.
@@ -119,6 +132,7 @@ int shock_program(int argc, char** argv) {
     else if (a == "--duration") o.duration = args.number();
     else if (a == "--resettle") o.resettle = args.number();
     else if (a == "--resettle-threshold") o.resettle_threshold = args.number();
+    else if (a == "--zero-velocities") o.zero_velocities = true;
     else if (a == "--length") o.length = args.number();
     else if (a == "--width") o.width = args.number();
     else if (a == "--height") o.height = args.number();
@@ -166,7 +180,7 @@ int shock_program(int argc, char** argv) {
   }
   const std::string report = shock_example::write_results(r, o, o.out);
   std::fputs(report.c_str(), stdout);
-  std::printf("  files: %s/{sensors.gdsn,arrivals.csv,depth.csv,profile.csv,dilation.csv,summary.csv,report.txt,"
+  std::printf("  files: %s/{sensors.gdsn,arrivals.csv,depth.csv,profile.csv,dilation.csv,height_vs_time.csv,summary.csv,report.txt,"
               "final.gdck%s}\n",
               o.out.c_str(), plot ? ",shock.png" : "");
   if (plot) {

@@ -48,6 +48,9 @@ struct shock_options {
   // below resettle_threshold, for at most resettle seconds (0: one step only)
   double resettle = 1.0;             // [s]
   double resettle_threshold = 1e-11;  // [N] the paper's criterion
+  // the authors' shock script: `velocity all set 0 0 0` and one step before
+  // the wave (translational velocities only, as LIGGGHTS' command does)
+  bool zero_velocities = false;
   double length = 0, width = 0, height = 0;  // [m] 0: from the bed
   ga::sampling when{};             // fine_every <= 0: scaled from the paper's for the channel length
   bool scale_sampling = true;
@@ -115,7 +118,7 @@ inline std::string run_fingerprint(const shock_options& o) {
   f << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nsheet " << int(o.source.sheet)
     << "\nends " << int(o.source.where) << "\nfrozen_floor " << o.source.freeze_floor << "\nhalf_depth "
     << o.source.half_depth << "\nfrequency " << o.frequency << "\nduration " << o.duration << "\nresettle "
-    << o.resettle << ' ' << o.resettle_threshold << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
+    << o.resettle << ' ' << o.resettle_threshold << (o.zero_velocities ? "\nzero_velocities 1" : "") << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
     << "\nsampling " << o.scale_sampling << ' ' << o.when.fine_every << ' ' << o.when.fine_until << ' '
     << o.when.coarse_every << "\nmax_overlap " << o.max_overlap << "\nguard_every " << o.guard_every << "\nvtk "
     << o.vtk << "\ndump_at";
@@ -253,8 +256,48 @@ inline bool analysis_option(channel_cli::arguments& args, const std::string& a, 
     if (v == "force" || v == "force_y") p.arrival_on_force_y = v == "force_y";
     else args.refuse("is force (mean |F|) or force_y (|mean F_y|), not '" + v + "'");
   } else if (a == "--keep-floor-row") p.floor_sheet = -1;  // resolved to 0 below
-  else return false;
+  else if (a == "--measures") {
+    // all of the measurement's definitions at once; the options below then change one
+    const std::string v = args.text();
+    if (v == "paper") p.measures = ga::measure_choices{};
+    else if (v == "centre") p.measures = ga::centre_binned_measures();
+    else args.refuse("is paper (the paper's definitions, the default) or centre (every centre in a bin, overlap per "
+                     "contact, mean |v|, maxima after the arrival, t fitted against y), not '" + v + "'");
+  } else if (a == "--bins") {
+    const std::string v = args.text();
+    if (v == "inside" || v == "centre") p.measures.wholly_inside = v == "inside";
+    else args.refuse("is inside (particles wholly inside a bin) or centre (every centre in it), not '" + v + "'");
+  } else if (a == "--overlap") {
+    const std::string v = args.text();
+    if (v == "particle" || v == "contact") p.measures.overlap_per_particle = v == "particle";
+    else args.refuse("is particle (per-particle means, none: 0) or contact (per contact), not '" + v + "'");
+  } else if (a == "--vm") {
+    const std::string v = args.text();
+    if (v == "velocity" || v == "speed") p.measures.speed_of_mean_velocity = v == "velocity";
+    else args.refuse("is velocity (|mean v| of a bin) or speed (its mean |v|), not '" + v + "'");
+  } else if (a == "--maxima") {
+    const std::string v = args.text();
+    if (v == "whole" || v == "after-arrival") p.measures.whole_series = v == "whole";
+    else args.refuse("is whole (over the whole series) or after-arrival, not '" + v + "'");
+  } else if (a == "--fit") {
+    const std::string v = args.text();
+    if (v == "position" || v == "time")
+      p.measures.fit = v == "position" ? ga::speed_fit_axis::position_on_time : ga::speed_fit_axis::time_on_position;
+    else args.refuse("is position (y fitted against t) or time (t fitted against y), not '" + v + "'");
+  } else return false;
   return true;
+}
+
+// The measurement the analysis used, in words (measure_choices).
+inline std::string measures_text(const ga::shock_result& r) {
+  const ga::measure_choices& m = r.params.measures;
+  std::string t = "measured over ";
+  t += r.wholly_inside ? "the particles wholly inside each bin" : "every centre in each bin";
+  t += r.overlap_per_particle ? ", overlap per particle (none: 0)" : ", overlap per contact";
+  t += m.speed_of_mean_velocity ? ", v_m = |mean v|" : ", v_m = mean |v|";
+  t += m.whole_series ? ", maxima over the whole series" : ", maxima from the arrival on";
+  t += m.fit == ga::speed_fit_axis::position_on_time ? ", y fitted against t" : ", t fitted against y";
+  return t;
 }
 
 // The paper's material, for the theory beside the measurements.
@@ -383,6 +426,11 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   } else {
     sim.run(1);  // forces and contacts of the dump's state (as LIGGGHTS' setup computes them)
   }
+  if (!resumed && o.zero_velocities) {
+    gd::particles& p = sim.modify();
+    for (std::size_t i = 0; i < p.size(); ++i) p.set_velocity(i, {});
+    sim.run(1);
+  }
   if (!resumed) {
     bed.particles = sim.total_count();
     if (!ck)
@@ -410,7 +458,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
        << bed.particles << "\nduration " << o.duration << "\n";
   ga::record_layout layout{
       .grid = {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = std::ceil(bed.height / 0.005 - 1e-9) * 0.005,
-               .bin = 0.005, .width = bed.width},
+               .bin = 0.005, .width = bed.width, .inside_bins = true},
       .columns = {.y_lo = 0, .y_hi = bed.length, .bin = 0.005, .width = bed.width},
       .tracer_ids = o.tracer_ids,
       .meta = meta.str()};
@@ -547,6 +595,67 @@ inline std::string exact(double v) {
   const auto r = std::to_chars(b, b + sizeof b, v);
   return std::string(b, r.ptr);
 }
+
+// One record analysed under each definition in turn: the paper's (the
+// base, as given), each of its choices alone set back to graindem's first
+// one, all of them so, and the authors' arrival rule and signal, so the
+// effect of each choice on the results is measured on the same run.
+// Returns a markdown table; writes the same as CSV to `csv`.
+inline std::string measurement_choices_table(const ga::sensor_record& rec, const ga::shock_analysis_params& base,
+                                             const std::string& csv) {
+  struct variant {
+    std::string name;
+    ga::shock_analysis_params p;
+  };
+  std::vector<variant> v{{"as given", base}};
+  auto with = [&](const std::string& name, auto change) {
+    ga::shock_analysis_params p = base;
+    change(p);
+    v.push_back({name, p});
+  };
+  with("every centre in a bin", [](auto& p) { p.measures.wholly_inside = false; });
+  with("overlap per contact", [](auto& p) { p.measures.overlap_per_particle = false; });
+  with("v_m = mean |v|", [](auto& p) { p.measures.speed_of_mean_velocity = false; });
+  with("maxima after the arrival", [](auto& p) { p.measures.whole_series = false; });
+  with("t fitted against y", [](auto& p) { p.measures.fit = ga::speed_fit_axis::time_on_position; });
+  with("all of graindem's first definitions", [](auto& p) { p.measures = ga::centre_binned_measures(); });
+  with("arrival: baseline of the first samples", [](auto& p) { p.arrival = ga::arrival_rule::baseline; });
+  with("arrival on |mean F_y|, baseline (the authors')", [](auto& p) {
+    p.arrival = ga::arrival_rule::baseline;
+    p.arrival_on_force_y = true;
+  });
+  std::ostringstream md, c;
+  md << "| definition | c_w [m/s] | c_p [m/s] | delta0 [um] | delta_m [um] | v_m [mm/s] | Delta z [mm] |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  c << "definition,cw_mean,cw_sigma,cp_mean,cp_sigma,delta0_um,delta_m_um,delta_m_sigma_um,vm_mm_s,vm_sigma_mm_s,"
+       "dz_mm,dz_sigma_mm\n";
+  for (const variant& x : v) {
+    const ga::shock_result r = ga::analyze_shock(rec, x.p);
+    char line[512];
+    auto pm = [](double m, double s, double k) {
+      char b[64];
+      if (std::isfinite(m)) std::snprintf(b, sizeof b, "%.3f +- %.3f", k * m, k * s);
+      else std::snprintf(b, sizeof b, "unreliable");
+      return std::string(b);
+    };
+    std::string cell;  // a | in a name would end a markdown cell
+    for (char ch : x.name) cell += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %.3f | %s | %s | %s |\n", cell.c_str(),
+                  pm(r.cw.mean, r.cw.sigma, 1).c_str(), pm(r.cp.mean, r.cp.sigma, 1).c_str(), 1e6 * r.delta0.mean,
+                  pm(r.delta_m_mean.mean, r.delta_m_mean.sigma, 1e6).c_str(),
+                  pm(r.v_m_mean.mean, r.v_m_mean.sigma, 1e3).c_str(), pm(r.dz.mean, r.dz.sigma, 1e3).c_str());
+    md << line;
+    c << '"' << x.name << '"';
+    for (double q : {r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma, 1e6 * r.delta0.mean, 1e6 * r.delta_m_mean.mean,
+                     1e6 * r.delta_m_mean.sigma, 1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e3 * r.dz.mean,
+                     1e3 * r.dz.sigma})
+      c << ',' << exact(q);
+    c << '\n';
+  }
+  std::ofstream(csv) << c.str();
+  return md.str();
+}
+
 inline std::string summary_row(const shock_outcome& o, char wave, double speed) {
   const ga::shock_result& r = o.result;
   std::string line(1, wave);
@@ -587,7 +696,8 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   const ga::shock_result& r = o.result;
   const ga::sensor_record& rec = o.record;
   const std::size_t ny = rec.ny();
-  const std::size_t q_overlap = rec.quantity("overlap"), q_count = rec.quantity("count");
+  // the bins' particles and overlaps as the analysis measured them
+  const std::size_t q_overlap = rec.quantity(r.overlap_quantity), q_count = rec.quantity(r.count_quantity);
   {
     std::ofstream f(fs::path(dir) / "arrivals.csv");
     f << "y_m,z_m,depth_m,count0,arrival_s,delta0_m,delta_m_m,v_m_m_s\n";
@@ -630,6 +740,26 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
       f << rec.y_center(j) << ',' << (n ? d0 / double(n) : nan) << ',' << (n ? dm / double(n) : nan) << ','
         << (n && d0 > 0 ? dm / d0 : nan) << ',' << (n ? v / double(n) : nan) << ','
         << (j < r.dz.dz.size() ? r.dz.dz[j] : nan) << '\n';
+    }
+  }
+  {
+    // the surface over time (the paper's figure of height against time):
+    // per sample, the mean and sigma over the measurement region of each
+    // column's height above its t = 0 height, of the same particles and of
+    // the re-selected top N_h
+    std::ofstream f(fs::path(dir) / "height_vs_time.csv");
+    f << "t_s,dz_mean_m,dz_sigma_m,dz_reselected_mean_m,columns\n";
+    f.precision(10);
+    for (std::size_t k = 0; k < rec.samples(); ++k) {
+      std::vector<double> same, resel;
+      for (std::size_t c = 0; c < rec.columns(); ++c) {
+        const double y = rec.column_center(c);
+        if (y < r.params.margin || y > r.params.length - r.params.margin) continue;
+        if (rec.has_tracked()) same.push_back(rec.tracked_height(k, c) - rec.tracked_height(0, c));
+        resel.push_back(rec.height(k, c) - rec.height(0, c));
+      }
+      const ga::mean_sigma a = ga::mean_and_sigma(rec.has_tracked() ? same : resel), b = ga::mean_and_sigma(resel);
+      f << rec.times()[k] << ',' << a.mean << ',' << a.sigma << ',' << b.mean << ',' << a.n << '\n';
     }
   }
   {
@@ -704,13 +834,14 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   t << "  " << speed_text("c_w", r.cw, r.cw_depths) << "   " << speed_text("c_p", r.cp, r.cp_depths) << "   (arrivals: "
     << (r.params.arrival == ga::arrival_rule::baseline ? "baseline over the first samples" : "10x the t = 0 value")
     << " of " << (r.params.arrival_on_force_y ? "|mean F_y|" : "mean |F|") << ")\n";
+  t << "  " << measures_text(r) << "\n";
   std::snprintf(line, sizeof line,
-                "  delta0 = %.3f um   delta_m = %.3f +- %.3f um (delta_m/delta0 %.2f)   v_m = %.3f +- %.3f mm/s\n"
+                "  delta0 = %.3f um (per contact %.3f um, the theory's)   delta_m = %.3f +- %.3f um (delta_m/delta0 %.2f)   v_m = %.3f +- %.3f mm/s\n"
                 "  Delta z = %.4f +- %.4f mm over %zu columns (%s; top %zu re-selected at every sample: %.4f +- %.4f mm)"
                 "   Delta rho = %.4f %%   (%s: the surface moved %.4f mm over the last %.3g s)\n"
                 "  theory: (sqrt(3)/2) c0(delta0) = %.3f m/s, Mach c_p/c0 = %.3f, soliton speed at v_m %.3f m/s, "
                 "z_loft %.4g m\n",
-                1e6 * r.delta0.mean,
+                1e6 * r.delta0.mean, 1e6 * r.delta0_per_contact.mean,
                 1e6 * r.delta_m_mean.mean, 1e6 * r.delta_m_mean.sigma, r.delta_m_mean.mean / r.delta0.mean,
                 1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e3 * r.dz.mean, 1e3 * r.dz.sigma, r.dz.columns,
                 r.dz_tracked ? "the same particles from t = 0" : "re-selected", rec.layout().top,

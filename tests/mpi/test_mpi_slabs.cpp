@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
       // the sensors of the whole bed, reduced over the processes
       {
         namespace an = gd::analyze;
-        const an::sensor_grid grid({.y_hi = 0.2, .z_hi = 0.15, .width = 0.02});
+        const an::sensor_grid grid({.y_hi = 0.2, .z_hi = 0.15, .width = 0.02, .inside_bins = true});
         const an::grid_sample gs = grid.sample(serial), gp = grid.sample(parallel);
         // each quantity's difference against its largest value over the bins
         double worst = 0;
@@ -149,8 +149,15 @@ int main(int argc, char** argv) {
           expect(gs.count[q] == gp.count[q], rank, "sensor bin " + std::to_string(q) + " counts " +
                                                         std::to_string(gp.count[q]) + " particles, the serial run " +
                                                         std::to_string(gs.count[q]));
+        for (std::size_t q = 0; q < gs.count.size(); ++q)
+          expect(gs.inside.count[q] == gp.inside.count[q], rank,
+                 "sensor bin " + std::to_string(q) + " counts " + std::to_string(gp.inside.count[q]) +
+                     " particles wholly inside, the serial run " + std::to_string(gs.inside.count[q]));
         for (const auto& [a, b] : {std::pair{&gs.vy, &gp.vy}, std::pair{&gs.stress[1], &gp.stress[1]},
-                                   std::pair{&gs.force, &gp.force}, std::pair{&gs.overlap, &gp.overlap}}) {
+                                   std::pair{&gs.force, &gp.force}, std::pair{&gs.overlap, &gp.overlap},
+                                   std::pair{&gs.overlap_pp, &gp.overlap_pp},
+                                   std::pair{&gs.inside.overlap_pp, &gp.inside.overlap_pp},
+                                   std::pair{&gs.inside.vy, &gp.inside.vy}}) {
           double scale = 0, diff = 0;
           for (std::size_t q = 0; q < a->size(); ++q) {
             scale = std::max(scale, std::fabs((*a)[q]));

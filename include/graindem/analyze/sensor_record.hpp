@@ -4,7 +4,8 @@
 // A record holds, per sample, the time, every grid quantity of every bin,
 // the column heights and the tracers. Grid values and heights are stored as
 // float32: the paper's 1.5 s run (2 m x 20 cm, 16,000 bins, 376 samples,
-// 14 quantities) is 337 MB, where text would be over a gigabyte.
+// 24 quantities with the authors' measures) is 578 MB, where text would be
+// several gigabytes.
 //
 // File (.gdsn), written as the run goes so a stopped run keeps its samples:
 //   "GDSENSOR"  u32 version  u32 byte-order mark 0x01020304
@@ -15,6 +16,7 @@
 // wrong magic, version or byte order, a checksum mismatch and a truncated
 // record, naming the sample and byte offset; it can keep the complete
 // samples before a truncated tail (a run that stopped while writing).
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -50,14 +52,19 @@ inline std::map<std::string, std::string> parse_meta(const std::string& text) {
 
 inline constexpr char sensor_magic[8] = {'G', 'D', 'S', 'E', 'N', 'S', 'O', 'R'};
 // 2: the header lists the tracked column ids and every sample their heights
-// (tracked_columns); version 1 files are still read (no tracked heights).
-inline constexpr std::uint32_t sensor_version = 2;
+// (tracked_columns); 3: the header says whether the grid holds the authors'
+// measures (grid_spec::inside_bins). Versions 1 and 2 are still read.
+inline constexpr std::uint32_t sensor_version = 3;
 
 // The grid quantities a record holds, in order (units in docs/sensors.md).
-inline std::vector<std::string> grid_quantity_names(bool packing) {
+inline std::vector<std::string> grid_quantity_names(bool packing, bool inside_bins = false) {
   std::vector<std::string> q{"count", "force", "force_y", "overlap", "vx",  "vy",  "vz",
                              "speed", "sxx",   "syy",     "szz",     "sxy", "sxz", "syz"};
   if (packing) q.push_back("phi");
+  if (inside_bins)
+    for (const char* n : {"overlap_pp", "count_in", "force_in", "force_y_in", "overlap_in", "overlap_pp_in", "vx_in",
+                          "vy_in", "vz_in", "speed_in"})
+      q.push_back(n);
   return q;
 }
 
@@ -73,7 +80,7 @@ struct record_layout {
   std::size_t ny() const { return sensor_grid(grid).ny(); }
   std::size_t nz() const { return sensor_grid(grid).nz(); }
   std::size_t column_count() const { return sensor_columns(columns).columns(); }
-  std::vector<std::string> quantities() const { return grid_quantity_names(grid.packing); }
+  std::vector<std::string> quantities() const { return grid_quantity_names(grid.packing, grid.inside_bins); }
 };
 
 class sensor_record {
@@ -91,6 +98,9 @@ class sensor_record {
   std::size_t samples() const { return times_.size(); }
   const std::vector<double>& times() const { return times_; }
   const std::vector<std::string>& quantity_names() const { return names_; }
+  bool has_quantity(const std::string& name) const {
+    return std::find(names_.begin(), names_.end(), name) != names_.end();
+  }
 
   // Index of a grid quantity; an unknown name is an error that lists the known.
   std::size_t quantity(const std::string& name) const {
@@ -139,12 +149,14 @@ class sensor_record {
   void append(const grid_sample& g, const std::vector<double>& heights, const std::vector<tracer_sample>& tr,
               const std::vector<double>& tracked = {}) {
     if (g.count.size() != bins() || heights.size() != nc_ || tr.size() != layout_.tracer_ids.size() ||
-        (layout_.grid.packing && g.phi.size() != bins()) || tracked.size() != (has_tracked() ? nc_ : 0))
+        (layout_.grid.packing && g.phi.size() != bins()) || tracked.size() != (has_tracked() ? nc_ : 0) ||
+        (layout_.grid.inside_bins && (g.overlap_pp.size() != bins() || g.inside.count.size() != bins())))
       throw configuration_error(graindem::detail::message("sensor record: a sample of ", g.count.size(), " bins, ",
                                                           heights.size(), " columns, ", tr.size(), " tracers and ",
                                                           tracked.size(), " tracked heights does not fit the record's ",
                                                           bins(), ", ", nc_, ", ", layout_.tracer_ids.size(), " and ",
-                                                          has_tracked() ? nc_ : 0));
+                                                          has_tracked() ? nc_ : 0,
+                                                          layout_.grid.inside_bins ? " (with the wholly-inside measures)" : ""));
     times_.push_back(g.time);
     const std::size_t nb = bins();
     auto put = [&](const std::vector<double>& v) {
@@ -154,6 +166,10 @@ class sensor_record {
     for (const auto* v : {&g.force, &g.force_y, &g.overlap, &g.vx, &g.vy, &g.vz, &g.speed}) put(*v);
     for (const auto& v : g.stress) put(v);
     if (layout_.grid.packing) put(g.phi);
+    if (layout_.grid.inside_bins) {
+      put(g.overlap_pp);
+      for (const std::vector<double>* v : g.inside.all()) put(*v);
+    }
     for (double h : heights) heights_.push_back(float(h));
     for (double h : tracked) tracked_.push_back(float(h));
     tracers_.insert(tracers_.end(), tr.begin(), tr.end());
@@ -174,6 +190,7 @@ class sensor_record {
     for (const auto& n : names_) w.put_string(n);
     w.put_string(layout_.meta);
     w.put_array(layout_.tracked_ids);
+    w.put(std::uint8_t(g.inside_bins));
     return w;
   }
   io::binary_writer sample_bytes(std::size_t k) const {
@@ -232,7 +249,7 @@ class sensor_record {
     std::memcpy(&version, bytes.data() + 8, 4);
     std::memcpy(&bom, bytes.data() + 12, 4);
     if (bom != io::checkpoint_byte_order) fail("written on a machine of the other byte order");
-    if (version != sensor_version && version != 1)
+    if (version < 1 || version > sensor_version)
       fail(graindem::detail::concat("format version ", version, ", this build reads versions 1 to ", sensor_version));
     std::size_t pos = 16;
     // One block: size, payload, checksum; false at a truncated block.
@@ -266,7 +283,9 @@ class sensor_record {
     for (std::uint64_t q = 0; q < nq && q < 64; ++q) names.push_back(h.get_string("quantity name"));
     l.meta = h.get_string("meta");
     if (version >= 2) h.get_array(l.tracked_ids, "tracked column ids");
+    if (version >= 3) l.grid.inside_bins = h.get<std::uint8_t>("grid inside bins") != 0;
     sensor_record r(l);
+    r.version_ = version;
     if (!l.tracked_ids.empty() && l.tracked_ids.size() != r.nc_ * l.top)
       fail(graindem::detail::concat("the header tracks ", l.tracked_ids.size(), " ids for ", r.nc_, " columns of ", l.top));
     if (names != r.names_) fail("the quantities in the header are not this version's");
@@ -315,6 +334,8 @@ class sensor_record {
 
   // The meta text as a map ("key value" per line).
   std::map<std::string, std::string> meta() const { return parse_meta(layout_.meta); }
+  // The format version it was read in (this build's for a record made here).
+  std::uint32_t version() const { return version_; }
 
   // Keeps the first n samples (a run resumed from a checkpoint taken then).
   void keep_first(std::size_t n) {
@@ -341,6 +362,7 @@ class sensor_record {
   std::vector<double> times_;
   std::vector<float> grid_, heights_, tracked_;
   std::vector<tracer_sample> tracers_;
+  std::uint32_t version_ = sensor_version;
 };
 
 // The sensors of a run: grid, columns and tracers sampled on a schedule into
@@ -368,6 +390,10 @@ class sensor_set {
   // samples are appended, so the file is the one an unbroken run writes.
   static sensor_set resume(const std::string& path, sampling when, std::size_t samples) {
     sensor_record r = sensor_record::read(path, true);
+    if (r.version() != sensor_version)
+      throw io_error(graindem::detail::message("sensor record '", path, "' is in format version ", r.version(),
+                                               "; this build appends only to version ", sensor_version,
+                                               " records: go on with the graindem that began the run, or start again"));
     if (r.samples() < samples)
       throw io_error(graindem::detail::message("sensor record '", path, "' holds ", r.samples(),
                                                " complete samples; the checkpoint it is resumed with was taken after ",

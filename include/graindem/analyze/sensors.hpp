@@ -9,7 +9,14 @@
 //                   per-particle virial stress (LIGGGHTS compute stress/atom:
 //                   -(m v_a v_b + 1/2 sum_j r_ij,a F_ij,b), pressure x volume,
 //                   pair contributions only), and optionally the packing
-//                   fraction with volumes split exactly across bins
+//                   fraction with volumes split exactly across bins; with
+//                   grid_spec::inside_bins also the authors' measures: the
+//                   mean overlap per particle (a particle without contact
+//                   counting 0), and the count, forces, overlaps and
+//                   velocities over the particles wholly inside a bin only
+//                   (centre at least r from every y and z edge: the central
+//                   2.5 x 2.5 mm of a 5 mm bin, as the paper's text and its
+//                   authors' MATLAB define a bin's particles)
 //   sensor_columns  0.5 cm columns along y: mean height of the top N_h
 //                   particle centres, N_h = column area / particle cross-section
 //                   = w * 0.5 cm / (pi R^2) by default
@@ -44,6 +51,19 @@ struct grid_spec {
   double bin = 0.005;                            // [m]
   double width = 0;                              // [m] periodic x extent
   bool packing = false;                          // also the exact packing fraction (costly)
+  bool inside_bins = false;                      // also the authors' measures (see the top)
+};
+
+// The measures over the particles wholly inside each bin (grid_spec::inside_bins).
+struct inside_sample {
+  std::vector<double> count, force, force_y, overlap, overlap_pp, vx, vy, vz, speed;
+  // the sums in their fixed order (for reductions and records); count first
+  std::array<std::vector<double>*, 9> all() {
+    return {&count, &force, &force_y, &overlap, &overlap_pp, &vx, &vy, &vz, &speed};
+  }
+  std::array<const std::vector<double>*, 9> all() const {
+    return {&count, &force, &force_y, &overlap, &overlap_pp, &vx, &vy, &vz, &speed};
+  }
 };
 
 // One sample of every bin; arrays are [ny * nz], index k * ny + j.
@@ -53,6 +73,10 @@ struct grid_sample {
   std::vector<double> force, force_y, overlap, vx, vy, vz, speed;
   std::array<std::vector<double>, 6> stress;  // xx yy zz xy xz yz [N m]
   std::vector<double> phi;                    // empty unless grid_spec::packing
+  // empty unless grid_spec::inside_bins: the mean per-particle overlap over
+  // every centre in the bin, and the wholly-inside particles' measures
+  std::vector<double> overlap_pp;
+  inside_sample inside;
 };
 
 // Per-particle sums over a particle's contacts: overlap, contact count and the
@@ -139,27 +163,27 @@ class sensor_grid {
       const particles& p = sim.state();
       const particle_measures pm = contact_measures(sim);
       grid_sample s;
-      std::vector<double> ocnt;
-      accumulate(p, pm, sim.share_count(), s, ocnt);
+      std::vector<double> ocnt, ocnt_in;
+      accumulate(p, pm, sim.share_count(), s, ocnt, ocnt_in);
       // the exact packing fraction from each process's volumes in the bins, in the same reduction
       packing_volumes pv;
       if (g_.packing) pv = volumes_in_bins(p, sim.share_count(), packing_grid_of());
       std::vector<double> all;
       std::vector<double> count(s.count.begin(), s.count.end());
-      for (const std::vector<double>* v : {&count, &s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed,
-                                           &s.stress[0], &s.stress[1], &s.stress[2], &s.stress[3], &s.stress[4],
-                                           &s.stress[5], &ocnt, &pv.volume})
-        all.insert(all.end(), v->begin(), v->end());
+      std::vector<std::vector<double>*> sums{&count,        &s.force,      &s.force_y,    &s.overlap,   &s.vx,
+                                             &s.vy,         &s.vz,         &s.speed,      &s.stress[0], &s.stress[1],
+                                             &s.stress[2],  &s.stress[3],  &s.stress[4],  &s.stress[5], &ocnt,
+                                             &pv.volume,    &s.overlap_pp, &ocnt_in};
+      for (std::vector<double>* v : s.inside.all()) sums.push_back(v);
+      for (const std::vector<double>* v : sums) all.insert(all.end(), v->begin(), v->end());
       sim.decomposition().sum_in_place(all);
       std::size_t at = 0;
-      for (std::vector<double>* v : {&count, &s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed,
-                                     &s.stress[0], &s.stress[1], &s.stress[2], &s.stress[3], &s.stress[4],
-                                     &s.stress[5], &ocnt, &pv.volume}) {
+      for (std::vector<double>* v : sums) {
         std::copy(all.begin() + std::ptrdiff_t(at), all.begin() + std::ptrdiff_t(at + v->size()), v->begin());
         at += v->size();
       }
       for (std::size_t q = 0; q < count.size(); ++q) s.count[q] = std::uint32_t(count[q]);
-      normalise(s, ocnt);
+      normalise(s, ocnt, ocnt_in);
       if (g_.packing) s.phi = packing_from_volumes(pv, packing_grid_of()).phi;
       s.time = sim.time();
       return s;
@@ -175,9 +199,9 @@ class sensor_grid {
       throw configuration_error(graindem::detail::message("sensor grid: contact measures for ", pm.overlap_sum.size(),
                                                           " particles, the particle data has ", p.size()));
     grid_sample s;
-    std::vector<double> ocnt;
-    accumulate(p, pm, p.size(), s, ocnt);
-    normalise(s, ocnt);
+    std::vector<double> ocnt, ocnt_in;
+    accumulate(p, pm, p.size(), s, ocnt, ocnt_in);
+    normalise(s, ocnt, ocnt_in);
     s.time = time;
     if (g_.packing) s.phi = packing_fraction(p, packing_grid_of()).phi;
     return s;
@@ -189,9 +213,10 @@ class sensor_grid {
   }
 
   // The sums per bin over particles [0, n), and the contact counts behind
-  // the overlaps, before they become means.
+  // the overlaps (of every centre in the bin, and of the wholly-inside
+  // particles), before they become means.
   void accumulate(const particles& p, const particle_measures& pm, std::size_t n, grid_sample& s,
-                  std::vector<double>& ocnt) const {
+                  std::vector<double>& ocnt, std::vector<double>& ocnt_in) const {
     const std::size_t nb = ny_ * nz_;
     s.count.assign(nb, 0);
     for (auto* v : {&s.force, &s.force_y, &s.overlap, &s.vx, &s.vy, &s.vz, &s.speed}) v->assign(nb, 0.0);
@@ -199,6 +224,12 @@ class sensor_grid {
     const auto& osum = pm.overlap_sum;
     const auto& ocount = pm.contacts;
     ocnt.assign(nb, 0.0);
+    ocnt_in.clear();
+    if (g_.inside_bins) {
+      s.overlap_pp.assign(nb, 0.0);
+      for (std::vector<double>* v : s.inside.all()) v->assign(nb, 0.0);
+      ocnt_in.assign(nb, 0.0);
+    }
     for (std::size_t i = 0; i < n; ++i) {
       const std::ptrdiff_t b = bin_of(p.position(i));
       if (b < 0) continue;
@@ -215,15 +246,45 @@ class sensor_grid {
       s.speed[q] += std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
       const std::array<double, 6> sigma = particle_stress(p, i, pm);
       for (std::size_t c = 0; c < 6; ++c) s.stress[c][q] += sigma[c];
+      if (!g_.inside_bins) continue;
+      const double own = ocount[i] > 0 ? osum[i] / ocount[i] : 0.0;
+      s.overlap_pp[q] += own;
+      if (!wholly_inside(p.position(i), p.radius(i), q)) continue;
+      inside_sample& in = s.inside;
+      in.count[q] += 1;
+      in.force[q] += std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
+      in.force_y[q] += f.y;
+      in.overlap[q] += osum[i];
+      ocnt_in[q] += ocount[i];
+      in.overlap_pp[q] += own;
+      in.vx[q] += v.x;
+      in.vy[q] += v.y;
+      in.vz[q] += v.z;
+      in.speed[q] += std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
     }
   }
-  static void normalise(grid_sample& s, const std::vector<double>& ocnt) {
+  // True when the sphere at x of radius r lies within bin q's y and z edges.
+  bool wholly_inside(const vec3d& x, double r, std::size_t q) const {
+    const std::size_t j = q % ny_, k = q / ny_;
+    const double y0 = g_.y_lo + double(j) * g_.bin, z0 = g_.z_lo + double(k) * g_.bin;
+    return x.y - r >= y0 && x.y + r <= y0 + g_.bin && x.z - r >= z0 && x.z + r <= z0 + g_.bin;
+  }
+  static void normalise(grid_sample& s, const std::vector<double>& ocnt, const std::vector<double>& ocnt_in) {
+    const bool inside = !ocnt_in.empty();
     for (std::size_t q = 0; q < s.count.size(); ++q) {
       if (ocnt[q] > 0) s.overlap[q] /= ocnt[q];
+      if (inside) {
+        inside_sample& in = s.inside;
+        if (ocnt_in[q] > 0) in.overlap[q] /= ocnt_in[q];
+        if (in.count[q] > 0)
+          for (auto* v : {&in.force, &in.force_y, &in.overlap_pp, &in.vx, &in.vy, &in.vz, &in.speed})
+            (*v)[q] /= in.count[q];
+      }
       if (s.count[q] == 0) continue;
       const double n = double(s.count[q]);
       for (auto* v : {&s.force, &s.force_y, &s.vx, &s.vy, &s.vz, &s.speed}) (*v)[q] /= n;
       for (auto& v : s.stress) v[q] /= n;
+      if (inside) s.overlap_pp[q] /= n;
     }
   }
 

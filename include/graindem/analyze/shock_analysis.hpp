@@ -24,6 +24,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <graindem/analyze/sensor_record.hpp>
@@ -39,7 +40,42 @@ struct bed_material {
   double gravity = 1.625;
 };
 
+// How each measured quantity is defined, where graindem's first definitions
+// and the paper's (its text, and its authors' MATLAB) differ. The defaults
+// are the paper's where its text states one (the bin's particles, the
+// per-particle mean, the maximum over time, the fit of position against
+// time) and its authors' where the text is silent (|mean v|); docs/metre.md
+// tabulates each choice's effect on the metre-scale runs.
+struct measure_choices {
+  // a bin holds the particles wholly inside it ("all particles that are
+  // wholly within the grid bounds"), not every centre in it; used where the
+  // record has those measures (grid_spec::inside_bins), and the result says
+  // which was used (likewise overlap_per_particle)
+  bool wholly_inside = true;
+  // a bin's overlap is the mean over its particles of each one's mean
+  // contact overlap, a particle without contact counting 0 ("average
+  // particle overlap"), not the sum over the number of contacts
+  bool overlap_per_particle = true;
+  // v_m from the magnitude of the bin's mean velocity (the authors'), not
+  // the bin's mean speed, which random motion inflates at weak waves
+  bool speed_of_mean_velocity = true;
+  // delta_m and v_m: the maximum over the whole series ("the maximum delta
+  // over time in each virtual sensor"), not only from the arrival on
+  bool whole_series = true;
+  speed_fit_axis fit = speed_fit_axis::position_on_time;
+};
+
+// graindem's first definitions, each the other choice of measure_choices.
+inline measure_choices centre_binned_measures() {
+  return {.wholly_inside = false,
+          .overlap_per_particle = false,
+          .speed_of_mean_velocity = false,
+          .whole_series = false,
+          .fit = speed_fit_axis::time_on_position};
+}
+
 struct shock_analysis_params {
+  measure_choices measures{};
   double length = 0;        // [m] channel length (y of the far wall)
   double fill_height = 0;   // [m] H
   bed_material material{};
@@ -77,9 +113,18 @@ struct depth_row {
 
 struct shock_result {
   shock_analysis_params params;  // with the windows and margin resolved
+  // what the record allowed of params.measures: the bins held the wholly-inside
+  // particles (else every centre), overlaps were per particle (else per contact)
+  bool wholly_inside = false, overlap_per_particle = false;
+  std::string count_quantity, overlap_quantity;  // the record's quantities these choices read
   std::vector<double> arrival, delta_m, v_m;  // per bin (k * ny + j); NaN where none
   std::vector<depth_row> rows;                // the rows used, floor first
   mean_sigma cw, cp, delta_m_mean, v_m_mean, delta0;  // cw, cp: NaN unless fits.min_depths depths were reliable
+  // delta0 as the mean overlap per contact (over the same bins' particles),
+  // whatever `measures` say: the chain's sound speed c0(delta0) is that of
+  // a loaded contact, and a particle without contact carries no sound, so
+  // the prediction uses it
+  mean_sigma delta0_per_contact;
   std::size_t cw_depths = 0, cp_depths = 0;            // depths with a reliable fit
   // Delta z from the same N_h particles per column, chosen at t = 0 (the
   // authors' rule, where the record has them), and from the top N_h
@@ -125,8 +170,27 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   shock_result out;
   out.params = params = resolve(params, r.layout().grid.bin);
   const std::size_t ny = r.ny(), nz = r.nz(), nb = r.bins();
-  const std::size_t q_count = r.quantity("count"), q_force = r.quantity("force"), q_overlap = r.quantity("overlap"),
-                    q_speed = r.quantity("speed"), q_force_y = r.quantity("force_y");
+  const measure_choices& mc = params.measures;
+  // the record's quantity under the chosen bins (records without the
+  // authors' measures have only the centre-binned, per-contact ones)
+  out.wholly_inside = mc.wholly_inside && r.has_quantity("count_in");
+  const std::string in = out.wholly_inside ? "_in" : "";
+  out.overlap_per_particle = mc.overlap_per_particle && r.has_quantity("overlap_pp");
+  const bool per_particle = out.overlap_per_particle;
+  out.count_quantity = "count" + in;
+  out.overlap_quantity = (per_particle ? "overlap_pp" : "overlap") + in;
+  const std::size_t q_count = r.quantity("count" + in), q_force = r.quantity("force" + in),
+                    q_overlap = r.quantity((per_particle ? "overlap_pp" : "overlap") + in),
+                    q_speed = r.quantity("speed" + in), q_force_y = r.quantity("force_y" + in),
+                    q_vx = r.quantity("vx" + in), q_vy = r.quantity("vy" + in), q_vz = r.quantity("vz" + in),
+                    q_overlap_contact = r.quantity("overlap" + in);
+  auto velocity_series = [&](std::size_t b) {
+    if (!mc.speed_of_mean_velocity) return r.series(q_speed, b);
+    std::vector<double> v(r.samples());
+    for (std::size_t k = 0; k < v.size(); ++k)
+      v[k] = std::hypot(r.value(k, q_vx, b), r.value(k, q_vy, b), r.value(k, q_vz, b));
+    return v;
+  };
   const std::vector<double>& t = r.times();
   out.arrival.assign(nb, std::nan(""));
   out.delta_m.assign(nb, std::nan(""));
@@ -141,8 +205,9 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
                                    .baseline_samples = params.baseline_samples});
     out.arrival[b] = a;
     if (!std::isfinite(a)) continue;
-    out.delta_m[b] = peak(t, r.series(q_overlap, b), a);
-    out.v_m[b] = peak(t, r.series(q_speed, b), a);
+    const double from = mc.whole_series ? -1e300 : a;
+    out.delta_m[b] = peak(t, r.series(q_overlap, b), from);
+    out.v_m[b] = peak(t, velocity_series(b), from);
   }
   // rows: full enough at t = 0
   std::vector<double> row_count(nz, 0.0);
@@ -152,7 +217,7 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   }
   const double fullest = *std::max_element(row_count.begin(), row_count.end());
   auto in_region = [&](double y) { return y >= params.margin && y <= params.length - params.margin; };
-  std::vector<double> cws, cps, dms, vms, d0s;
+  std::vector<double> cws, cps, dms, vms, d0s, d0cs;
   for (std::size_t k = 0; k < nz; ++k) {
     if (!(row_count[k] >= params.min_fill * fullest) || !(fullest > 0)) continue;
     if (r.z_center(k) - 0.5 * r.layout().grid.bin < params.floor_sheet - 1e-12) continue;
@@ -161,7 +226,7 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
     row.z = r.z_center(k);
     row.depth = params.fill_height - row.z;
     row.count = row_count[k];
-    std::vector<double> y(ny), ta(ny), d0, dm, vm;
+    std::vector<double> y(ny), ta(ny), d0, d0c, dm, vm;
     for (std::size_t j = 0; j < ny; ++j) {
       const std::size_t b = k * ny + j;
       y[j] = r.y_center(j);
@@ -169,11 +234,12 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
       row.arrivals += std::isfinite(ta[j]);
       if (!in_region(y[j]) || !(r.value(0, q_count, b) > 0)) continue;
       d0.push_back(r.value(0, q_overlap, b));
+      d0c.push_back(r.value(0, q_overlap_contact, b));
       dm.push_back(out.delta_m[b]);
       vm.push_back(out.v_m[b]);
     }
-    row.cw = wave_speed(y, ta, params.cw_window[0], params.cw_window[1]);
-    row.cp = wave_speed(y, ta, params.cp_window[0], params.cp_window[1]);
+    row.cw = wave_speed(y, ta, params.cw_window[0], params.cw_window[1], mc.fit);
+    row.cp = wave_speed(y, ta, params.cp_window[0], params.cp_window[1], mc.fit);
     row.cw.reliable = reliable(row.cw, params.fits);
     row.cp.reliable = reliable(row.cp, params.fits);
     row.delta0 = mean_and_sigma(d0).mean;
@@ -184,6 +250,7 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
     dms.push_back(row.delta_m);
     vms.push_back(row.v_m);
     d0s.push_back(row.delta0);
+    d0cs.push_back(mean_and_sigma(d0c).mean);
     out.rows.push_back(row);
   }
   // only reliable depth fits enter the means, and too few of them give none
@@ -196,6 +263,7 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   out.delta_m_mean = mean_and_sigma(dms);
   out.v_m_mean = mean_and_sigma(vms);
   out.delta0 = mean_and_sigma(d0s);
+  out.delta0_per_contact = mean_and_sigma(d0cs);
 
   std::vector<std::vector<double>> heights(r.columns()), tracked(r.columns());
   std::vector<double> yc(r.columns());
@@ -216,7 +284,7 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   const bed_material& m = params.material;
   if (m.youngs_modulus > 0 && m.radius > 0 && m.density > 0 && std::isfinite(out.delta0.mean)) {
     const double mass = 4.0 / 3.0 * theory::pi * m.radius * m.radius * m.radius * m.density;
-    out.c0_predicted = acoustic_speed(m.youngs_modulus, m.poisson_ratio, m.radius, mass, out.delta0.mean);
+    out.c0_predicted = acoustic_speed(m.youngs_modulus, m.poisson_ratio, m.radius, mass, out.delta0_per_contact.mean);
     const double c0 = params.c0 > 0 ? params.c0 : out.c0_predicted;
     out.mach = out.cp.mean / c0;
     if (out.v_m_mean.mean > 0)

@@ -94,8 +94,18 @@ inline bool reliable(const speed_fit& f, const fit_rules& r) {
   return std::isfinite(f.speed) && f.points >= r.min_points && f.speed_error <= r.max_relative_error * f.speed;
 }
 
-// Speed from arrival times t(y) for y in [y_lo, y_hi], fitting t = y / c + t0.
-inline speed_fit wave_speed(const std::vector<double>& y, const std::vector<double>& t, double y_lo, double y_hi) {
+// Which variable a speed fit takes as dependent: the arrival time against
+// position (t = y / c + t0, c = 1 / slope: the positions are exact and the
+// times carry the picking's scatter), or position against time
+// (y = c t + y0, the paper's figure and its authors' MATLAB). They agree on
+// clean data; with scattered arrivals the second is pulled towards lower
+// speeds (the error is in the regressor) and its outlier cut acts on y.
+enum class speed_fit_axis { time_on_position, position_on_time };
+
+// Speed from arrival times t(y) for y in [y_lo, y_hi], one line fit, points
+// more than 2 sigma off rejected, then refitted.
+inline speed_fit wave_speed(const std::vector<double>& y, const std::vector<double>& t, double y_lo, double y_hi,
+                            speed_fit_axis axis = speed_fit_axis::time_on_position) {
   if (y.size() != t.size())
     throw configuration_error(graindem::detail::message("wave_speed: ", y.size(), " positions for ", t.size(), " times"));
   std::vector<double> ys, ts;
@@ -106,12 +116,13 @@ inline speed_fit wave_speed(const std::vector<double>& y, const std::vector<doub
     }
   speed_fit s;
   if (ys.size() < 3) return s;
-  const line_fit f = fit_line_rejecting_outliers(ys, ts, 2.0);
+  const bool on_time = axis == speed_fit_axis::position_on_time;
+  const line_fit f = on_time ? fit_line_rejecting_outliers(ts, ys, 2.0) : fit_line_rejecting_outliers(ys, ts, 2.0);
   s.points = f.points;
   s.rejected = ys.size() - f.points;
   if (!(f.slope > 0)) return s;
-  s.speed = 1 / f.slope;
-  s.speed_error = f.slope_error / (f.slope * f.slope);
+  s.speed = on_time ? f.slope : 1 / f.slope;
+  s.speed_error = on_time ? f.slope_error : f.slope_error / (f.slope * f.slope);
   return s;
 }
 

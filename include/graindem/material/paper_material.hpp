@@ -24,9 +24,11 @@ inline material_table materials() {
   return material_table({{.youngs_modulus = youngs_modulus, .poisson_ratio = poisson_ratio}}, interaction());
 }
 
-// The pouring values: e = 0, rolling viscous damping 0.
-inline material_table pouring_materials() {
-  return material_table({{.youngs_modulus = youngs_modulus, .poisson_ratio = poisson_ratio}}, interaction(0.0, 0.0));
+// The pouring values: e = 0 (the paper's text; its authors' pour script
+// has 0.06), rolling viscous damping 0.
+inline material_table pouring_materials(double restitution = 0.0) {
+  return material_table({{.youngs_modulus = youngs_modulus, .poisson_ratio = poisson_ratio}},
+                        interaction(restitution, 0.0));
 }
 
 }  // namespace graindem::paper
