@@ -7,7 +7,7 @@
 // at-rest surface dilation Delta z, and the theory beside them.
 //
 // usage: shock --bed BED.gdck|BED.dump [--out DIR] [--wave P|S] [--speed V]
-//              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor]
+//              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor] [--floor-in-piston]
 //              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S] [--resettle-threshold N]
 //              [--zero-velocities]
 //              [--length M] [--width M] [--height M] [--threads T] [--dt S]
@@ -31,6 +31,10 @@
 // settles (velocities zeroed every 25 ms) until the mean net force per
 // particle is below --resettle-threshold (1e-11 N) or for at most --resettle
 // (1) seconds; the report gives the bed's mean net force when the wave starts.
+// --floor-in-piston gives the frozen floor's particles inside the piston sheet
+// v_p too, which they keep, force-free, ploughing along the floor until they
+// leave through the far wall: what the authors' LIGGGHTS script does (fix
+// freeze zeroes force, not velocity; docs/metre.md measures its effect).
 // --zero-velocities sets every translational velocity to 0 and takes one
 // step before the wave, as the authors' shock script does. The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
@@ -127,6 +131,7 @@ int shock_program(int argc, char** argv) {
       else usage("--variant is full, strip, top or bottom, not '" + v + "'");
     } else if (a == "--both-ends") o.source.where = graindem::wave::ends::both;
     else if (a == "--no-frozen-floor") o.source.freeze_floor = false;
+    else if (a == "--floor-in-piston") o.source.floor_in_piston = true;
     else if (a == "--half-depth") o.source.half_depth = args.number();
     else if (a == "--frequency") o.frequency = args.number();
     else if (a == "--duration") o.duration = args.number();

@@ -88,7 +88,8 @@ struct shock_outcome {
   ga::sensor_record record;
   ga::shock_result result;
   gd::wave::started started;
-  std::size_t lost = 0;
+  std::size_t lost = 0;          // particles that left the channel, the ploughs apart
+  std::size_t ploughs_left = 0;  // ploughing floor particles (--floor-in-piston) that left through the far wall
   double wall = 0, work = 0;  // [s], particle-steps
   std::string record_path;
   // stopped at the wall-time budget: nothing analysed, continue from resume_path
@@ -116,7 +117,8 @@ inline std::string run_fingerprint(const shock_options& o) {
   std::ostringstream f;
   f.precision(17);
   f << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nsheet " << int(o.source.sheet)
-    << "\nends " << int(o.source.where) << "\nfrozen_floor " << o.source.freeze_floor << "\nhalf_depth "
+    << "\nends " << int(o.source.where) << "\nfrozen_floor " << o.source.freeze_floor
+    << (o.source.floor_in_piston ? "\nfloor_in_piston 1" : "") << "\nhalf_depth "
     << o.source.half_depth << "\nfrequency " << o.frequency << "\nduration " << o.duration << "\nresettle "
     << o.resettle << ' ' << o.resettle_threshold << (o.zero_velocities ? "\nzero_velocities 1" : "") << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
     << "\nsampling " << o.scale_sampling << ' ' << o.when.fine_every << ' ' << o.when.fine_until << ' '
@@ -151,6 +153,11 @@ inline void write_resume_point(gd::io::binary_writer& w, const resume_point& r, 
   }
   w.put_array(ids);
   w.put_array(xyz);
+  // only in runs with it, so the checkpoints of runs without it keep their layout
+  if (o.source.floor_in_piston) {
+    w.put(r.started.floor_source_mask);
+    w.put(std::uint64_t(r.started.floor_source_particles));
+  }
 }
 
 inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const shock_options& o) {
@@ -187,6 +194,10 @@ inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const
   r.get_array(xyz, "start positions");
   if (xyz.size() != 3 * ids.size()) r.fail("the start positions do not match their ids");
   for (std::size_t k = 0; k < ids.size(); ++k) p.start[ids[k]] = {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+  if (o.source.floor_in_piston) {
+    p.started.floor_source_mask = r.get<std::uint32_t>("floor source mask");
+    p.started.floor_source_particles = std::size_t(r.get<std::uint64_t>("floor source particles"));
+  }
   return p;
 }
 
@@ -560,7 +571,12 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   out.work = work_before + piece_work;
   if (o.progress) bar.finish(sim.time() - t0, piece_work);
   out.wall = wall_before + whole.max(bar.elapsed());
-  out.lost = std::size_t(whole.sum(double(sim.lost().size())));
+  // the ploughing floor particles (--floor-in-piston) leave through the far
+  // wall by design: counted apart from the particles the bed lost
+  double ploughs_left = 0;
+  for (const gd::lost_particle& l : sim.lost()) ploughs_left += (l.last_state.groups & out.started.floor_source_mask) != 0;
+  out.ploughs_left = std::size_t(whole.sum(ploughs_left));
+  out.lost = std::size_t(whole.sum(double(sim.lost().size()))) - out.ploughs_left;
   {
     gd::io::checkpoint_writer w;
     sim.save_state(w.section("simulation"));
@@ -788,10 +804,17 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                 o.bed.particles, phi_text);
   t << line;
   if (o.wall > 0) {
+    char ploughs[160] = "";
+    if (opt.source.floor_in_piston)
+      std::snprintf(ploughs, sizeof ploughs,
+                    "; %zu floor particles of the sheet plough on at v_p, force-free (--floor-in-piston), %zu of them "
+                    "left through the far wall",
+                    o.started.floor_source_particles, o.ploughs_left);
     std::snprintf(line, sizeof line,
-                "  source: %zu particles (floor sheet of %zu frozen: %s); %.3g s simulated in %.0f s of wall time, %.2f "
+                "  source: %zu particles (floor sheet of %zu frozen: %s%s); %.3g s simulated in %.0f s of wall time, %.2f "
                 "M particle-steps/s; %zu samples; %zu particles lost\n",
                 o.started.source_particles, o.started.floor_particles, opt.source.freeze_floor ? "yes" : "no",
+                ploughs,
                 opt.duration, o.wall, o.work / std::max(o.wall, 1e-9) / 1e6, rec.samples(), o.lost);
     t << line;
   } else {

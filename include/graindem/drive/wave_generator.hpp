@@ -10,6 +10,12 @@
 // surface) or the bottom half (within `half_depth` of the floor); with or
 // without the frozen floor sheet (0 <= z < 2R); one source or two at opposite
 // ends (colliding waves; the far sheet L - 2R < y <= L moves in -y).
+// With `floor_in_piston` the frozen floor's particles inside the piston sheet
+// are given v_p as well and keep it, force-free, for the rest of the run:
+// what the authors' LIGGGHTS script does (its `velocity pistons set` reaches
+// the floor particles of the sheet, and `fix freeze` zeroes their force, not
+// their velocity), so they plough along the floor at v_p until they leave
+// the channel through the far wall (counted as lost).
 //
 // A generator is applied once, at the start of the shock:
 //   wave::virtual_piston gen({.speed = 10});
@@ -45,11 +51,12 @@ struct source_params {
   ends where = ends::one;
   bool freeze_floor = true;       // the paper fixes 0 <= z < 2R before the shock
   double half_depth = 0.10;       // [m] the paper's top/bottom halves: 10 cm
+  bool floor_in_piston = false;   // the floor's piston-sheet particles move on at v_p (see the top)
 };
 
 struct started {
-  std::uint32_t source_mask = 0, far_source_mask = 0, floor_mask = 0;
-  std::size_t source_particles = 0, far_source_particles = 0, floor_particles = 0;
+  std::uint32_t source_mask = 0, far_source_mask = 0, floor_mask = 0, floor_source_mask = 0;
+  std::size_t source_particles = 0, far_source_particles = 0, floor_particles = 0, floor_source_particles = 0;
 };
 
 namespace detail {
@@ -86,9 +93,21 @@ started select(Sim& sim, const channel_frame& f, const source_params& s, const s
   const particles& p = sim.state();
   const double R2 = 2 * f.radius;
   auto on_floor = [&](std::size_t i) { return s.freeze_floor && p.position(i).z < R2; };
+  // the floor's particles of the near sheet, when they are to plough on at v_p
+  auto floor_source = [&](std::size_t i) {
+    return s.floor_in_piston && on_floor(i) && p.position(i).y < R2 && in_extent(p.position(i), f, s);
+  };
   if (s.freeze_floor) {
     r.floor_mask = sim.define_group("floor");
-    r.floor_particles = sim.add_to_group(r.floor_mask, [&](std::size_t i) { return p.position(i).z < R2; });
+    r.floor_particles =
+        sim.add_to_group(r.floor_mask, [&](std::size_t i) { return p.position(i).z < R2 && !floor_source(i); });
+  }
+  if (s.floor_in_piston) {
+    if (!s.freeze_floor)
+      throw configuration_error(graindem::detail::message(
+          name, ": floor_in_piston moves the frozen floor's piston particles; it needs the frozen floor"));
+    r.floor_source_mask = sim.define_group(name + "_floor");
+    r.floor_source_particles = sim.add_to_group(r.floor_source_mask, floor_source);
   }
   r.source_mask = sim.define_group(name);
   r.source_particles = sim.add_to_group(r.source_mask, [&](std::size_t i) {
@@ -111,6 +130,7 @@ started select(Sim& sim, const channel_frame& f, const source_params& s, const s
     whole(r.floor_mask, r.floor_particles);
     whole(r.source_mask, r.source_particles);
     whole(r.far_source_mask, r.far_source_particles);
+    whole(r.floor_source_mask, r.floor_source_particles);
   }
   if (r.source_particles == 0)
     throw configuration_error(graindem::detail::message(name, ": no particle lies in the source sheet (y < ", R2,
@@ -128,6 +148,7 @@ struct virtual_piston {
   started start(Sim& sim, const channel_frame& f) const {
     detail::check(sim, f, params, "virtual_piston");
     const started r = detail::select(sim, f, params, "piston");
+    if (r.floor_source_mask) sim.drive(r.floor_source_mask, prescribed_velocity{{0, params.speed, 0}, {}});
     particles& p = sim.modify();
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.groups()[i] & r.source_mask) p.set_velocity(i, {0, params.speed, 0});
@@ -149,6 +170,8 @@ struct virtual_bender {
     detail::check(sim, f, params, "virtual_bender");
     if (!(frequency > 0) || !std::isfinite(frequency))
       throw configuration_error(graindem::detail::message("virtual_bender: frequency ", frequency, " Hz must be positive"));
+    if (params.floor_in_piston)
+      throw configuration_error("virtual_bender: floor_in_piston is a piston's option");
     const started r = detail::select(sim, f, params, "bender");
     const oscillation one_period{{0, 0, amplitude()}, frequency, 1 / frequency};
     sim.drive(r.source_mask, one_period);
