@@ -573,10 +573,14 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   out.wall = wall_before + whole.max(bar.elapsed());
   // the ploughing floor particles (--floor-in-piston) leave through the far
   // wall by design: counted apart from the particles the bed lost
-  double ploughs_left = 0;
-  for (const gd::lost_particle& l : sim.lost()) ploughs_left += (l.last_state.groups & out.started.floor_source_mask) != 0;
-  out.ploughs_left = std::size_t(whole.sum(ploughs_left));
-  out.lost = std::size_t(whole.sum(double(sim.lost().size()))) - out.ploughs_left;
+  double ploughs_lost = 0, ploughs_out = 0;
+  for (const gd::lost_particle& l : sim.lost()) ploughs_lost += (l.last_state.groups & out.started.floor_source_mask) != 0;
+  if (out.started.floor_source_mask)  // past the far wall (the channel's y axis is open: they move on, felt by nothing)
+    for (std::size_t i = 0; i < sim.owned_count(); ++i)
+      ploughs_out += (sim.state().groups()[i] & out.started.floor_source_mask) && sim.state().position(i).y > bed.length;
+  const std::size_t lost_ploughs = std::size_t(whole.sum(ploughs_lost));
+  out.ploughs_left = lost_ploughs + std::size_t(whole.sum(ploughs_out));
+  out.lost = std::size_t(whole.sum(double(sim.lost().size()))) - lost_ploughs;
   {
     gd::io::checkpoint_writer w;
     sim.save_state(w.section("simulation"));
