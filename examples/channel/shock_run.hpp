@@ -248,54 +248,48 @@ dump_fields fields_of(const Sim& sim, const std::map<std::int64_t, gd::vec3d>& s
 }
 
 // The analysis options shared by shock, sweep and analyze; true when `a` was one.
+// One of two named values: true for `yes`; anything else is refused, naming both.
+inline bool either(channel_cli::arguments& args, const char* yes, const char* no, const char* meaning) {
+  const std::string v = args.text();
+  if (v != yes && v != no) args.refuse(std::string("is ") + meaning + ", not '" + v + "'");
+  return v == yes;
+}
+
 inline bool analysis_option(channel_cli::arguments& args, const std::string& a, ga::shock_analysis_params& p) {
   if (a == "--cw-window") p.cw_window = args.window();
   else if (a == "--cp-window") p.cp_window = args.window();
   else if (a == "--margin") p.margin = args.number();
   else if (a == "--c0") p.c0 = args.number();
-  else if (a == "--arrival") {
-    const std::string v = args.text();
-    if (v == "initial") p.arrival = ga::arrival_rule::initial_sample;
-    else if (v == "baseline") p.arrival = ga::arrival_rule::baseline;
-    else args.refuse("is initial or baseline, not '" + v + "'");
-  } else if (a == "--baseline-samples") {
+  else if (a == "--arrival")
+    p.arrival = either(args, "baseline", "initial", "initial or baseline") ? ga::arrival_rule::baseline
+                                                                          : ga::arrival_rule::initial_sample;
+  else if (a == "--baseline-samples") {
     const double n = args.number();
     if (!(n >= 1) || n != std::floor(n)) args.refuse("is a whole number of at least 1");
     p.baseline_samples = std::size_t(n);
-  } else if (a == "--arrival-signal") {
-    const std::string v = args.text();
-    if (v == "force" || v == "force_y") p.arrival_on_force_y = v == "force_y";
-    else args.refuse("is force (mean |F|) or force_y (|mean F_y|), not '" + v + "'");
-  } else if (a == "--keep-floor-row") p.floor_sheet = -1;  // resolved to 0 below
-  else if (a == "--measures") {
+  } else if (a == "--arrival-signal")
+    p.arrival_on_force_y = either(args, "force_y", "force", "force (mean |F|) or force_y (|mean F_y|)");
+  else if (a == "--keep-floor-row") p.floor_sheet = -1;  // resolved to 0 below
+  else if (a == "--measures")
     // all of the measurement's definitions at once; the options below then change one
-    const std::string v = args.text();
-    if (v == "paper") p.measures = ga::measure_choices{};
-    else if (v == "centre") p.measures = ga::centre_binned_measures();
-    else args.refuse("is paper (the paper's definitions, the default) or centre (every centre in a bin, overlap per "
-                     "contact, mean |v|, maxima after the arrival, t fitted against y), not '" + v + "'");
-  } else if (a == "--bins") {
-    const std::string v = args.text();
-    if (v == "inside" || v == "centre") p.measures.wholly_inside = v == "inside";
-    else args.refuse("is inside (particles wholly inside a bin) or centre (every centre in it), not '" + v + "'");
-  } else if (a == "--overlap") {
-    const std::string v = args.text();
-    if (v == "particle" || v == "contact") p.measures.overlap_per_particle = v == "particle";
-    else args.refuse("is particle (per-particle means, none: 0) or contact (per contact), not '" + v + "'");
-  } else if (a == "--vm") {
-    const std::string v = args.text();
-    if (v == "velocity" || v == "speed") p.measures.speed_of_mean_velocity = v == "velocity";
-    else args.refuse("is velocity (|mean v| of a bin) or speed (its mean |v|), not '" + v + "'");
-  } else if (a == "--maxima") {
-    const std::string v = args.text();
-    if (v == "whole" || v == "after-arrival") p.measures.whole_series = v == "whole";
-    else args.refuse("is whole (over the whole series) or after-arrival, not '" + v + "'");
-  } else if (a == "--fit") {
-    const std::string v = args.text();
-    if (v == "position" || v == "time")
-      p.measures.fit = v == "position" ? ga::speed_fit_axis::position_on_time : ga::speed_fit_axis::time_on_position;
-    else args.refuse("is position (y fitted against t) or time (t fitted against y), not '" + v + "'");
-  } else return false;
+    p.measures = either(args, "paper", "centre",
+                        "paper (the paper's definitions, the default) or centre (every centre in a bin, overlap per "
+                        "contact, mean |v|, maxima after the arrival, t fitted against y)")
+                     ? ga::measure_choices{}
+                     : ga::centre_binned_measures();
+  else if (a == "--bins")
+    p.measures.wholly_inside = either(args, "inside", "centre", "inside (particles wholly inside a bin) or centre (every centre in it)");
+  else if (a == "--overlap")
+    p.measures.overlap_per_particle = either(args, "particle", "contact", "particle (per-particle means, none: 0) or contact (per contact)");
+  else if (a == "--vm")
+    p.measures.speed_of_mean_velocity = either(args, "velocity", "speed", "velocity (|mean v| of a bin) or speed (its mean |v|)");
+  else if (a == "--maxima")
+    p.measures.whole_series = either(args, "whole", "after-arrival", "whole (over the whole series) or after-arrival");
+  else if (a == "--fit")
+    p.measures.fit = either(args, "position", "time", "position (y fitted against t) or time (t fitted against y)")
+                         ? ga::speed_fit_axis::position_on_time
+                         : ga::speed_fit_axis::time_on_position;
+  else return false;
   return true;
 }
 
