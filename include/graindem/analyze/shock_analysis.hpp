@@ -176,11 +176,10 @@ inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params 
   out.wholly_inside = mc.wholly_inside && r.has_quantity("count_in");
   const std::string in = out.wholly_inside ? "_in" : "";
   out.overlap_per_particle = mc.overlap_per_particle && r.has_quantity("overlap_pp");
-  const bool per_particle = out.overlap_per_particle;
   out.count_quantity = "count" + in;
-  out.overlap_quantity = (per_particle ? "overlap_pp" : "overlap") + in;
-  const std::size_t q_count = r.quantity("count" + in), q_force = r.quantity("force" + in),
-                    q_overlap = r.quantity((per_particle ? "overlap_pp" : "overlap") + in),
+  out.overlap_quantity = (out.overlap_per_particle ? "overlap_pp" : "overlap") + in;
+  const std::size_t q_count = r.quantity(out.count_quantity), q_force = r.quantity("force" + in),
+                    q_overlap = r.quantity(out.overlap_quantity),
                     q_speed = r.quantity("speed" + in), q_force_y = r.quantity("force_y" + in),
                     q_vx = r.quantity("vx" + in), q_vy = r.quantity("vy" + in), q_vz = r.quantity("vz" + in),
                     q_overlap_contact = r.quantity("overlap" + in);

@@ -83,6 +83,9 @@ void check(const Sim&, const channel_frame& f, const source_params& s, const cha
   if (!std::isfinite(s.speed) || !(s.half_depth > 0))
     throw configuration_error(graindem::detail::message(who, ": speed ", s.speed, " m/s must be finite, half depth ",
                                                         s.half_depth, " m positive"));
+  if (s.floor_in_piston && !s.freeze_floor)
+    throw configuration_error(graindem::detail::message(
+        who, ": floor_in_piston moves the frozen floor's piston particles; it needs the frozen floor"));
 }
 
 // Selects the near sheet (y < 2R), the far one (y > L - 2R) if asked, and
@@ -103,9 +106,6 @@ started select(Sim& sim, const channel_frame& f, const source_params& s, const s
         sim.add_to_group(r.floor_mask, [&](std::size_t i) { return p.position(i).z < R2 && !floor_source(i); });
   }
   if (s.floor_in_piston) {
-    if (!s.freeze_floor)
-      throw configuration_error(graindem::detail::message(
-          name, ": floor_in_piston moves the frozen floor's piston particles; it needs the frozen floor"));
     r.floor_source_mask = sim.define_group(name + "_floor");
     r.floor_source_particles = sim.add_to_group(r.floor_source_mask, floor_source);
   }
