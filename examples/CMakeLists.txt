@@ -73,6 +73,11 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_resume.sh $<TARGET_FILE:shock> $<TARGET_FILE:sweep>
                    ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/resume_smoke)
   set_tests_properties(example_shock_sweep_resume PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  # The authors' piston: ploughs removed past the far wall, counted, and resumable.
+  add_test(NAME example_shock_ploughs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_ploughs.sh $<TARGET_FILE:shock> ${_smoke}/bed.gdck
+                   ${CMAKE_CURRENT_BINARY_DIR}/ploughs_smoke)
+  set_tests_properties(example_shock_ploughs PROPERTIES DEPENDS example_prepare_resume LABELS example)
   # The seed paper's sweep end to end at the smallest scale, with the table beside the paper's.
   add_test(NAME reproduce_smoke
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reproduce.sh smoke ${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke 1)

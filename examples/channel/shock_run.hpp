@@ -90,6 +90,7 @@ struct shock_outcome {
   gd::wave::started started;
   std::size_t lost = 0;          // particles that left the channel, the ploughs apart
   std::size_t ploughs_left = 0;  // ploughing floor particles (--floor-in-piston) that left through the far wall
+  std::size_t ploughs_removed = 0;  // of those, removed 2R past it
   double wall = 0, work = 0;  // [s], particle-steps
   std::string record_path;
   // stopped at the wall-time budget: nothing analysed, continue from resume_path
@@ -110,6 +111,7 @@ struct resume_point {
   std::size_t samples = 0;       // in the sensor record
   double wall = 0, work = 0;     // [s], particle-steps so far
   std::map<std::int64_t, gd::vec3d> start;  // positions at t = 0 (dump displacements)
+  std::size_t ploughs_removed = 0;           // past the far wall (--floor-in-piston)
 };
 
 // The options that decide the run itself (not its analysis), as "key value" lines.
@@ -379,6 +381,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
                                                         " does not exist (the run was not stopped, or finished)"));
     ck.emplace(resume_path);
     resumed = read_resume_point(*ck, o);
+    if (ck->has("ploughs")) resumed->ploughs_removed = std::size_t(ck->section("ploughs").get<std::uint64_t>("ploughs removed"));
     bed = resumed->bed;
     so.dt = gd::saved_time_step(ck->section("simulation"));
   } else if (ends_with(o.bed, ".gdck")) {
@@ -528,6 +531,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr);
   const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt()));
   channel_example::counter work;
+  // ploughs past the far wall removed so far, on this process (a resumed run's on process 0)
+  double ploughs_removed = resumed && root ? double(resumed->ploughs_removed) : 0;
   while (done < steps) {
     const std::int64_t n = std::min(chunk, steps - done);
     gd::run_guarded(sim, n, guard, (fs::path(o.out) / "stopped.gdck").string(), [&](auto& s) {
@@ -539,6 +544,20 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       }
     });
     done += n;
+    // Ploughs (--floor-in-piston) past the far wall's plane have left the
+    // channel and nothing there feels them; kept, their flight at v_p would
+    // stretch the neighbour grid along y until it coarsens, and ask for a
+    // rebuild every few steps, for the rest of the run.
+    if (out.started.floor_source_mask) {
+      const std::uint32_t m = out.started.floor_source_mask;
+      const double beyond = bed.length + 2 * R;
+      auto gone = [&](std::size_t i) {
+        return (sim.state().groups()[i] & m) && sim.state().position(i).y > beyond;
+      };
+      double any = 0;
+      for (std::size_t i = 0; i < sim.owned_count() && !any; ++i) any = gone(i);
+      if (whole.max(any) > 0) ploughs_removed += double(sim.remove_particles(gone).size());
+    }
     // the whole bed's particle-steps: the processes' shares at the start of the run
     if (o.progress)
       bar.update(double(done) / double(steps), sim.time() - t0, double(bed.particles) * double(done - done_before));
@@ -550,6 +569,9 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       gd::io::checkpoint_writer w;
       sim.save_state(w.section("simulation"));
       write_resume_point(w.section("shock"), at, o);
+      // a section of its own, so stopped runs written before it still resume
+      const double removed = whole.sum(ploughs_removed);
+      if (o.source.floor_in_piston) w.section("ploughs").put(std::uint64_t(removed));
       if (root) w.write(resume_path);
       out.stopped = true;
       out.bed = bed;
@@ -573,7 +595,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     for (std::size_t i = 0; i < sim.owned_count(); ++i)
       ploughs_out += (sim.state().groups()[i] & out.started.floor_source_mask) && sim.state().position(i).y > bed.length;
   const std::size_t lost_ploughs = std::size_t(whole.sum(ploughs_lost));
-  out.ploughs_left = lost_ploughs + std::size_t(whole.sum(ploughs_out));
+  out.ploughs_removed = std::size_t(whole.sum(ploughs_removed));
+  out.ploughs_left = lost_ploughs + std::size_t(whole.sum(ploughs_out)) + out.ploughs_removed;
   out.lost = std::size_t(whole.sum(double(sim.lost().size()))) - lost_ploughs;
   {
     gd::io::checkpoint_writer w;
@@ -802,12 +825,12 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                 o.bed.particles, phi_text);
   t << line;
   if (o.wall > 0) {
-    char ploughs[160] = "";
+    char ploughs[240] = "";
     if (opt.source.floor_in_piston)
       std::snprintf(ploughs, sizeof ploughs,
                     "; %zu floor particles of the sheet plough on at v_p, force-free (--floor-in-piston), %zu of them "
-                    "left through the far wall",
-                    o.started.floor_source_particles, o.ploughs_left);
+                    "left through the far wall (%zu removed 2R past it)",
+                    o.started.floor_source_particles, o.ploughs_left, o.ploughs_removed);
     std::snprintf(line, sizeof line,
                 "  source: %zu particles (floor sheet of %zu frozen: %s%s); %.3g s simulated in %.0f s of wall time, %.2f "
                 "M particle-steps/s; %zu samples; %zu particles lost\n",
