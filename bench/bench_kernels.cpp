@@ -130,6 +130,30 @@ void BM_neighbor_build(benchmark::State& state) {
       benchmark::Counter(double(b.p.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// The bed open at the top, as a channel is; with Arg(1), 1 % of its grains
+// thrown up to 30 m (10 m/s under lunar gravity), as a strong shock throws
+// them: the grid must keep the bed's cells at the cutoff, so the two cost
+// about the same.
+void BM_neighbor_build_thrown(benchmark::State& state) {
+  const bed& b = shared_bed();
+  gd::particles p = b.p;
+  gd::domain d = b.d;
+  d.axes[2] = {};  // open
+  if (state.range(0)) {
+    gd::random_stream rng(11);
+    gd::particles& q = p;
+    for (std::size_t i = 0; i < q.size(); i += 100) q[gd::field::z][i] += rng.uniform(0.05, 30.0);
+  }
+  gd::verlet_list list;
+  for (auto _ : state) {
+    list.build(p, d, 5e-4);
+    benchmark::DoNotOptimize(list.pair_count());
+  }
+  const auto c = list.grid().counts();
+  state.counters["cells"] = double(c[0] * c[1] * c[2]);
+  state.counters["particles/s"] = benchmark::Counter(double(p.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_integrate(benchmark::State& state) {
   bed& b = shared_bed();
   gd::particles p = b.p;
@@ -197,6 +221,7 @@ BENCHMARK_TEMPLATE(BM_vectorized, paper)->Arg(1)->Arg(2);
 BENCHMARK_TEMPLATE(BM_reference, paper_corrected);
 BENCHMARK_TEMPLATE(BM_vectorized, paper_corrected)->Arg(1)->Arg(2);
 BENCHMARK(BM_neighbor_build);
+BENCHMARK(BM_neighbor_build_thrown)->Arg(0)->Arg(1);
 BENCHMARK(BM_integrate);
 BENCHMARK(BM_raw_integrate_loop);
 BENCHMARK_MAIN();

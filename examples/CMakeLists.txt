@@ -78,6 +78,15 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_ploughs.sh $<TARGET_FILE:shock> ${_smoke}/bed.gdck
                    ${CMAKE_CURRENT_BINARY_DIR}/ploughs_smoke)
   set_tests_properties(example_shock_ploughs PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  add_test(NAME example_shock_zero_velocities
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_zero_velocities.sh $<TARGET_FILE:shock>
+                   ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/zero_velocities_smoke)
+  set_tests_properties(example_shock_zero_velocities PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  # a restitution while pouring outside [0, 1] is refused (the material itself: test_materials)
+  add_test(NAME example_prepare_pour_restitution_refused
+           COMMAND prepare --out ${_smoke}_e15 ${_smoke_args} --pour-restitution 1.5)
+  set_tests_properties(example_prepare_pour_restitution_refused PROPERTIES LABELS example
+                       PASS_REGULAR_EXPRESSION "--pour-restitution is a coefficient of restitution in \\[0, 1\\], not 1.5")
   # The seed paper's sweep end to end at the smallest scale, with the table beside the paper's.
   add_test(NAME reproduce_smoke
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reproduce.sh smoke ${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke 1)

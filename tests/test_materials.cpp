@@ -34,6 +34,28 @@ TEST_CASE("pair mixing follows LIGGGHTS' Y*, G* and beta") {
   CHECK(gd::material_table({{5e6, 0.2}}, {.restitution = 1.0}).coefficients(1, 1).beta == 0.0);
 }
 
+TEST_CASE("the paper's pouring material: e = 0 by default, the authors' 0.06 on request, no rolling damping") {
+  const auto table = gd::paper::materials().coefficients(1, 1);
+  const auto pour = gd::paper::pouring_materials().coefficients(1, 1);
+  const auto authors = gd::paper::pouring_materials(0.06).coefficients(1, 1);
+  CHECK(pour.beta == -1.0);  // e = 0: LIGGGHTS' limit, critical damping
+  const double l = std::log(0.06);
+  CHECK(authors.beta == doctest::Approx(l / std::sqrt(l * l + M_PI * M_PI)).epsilon(1e-15));
+  CHECK(authors.beta > pour.beta);
+  CHECK(authors.beta < table.beta);  // less elastic than the table's e = 0.5
+  for (const auto& k : {pour, authors}) {
+    CHECK(k.rolling_damping == 0.0);
+    // everything else is the table's
+    CHECK(k.youngs_effective == table.youngs_effective);
+    CHECK(k.shear_effective == table.shear_effective);
+    CHECK(k.friction == table.friction);
+    CHECK(k.rolling_friction == table.rolling_friction);
+    CHECK(k.cohesion_energy_density == table.cohesion_energy_density);
+  }
+  CHECK(table.rolling_damping == 2.0);
+  CHECK(contains(error_of([] { gd::paper::pouring_materials(1.5); }), "coefficient of restitution 1.5"));
+}
+
 TEST_CASE("invalid materials are refused with a message naming the value") {
   const gd::interaction_properties ok{};
   CHECK(contains(error_of([&] { gd::material_table({{0.0, 0.2}}, ok); }), "Young's modulus 0 Pa"));

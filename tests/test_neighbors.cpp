@@ -66,6 +66,38 @@ TEST_CASE("Verlet list equals brute force for random configurations") {
     CHECK(list.grid().cell_count() <= 2 * p.size() + 64);
     CHECK(gd::listed_pairs(list) == gd::brute_force_pairs(p, gd::domain{}, 5e-4));
   }
+  SUBCASE("grains thrown far above a channel bed keep the bed's cells at the cutoff, and their pairs") {
+    // a 30 cm x 2 cm x 1.5 cm bed, periodic in x, and 1 % of its grains
+    // flying up to 30 m (10 m/s under lunar gravity), some in touching
+    // pairs, some beside the channel's far end: spanned, the grid would
+    // need 2,000 times its cells and be coarsened eightfold per axis
+    const double R = 1.25e-3, skin = 5e-4, cutoff = 2 * R + skin;
+    const gd::domain d = gd::domain::channel(0.02, 0.3);
+    gd::particles p = random_spheres(6000, {0.02, 0.3, 0.015}, R, R, 6);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int k = 0; k < 30; ++k) {
+      const gd::vec3d x{0.02 * u(rng), 0.3 * u(rng), 0.02 + 30 * u(rng)};
+      p.add({.radius = R, .mass = 2e-5, .position = x});
+      p.add({.radius = R, .mass = 2e-5, .position = {x.x, x.y + 2 * R - 1e-5, x.z}});  // its touching partner
+    }
+    p.add({.radius = R, .mass = 2e-5, .position = {0.01, 2.5, 0.001}});  // past the far wall
+    p.add({.radius = R, .mass = 2e-5, .position = {0.0101, 2.5 + 2 * R, 0.001}});
+    gd::verlet_list list;
+    list.build(p, d, skin);
+    const auto counts = list.grid().counts();
+    // y: the bed's length (less its outer 1 % at each end) in cells of the cutoff
+    CHECK(counts[1] >= long(0.3 / cutoff * 0.95));
+    CHECK(counts[1] <= long(0.3 / cutoff));
+    CHECK(counts[2] >= long(0.015 / cutoff * 0.9));
+    CHECK(counts[2] <= long(0.015 / cutoff) + 1);
+    const auto expected = gd::brute_force_pairs(p, d, skin);
+    const auto actual = gd::listed_pairs(list);
+    std::size_t flying = 0;  // pairs of thrown grains found
+    for (const auto& q : expected) flying += p.position(q.i).z > 0.02 || p.position(q.i).y > 0.31;
+    CHECK(flying >= 31);
+    CHECK(actual == expected);
+  }
 }
 
 TEST_CASE("the list is rebuilt once a particle moves more than half the skin") {

@@ -127,9 +127,10 @@ options parse(int argc, char** argv) {
     else if (a == "--settle-limit") o.settle_limit = number();
     else if (a == "--threshold") o.threshold = number();
     else if (a == "--pour-restitution") {
+      const std::string given = argv[i + 1 < argc ? i + 1 : i];
       o.pour_restitution = number();
       if (!(o.pour_restitution >= 0 && o.pour_restitution <= 1))
-        usage("--pour-restitution is a coefficient of restitution in [0, 1], not " + std::to_string(o.pour_restitution));
+        usage("--pour-restitution is a coefficient of restitution in [0, 1], not " + given);
     }
     else if (a == "--threads") o.threads = int(number());
     else if (a == "--dt") o.dt = number();

@@ -849,8 +849,11 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                     o.bed.resettle_reached ? "reached" : "did NOT reach", opt.resettle_threshold);
     std::snprintf(line, sizeof line,
                   "  bed at the wave start: mean net force %.3g N per particle (the paper's settling criterion: 1e-11 "
-                  "N)%s\n",
-                  o.bed.rest_force, resettled);
+                  "N)%s%s\n",
+                  o.bed.rest_force, resettled,
+                  opt.zero_velocities ? "; every velocity set to zero, then one step, before the wave (--zero-velocities, "
+                                        "the authors' script)"
+                                      : "");
     t << line;
   }
   if (o.bed.dt > 0 && o.bed.dt != opt.dt)

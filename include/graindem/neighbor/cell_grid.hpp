@@ -3,10 +3,21 @@
 // counting sort, so every partner of a particle lies in its own or one of the
 // adjacent cells. Periodic axes span the box; other axes span the particles'
 // current extent (an open top needs no bound).
+//
+// A few particles far from the rest (grains thrown high above a bed, a
+// driven body that has left it) would stretch that extent until the grid
+// has far more cells than particles. The grid then spans, along such an
+// axis, only the range holding all but the outermost ~1 % on each side and
+// puts the others in its edge cells: clamping a coordinate into [0, count)
+// moves two particles within one cell's size of each other at most one cell
+// apart, so every partner is still in an adjacent cell, and the few clamped
+// particles share the edge cells, spread over the other two axes. Only if
+// that is not enough are the cells made coarser.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
@@ -22,27 +33,41 @@ class cell_grid {
   void build(const particles& p, const domain& d, double cutoff) {
     const std::size_t n = p.size();
     const double* xs[3] = {p[field::x], p[field::y], p[field::z]};
-    std::size_t total = 1;
+    double lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
-      double lo, hi;
-      if (d.periodic(a)) {
-        lo = d.axes[std::size_t(a)].lo;
-        hi = d.axes[std::size_t(a)].hi;
-      } else {
-        lo = n ? *std::min_element(xs[a], xs[a] + n) : 0.0;
-        hi = n ? *std::max_element(xs[a], xs[a] + n) : 0.0;
-      }
-      const double extent = std::max(hi - lo, 0.0);
-      const long count = graindem::detail::clamped_floor(cutoff > 0 ? extent / cutoff : 1.0, 1L, 1L << 20);
-      lo_[a] = lo;
       periodic_[a] = d.periodic(a);
-      count_[a] = count;
-      size_[a] = extent > 0 ? extent / double(count) : 1.0;
-      total *= std::size_t(count);
+      if (periodic_[a]) {
+        lo[a] = d.axes[std::size_t(a)].lo;
+        hi[a] = d.axes[std::size_t(a)].hi;
+      } else {
+        lo[a] = n ? *std::min_element(xs[a], xs[a] + n) : 0.0;
+        hi[a] = n ? *std::max_element(xs[a], xs[a] + n) : 0.0;
+      }
     }
-    // A scattered configuration (one particle far away) must not allocate a
-    // huge empty grid: coarsen until there are at most ~2 cells per particle.
+    // at most ~2 cells per particle: a scattered configuration must not
+    // allocate a huge empty grid
     const std::size_t cap = std::max<std::size_t>(64, 2 * n);
+    std::size_t total = lay_out(lo, hi, cutoff);
+    if (total > cap) {
+      // the outliers into the edge cells, along the axes where that shrinks the grid
+      for (int a = 0; a < 3; ++a) {
+        if (periodic_[a]) continue;
+        // (a non-finite coordinate has no place in an order; it is clamped like the others)
+        scratch_.clear();
+        std::copy_if(xs[a], xs[a] + n, std::back_inserter(scratch_), [](double v) { return std::isfinite(v); });
+        const std::size_t m = scratch_.size(), k = m / 100;
+        if (k == 0) continue;
+        std::nth_element(scratch_.begin(), scratch_.begin() + std::ptrdiff_t(k), scratch_.end());
+        const double inner_lo = scratch_[k];
+        std::nth_element(scratch_.begin(), scratch_.begin() + std::ptrdiff_t(m - 1 - k), scratch_.end());
+        const double inner_hi = scratch_[m - 1 - k];
+        if (inner_hi - inner_lo < 0.5 * (hi[a] - lo[a])) {
+          lo[a] = inner_lo;
+          hi[a] = inner_hi;
+        }
+      }
+      total = lay_out(lo, hi, cutoff);
+    }
     while (total > cap) {
       total = 1;
       for (int a = 0; a < 3; ++a) {
@@ -115,6 +140,21 @@ class cell_grid {
   const std::uint32_t* end(std::size_t cell) const { return items_.data() + start_[cell + 1]; }
 
  private:
+  // Cells of at least `cutoff` over [lo, hi) on each axis; returns their number.
+  std::size_t lay_out(const double lo[3], const double hi[3], double cutoff) {
+    std::size_t total = 1;
+    for (int a = 0; a < 3; ++a) {
+      const double extent = std::max(hi[a] - lo[a], 0.0);
+      const long count = graindem::detail::clamped_floor(cutoff > 0 ? extent / cutoff : 1.0, 1L, 1L << 20);
+      lo_[a] = lo[a];
+      count_[a] = count;
+      size_[a] = extent > 0 ? extent / double(count) : 1.0;
+      total *= std::size_t(count);
+    }
+    return total;
+  }
+
+  std::vector<double> scratch_;  // coordinates, for the outliers' range
   double lo_[3]{}, size_[3]{1, 1, 1};
   long count_[3]{1, 1, 1};
   bool periodic_[3]{};
