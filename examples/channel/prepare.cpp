@@ -127,10 +127,10 @@ options parse(int argc, char** argv) {
     else if (a == "--settle-limit") o.settle_limit = number();
     else if (a == "--threshold") o.threshold = number();
     else if (a == "--pour-restitution") {
-      const std::string given = argv[i + 1 < argc ? i + 1 : i];
       o.pour_restitution = number();
       if (!(o.pour_restitution >= 0 && o.pour_restitution <= 1))
-        usage("--pour-restitution is a coefficient of restitution in [0, 1], not " + given);
+        usage(gd::detail::message("--pour-restitution is a coefficient of restitution in [0, 1], not ",
+                                  o.pour_restitution));
     }
     else if (a == "--threads") o.threads = int(number());
     else if (a == "--dt") o.dt = number();

@@ -196,6 +196,7 @@ inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const
   r.get_array(xyz, "start positions");
   if (xyz.size() != 3 * ids.size()) r.fail("the start positions do not match their ids");
   for (std::size_t k = 0; k < ids.size(); ++k) p.start[ids[k]] = {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+  if (ck.has("ploughs")) p.ploughs_removed = std::size_t(ck.section("ploughs").get<std::uint64_t>("ploughs removed"));
   if (o.source.floor_in_piston) {
     p.started.floor_source_mask = r.get<std::uint32_t>("floor source mask");
     p.started.floor_source_particles = std::size_t(r.get<std::uint64_t>("floor source particles"));
@@ -381,7 +382,6 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
                                                         " does not exist (the run was not stopped, or finished)"));
     ck.emplace(resume_path);
     resumed = read_resume_point(*ck, o);
-    if (ck->has("ploughs")) resumed->ploughs_removed = std::size_t(ck->section("ploughs").get<std::uint64_t>("ploughs removed"));
     bed = resumed->bed;
     so.dt = gd::saved_time_step(ck->section("simulation"));
   } else if (ends_with(o.bed, ".gdck")) {
@@ -545,9 +545,9 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     });
     done += n;
     // Ploughs (--floor-in-piston) past the far wall's plane have left the
-    // channel and nothing there feels them; kept, their flight at v_p would
-    // stretch the neighbour grid along y until it coarsens, and ask for a
-    // rebuild every few steps, for the rest of the run.
+    // channel and nothing there feels them (LIGGGHTS deletes them as they
+    // leave its box); kept, their flight at v_p would ask for a list rebuild
+    // every few steps for the rest of the run.
     if (out.started.floor_source_mask) {
       const std::uint32_t m = out.started.floor_source_mask;
       const double beyond = bed.length + 2 * R;
