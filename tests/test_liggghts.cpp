@@ -180,6 +180,36 @@ TEST_CASE("LIGGGHTS: pair contact across the periodic x boundary") {
   }
 }
 
+TEST_CASE("LIGGGHTS: twisting about the contact normal with torsionTorque on (pairs, and a wall with it off or on)") {
+  // The seed paper's authors run their beds with `torsionTorque on` in the
+  // pair style and off at the walls (twist.dump); twist_wall.dump has it on
+  // at the wall too. Each case also fails if the twist were not resisted:
+  // the spin of sphere 3 about the wall's normal only falls with it on.
+  const law twisting{.rolling = gd::epsd{{.torsion = true}}};
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    for (const bool wall_torsion : {false, true}) {
+      CAPTURE(wall_torsion);
+      std::printf("  twisting pair, wall torsion %s\n", wall_torsion ? "on" : "off");
+      const auto frames = gd::io::read_dump(ref + (wall_torsion ? "twist_wall.dump" : "twist.dump"));
+      gd::domain d = bounded_box(-0.01, 0.01);
+      d.axes[2] = {gd::axis_kind::bounded, -0.001, 0.01};
+      const law wall_law = wall_torsion ? twisting : law{};
+      auto sim = gd::make_simulation(start(frames), d, gd::test::paper_materials(), twisting, gd::velocity_verlet{},
+                                     options(loop), gd::gravity::from_direction(1.62, {0, 0, -1}),
+                                     gd::plane_wall<law>({.normal = gd::axis::z, .position = 0.0, .law = wall_law}));
+      const deviation dev = compare(sim, frames);
+      CHECK(dev.position <= tolerance);
+      CHECK(dev.velocity <= tolerance);
+      CHECK(dev.angular_velocity <= tolerance);
+      const double spin = sim.state().angular_velocity(std::size_t(sim.state().index_of(3))).z;
+      if (wall_torsion) CHECK(std::fabs(spin) < 10.0);
+      else CHECK(spin == doctest::Approx(150.0));
+    }
+  }
+}
+
 TEST_CASE("LIGGGHTS: a random packing of 300 spheres with every model on") {
   for (const gd::force_loop loop : loops) {
     CAPTURE(name(loop));

@@ -12,15 +12,19 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cp "$here"/in.* "$here"/common.in "$here"/dump.in "$here"/make_packing_data.py "$work"/
 cd "$work"
-run() {  # name input e every
-  liggghts -in "$2" -var name "$1" -var e "$3" -var every "$4" -log "$1.log" -echo none -screen none
-  cp "$1.dump" "$here/reference/"
+run() {  # name input e every [more -var pairs]
+  local name=$1 input=$2 e=$3 every=$4
+  shift 4
+  liggghts -in "$input" -var name "$name" -var e "$e" -var every "$every" "$@" -log "$name.log" -echo none -screen none
+  cp "$name.dump" "$here/reference/"
 }
 for e in 0.1 0.5 0.9; do run "headon_e$e" in.headon "$e" 10; done
 run oblique_spin in.oblique_spin 0.5 20
 run plane_roll in.plane_roll 0.5 200
 run bounce_fixed in.bounce_fixed 0.7 250
 run periodic_pair in.periodic_pair 0.5 20
+run twist in.twist 0.5 20 -var wall_torsion off
+run twist_wall in.twist 0.5 20 -var wall_torsion on
 python3 make_packing_data.py
 cp packing.data "$here/reference/"
 liggghts -in in.packing -var name packing -var e 0.5 -var every 2000 -log packing.log -echo none -screen none
