@@ -82,6 +82,10 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_zero_velocities.sh $<TARGET_FILE:shock>
                    ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/zero_velocities_smoke)
   set_tests_properties(example_shock_zero_velocities PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  add_test(NAME example_shock_torsion_torque
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_torsion.sh $<TARGET_FILE:shock>
+                   ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/torsion_smoke)
+  set_tests_properties(example_shock_torsion_torque PROPERTIES DEPENDS example_prepare_resume LABELS example)
   # a restitution while pouring outside [0, 1] is refused (the material itself: test_materials)
   add_test(NAME example_prepare_pour_restitution_refused
            COMMAND prepare --out ${_smoke}_e15 ${_smoke_args} --pour-restitution 1.5)

@@ -15,7 +15,7 @@
 //                [--preset loose|medium|compact | --rate N] [--particles N]
 //                [--seed S] [--tap SECONDS] [--tap-height H] [--settle-limit S]
 //                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT]
-//                [--stop-after WALL_SECONDS] [--resume CHECKPOINT] [--pour-restitution E]
+//                [--stop-after WALL_SECONDS] [--resume CHECKPOINT] [--pour-restitution E] [--torsion-torque]
 //                [--expect-phi PERCENT --tolerance POINTS] [--no-plot]
 // --from starts from a poured and trimmed bed (poured.gdck) and skips the
 // pouring; --stop-after ends the pouring after that much wall time with a
@@ -24,6 +24,9 @@
 // exit status report whether the interior packing fraction is within
 // --tolerance points of PERCENT (for tests). --pour-restitution is e while
 // pouring (0, the paper's text, by default; its authors' script has 0.06).
+// --torsion-torque has the rolling spring resist twisting about the contact
+// normal between grains too (LIGGGHTS `torsionTorque on` in the pair style,
+// as the authors' scripts; not at the walls); the bed records it for shock.
 // writes DIR/bed.gdck (checkpoint), DIR/poured.gdck (after pouring and the
 // first trim, for --from), DIR/bed.dump (LAMMPS dump for OVITO),
 // DIR/packing.csv (per depth), DIR/packing_grid.csv (every bin),
@@ -88,6 +91,7 @@ struct options {
   double tap = 0, tap_height = 0, settle_limit = 1.0, threshold = 1e-11, dt = 1e-6;
   double stop_after = 0, expect_phi = 0, tolerance = 1.5;
   double pour_restitution = 0;  // the paper's text; its authors' pour script has 0.06
+  bool torsion_torque = false;  // LIGGGHTS' default; the authors' scripts have it on
   std::uint64_t seed = 1;
   int threads = 0;
   bool plot = true;
@@ -132,6 +136,7 @@ options parse(int argc, char** argv) {
         usage(gd::detail::message("--pour-restitution is a coefficient of restitution in [0, 1], not ",
                                   o.pour_restitution));
     }
+    else if (a == "--torsion-torque") o.torsion_torque = true;
     else if (a == "--threads") o.threads = int(number());
     else if (a == "--dt") o.dt = number();
     else if (a == "--from") o.from = text();
@@ -243,6 +248,11 @@ int prepare(Sim& sim, const options& o) {
   std::ostringstream report;
   report << "graindem prepare: " << o.length << " m x " << o.width << " m channel, fill height " << o.height
          << " m, seed " << o.seed << "\n";
+  report << "twisting about the contact normal: "
+         << (o.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque on "
+                                "in the pair style, as the authors' scripts)"
+                              : "free (LIGGGHTS' default)")
+         << "\n";
   counter work;
   const double R = gd::paper::radius;
 
@@ -398,7 +408,8 @@ int prepare(Sim& sim, const options& o) {
     sim.save_state(w.section("simulation"));
     std::ostringstream m;
     m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
-      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap << "\n";
+      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap
+      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\n";
     w.section("meta").put_string(m.str());
     if (root) w.write(bed_path);
   }
@@ -450,11 +461,12 @@ int main(int argc, char** argv) {
     gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
     // a bed from --from is loaded with the step it was made with, then goes on with --dt
     if (!o.from.empty()) so.dt = gd::saved_time_step(gd::io::checkpoint_reader(o.from).section("simulation"));
+    const gd::channel::laws laws = o.torsion_torque ? gd::channel::twisting() : gd::channel::laws{};
 #if defined(GRAINDEM_EXAMPLE_MPI)
     auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo,
-                                 gd::paper::pouring_materials(o.pour_restitution), so);
+                                 gd::paper::pouring_materials(o.pour_restitution), so, laws);
 #else
-    auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(o.pour_restitution), so);
+    auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(o.pour_restitution), so, laws);
 #endif
     return prepare(sim, o);
   });

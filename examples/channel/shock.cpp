@@ -9,7 +9,7 @@
 // usage: shock --bed BED.gdck|BED.dump [--out DIR] [--wave P|S] [--speed V]
 //              [--variant full|strip|top|bottom] [--both-ends] [--no-frozen-floor] [--floor-in-piston]
 //              [--half-depth M] [--frequency HZ] [--duration S] [--resettle S] [--resettle-threshold N]
-//              [--zero-velocities]
+//              [--zero-velocities] [--torsion-torque]
 //              [--length M] [--width M] [--height M] [--threads T] [--dt S]
 //              [--max-overlap F] [--guard-every N]
 //              [--fine-every S --fine-until S --coarse-every S]
@@ -36,7 +36,10 @@
 // leave through the far wall: what the authors' LIGGGHTS script does (fix
 // freeze zeroes force, not velocity; docs/metre.md measures its effect).
 // --zero-velocities sets every translational velocity to 0 and takes one
-// step before the wave, as the authors' shock script does. The
+// step before the wave, as the authors' shock script does.
+// --torsion-torque has the rolling spring resist twisting about the contact
+// normal between grains too (LIGGGHTS `torsionTorque on` in the pair style,
+// as the authors' scripts; not at the walls). The
 // sampling defaults to the paper's 1 ms / 10 ms for 2 m, finer in proportion
 // to the channel length (give --fine-every to set it yourself).
 // writes DIR/sensors.gdsn (the sensor record, docs/sensors.md), arrivals.csv,
@@ -138,6 +141,7 @@ int shock_program(int argc, char** argv) {
     else if (a == "--resettle") o.resettle = args.number();
     else if (a == "--resettle-threshold") o.resettle_threshold = args.number();
     else if (a == "--zero-velocities") o.zero_velocities = true;
+    else if (a == "--torsion-torque") o.torsion_torque = true;
     else if (a == "--length") o.length = args.number();
     else if (a == "--width") o.width = args.number();
     else if (a == "--height") o.height = args.number();

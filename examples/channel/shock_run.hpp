@@ -51,6 +51,9 @@ struct shock_options {
   // the authors' shock script: `velocity all set 0 0 0` and one step before
   // the wave (translational velocities only, as LIGGGHTS' command does)
   bool zero_velocities = false;
+  // the rolling spring resists twisting about the normal between grains too
+  // (LIGGGHTS `torsionTorque on` in the pair style, as the authors' scripts)
+  bool torsion_torque = false;
   double length = 0, width = 0, height = 0;  // [m] 0: from the bed
   ga::sampling when{};             // fine_every <= 0: scaled from the paper's for the channel length
   bool scale_sampling = true;
@@ -81,6 +84,7 @@ struct bed_info {
   double resettled = 0;        // [s] of settling a dump got here (0: none)
   bool resettle_reached = false;
   std::string source;
+  int torsion_torque = -1;  // the bed's preparation twisted with it on (1) or off (0); -1: not recorded
 };
 
 struct shock_outcome {
@@ -122,7 +126,8 @@ inline std::string run_fingerprint(const shock_options& o) {
     << "\nends " << int(o.source.where) << "\nfrozen_floor " << o.source.freeze_floor
     << (o.source.floor_in_piston ? "\nfloor_in_piston 1" : "") << "\nhalf_depth "
     << o.source.half_depth << "\nfrequency " << o.frequency << "\nduration " << o.duration << "\nresettle "
-    << o.resettle << ' ' << o.resettle_threshold << (o.zero_velocities ? "\nzero_velocities 1" : "") << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
+    << o.resettle << ' ' << o.resettle_threshold << (o.zero_velocities ? "\nzero_velocities 1" : "")
+    << (o.torsion_torque ? "\ntorsion_torque 1" : "") << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
     << "\nsampling " << o.scale_sampling << ' ' << o.when.fine_every << ' ' << o.when.fine_until << ' '
     << o.when.coarse_every << "\nmax_overlap " << o.max_overlap << "\nguard_every " << o.guard_every << "\nvtk "
     << o.vtk << "\ndump_at";
@@ -196,6 +201,7 @@ inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const
   r.get_array(xyz, "start positions");
   if (xyz.size() != 3 * ids.size()) r.fail("the start positions do not match their ids");
   for (std::size_t k = 0; k < ids.size(); ++k) p.start[ids[k]] = {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+  if (ck.has("bed contact")) p.bed.torsion_torque = ck.section("bed contact").get<std::int32_t>("torsion torque");
   if (ck.has("ploughs")) p.ploughs_removed = std::size_t(ck.section("ploughs").get<std::uint64_t>("ploughs removed"));
   if (o.source.floor_in_piston) {
     p.started.floor_source_mask = r.get<std::uint32_t>("floor source mask");
@@ -400,6 +406,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     bed.length = from_meta("length", o.length);
     bed.width = from_meta("width", o.width);
     bed.height = from_meta("height", o.height);
+    if (const auto it = meta.find("torsion_torque"); it != meta.end()) bed.torsion_torque = it->second == "1" ? 1 : 0;
   } else {
     frame = gd::io::read_last_frame(o.bed);
     bed.width = o.width > 0 ? o.width : frame->hi[0] - frame->lo[0];
@@ -409,7 +416,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
                                                         frame->lo[1], "; the channel runs from 0"));
   }
   auto sim = gd::channel::make(std::move(decomposition), frame ? gd::io::to_particles(*frame) : gd::particles{},
-                               {.length = bed.length, .width = bed.width}, gd::paper::materials(), so);
+                               {.length = bed.length, .width = bed.width}, gd::paper::materials(), so,
+                               o.torsion_torque ? gd::channel::twisting() : gd::channel::laws{});
   const channel_example::whole_bed<decltype(sim)> whole{sim};
   const bool root = whole.root();
   if (root) fs::create_directories(o.out);
@@ -572,6 +580,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       // a section of its own, so stopped runs written before it still resume
       const double removed = whole.sum(ploughs_removed);
       if (o.source.floor_in_piston) w.section("ploughs").put(std::uint64_t(removed));
+      if (bed.torsion_torque >= 0) w.section("bed contact").put(std::int32_t(bed.torsion_torque));
       if (root) w.write(resume_path);
       out.stopped = true;
       out.bed = bed;
@@ -856,6 +865,13 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                                       : "");
     t << line;
   }
+  t << "  twisting about the contact normal: "
+    << (opt.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque on in "
+                             "the pair style, as the authors' scripts)"
+                           : "free (LIGGGHTS' default; --torsion-torque resists it, as the authors' scripts)")
+    << (o.bed.torsion_torque < 0 ? "" : o.bed.torsion_torque ? "; the bed was prepared with it resisted"
+                                                              : "; the bed was prepared with it free")
+    << "\n";
   if (o.bed.dt > 0 && o.bed.dt != opt.dt)
     std::snprintf(line, sizeof line, "  time step %g s (the bed was prepared with %g s)\n", opt.dt, o.bed.dt);
   else

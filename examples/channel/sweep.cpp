@@ -6,7 +6,7 @@
 // usage: sweep --beds A.gdck[,B.gdck,...] [--out DIR] [--exponents -2,-1,...]
 //              [--speeds V1,V2,...] [--wave P|S] [--duration S] [--threads T] [--dt S]
 //              [--label NAME] [--strong-from V] [--expect-exponent LO,HI] [--no-plot]
-//              [--stop-after WALL_SECONDS] [--resume] [--zero-velocities] [--floor-in-piston]
+//              [--stop-after WALL_SECONDS] [--resume] [--zero-velocities] [--floor-in-piston] [--torsion-torque]
 //              (and shock's --fine-every etc.)
 // v_p = 10^n m/s for the exponents (default the paper's: -2 -1 -0.5 -0.25 0
 // 0.25 0.5 0.75 1), or the speeds given.
@@ -91,6 +91,7 @@ int sweep_program(int argc, char** argv) {
     else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
     else if (shock_example::analysis_option(args, a, base.analysis)) continue;
     else if (a == "--zero-velocities") base.zero_velocities = true;
+    else if (a == "--torsion-torque") base.torsion_torque = true;
     else if (a == "--floor-in-piston") base.source.floor_in_piston = true;
     else if (a == "--no-plot") plot = false;
     else if (a == "--stop-after") stop_after = args.number();

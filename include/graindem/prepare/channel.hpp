@@ -21,6 +21,16 @@ namespace graindem::channel {
 // LIGGGHTS' Coulomb limit (the paper ran LIGGGHTS 3.8.0).
 using law = paper_law<coulomb::spring_only>;
 
+// The laws of the grain pairs and of the walls, with their slots' parameters:
+// the seed paper's authors resist twisting between grains (`torsionTorque
+// on` in LIGGGHTS' pair style) and not at the walls, which channel::twisting()
+// gives.
+struct laws {
+  law pairs{};
+  law walls{};
+};
+inline laws twisting() { return {.pairs = law{.rolling = epsd{{.torsion = true}}}, .walls = law{}}; }
+
 struct geometry {
   double length = 2.0;                   // [m] along y, between the end walls
   double width = paper::channel_width;   // [m] periodic x
@@ -30,18 +40,19 @@ struct geometry {
 // The channel over a decomposition (e.g. mpi_slabs: every process passes
 // the same arguments).
 template <class Decomposition>
-auto make(Decomposition dec, particles p, const geometry& g, material_table m, simulation_options o = {}) {
+auto make(Decomposition dec, particles p, const geometry& g, material_table m, simulation_options o = {},
+          const laws& l = {}) {
   if (!(g.length > 0) || !(g.width > 0))
     throw configuration_error(detail::message("channel: length ", g.length, " m and width ", g.width, " m must be positive"));
-  std::vector<plane_wall<law>> walls{plane_wall<law>({.normal = axis::z, .position = 0}),
-                                     plane_wall<law>({.normal = axis::y, .position = 0}),
-                                     plane_wall<law>({.normal = axis::y, .position = g.length})};
+  std::vector<plane_wall<law>> walls{plane_wall<law>({.normal = axis::z, .position = 0, .law = l.walls}),
+                                     plane_wall<law>({.normal = axis::y, .position = 0, .law = l.walls}),
+                                     plane_wall<law>({.normal = axis::y, .position = g.length, .law = l.walls})};
   return make_distributed_simulation(std::move(dec), std::move(p), domain::channel(g.width, g.length), std::move(m),
-                                     law{}, velocity_verlet{}, o, plane_walls<law>(std::move(walls)),
+                                     l.pairs, velocity_verlet{}, o, plane_walls<law>(std::move(walls)),
                                      gravity::from_direction(g.gravity, {0.0, 0.0, -1.0}));
 }
-inline auto make(particles p, const geometry& g, material_table m, simulation_options o = {}) {
-  return make(serial_decomposition{}, std::move(p), g, std::move(m), o);
+inline auto make(particles p, const geometry& g, material_table m, simulation_options o = {}, const laws& l = {}) {
+  return make(serial_decomposition{}, std::move(p), g, std::move(m), o, l);
 }
 
 using simulation_type = decltype(make(particles{}, geometry{}, material_table{}));
