@@ -30,6 +30,9 @@ def main(argv):
         sys.exit(__doc__)
     out, runs = argv[1], argv[2:]
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 7))
+    # the columns at the piston are thrown out of the bed (tens of cm); the
+    # lower panel's scale is that of the rest of the channel
+    top = 0.0
     for run in runs:
         folder, _, label = run.partition("=")
         label = label or folder.rstrip("/").split("/")[-1]
@@ -37,6 +40,7 @@ def main(argv):
         a.plot(h["t_s"], [1e3 * v for v in h["dz_mean_m"]], label=label)
         d = columns(f"{folder}/dilation.csv")
         b.plot(d["y_m"], [1e3 * v for v in d["dz_m"]], label=label)
+        top = max([top] + [1e3 * abs(v) for y, v in zip(d["y_m"], d["dz_m"]) if y > 0.05])
     a.set_xlabel("t [s]")
     a.set_ylabel("mean Delta z over the region [mm]")
     a.set_title("surface height against time (the same top particles per column)")
@@ -46,6 +50,8 @@ def main(argv):
     b.set_ylabel("at-rest Delta z [mm]")
     b.set_title("at-rest Delta z along the channel (mean over the last 0.2 s)")
     b.axhline(0, color="0.6", lw=0.5)
+    if top > 0:
+        b.set_ylim(-1.2 * top, 1.2 * top)
     b.legend()
     fig.tight_layout()
     fig.savefig(out, dpi=120)
