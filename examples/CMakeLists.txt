@@ -107,6 +107,9 @@ if(GRAINDEM_BUILD_TESTS)
                    --dt 4e-6 --margin 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/analyze_smoke_dumps --no-plot)
   set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES DEPENDS example_shock_checkpoint
                        LABELS example)
+  # the report gives the run's own time step, read from the record or given for dumps
+  set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES PASS_REGULAR_EXPRESSION
+                       "time step 4e-06 s")
   add_test(NAME example_minimal COMMAND minimal)
 
   # The same P wave through the smoke bed on 1 and 2 MPI processes: the

@@ -82,6 +82,8 @@ int main(int argc, char** argv) try {
     phi = get("phi", phi);
     if (meta.count("wave")) o.wave = meta.at("wave")[0];
     if (meta.count("speed") && o.source.speed == 10) o.source.speed = std::stod(meta.at("speed"));
+    // the run's step, for the report (0: a record written before it was kept)
+    o.dt = meta.count("dt") ? std::stod(meta.at("dt")) : 0.0;
     r.bed.source = record;
   } else {
     graindem::io::particle_import import;
@@ -97,6 +99,7 @@ int main(int argc, char** argv) try {
           ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import));
     l.grid.z_hi = std::ceil(height / 0.005 - 1e-9) * 0.005;
     r.record = ga::record_from_dumps(dumps, l, {.dt = dt, .start_step = start_step, .import = import});
+    o.dt = dt;
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
   }
   if (!(length > 0) || !(height > 0))

@@ -471,7 +471,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   std::ostringstream meta;
   meta << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nlength " << bed.length
        << "\nwidth " << bed.width << "\nheight " << bed.height << "\nphi " << bed.phi << "\nparticles "
-       << bed.particles << "\nduration " << o.duration << "\n";
+       << bed.particles << "\nduration " << o.duration << "\ndt " << o.dt << "\n";
   ga::record_layout layout{
       .grid = {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = std::ceil(bed.height / 0.005 - 1e-9) * 0.005,
                .bin = 0.005, .width = bed.width, .inside_bins = true},
@@ -865,14 +865,18 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                                       : "");
     t << line;
   }
-  t << "  twisting about the contact normal: "
-    << (opt.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque on in "
-                             "the pair style, as the authors' scripts)"
-                           : "free (LIGGGHTS' default; --torsion-torque resists it, as the authors' scripts)")
-    << (o.bed.torsion_torque < 0 ? "" : o.bed.torsion_torque ? "; the bed was prepared with it resisted"
-                                                              : "; the bed was prepared with it free")
-    << "\n";
-  if (o.bed.dt > 0 && o.bed.dt != opt.dt)
+  // a run knows its law; an analysis of a record or of dumps does not
+  if (o.wall > 0)
+    t << "  twisting about the contact normal: "
+      << (opt.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque on in "
+                               "the pair style, as the authors' scripts)"
+                             : "free (LIGGGHTS' default; --torsion-torque resists it, as the authors' scripts)")
+      << (o.bed.torsion_torque < 0 ? "" : o.bed.torsion_torque ? "; the bed was prepared with it resisted"
+                                                                : "; the bed was prepared with it free")
+      << "\n";
+  if (!(opt.dt > 0))  // a sensor record written before it carried the step
+    std::snprintf(line, sizeof line, "  time step not recorded\n");
+  else if (o.bed.dt > 0 && o.bed.dt != opt.dt)
     std::snprintf(line, sizeof line, "  time step %g s (the bed was prepared with %g s)\n", opt.dt, o.bed.dt);
   else
     std::snprintf(line, sizeof line, "  time step %g s\n", opt.dt);
