@@ -52,9 +52,15 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME example_prepare_resume COMMAND prepare --out ${_smoke} ${_smoke_args} --resume ${_smoke}/partial.gdck)
   add_test(NAME example_prepare_tap COMMAND prepare --out ${_smoke}_tapped ${_smoke_args} --from ${_smoke}/poured.gdck
                    --tap 0.05)
+  # a shallower bed cut from the settled one (--from BED --trim --height H)
+  add_test(NAME example_prepare_trim COMMAND prepare --out ${_smoke}_trimmed ${_smoke_args} --from ${_smoke}/bed.gdck
+                   --trim --height 0.01)
+  set_tests_properties(example_prepare_trim PROPERTIES DEPENDS example_prepare_resume
+    PASS_REGULAR_EXPRESSION "trim to 0.01 m: [1-9][0-9]* particles removed, [1-9][0-9]* remain")
   set_tests_properties(example_prepare_resume PROPERTIES DEPENDS example_prepare_stop)
   set_tests_properties(example_prepare_tap PROPERTIES DEPENDS example_prepare_resume)
-  set_tests_properties(example_prepare_stop example_prepare_resume example_prepare_tap PROPERTIES LABELS example)
+  set_tests_properties(example_prepare_stop example_prepare_resume example_prepare_tap example_prepare_trim
+                       PROPERTIES LABELS example)
 
   # Shock, sweep and the minimal composition on those tiny beds: a checkpoint
   # and a dump (re-settled: no contact history), full dumps and VTK, tracers.

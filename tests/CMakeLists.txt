@@ -142,3 +142,19 @@ add_test(NAME headers_include_order
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.cmake)
 set_tests_properties(headers_include_order PROPERTIES LABELS headers)
 add_subdirectory(fuzz)
+
+# The metre runs' comparison with the paper's tables (docs/metre_runs/comparison.md)
+# stays honest: every run the manifest names has its summary and matches one
+# row of the paper's table, and the key comparisons read as docs/metre.md says.
+find_program(GRAINDEM_PYTHON3 python3 REQUIRED)
+set(_check_exit "\"$0\" \"$1\" \"$2\" --check 2>&1; echo \"exit status $?\"")
+add_test(NAME paper_compare_metre_runs
+         COMMAND sh -c "${_check_exit}" ${GRAINDEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/paper/compare_runs.py
+                 ${PROJECT_SOURCE_DIR}/docs/metre_runs/comparisons.csv)
+set_tests_properties(paper_compare_metre_runs PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "fill_height: height_cm=10, vp_m_s=10 \\| c_p \\[m/s\\] \\| 9\\.46 \\| 9\\.54 \\+- 0\\.55 \\| -0\\.1 \\|.*exit status 0")
+add_test(NAME paper_compare_refuses_wrong_rows
+         COMMAND sh -c "${_check_exit}" ${GRAINDEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/paper/compare_runs.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/paper/wrong_rows.csv)
+set_tests_properties(paper_compare_refuses_wrong_rows PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "no_such_run: no summary.csv.*0 rows of wave_sweep.csv match 'bed=Q;n=1'.*exit status 1")

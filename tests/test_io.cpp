@@ -1,10 +1,13 @@
-// LAMMPS/LIGGGHTS dump and data files.
+// LAMMPS/LIGGGHTS dump and data files, and the progress line.
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 
 #include <graindem/graindem.hpp>
 
@@ -189,4 +192,36 @@ TEST_CASE("dump extra columns, the channel's declared extent, and VTK output") {
   CHECK(text.find("VECTORS velocity double\n0 0 0\n0 0.5 0\n") != std::string::npos);
   CHECK(text.find("SCALARS c_stress_1_ double 1\nLOOKUP_TABLE default\n-1e-09\n") != std::string::npos);
   CHECK(text.find("TIME 1 1 double\n0.25\n") != std::string::npos);
+}
+
+TEST_CASE("the progress line of a resumed run estimates the time left from its own pace") {
+  gd::test::temp_dir tmp;
+  const std::string path = tmp.file("progress.txt");
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  REQUIRE(f);
+  {
+    // resumed at 90 %: after a second it has done 5 points more, so the last
+    // 5 points take about as long again (the whole run's fraction over this
+    // piece's wall time would say ~0 s)
+    gd::io::progress_bar bar("P wave", f, 0.90);
+    bar.update(0.90, 0.0, 0.0, true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    bar.update(0.95, 0.1, 1e6, true);
+    bar.stop(0.95, 0.1, 1e6);
+  }
+  std::fclose(f);
+  std::ifstream in(path);
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  // the first line, at the fraction it started from, knows nothing yet
+  CHECK(contains(text, " 90.0%"));
+  CHECK(contains(text, "left ?"));
+  // the stopped run's last line is drawn where it stopped, not at 100 %
+  CHECK(contains(text, " 95.0%"));
+  CHECK_FALSE(contains(text, "100.0%"));
+  const auto at = text.rfind("left ");
+  REQUIRE(at != std::string::npos);
+  int minutes = -1, seconds = -1;
+  REQUIRE(std::sscanf(text.c_str() + at, "left %dm%ds", &minutes, &seconds) == 2);
+  CHECK(60 * minutes + seconds >= 1);
+  CHECK(text.back() == '\n');
 }

@@ -14,16 +14,18 @@
 // usage: prepare [--out DIR] [--length 0.2] [--width 0.02] [--height 0.05]
 //                [--preset loose|medium|compact | --rate N] [--particles N]
 //                [--seed S] [--tap SECONDS] [--tap-height H] [--settle-limit S]
-//                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT]
+//                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT [--trim]]
 //                [--stop-after WALL_SECONDS] [--resume CHECKPOINT] [--pour-restitution E] [--torsion-torque]
 //                [--expect-phi PERCENT --tolerance POINTS] [--no-plot]
 // --from starts from a poured and trimmed bed (poured.gdck) and skips the
-// pouring; --stop-after ends the pouring after that much wall time with a
-// checkpoint (partial.gdck) that --resume continues, and prints the
-// throughput and the projected time of the whole pour; --expect-phi makes the
-// exit status report whether the interior packing fraction is within
-// --tolerance points of PERCENT (for tests). --pour-restitution is e while
-// pouring (0, the paper's text, by default; its authors' script has 0.06).
+// pouring; --trim with --from first cuts that bed down to --height (a
+// shallower bed from a deeper one, as the paper trims its poured beds);
+// --stop-after ends the pouring after that much wall time with a checkpoint
+// (partial.gdck) that --resume continues, and prints the throughput and the
+// projected time of the whole pour; --expect-phi makes the exit status
+// report whether the interior packing fraction is within --tolerance points
+// of PERCENT (for tests). --pour-restitution is e while pouring (0, the
+// paper's text, by default; its authors' script has 0.06).
 // --torsion-torque has the rolling spring resist twisting about the contact
 // normal between grains too (LIGGGHTS `torsionTorque on` in the pair style,
 // as the authors' scripts; not at the walls); the bed records it for shock.
@@ -95,6 +97,7 @@ struct options {
   std::uint64_t seed = 1;
   int threads = 0;
   bool plot = true;
+  bool trim = false;  // with --from: cut the loaded bed down to --height first
 };
 
 [[noreturn]] void usage(const std::string& why) {
@@ -140,6 +143,7 @@ options parse(int argc, char** argv) {
     else if (a == "--threads") o.threads = int(number());
     else if (a == "--dt") o.dt = number();
     else if (a == "--from") o.from = text();
+    else if (a == "--trim") o.trim = true;
     else if (a == "--no-plot") o.plot = false;
     else if (a == "--stop-after") o.stop_after = number();
     else if (a == "--resume") o.resume = text();
@@ -149,6 +153,7 @@ options parse(int argc, char** argv) {
   }
   if (!(o.length > 0.05) || !(o.width > 0.005) || !(o.height > 0.005)) usage("length, width and height are too small");
   if (o.tap < 0) usage("--tap must be non-negative");
+  if (o.trim && o.from.empty()) usage("--trim cuts a bed given with --from down to --height; there is no --from");
   if (o.tap_height == 0) o.tap_height = 0.75 * o.height;  // the paper trims tapped 20 cm beds to 15 cm
   return o;
 }
@@ -275,11 +280,12 @@ int prepare(Sim& sim, const options& o) {
            << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s, e = "
            << o.pour_restitution << " while pouring\n";
     // pour until every batch is in and the bed has come to rest (e = 0 stops it quickly)
-    gd::io::progress_bar bar("pouring", root ? stderr : nullptr);
     // time for a particle crossing the insertion face to reach the floor
     const double z_top = o.height + 0.10, v0 = 2.0, g = gd::paper::lunar_gravity;
     const double fall_time = (-v0 + std::sqrt(v0 * v0 + 2 * g * z_top)) / g;
     const double expected = pour.end_time() + fall_time + 0.05;
+    // (a resumed pour starts part-way)
+    gd::io::progress_bar bar("pouring", root ? stderr : nullptr, std::min(1.0, sim.time() / expected));
     const std::int64_t check = std::llround(0.005 / o.dt);
     double t_rest = -1;
     while (true) {
@@ -345,6 +351,13 @@ int prepare(Sim& sim, const options& o) {
       sim.set_time_step(o.dt);
     }
     report << "start: " << o.from << " (" << sim.total_count() << " particles at t = " << sim.time() << " s)\n";
+    if (o.trim) {
+      const double trimmed = whole.sum(double(gd::trim_above(sim, o.height).size()));
+      report << "trim to " << o.height << " m: " << trimmed << " particles removed, " << sim.total_count()
+             << " remain\n";
+      if (sim.total_count() == 0)
+        throw gd::configuration_error(gd::detail::message("--trim to ", o.height, " m removed every particle of ", o.from));
+    }
   }
 
   double final_height = o.height;

@@ -536,7 +536,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
 
   const std::int64_t steps = std::llround(o.duration / sim.dt()), done_before = done;
   const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
-  gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr);
+  gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr,
+                           double(done_before) / double(steps));
   const std::int64_t chunk = std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt()));
   channel_example::counter work;
   // ploughs past the far wall removed so far, on this process (a resumed run's on process 0)
@@ -587,7 +588,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       out.wall = at.wall;
       out.resume_path = resume_path;
       out.progress_fraction = double(done) / double(steps);
-      if (o.progress) bar.finish(sim.time() - t0, double(bed.particles) * double(done - done_before));
+      if (o.progress)
+        bar.stop(out.progress_fraction, sim.time() - t0, double(bed.particles) * double(done - done_before));
       return out;
     }
   }

@@ -5,6 +5,9 @@
 // nowhere when given none (the processes of a distributed run other than 0).
 // The work is the caller's: in a distributed run the particle-steps of the
 // whole bed (simulation::total_count()), so the throughput is the run's.
+// A run resumed part-way gives the fraction it starts from, so the time left
+// is estimated from this piece's own pace rather than from the whole run's
+// fraction over this piece's wall time.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -13,8 +16,12 @@ namespace graindem::io {
 
 class progress_bar {
  public:
-  explicit progress_bar(std::string stage, std::FILE* out = stderr)
-      : stage_(std::move(stage)), out_(out), start_(clock::now()), last_(start_ - std::chrono::seconds(1)) {}
+  explicit progress_bar(std::string stage, std::FILE* out = stderr, double start_fraction = 0)
+      : stage_(std::move(stage)),
+        out_(out),
+        start_fraction_(clamp(start_fraction)),
+        start_(clock::now()),
+        last_(start_ - std::chrono::seconds(1)) {}
 
   // fraction in [0, 1]; work = particle-steps done so far in this stage.
   void update(double fraction, double sim_time, double work, bool force = false) {
@@ -23,18 +30,22 @@ class progress_bar {
     if (!force && now - last_ < std::chrono::milliseconds(500)) return;
     last_ = now;
     const double wall = std::chrono::duration<double>(now - start_).count();
-    const double f = fraction < 0 ? 0 : (fraction > 1 ? 1 : fraction);
+    const double f = clamp(fraction), piece = f - start_fraction_;
     const int width = 30, filled = int(f * width + 0.5);
     std::string bar(std::size_t(filled), '#');
     bar.append(std::size_t(width - filled), '.');
-    const double eta = f > 1e-6 ? wall * (1 - f) / f : 0;
+    const bool known = piece > 1e-6;
+    const double eta = known ? wall * (1 - f) / piece : 0;
     std::fprintf(out_, "\r%-10s [%s] %5.1f%%  t = %.4f s  %6.2f M particle-steps/s  elapsed %s  left %s   ",
                  stage_.c_str(), bar.c_str(), 100 * f, sim_time, wall > 0 ? work / wall / 1e6 : 0.0,
-                 hms(wall).c_str(), f > 1e-6 ? hms(eta).c_str() : "?");
+                 hms(wall).c_str(), known || f >= 1 ? hms(eta).c_str() : "?");
     std::fflush(out_);
   }
-  void finish(double sim_time, double work) {
-    update(1, sim_time, work, true);
+  void finish(double sim_time, double work) { stop(1, sim_time, work); }
+  // The last line of a run that stops part-way (a wall-time budget), drawn at
+  // the fraction it reached.
+  void stop(double fraction, double sim_time, double work) {
+    update(fraction, sim_time, work, true);
     if (out_) std::fprintf(out_, "\n");
   }
   double elapsed() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
@@ -49,8 +60,10 @@ class progress_bar {
 
  private:
   using clock = std::chrono::steady_clock;
+  static double clamp(double f) { return f < 0 ? 0 : (f > 1 ? 1 : f); }
   std::string stage_;
   std::FILE* out_;
+  double start_fraction_;
   clock::time_point start_, last_;
 };
 
