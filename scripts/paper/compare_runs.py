@@ -77,7 +77,10 @@ def main(argv):
     paper_dir = args[args.index("--paper") + 1] if "--paper" in args else os.path.join(here, "..", "..", "data", "paper")
     base = os.path.dirname(os.path.abspath(manifest))
     problems = []
-    out = ["| run | paper's row | quantity | graindem | paper | difference [paper sigma] |",
+    out = ["# graindem's runs beside the seed paper's tables", "",
+           f"Made by `scripts/paper/compare_runs.py {os.path.relpath(manifest)}` from each run's summary.csv "
+           "and the paper's tables (`data/paper/`). The difference is (graindem - paper) / paper's sigma.", "",
+           "| run | paper's row | quantity | graindem | paper | difference [paper sigma] |",
            "|---|---|---|---|---|---|"]
     tables = {}
     entries = read_rows(manifest)
