@@ -14,6 +14,23 @@ function(graindem_example name source)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 
+# The programs' command line (examples/common/command_line.hpp) is CLI11's;
+# --version gives the commit they were built from, written at every build
+# into one small source file (only it recompiles when the commit changes).
+find_package(CLI11 CONFIG REQUIRED)
+set(_build_info ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(graindem_build_info_source
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${_build_info}
+                          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+                  BYPRODUCTS ${_build_info}
+                  COMMENT "the commit for --version"
+                  VERBATIM)
+add_library(graindem_build_info STATIC ${_build_info})
+add_dependencies(graindem_build_info graindem_build_info_source)
+function(graindem_program_cli name)
+  target_link_libraries(${name} PRIVATE CLI11::CLI11 graindem_build_info)
+endfunction()
+
 graindem_example(continue_dump continue_dump/continue_dump.cpp)
 graindem_example(compare_dumps continue_dump/compare_dumps.cpp)
 graindem_example(settle_channel settle_channel/settle_channel.cpp)
@@ -23,6 +40,9 @@ graindem_example(shock channel/shock.cpp)
 graindem_example(sweep channel/sweep.cpp)
 graindem_example(analyze channel/analyze.cpp)
 graindem_example(minimal channel/minimal.cpp)
+foreach(_t compare_dumps continue_dump settle_channel chain1d)
+  graindem_program_cli(${_t})
+endforeach()
 foreach(_t prepare shock sweep analyze)
   target_compile_definitions(${_t} PRIVATE GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endforeach()
@@ -43,6 +63,29 @@ if(GRAINDEM_BUILD_TESTS)
                    --tolerance 1e-9)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
+
+  # The shared command line (examples/common/command_line.hpp), program by
+  # program: --help, --version, an unknown option, a bad value, and for the
+  # quick ones the --write-config / --config round trip and an override.
+  set(_cli bash ${PROJECT_SOURCE_DIR}/tests/programs/cli_checks.sh)
+  set(_cli_dir ${CMAKE_CURRENT_BINARY_DIR}/cli)
+  add_test(NAME cli_compare_dumps
+           COMMAND ${_cli} $<TARGET_FILE:compare_dumps> ${_cli_dir}/compare_dumps --tolerance nan --tolerance 0.5
+                   ${_ref}/packing.dump ${_ref}/packing.dump --tolerance 1e-9)
+  add_test(NAME cli_continue_dump
+           COMMAND ${_cli} $<TARGET_FILE:continue_dump> ${_cli_dir}/continue_dump --dt 1e-6x --steps 3
+                   --dump ${_ref}/packing.dump --frame first --box 0 0.015 0 0.015 0 0.06 --wall zplane 0
+                   --gravity 9.81 0 0 -1 --steps 2 --output out.dump)
+  add_test(NAME cli_settle_channel
+           COMMAND ${_cli} $<TARGET_FILE:settle_channel> ${_cli_dir}/settle_channel --seed -3 --length 0.02
+                   out --time 0.002 --length 0.01 --height 0.005)
+  add_test(NAME cli_chain1d COMMAND ${_cli} $<TARGET_FILE:chain1d> ${_cli_dir}/chain1d --vmin nan --vmax 5)
+  set_tests_properties(cli_compare_dumps cli_continue_dump cli_settle_channel cli_chain1d PROPERTIES LABELS "example;cli")
+  # a typo in an option is refused, never ignored (it once passed any comparison)
+  add_test(NAME cli_compare_dumps_refuses_a_typo
+           COMMAND compare_dumps ${_ref}/packing.dump ${_ref}/bounce_fixed.dump --tol 1e-9)
+  set_tests_properties(cli_compare_dumps_refuses_a_typo PROPERTIES LABELS "example;cli"
+    PASS_REGULAR_EXPRESSION "compare_dumps: The following arguments were not expected: 1e-9 --tol")
 
   # The whole preparation chain on a tiny bed with a coarse time step (a
   # smoke test of the program: pour, stop and resume, trim, tap, settle, files).

@@ -7,18 +7,23 @@
 // theory. Writes <out>/chain1d_sweep.csv, <out>/chain1d_straight.csv and the
 // plot <out>/chain1d.png (with gnuplot), and prints a report.
 //
-// usage: chain1d [--out DIR] [--material steel|soft|both] [--vmin V] [--vmax V]
+// usage: chain1d --out DIR [--material steel|soft|both] [--vmin V] [--vmax V]
 //                [--per-decade N] [--gravity G] [--steel-dt DT] [--soft-dt DT]
 //                [--strong-from V] [--properties CSV] [--no-straight] [--no-plot]
+// (--help for every option with its unit and default; with no arguments it
+// prints its usage)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <graindem/validation/chain_impact.hpp>
+
+#include "../common/command_line.hpp"
 
 namespace gd = graindem;
 namespace gv = graindem::validation;
@@ -37,46 +42,38 @@ struct options {
   bool straight = true, plot = true;
 };
 
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "chain1d: %s\nusage: chain1d [--out DIR] [--material steel|soft|both] [--vmin V] [--vmax V] "
-               "[--per-decade N] [--gravity G] [--steel-dt DT] [--soft-dt DT] [--strong-from V] "
-               "[--properties CSV] [--no-straight] [--no-plot]\n",
-               why);
-  std::exit(2);
-}
-
-options parse(int argc, char** argv) {
+// The options, or the exit status when the program is to stop here.
+std::variant<options, int> parse(int argc, char** argv) {
   options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage((a + " needs a value").c_str());
-      return argv[++i];
-    };
-    auto number = [&] {
-      const std::string v = value();
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end) usage((a + ": '" + v + "' is not a number").c_str());
-      return x;
-    };
-    if (a == "--out") o.out = value();
-    else if (a == "--material") o.material = value();
-    else if (a == "--properties") o.properties = value();
-    else if (a == "--vmin") o.vmin = number();
-    else if (a == "--vmax") o.vmax = number();
-    else if (a == "--per-decade") o.per_decade = int(number());
-    else if (a == "--gravity") o.gravity = number();
-    else if (a == "--steel-dt") o.steel_dt = number();
-    else if (a == "--soft-dt") o.soft_dt = number();
-    else if (a == "--strong-from") o.strong_from = number();
-    else if (a == "--no-straight") o.straight = false;
-    else if (a == "--no-plot") o.plot = false;
-    else if (a == "--help" || a == "-h") usage("the 1D chain validation of the seed paper");
-    else usage(("unknown option '" + a + "'").c_str());
+  graindem_programs::command_line cli(
+      "chain1d",
+      "The seed paper's 1D validation: a 5x5 grid of spheres on a floor struck on its middle column, the wave "
+      "speed fitted from the peak-force times, for an impact-speed sweep and the paper's steel and soft "
+      "materials; straight chains against the solitary-wave and sound-speed theory. Writes OUT/chain1d_sweep.csv, "
+      "OUT/chain1d_straight.csv and OUT/chain1d.png.");
+  cli.text("--out", o.out, "folder for the outputs", "DIR");
+  cli.choice("--material", o.material, {"steel", "soft", "both"}, "which of the paper's materials");
+  cli.number("--vmin", o.vmin, "slowest impact speed", "m/s")->check(cli.positive);
+  cli.number("--vmax", o.vmax, "fastest impact speed", "m/s")->check(cli.positive);
+  cli.count("--per-decade", o.per_decade, "impact speeds per decade")->check(CLI::Range(1, 100));
+  cli.number("--gravity", o.gravity, "gravity along -z", "m/s^2")->check(cli.non_negative);
+  cli.number("--steel-dt", o.steel_dt, "time step for steel (0: the material's own)", "s")->check(cli.non_negative);
+  cli.number("--soft-dt", o.soft_dt, "time step for the soft material (0: the material's own)", "s")
+      ->check(cli.non_negative);
+  cli.number("--strong-from", o.strong_from, "impact speed from which the strong-impact power law is fitted", "m/s")
+      ->check(cli.positive);
+  cli.text("--properties", o.properties, "the paper's chain table (materials and reference speeds)", "CSV")
+      ->check(CLI::ExistingFile);
+  bool no_straight = false, no_plot = false;
+  cli.flag("--no-straight", no_straight, "skip the straight chains");
+  cli.flag("--no-plot", no_plot, "no gnuplot figure");
+  if (const auto done = cli.parse(argc, argv, "chain1d --out out/chain1d")) return *done;
+  if (!(o.vmin < o.vmax)) {
+    std::fprintf(stderr, "chain1d: --vmin %g m/s must be below --vmax %g m/s\n", o.vmin, o.vmax);
+    return 2;
   }
-  if (o.material != "steel" && o.material != "soft" && o.material != "both") usage("--material: steel, soft or both");
+  o.straight = !no_straight;
+  o.plot = !no_plot;
   return o;
 }
 
@@ -116,7 +113,9 @@ void write_plot(const options& o, const std::vector<std::string>& materials, dou
 }  // namespace
 
 int main(int argc, char** argv) {
-  const options o = parse(argc, argv);
+  const auto parsed = parse(argc, argv);
+  if (const int* status = std::get_if<int>(&parsed)) return *status;
+  const options& o = std::get<options>(parsed);
   try {
     std::filesystem::create_directories(o.out);
     const auto refs = gv::read_chain_references(o.properties);

@@ -1,9 +1,13 @@
 // compare_dumps: compares two dump custom files frame by frame (frames with
 // the same timestep, particles with the same id) and prints the largest
 // relative deviation of positions, velocities and angular velocities. Exits
-// with 1 if any deviation exceeds --tolerance. Relative deviations use a floor
-// (the particle radius for positions, 1e-3 of the largest speed for
-// velocities) so values passing through zero do not dominate.
+// with 1 if any deviation exceeds --tolerance (0 unless given: the files must
+// agree exactly), 2 for a refused option or an unreadable file. Relative
+// deviations use a floor (the particle radius for positions, 1e-3 of the
+// largest speed for velocities) so values passing through zero do not
+// dominate.
+//
+// usage: compare_dumps A.dump B.dump [--tolerance X]   (--help for all options)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,19 +17,26 @@
 
 #include <graindem/io/dump.hpp>
 
+#include "../common/command_line.hpp"
+
 namespace gd = graindem;
 
 int main(int argc, char** argv) {
-  if (argc < 3 || std::string(argv[1]) == "--help") {
-    std::puts("usage: compare_dumps A.dump B.dump [--tolerance X]");
-    return argc < 3 ? 2 : 0;
-  }
-  double tolerance = INFINITY;
-  for (int i = 3; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--tolerance") tolerance = std::atof(argv[i + 1]);
+  graindem_programs::command_line cli(
+      "compare_dumps",
+      "Compares two LAMMPS/LIGGGHTS dump custom files frame by frame (frames of the same timestep, particles of "
+      "the same id) and prints the largest relative deviation of positions, velocities and angular velocities; "
+      "exit status 1 when it exceeds --tolerance.");
+  std::string a_path, b_path;
+  double tolerance = 0;
+  cli.text("A", a_path, "the first dump", "A.dump")->required()->check(CLI::ExistingFile);
+  cli.text("B", b_path, "the second dump (the reference)", "B.dump")->required()->check(CLI::ExistingFile);
+  cli.number("--tolerance", tolerance, "largest relative deviation allowed (0: the files agree exactly)")
+      ->check(cli.non_negative);
+  if (const auto done = cli.parse(argc, argv)) return *done;
   try {
-    const auto a = gd::io::read_dump(argv[1]);
-    const auto b = gd::io::read_dump(argv[2]);
+    const auto a = gd::io::read_dump(a_path);
+    const auto b = gd::io::read_dump(b_path);
     std::map<std::int64_t, const gd::io::dump_frame*> by_step;
     for (const auto& f : b) by_step[f.timestep] = &f;
     double vmax = 0, wmax = 0;
@@ -54,7 +65,7 @@ int main(int argc, char** argv) {
         const std::ptrdiff_t j = pa.index_of(pb.id()[i]);
         if (j < 0) {
           std::printf("timestep %lld: particle %lld missing from %s\n", static_cast<long long>(fa.timestep),
-                      static_cast<long long>(pb.id()[i]), argv[1]);
+                      static_cast<long long>(pb.id()[i]), a_path.c_str());
           return 1;
         }
         const std::size_t k = std::size_t(j);

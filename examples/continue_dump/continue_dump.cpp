@@ -14,61 +14,14 @@
 
 #include <graindem/graindem.hpp>
 
+#include "../common/command_line.hpp"
+
 namespace gd = graindem;
 
 namespace {
 
-const char* usage = R"(usage: continue_dump --dump FILE --steps N [options]
-
-Input
-  --dump FILE                     LIGGGHTS/LAMMPS dump custom file (id, radius|diameter,
-                                  mass|density, x y z required; v, omega optional)
-  --frame last|first|K            which frame to continue (default last; K = timestep)
-  --density RHO                   density [kg/m^3] when the dump has no mass column
-
-Material (LIGGGHTS fix property/global, one type; walls use the same type)
-  --youngsModulus Y               [Pa]                          (default 5e6)
-  --poissonsRatio NU                                            (default 0.2)
-  --coefficientRestitution E                                    (default 0.5)
-  --coefficientFriction MU                                      (default 1.0)
-  --coefficientRollingFriction MU_R                             (default 0.8)
-  --coefficientRollingViscousDamping ETA_R                      (default 2)
-  --cohesionEnergyDensity K_C     [J/m^3]                       (default 1000)
-  --coefficientRollingStiffness K_RS   for rolling epsd3        (default 0)
-
-Models (pair_style gran model hertz tangential ... cohesion ... rolling_friction ...)
-  --tangential history|none                                     (default history)
-  --coulomb liggghts|total_force  Coulomb limit: LIGGGHTS 3.8.0 (spring only) or the
-                                  corrected model capping spring + dashpot (default liggghts)
-  --cohesion sjkr|none                                          (default sjkr)
-  --rolling epsd|epsd2|epsd3|none                               (default epsd)
-  --limitForce on|off  --tangential_damping on|off  --tangential_reduce on|off
-  --torsionTorque on|off
-  Walls (fix wall/gran) use the same models.
-
-Geometry
-  --boundary B B B                p (periodic), f (fixed: particles leaving stop the run)
-                                  or s (open); default: the dump's flags
-  --box XLO XHI YLO YHI ZLO ZHI   override the dump's box bounds
-  --wall xplane|yplane|zplane POS a plane wall (repeatable)
-  --gravity G DX DY DZ            fix gravity G vector DX DY DZ
-  --lost stop|remove              particles leaving a fixed axis (default stop)
-
-Run
-  --dt DT                         [s] (default 1e-6)
-  --skin S                        [m] neighbour skin (default 0.0005)
-  --steps N                       steps to run
-  --velocity XLO XHI YLO YHI ZLO ZHI VX VY VZ
-                                  set the velocity of particles whose centre is in the box
-                                  region (repeatable, applied in order)
-  --freeze XLO XHI YLO YHI ZLO ZHI  freeze particles in the region (fix freeze)
-  --dump-every K                  write a frame every K steps (default: first and last only)
-  --output FILE                   output dump file (default continue.dump)
-  --allow-unsafe-dt               run even if dt exceeds 0.2 of the Rayleigh or Hertz time
-)";
-
 [[noreturn]] void fail(const std::string& what) {
-  std::cerr << "continue_dump: " << what << "\n(run with --help for the options)\n";
+  std::cerr << "continue_dump: " << what << "\n(continue_dump --help lists the options)\n";
   std::exit(2);
 }
 
@@ -83,99 +36,116 @@ struct region {
 
 struct options {
   std::string dump, frame = "last", output = "continue.dump", boundary[3];
-  std::optional<double> density;
+  double density = 0;  // 0: the dump has a mass or density column
   double Y = 5e6, nu = 0.2, e = 0.5, mu = 1.0, mu_r = 0.8, eta_r = 2.0, k_c = 1000.0, k_rs = 0.0;
   std::string tangential = "history", coulomb = "liggghts", cohesion = "sjkr", rolling = "epsd";
   bool limit_force = false, tangential_damping = true, tangential_reduce = false, torsion = false;
-  std::optional<std::vector<double>> box;
+  std::vector<double> box;                   // empty: the dump's
   std::vector<std::pair<int, double>> walls;
-  std::optional<std::vector<double>> gravity;
+  std::vector<double> gravity;               // empty: none
   std::string lost = "stop";
   double dt = 1e-6, skin = 0.0005;
-  long steps = -1, dump_every = 0;
+  long steps = 0, dump_every = 0;
   std::vector<std::pair<region, gd::vec3d>> velocities;
   std::vector<region> freezes;
   bool allow_unsafe = false;
 };
 
-double number(const std::string& flag, const char* s) {
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0') fail(flag + ": '" + s + "' is not a number");
-  return v;
-}
-
-bool on_off(const std::string& flag, const std::string& v) {
-  if (v == "on" || v == "yes") return true;
-  if (v == "off" || v == "no") return false;
-  fail(flag + ": expected on or off, got '" + v + "'");
-}
-
-options parse(int argc, char** argv) {
+// The options, or the exit status when the program is to stop here.
+std::variant<options, int> parse(int argc, char** argv) {
   options o;
-  auto need = [&](int& i, int n, const std::string& flag) {
-    if (i + n >= argc) fail(flag + " needs " + std::to_string(n) + " value" + (n > 1 ? "s" : ""));
-    std::vector<const char*> v(argv + i + 1, argv + i + 1 + n);
-    i += n;
-    return v;
-  };
-  auto numbers = [&](int& i, int n, const std::string& flag) {
-    std::vector<double> v;
-    for (const char* s : need(i, n, flag)) v.push_back(number(flag, s));
-    return v;
-  };
-  const std::map<std::string, double*> scalars = {
-      {"--youngsModulus", &o.Y}, {"--poissonsRatio", &o.nu}, {"--coefficientRestitution", &o.e},
-      {"--coefficientFriction", &o.mu}, {"--coefficientRollingFriction", &o.mu_r},
-      {"--coefficientRollingViscousDamping", &o.eta_r}, {"--cohesionEnergyDensity", &o.k_c},
-      {"--coefficientRollingStiffness", &o.k_rs}, {"--dt", &o.dt}, {"--skin", &o.skin}};
-  const std::map<std::string, bool*> switches = {{"--limitForce", &o.limit_force},
-                                                 {"--tangential_damping", &o.tangential_damping},
-                                                 {"--tangential_reduce", &o.tangential_reduce},
-                                                 {"--torsionTorque", &o.torsion}};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << usage;
-      std::exit(0);
-    } else if (auto s = scalars.find(a); s != scalars.end()) {
-      *s->second = numbers(i, 1, a)[0];
-    } else if (auto w = switches.find(a); w != switches.end()) {
-      *w->second = on_off(a, need(i, 1, a)[0]);
-    } else if (a == "--dump") o.dump = need(i, 1, a)[0];
-    else if (a == "--frame") o.frame = need(i, 1, a)[0];
-    else if (a == "--density") o.density = numbers(i, 1, a)[0];
-    else if (a == "--output") o.output = need(i, 1, a)[0];
-    else if (a == "--tangential") o.tangential = need(i, 1, a)[0];
-    else if (a == "--coulomb") o.coulomb = need(i, 1, a)[0];
-    else if (a == "--cohesion") o.cohesion = need(i, 1, a)[0];
-    else if (a == "--rolling") o.rolling = need(i, 1, a)[0];
-    else if (a == "--lost") o.lost = need(i, 1, a)[0];
-    else if (a == "--boundary") {
-      auto v = need(i, 3, a);
-      for (int k = 0; k < 3; ++k) o.boundary[k] = v[std::size_t(k)];
-    } else if (a == "--box") o.box = numbers(i, 6, a);
-    else if (a == "--gravity") o.gravity = numbers(i, 4, a);
-    else if (a == "--wall") {
-      auto v = need(i, 2, a);
-      const std::string kind = v[0];
-      const int axis = kind == "xplane" ? 0 : kind == "yplane" ? 1 : kind == "zplane" ? 2 : -1;
-      if (axis < 0) fail("--wall: expected xplane, yplane or zplane, got '" + kind + "'");
-      o.walls.emplace_back(axis, number(a, v[1]));
-    } else if (a == "--steps") o.steps = long(numbers(i, 1, a)[0]);
-    else if (a == "--dump-every") o.dump_every = long(numbers(i, 1, a)[0]);
-    else if (a == "--velocity") {
-      auto v = numbers(i, 9, a);
-      o.velocities.push_back({region{{v[0], v[2], v[4]}, {v[1], v[3], v[5]}}, gd::vec3d{v[6], v[7], v[8]}});
-    } else if (a == "--freeze") {
-      auto v = numbers(i, 6, a);
-      o.freezes.push_back(region{{v[0], v[2], v[4]}, {v[1], v[3], v[5]}});
-    } else if (a == "--allow-unsafe-dt") o.allow_unsafe = true;
-    else fail("unknown option '" + a + "'");
+  graindem_programs::command_line cli(
+      "continue_dump",
+      "Continues a LIGGGHTS/LAMMPS `dump custom` frame as a graindem run. The options mirror the LIGGGHTS "
+      "properties and model keywords, so a LIGGGHTS script translates option by option; the output is `dump "
+      "custom` text that LIGGGHTS' tools, OVITO and Pizza.py read.");
+  cli.text("--dump", o.dump, "LIGGGHTS/LAMMPS dump custom file (id, radius|diameter, mass|density, x y z; v, omega "
+                             "optional)", "FILE")->required()->check(CLI::ExistingFile)->group("Input");
+  cli.text("--frame", o.frame, "which frame to continue: last, first or the timestep K", "last|first|K")
+      ->check(CLI::IsMember({"last", "first"}) | cli.whole)
+      ->group("Input");
+  cli.number("--density", o.density, "density when the dump has no mass column (0: it has one)", "kg/m^3")
+      ->check(cli.non_negative)->group("Input");
+
+  const std::string m = "Material (fix property/global, one type; walls use the same type)";
+  cli.number("--youngsModulus", o.Y, "Young's modulus Y", "Pa")->check(cli.positive)->group(m);
+  cli.number("--poissonsRatio", o.nu, "Poisson's ratio nu")->check(CLI::Range(-1.0, 0.5))->group(m);
+  cli.number("--coefficientRestitution", o.e, "coefficient of restitution e")->check(CLI::Range(0.0, 1.0))->group(m);
+  cli.number("--coefficientFriction", o.mu, "sliding friction mu")->check(cli.non_negative)->group(m);
+  cli.number("--coefficientRollingFriction", o.mu_r, "rolling friction mu_r")->check(cli.non_negative)->group(m);
+  cli.number("--coefficientRollingViscousDamping", o.eta_r, "rolling viscous damping eta_r")
+      ->check(cli.non_negative)->group(m);
+  cli.number("--cohesionEnergyDensity", o.k_c, "SJKR cohesion energy density k_c", "J/m^3")
+      ->check(cli.non_negative)->group(m);
+  cli.number("--coefficientRollingStiffness", o.k_rs, "rolling stiffness factor, for rolling epsd3")
+      ->check(cli.non_negative)->group(m);
+
+  const std::string k = "Models (pair_style gran model hertz tangential ... cohesion ... rolling_friction ...; "
+                        "walls (fix wall/gran) use the same)";
+  cli.choice("--tangential", o.tangential, {"history", "none"}, "tangential model")->group(k);
+  cli.choice("--coulomb", o.coulomb, {"liggghts", "total_force"},
+             "Coulomb limit: LIGGGHTS 3.8.0's (the spring only) or the corrected one capping spring + dashpot")
+      ->group(k);
+  cli.choice("--cohesion", o.cohesion, {"sjkr", "none"}, "cohesion model")->group(k);
+  cli.choice("--rolling", o.rolling, {"epsd", "epsd2", "epsd3", "none"}, "rolling friction model")->group(k);
+  const std::vector<std::string> on_off = {"on", "off", "yes", "no"};
+  std::string limit_force = "off", tangential_damping = "on", tangential_reduce = "off", torsion = "off";
+  cli.choice("--limitForce", limit_force, on_off, "limitForce")->group(k);
+  cli.choice("--tangential_damping", tangential_damping, on_off, "tangential_damping")->group(k);
+  cli.choice("--tangential_reduce", tangential_reduce, on_off, "tangential_reduce")->group(k);
+  cli.choice("--torsionTorque", torsion, on_off, "torsionTorque")->group(k);
+
+  const std::string g = "Geometry";
+  std::vector<std::string> boundary;
+  cli.values("--boundary", boundary, 3, false,
+             "boundary flags of x y z: p (periodic), f (fixed: a particle leaving stops the run) or s (open); "
+             "default: the dump's", "B B B")
+      ->check(CLI::IsMember({"p", "f", "s", "m"}))->group(g);
+  cli.values("--box", o.box, 6, false, "override the dump's box bounds [m]", "XLO XHI YLO YHI ZLO ZHI")->group(g);
+  std::vector<std::string> walls;
+  cli.values("--wall", walls, 2, true, "a plane wall at POS [m] (repeatable)", "xplane|yplane|zplane POS")->group(g);
+  cli.values("--gravity", o.gravity, 4, false, "fix gravity G [m/s^2] along the vector DX DY DZ", "G DX DY DZ")
+      ->group(g);
+  cli.choice("--lost", o.lost, {"stop", "remove"}, "a particle leaving a fixed axis stops the run, or is removed "
+                                                   "and reported")->group(g);
+
+  const std::string r = "Run";
+  cli.number("--dt", o.dt, "time step", "s")->check(cli.positive)->group(r);
+  cli.number("--skin", o.skin, "neighbour skin", "m")->check(cli.non_negative)->group(r);
+  cli.count("--steps", o.steps, "steps to run")->required()->group(r);
+  std::vector<double> velocities, freezes;
+  cli.values("--velocity", velocities, 9, true,
+             "set the velocity [m/s] of the particles whose centre is in the box region [m] (repeatable, applied in "
+             "order)", "XLO XHI YLO YHI ZLO ZHI VX VY VZ")->group(r);
+  cli.values("--freeze", freezes, 6, true, "freeze the particles in the region [m] (fix freeze; repeatable)",
+             "XLO XHI YLO YHI ZLO ZHI")->group(r);
+  cli.count("--dump-every", o.dump_every, "write a frame every K steps (0: the first and last only)")->group(r);
+  cli.text("--output", o.output, "output dump file", "FILE")->group(r);
+  cli.flag("--allow-unsafe-dt", o.allow_unsafe, "run even if dt exceeds 0.2 of the Rayleigh or Hertz time")->group(r);
+  if (const auto done = cli.parse(argc, argv, "continue_dump --dump FILE --steps N")) return *done;
+
+  auto yes = [](const std::string& v) { return v == "on" || v == "yes"; };
+  o.limit_force = yes(limit_force);
+  o.tangential_damping = yes(tangential_damping);
+  o.tangential_reduce = yes(tangential_reduce);
+  o.torsion = yes(torsion);
+  for (std::size_t a = 0; a < boundary.size() && a < 3; ++a) o.boundary[a] = boundary[a];
+  for (std::size_t i = 0; i + 1 < walls.size(); i += 2) {
+    const std::string& kind = walls[i];
+    const int axis = kind == "xplane" ? 0 : kind == "yplane" ? 1 : kind == "zplane" ? 2 : -1;
+    if (axis < 0) fail("--wall: expected xplane, yplane or zplane, got '" + kind + "'");
+    if (!graindem_programs::detail::finite_text(walls[i + 1]))
+      fail("--wall " + kind + ": '" + walls[i + 1] + "' is not a finite number");
+    o.walls.emplace_back(axis, std::strtod(walls[i + 1].c_str(), nullptr));
   }
-  if (o.dump.empty()) fail("--dump FILE is required");
-  if (o.steps < 0) fail("--steps N is required (N >= 0)");
-  if (o.dump_every < 0) fail("--dump-every must be positive");
+  for (std::size_t i = 0; i + 9 <= velocities.size(); i += 9) {
+    const double* v = &velocities[i];
+    o.velocities.push_back({region{{v[0], v[2], v[4]}, {v[1], v[3], v[5]}}, gd::vec3d{v[6], v[7], v[8]}});
+  }
+  for (std::size_t i = 0; i + 6 <= freezes.size(); i += 6) {
+    const double* v = &freezes[i];
+    o.freezes.push_back(region{{v[0], v[2], v[4]}, {v[1], v[3], v[5]}});
+  }
   return o;
 }
 
@@ -184,7 +154,7 @@ gd::io::dump_frame select_frame(const options& o) {
   if (frames.empty()) fail("'" + o.dump + "' holds no frame");
   if (o.frame == "last") return frames.back();
   if (o.frame == "first") return frames.front();
-  const long step = long(number("--frame", o.frame.c_str()));
+  const long step = std::stol(o.frame);  // a whole number: checked when parsed
   for (const auto& f : frames)
     if (f.timestep == step) return f;
   fail("'" + o.dump + "' has no frame at timestep " + o.frame);
@@ -203,8 +173,8 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
   std::vector<gd::plane_wall<Law>> walls;
   for (const auto& [axis, pos] : o.walls)
     walls.emplace_back(typename gd::plane_wall<Law>::params{static_cast<gd::axis>(axis), pos, 1, law});
-  const gd::gravity g = o.gravity ? gd::gravity::from_direction((*o.gravity)[0], {(*o.gravity)[1], (*o.gravity)[2],
-                                                                                  (*o.gravity)[3]})
+  const gd::gravity g = !o.gravity.empty() ? gd::gravity::from_direction(o.gravity[0], {o.gravity[1], o.gravity[2],
+                                                                                      o.gravity[3]})
                                   : gd::gravity{{0, 0, 0}};
   std::size_t set_v = 0;
   for (const auto& [r, v] : o.velocities)
@@ -260,15 +230,18 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
 }  // namespace
 
 int main(int argc, char** argv) {
-  const options o = parse(argc, argv);
+  const auto parsed = parse(argc, argv);
+  if (const int* status = std::get_if<int>(&parsed)) return *status;
+  const options& o = std::get<options>(parsed);
   try {
     const gd::io::dump_frame frame = select_frame(o);
-    gd::particles p = gd::io::to_particles(frame, {.density = o.density, .radius = std::nullopt});
+    const std::optional<double> density = o.density > 0 ? std::optional<double>(o.density) : std::nullopt;
+    gd::particles p = gd::io::to_particles(frame, {.density = density, .radius = std::nullopt});
     gd::domain d = frame.box();
-    if (o.box)
+    if (!o.box.empty())
       for (std::size_t a = 0; a < 3; ++a) {
-        d.axes[a].lo = (*o.box)[2 * a];
-        d.axes[a].hi = (*o.box)[2 * a + 1];
+        d.axes[a].lo = o.box[2 * a];
+        d.axes[a].hi = o.box[2 * a + 1];
       }
     for (std::size_t a = 0; a < 3; ++a) {
       const std::string& b = o.boundary[a];

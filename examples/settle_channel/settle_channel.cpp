@@ -8,7 +8,8 @@
 //   <out>/profile.csv    final packing fraction against height
 //   <out>/bed.dump       the settled bed (LAMMPS dump custom; OVITO, continue_dump)
 //
-// usage: settle_channel [out-dir] [--length L] [--height H] [--time T] [--seed S]
+// usage: settle_channel OUT-DIR [--length L] [--height H] [--time T] [--seed S]
+// (--help for every option; with no arguments it prints its usage)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,30 +22,26 @@
 
 #include <graindem/graindem.hpp>
 
+#include "../common/command_line.hpp"
+
 namespace gd = graindem;
 
 int main(int argc, char** argv) {
   std::string out = "out";
   double length = 0.08, height = 0.02, duration = 0.25;
   std::uint64_t seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&] {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "settle_channel: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return std::atof(argv[++i]);
-    };
-    if (a == "--length") length = value();
-    else if (a == "--height") height = value();
-    else if (a == "--time") duration = value();
-    else if (a == "--seed") seed = std::uint64_t(value());
-    else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "usage: settle_channel [out-dir] [--length L] [--height H] [--time T] [--seed S]\n");
-      return 2;
-    } else out = a;
-  }
+  graindem_programs::command_line cli(
+      "settle_channel",
+      "The quick-start run: a short slice of the seed paper's channel (periodic in x, end walls, floor, open "
+      "top, lunar gravity, the paper's cohesive material) filled with spheres that fall and settle, velocities "
+      "zeroed every 25 ms. Writes OUT/settle.csv, OUT/profile.csv and OUT/bed.dump.");
+  cli.text("OUT", out, "folder for the outputs", "DIR");
+  // at least a few diameters (R = 1.25 mm), or no sphere fits
+  cli.number("--length", length, "channel length along y", "m")->check(CLI::Range(0.01, 10.0));
+  cli.number("--height", height, "bed height the particle count is made for", "m")->check(CLI::Range(0.005, 1.0));
+  cli.number("--time", duration, "simulated time in all: 0.1 s of fall, then settling", "s")->check(cli.positive);
+  cli.count("--seed", seed, "seed of the random placement");
+  if (const auto done = cli.parse(argc, argv, "settle_channel out")) return *done;
   std::filesystem::create_directories(out);
 
   // The seed paper's material and contact stack, with its corrected Coulomb limit.

@@ -1,0 +1,177 @@
+#pragma once
+// The command line of graindem's programs, on CLI11 (Debian's libcli11-dev):
+// one parser for all of them, so every program answers --help (usage with
+// units and defaults, on stdout, exit 0) and --version (graindem's version
+// and the commit it was built from), reads its options from a TOML file
+// (--config FILE; the command line overrides the file), writes the options a
+// run used (--write-config FILE, read back by --config), and refuses an
+// unknown option, a malformed or non-finite number, a negative or fractional
+// count and a choice outside its list, naming the option, with exit status 2.
+//
+//   graindem_programs::command_line cli("settle_channel", "The quick-start run ...");
+//   cli.number("--length", length, "channel length along y", "m")->check(cli.positive);
+//   cli.count("--seed", seed, "random seed");
+//   if (const auto done = cli.parse(argc, argv)) return *done;
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <graindem/version.hpp>
+
+namespace graindem_programs {
+
+// The commit the programs were built from (`git describe --always --dirty`),
+// "unknown" outside a checkout: build_info.cpp, written at build time.
+const char* git_commit();
+
+inline std::string version_text(const std::string& program) {
+  return program + " (graindem " + std::string(graindem::version.text) + ", commit " + git_commit() + ")";
+}
+
+namespace detail {
+// The whole text is one finite number in decimal or exponent notation
+// (strtod alone would take "nan", "inf", hexadecimal and a trailing word).
+inline bool finite_text(const std::string& t) {
+  if (t.empty()) return false;
+  for (const char c : t)
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-'))
+      return false;
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  return end != t.c_str() && *end == '\0' && std::isfinite(v);
+}
+}  // namespace detail
+
+class command_line {
+ public:
+  command_line(std::string program, std::string description) : app_(std::move(description), program), name_(program) {
+    app_.set_help_flag("-h,--help", "print this help (the options, their units and defaults) and exit");
+    app_.set_version_flag("--version", version_text(program), "print the graindem version and commit, and exit");
+    app_.set_config("--config", "", "read options from this TOML file (the command line overrides it)")
+        ->type_name("FILE");
+    app_.add_option("--write-config", write_config_,
+                    "write the options of this run, every default included, to this TOML file (read back "
+                    "with --config)")
+        ->configurable(false)
+        ->type_name("FILE");
+    app_.option_defaults()->always_capture_default();
+    app_.failure_message([](const CLI::App* app, const CLI::Error& e) {
+      return app->get_name() + ": " + e.what() + "\n(" + app->get_name() + " --help lists the options)\n";
+    });
+  }
+
+  CLI::App& app() { return app_; }
+  const std::string& name() const { return name_; }
+
+  // A real number: finite, in decimal or exponent notation; `unit` is shown
+  // in --help before the default ("--length [m]=0.08"; empty for a pure number).
+  template <class T>
+  CLI::Option* number(const std::string& flags, T& value, const std::string& what, const std::string& unit = "") {
+    static_assert(std::is_floating_point_v<T>);
+    return app_.add_option(flags, value, what)->check(finite)->type_name(unit.empty() ? "X" : "[" + unit + "]");
+  }
+  // A whole number >= 0, written in decimal (no sign, no fraction, no hexadecimal).
+  template <class T>
+  CLI::Option* count(const std::string& flags, T& value, const std::string& what) {
+    static_assert(std::is_integral_v<T>);
+    return app_.add_option(flags, value, what)->check(whole)->type_name("N");
+  }
+  // One of a list of words.
+  CLI::Option* choice(const std::string& flags, std::string& value, const std::vector<std::string>& words,
+                      const std::string& what) {
+    return app_.add_option(flags, value, what)->check(CLI::IsMember(words))->type_name("WORD");
+  }
+  CLI::Option* text(const std::string& flags, std::string& value, const std::string& what,
+                    const std::string& type = "TEXT") {
+    return app_.add_option(flags, value, what)->type_name(type);
+  }
+  // `n` values at a time (`--box XLO XHI ...`); `repeatable`: the option may
+  // come again, each time with n more (`--wall zplane 0 --wall yplane 0.1`).
+  // Numbers are checked finite. Unset, it has no default (nothing in --write-config).
+  template <class T>
+  CLI::Option* values(const std::string& flags, std::vector<T>& v, int n, bool repeatable, const std::string& what,
+                      const std::string& type) {
+    CLI::Option* o = app_.add_option(flags, v, what)->expected(n)->type_name(type);
+    if (repeatable) o->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    if constexpr (std::is_floating_point_v<T>) o->check(finite);
+    return o->always_capture_default(false)->default_str("")->run_callback_for_default(false);
+  }
+  CLI::Option* flag(const std::string& flags, bool& value, const std::string& what) {
+    return app_.add_flag(flags, value, what);
+  }
+
+  // Parses the command line. Returns the exit status when the program is to
+  // stop here (--help, --version, a refused option; with a `bare_hint`, no
+  // arguments at all: a program whose defaults start a long run shows what it
+  // does and how to start it instead), or nothing when it is to run. With
+  // --write-config the options are written before the run starts.
+  std::optional<int> parse(int argc, char** argv, const std::string& bare_hint = "") {
+    if (!bare_hint.empty() && argc <= 1) {
+      std::cout << app_.help() << "\n" << name_ << " with no arguments shows this; to run with every default: "
+                << bare_hint << "\n";
+      return 0;
+    }
+    try {
+      app_.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      const int status = app_.exit(e);
+      return status == 0 ? 0 : 2;
+    }
+    if (!write_config_.empty()) {
+      std::ofstream out(write_config_);
+      out << "# " << version_text(name_) << "\n" << effective_config();
+      if (!out) {
+        std::cerr << name_ << ": --write-config: cannot write '" << write_config_ << "'\n";
+        return 2;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // The options this run uses, every default included, as TOML.
+  std::string effective_config() const { return app_.config_to_str(true, true); }
+
+  // Validators, also for options a program adds through app().
+  const CLI::Validator finite{[](std::string& t) {
+                                return detail::finite_text(t) ? std::string{}
+                                                              : "'" + t + "' is not a finite number";
+                              },
+                              "", "finite"};
+  const CLI::Validator whole{[](std::string& t) {
+                               if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos)
+                                 return "'" + t + "' is not a whole number >= 0";
+                               // leading zeros would make CLI11 read it as octal
+                               const auto first = t.find_first_not_of('0');
+                               t = first == std::string::npos ? "0" : t.substr(first);
+                               return std::string{};
+                             },
+                             "", "whole"};
+  const CLI::Validator positive{[](std::string& t) {
+                                  return detail::finite_text(t) && std::strtod(t.c_str(), nullptr) > 0
+                                             ? std::string{}
+                                             : "'" + t + "' is not a positive number";
+                                },
+                                "", "positive"};
+  const CLI::Validator non_negative{[](std::string& t) {
+                                      return detail::finite_text(t) && std::strtod(t.c_str(), nullptr) >= 0
+                                                 ? std::string{}
+                                                 : "'" + t + "' is not a number >= 0";
+                                    },
+                                    "", "non-negative"};
+
+ private:
+  CLI::App app_;
+  std::string name_;
+  std::string write_config_;
+};
+
+}  // namespace graindem_programs

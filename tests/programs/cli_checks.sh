@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The command line every graindem program shares (examples/common/command_line.hpp),
+# checked on one program:
+#   cli_checks.sh PROGRAM WORKDIR BAD_OPTION BAD_VALUE OVERRIDE_OPTION OVERRIDE_VALUE [RUN_ARGS...]
+# --help exits 0 with the usage on stdout; --version names graindem and the
+# commit; an unknown option and BAD_OPTION BAD_VALUE are refused with exit
+# status 2, naming the option; with RUN_ARGS (a short run) the options written
+# by --write-config read back by --config give the same file, and an option
+# on the command line overrides the file's.
+set -u
+prog="$1"; work="$2"; bad_opt="$3"; bad_val="$4"; ovr_opt="$5"; ovr_val="$6"; shift 6
+name="$(basename "$prog")"
+mkdir -p "$work"; cd "$work" || exit 1
+failed=0
+fail() { echo "FAIL: $*"; failed=1; }
+
+"$prog" --help > help.txt 2> help.err; rc=$?
+[ $rc -eq 0 ] || fail "--help exits $rc"
+grep -q "^Usage: $name " help.txt || fail "--help prints no usage on stdout"
+
+"$prog" --version > version.txt; rc=$?
+[ $rc -eq 0 ] || fail "--version exits $rc"
+grep -Eq "^$name \(graindem [0-9]+\.[0-9]+\.[0-9]+, commit [^)]+\)$" version.txt || fail "--version prints '$(cat version.txt)'"
+
+"$prog" "$@" --no-such-option > /dev/null 2> unknown.err; rc=$?
+[ $rc -eq 2 ] || fail "an unknown option exits $rc"
+grep -q -- "--no-such-option" unknown.err || fail "an unknown option is not named: $(cat unknown.err)"
+
+"$prog" "$@" "$bad_opt" "$bad_val" > /dev/null 2> bad.err; rc=$?
+[ $rc -eq 2 ] || fail "$bad_opt $bad_val exits $rc"
+grep -q -- "$bad_opt" bad.err || fail "$bad_opt $bad_val is refused without naming it: $(cat bad.err)"
+
+if [ $# -gt 0 ]; then
+  "$prog" "$@" --write-config a.toml > run_a.txt 2>&1 || fail "the run with --write-config failed: $(tail -3 run_a.txt)"
+  "$prog" --config a.toml --write-config b.toml > run_b.txt 2>&1 || fail "the run from a.toml failed: $(tail -3 run_b.txt)"
+  cmp -s a.toml b.toml || fail "--config a.toml --write-config b.toml: the files differ: $(diff a.toml b.toml | head -5)"
+  "$prog" --config a.toml "$ovr_opt" "$ovr_val" --write-config c.toml > run_c.txt 2>&1 || fail "the run with an override failed"
+  key="${ovr_opt#--}"
+  grep -Eq "^$key=\"?$ovr_val\"?$" c.toml || fail "$ovr_opt $ovr_val on the command line did not override the file: $(grep "^$key=" c.toml)"
+fi
+[ $failed -eq 0 ] && echo "command line of $name: all checks passed"
+exit $failed
