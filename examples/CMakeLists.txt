@@ -40,7 +40,7 @@ graindem_example(shock channel/shock.cpp)
 graindem_example(sweep channel/sweep.cpp)
 graindem_example(analyze channel/analyze.cpp)
 graindem_example(minimal channel/minimal.cpp)
-foreach(_t compare_dumps continue_dump settle_channel chain1d)
+foreach(_t compare_dumps continue_dump settle_channel chain1d prepare shock sweep analyze)
   graindem_program_cli(${_t})
 endforeach()
 foreach(_t prepare shock sweep analyze)
@@ -139,7 +139,22 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME example_prepare_pour_restitution_refused
            COMMAND prepare --out ${_smoke}_e15 ${_smoke_args} --pour-restitution 1.5)
   set_tests_properties(example_prepare_pour_restitution_refused PROPERTIES LABELS example
-                       PASS_REGULAR_EXPRESSION "--pour-restitution is a coefficient of restitution in \\[0, 1\\], not 1.5")
+                       PASS_REGULAR_EXPRESSION "--pour-restitution: Value 1.5 not in range 0[.0]* to 1")
+  # The channel programs' command line, as for the others above; prepare and
+  # shock with a short run for the --write-config / --config round trip.
+  add_test(NAME cli_prepare
+           COMMAND ${_cli} $<TARGET_FILE:prepare> ${_cli_dir}/prepare --threshold -1e-9 --height 0.009
+                   --from ${_smoke}/bed.gdck --trim --length 0.06 --height 0.01 --settle-limit 0.001 --dt 4e-6 --out trimmed
+                   --no-plot)
+  add_test(NAME cli_shock
+           COMMAND ${_cli} $<TARGET_FILE:shock> ${_cli_dir}/shock --speed inf --duration 0.002
+                   --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.001 --out run --no-plot)
+  add_test(NAME cli_sweep
+           COMMAND ${_cli} $<TARGET_FILE:sweep> ${_cli_dir}/sweep --speeds 1,x --duration 0.002
+                   --beds ${_smoke}/bed.gdck --speeds 1 --dt 4e-6 --duration 0.001 --out run --no-plot)
+  add_test(NAME cli_analyze COMMAND ${_cli} $<TARGET_FILE:analyze> ${_cli_dir}/analyze --measures median --fit time)
+  set_tests_properties(cli_prepare cli_shock cli_sweep PROPERTIES DEPENDS example_prepare_resume)
+  set_tests_properties(cli_prepare cli_shock cli_sweep cli_analyze PROPERTIES LABELS "example;cli")
   # The seed paper's sweep end to end at the smallest scale, with the table beside the paper's.
   add_test(NAME reproduce_smoke
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reproduce.sh smoke ${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke 1)
@@ -169,6 +184,7 @@ if(GRAINDEM_BUILD_TESTS)
     foreach(_p shock sweep)
       add_executable(mpi_${_p} channel/${_p}.cpp)
       target_link_libraries(mpi_${_p} PRIVATE ${_graindem_example_target} MPI::MPI_CXX)
+      graindem_program_cli(mpi_${_p})
       target_compile_options(mpi_${_p} PRIVATE -Wall -Wextra)
       target_compile_definitions(mpi_${_p} PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
                                                    GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -214,6 +230,7 @@ if(GRAINDEM_BUILD_TESTS)
     # bed's interior packing fraction (53.28 %); then the P wave through its bed
     add_executable(mpi_prepare channel/prepare.cpp)
     target_link_libraries(mpi_prepare PRIVATE ${_graindem_example_target} MPI::MPI_CXX)
+    graindem_program_cli(mpi_prepare)
     target_compile_options(mpi_prepare PRIVATE -Wall -Wextra)
     target_compile_definitions(mpi_prepare PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
     set(_mpi_smoke ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_smoke)

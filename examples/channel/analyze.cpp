@@ -11,6 +11,8 @@
 //                [--measures paper|centre] [--bins inside|centre] [--overlap particle|contact]
 //                [--vm velocity|speed] [--maxima whole|after-arrival] [--fit position|time] [--choices]
 //                [--wave P|S] [--speed V] [--density RHO] [--keep-complete] [--no-plot]
+// (--help lists every option with its unit and default; --config FILE and
+// --write-config FILE read and write them as TOML, examples/common/command_line.hpp)
 // For dumps: the channel length and width come from the box (y and x), the
 // fill height from the surface columns unless given; --dt is the run's time
 // step (1e-6 s), --start-step the step at which the source moved (default:
@@ -23,13 +25,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "cli.hpp"
+#include "channel_options.hpp"
 #include "shock_run.hpp"
 
 namespace {
 const char* const program = "analyze";
-[[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
-using channel_cli::split;
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -37,32 +37,60 @@ int main(int argc, char** argv) try {
   std::string record, out = "out/analyze";
   std::vector<std::string> dumps;
   double length = 0, width = 0, height = 0, dt = 1e-6, phi = 0, density = 0;
-  std::int64_t start_step = -1;
-  bool plot = true, keep = false, choices = false;
+  std::int64_t start_step = 0;
+  bool no_plot = false, keep = false, choices = false, no_frozen_floor = false;
   shock_example::shock_options o;
-  channel_cli::arguments args(program, argc, argv);
-  while (args.next()) {
-    const std::string& a = args.option();
-    if (a == "--record") record = args.text();
-    else if (a == "--dumps") dumps = split(args.text());
-    else if (a == "--out") out = args.text();
-    else if (a == "--length") length = args.number();
-    else if (a == "--width") width = args.number();
-    else if (a == "--height") height = args.number();
-    else if (a == "--dt") dt = args.number();
-    else if (a == "--start-step") start_step = std::int64_t(args.number());
-    else if (shock_example::analysis_option(args, a, o.analysis)) continue;
-    else if (a == "--phi") phi = args.number() / 100;
-    else if (a == "--density") density = args.number();
-    else if (a == "--wave") o.wave = args.text()[0];
-    else if (a == "--speed") o.source.speed = args.number();
-    else if (a == "--keep-complete") keep = true;
-    else if (a == "--choices") choices = true;
-    else if (a == "--no-frozen-floor") o.source.freeze_floor = false;
-    else if (a == "--no-plot") plot = false;
-    else usage("unknown option " + a);
+  graindem_programs::command_line cli(
+      program,
+      "The shock analysis of a recorded run, graindem's or LIGGGHTS': a sensor record (shock's sensors.gdsn) or "
+      "a series of LAMMPS/LIGGGHTS dumps of a shock run (id radius mass x y z vx vy vz fx fy fz, and "
+      "c_stress[1..6] for the stress); writes the same CSVs, report and plot as shock.");
+  const std::string in = "Input", c = "Channel (default: from the record or the dumps' box)";
+  CLI::Option* rec = cli.text("--record", record, "a sensor record", "FILE")->check(CLI::ExistingFile)->group(in);
+  cli.list("--dumps", dumps, "dump files of a shock run, in time order", "A.dump,B.dump,...")->excludes(rec)->group(in);
+  cli.text("--out", out, "folder for the outputs", "DIR")->group(in);
+  cli.optional_number("--length", length, "channel length along y", "m")->check(cli.positive)->group(c);
+  cli.optional_number("--width", width, "periodic width along x", "m")->check(cli.positive)->group(c);
+  cli.optional_number("--height", height, "fill height (dumps: the first frame's surface)", "m")
+      ->check(cli.positive)
+      ->group(c);
+  cli.number("--dt", dt, "the dumps' time step", "s")->check(cli.positive)->group(in);
+  CLI::Option* start = graindem_programs::command_line::without_default(cli.count(
+                           "--start-step", start_step, "the step at which the source moved (default: the first "
+                                                       "frame's)"))
+                           ->group(in);
+  cli.optional_number("--phi", phi, "packing fraction for the report (default: the record's)", "%")
+      ->check(CLI::Range(0.0, 100.0))
+      ->group(c);
+  cli.optional_number("--density", density, "particle density of dumps without mass or density columns", "kg/m^3")
+      ->check(cli.positive)
+      ->group(in);
+  std::string wave = "P";
+  CLI::Option* wave_opt = graindem_programs::command_line::without_default(
+                              cli.choice("--wave", wave, {"P", "S"}, "the wave (default: the record's)"))
+                              ->group(in);
+  CLI::Option* speed_opt = cli.optional_number("--speed", o.source.speed, "v_p (default: the record's)", "m/s")
+                               ->check(cli.positive)
+                               ->group(in);
+  cli.flag("--keep-complete", keep, "read a record whose last sample was cut short")->group(in);
+  cli.flag("--choices", choices, "also analyse under each definition offered, one changed at a time "
+                                 "(DIR/choices.md, choices.csv)")
+      ->group(in);
+  cli.flag("--no-frozen-floor", no_frozen_floor, "the run had no frozen floor")->group(in);
+  cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(in);
+  shock_example::analysis_inputs analysis;
+  analysis.add(cli);
+  if (const auto done = cli.parse(argc, argv, "analyze --record DIR/sensors.gdsn")) return *done;
+  analysis.apply(o.analysis);
+  if (graindem_programs::command_line::given(wave_opt)) o.wave = wave[0];
+  o.source.freeze_floor = !no_frozen_floor;
+  phi /= 100;
+  if (!graindem_programs::command_line::given(start)) start_step = -1;
+  const bool plot = !no_plot;
+  if (record.empty() == dumps.empty()) {
+    std::fprintf(stderr, "analyze: give either --record or --dumps\n(analyze --help lists the options)\n");
+    return 2;
   }
-  if (record.empty() == dumps.empty()) usage("give either --record or --dumps");
   std::filesystem::create_directories(out);
 
   shock_example::shock_outcome r;
@@ -80,8 +108,9 @@ int main(int argc, char** argv) try {
     width = get("width", width);
     height = get("height", height);
     phi = get("phi", phi);
-    if (meta.count("wave")) o.wave = meta.at("wave")[0];
-    if (meta.count("speed") && o.source.speed == 10) o.source.speed = std::stod(meta.at("speed"));
+    if (meta.count("wave") && !graindem_programs::command_line::given(wave_opt)) o.wave = meta.at("wave")[0];
+    if (meta.count("speed") && !graindem_programs::command_line::given(speed_opt))
+      o.source.speed = std::stod(meta.at("speed"));
     // the run's step, for the report (0: a record written before it was kept)
     o.dt = meta.count("dt") ? std::stod(meta.at("dt")) : 0.0;
     r.bed.source = record;
@@ -102,8 +131,10 @@ int main(int argc, char** argv) try {
     o.dt = dt;
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
   }
-  if (!(length > 0) || !(height > 0))
-    usage("the channel length and fill height are not known; give --length and --height");
+  if (!(length > 0) || !(height > 0)) {
+    std::fprintf(stderr, "analyze: the channel length and fill height are not known; give --length and --height\n");
+    return 2;
+  }
   r.bed.length = length;
   r.bed.width = width;
   r.bed.height = height;

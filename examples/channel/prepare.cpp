@@ -17,6 +17,8 @@
 //                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT [--trim]]
 //                [--stop-after WALL_SECONDS] [--resume CHECKPOINT] [--pour-restitution E] [--torsion-torque]
 //                [--expect-phi PERCENT --tolerance POINTS] [--no-plot]
+// (--help lists every option with its unit and default; --config FILE and
+// --write-config FILE read and write them as TOML, examples/common/command_line.hpp)
 // --from starts from a poured and trimmed bed (poured.gdck) and skips the
 // pouring; --trim with --from first cuts that bed down to --height (a
 // shallower bed from a deeper one, as the paper trims its poured beds);
@@ -47,11 +49,13 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <variant>
 
 #include <graindem/graindem.hpp>
 #include <graindem/io/progress.hpp>
 #include <graindem/prepare/channel.hpp>
 
+#include "../common/command_line.hpp"
 #include "program_main.hpp"
 #include "whole_bed.hpp"
 
@@ -101,58 +105,82 @@ struct options {
 };
 
 [[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "prepare: %s\n(see the comment at the top of examples/channel/prepare.cpp)\n", why.c_str());
+  std::fprintf(stderr, "prepare: %s\n(prepare --help lists the options)\n", why.c_str());
   std::exit(2);
 }
 
-options parse(int argc, char** argv) {
+// The options, or the exit status when the program is to stop here.
+std::variant<options, int> parse(int argc, char** argv, bool root) {
   options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto text = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    auto number = [&] {
-      const std::string t = text();
-      char* end = nullptr;
-      const double v = std::strtod(t.c_str(), &end);
-      if (end == t.c_str() || *end != '\0' || !std::isfinite(v)) usage(a + ": '" + t + "' is not a number");
-      return v;
-    };
-    if (a == "--out") o.out = text();
-    else if (a == "--length") o.length = number();
-    else if (a == "--width") o.width = number();
-    else if (a == "--height") o.height = number();
-    else if (a == "--preset") o.preset = text();
-    else if (a == "--rate") o.rate = number();
-    else if (a == "--particles") o.particles = number();
-    else if (a == "--margin") o.margin = number();
-    else if (a == "--seed") o.seed = std::uint64_t(number());
-    else if (a == "--tap") o.tap = number();
-    else if (a == "--tap-height") o.tap_height = number();
-    else if (a == "--settle-limit") o.settle_limit = number();
-    else if (a == "--threshold") o.threshold = number();
-    else if (a == "--pour-restitution") {
-      o.pour_restitution = number();
-      if (!(o.pour_restitution >= 0 && o.pour_restitution <= 1))
-        usage(gd::detail::message("--pour-restitution is a coefficient of restitution in [0, 1], not ",
-                                  o.pour_restitution));
-    }
-    else if (a == "--torsion-torque") o.torsion_torque = true;
-    else if (a == "--threads") o.threads = int(number());
-    else if (a == "--dt") o.dt = number();
-    else if (a == "--from") o.from = text();
-    else if (a == "--trim") o.trim = true;
-    else if (a == "--no-plot") o.plot = false;
-    else if (a == "--stop-after") o.stop_after = number();
-    else if (a == "--resume") o.resume = text();
-    else if (a == "--expect-phi") o.expect_phi = number();
-    else if (a == "--tolerance") o.tolerance = number();
-    else usage("unknown option " + a);
-  }
-  if (!(o.length > 0.05) || !(o.width > 0.005) || !(o.height > 0.005)) usage("length, width and height are too small");
-  if (o.tap < 0) usage("--tap must be non-negative");
+  graindem_programs::command_line cli(
+      "prepare",
+      "A granular bed made as in the seed paper: spheres poured through an insertion plane 10 cm above the fill "
+      "height (e = 0 and no rolling damping while pouring), the surface trimmed to the fill height, optionally "
+      "tapped by the floor sheet and trimmed again, then settled under lunar gravity with every velocity zeroed "
+      "every 25 ms until the mean net force per particle is below the threshold. Writes DIR/bed.gdck, "
+      "poured.gdck, bed.dump, packing.csv, packing_grid.csv, settle.csv, report.txt, packing.png.");
+  cli.set_root(root);
+  const std::string b = "Bed", r = "Run", t = "Tests";
+  cli.text("--out", o.out, "folder for the outputs", "DIR")->group(b);
+  cli.number("--length", o.length, "channel length along y", "m")->check(CLI::Range(0.05, 100.0))->group(b);
+  cli.number("--width", o.width, "periodic width along x", "m")->check(CLI::Range(0.005, 10.0))->group(b);
+  cli.number("--height", o.height, "fill height", "m")->check(CLI::Range(0.005, 10.0))->group(b);
+  cli.choice("--preset", o.preset, {"loose", "medium", "compact"},
+             "the paper's insertion rate for its loose, medium or compact bed, scaled by the floor area")
+      ->group(b);
+  cli.optional_number("--rate", o.rate, "insertion rate instead of the preset's", "particles/s")
+      ->check(cli.positive)
+      ->group(b);
+  cli.optional_number("--particles", o.particles, "particles to pour instead of the preset's, scaled by volume")
+      ->check(cli.positive)
+      ->group(b);
+  cli.number("--margin", o.margin, "extra fraction poured for the trim to remove")->check(cli.non_negative)->group(b);
+  cli.count("--seed", o.seed, "seed of the insertion")->group(b);
+  cli.number("--tap", o.tap, "tapping time (floor sheet z0 + A sin(2 pi f t), A = 0.5 mm, f = 30 Hz)", "s")
+      ->check(cli.non_negative)
+      ->group(b);
+  cli.optional_number("--tap-height", o.tap_height, "height the tapped bed is trimmed to (default: 0.75 of "
+                                                    "--height, as the paper trims its tapped 20 cm beds to 15 cm)",
+                      "m")
+      ->check(cli.positive)
+      ->group(b);
+  cli.number("--settle-limit", o.settle_limit, "settle for at most this long", "s")->check(cli.non_negative)->group(b);
+  cli.number("--threshold", o.threshold, "... or until the mean net force per particle is below (the paper's "
+                                         "1e-11 N)", "N")
+      ->check(cli.positive)
+      ->group(b);
+  cli.number("--pour-restitution", o.pour_restitution,
+             "e while pouring (0, the paper's text; its authors' script has 0.06)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(b);
+  cli.flag("--torsion-torque", o.torsion_torque,
+           "the rolling spring resists twisting about the contact normal between grains too (LIGGGHTS "
+           "torsionTorque on, as the authors' scripts; not at the walls); the bed records it for shock")
+      ->group(b);
+  cli.count("--threads", o.threads, "threads (0: all the machine's)")->group(r);
+  cli.number("--dt", o.dt, "time step (a bed from --from is loaded with its own, then goes on with this one)", "s")
+      ->check(cli.positive)
+      ->group(r);
+  cli.text("--from", o.from, "start from a poured and trimmed bed (poured.gdck) and skip the "
+                                                 "pouring", "CHECKPOINT")
+                          ->check(CLI::ExistingFile)
+                          ->group(r);
+  cli.flag("--trim", o.trim, "with --from: first cut that bed down to --height (a shallower bed from a deeper one)")
+      ->group(r);
+  cli.optional_number("--stop-after", o.stop_after, "end the pouring after this much wall time with "
+                                                    "DIR/partial.gdck (continue with --resume)", "s")
+      ->check(cli.positive)
+      ->group(r);
+  cli.text("--resume", o.resume, "continue a stopped pour", "CHECKPOINT")->check(CLI::ExistingFile)->group(r);
+  cli.optional_number("--expect-phi", o.expect_phi, "exit status 3 unless the interior packing fraction is within "
+                                                   "--tolerance points of this", "%")
+      ->check(CLI::Range(0.0, 100.0))
+      ->group(t);
+  cli.number("--tolerance", o.tolerance, "the points --expect-phi allows", "%")->check(cli.non_negative)->group(t);
+  bool no_plot = false;
+  cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(r);
+  if (const auto done = cli.parse(argc, argv, "prepare --out DIR")) return *done;
+  o.plot = !no_plot;
   if (o.trim && o.from.empty()) usage("--trim cuts a bed given with --from down to --height; there is no --from");
   if (o.tap_height == 0) o.tap_height = 0.75 * o.height;  // the paper trims tapped 20 cm beds to 15 cm
   return o;
@@ -469,7 +497,9 @@ int prepare(Sim& sim, const options& o) {
 
 int main(int argc, char** argv) {
   return channel_example::run_main(argc, argv, [](int argc, char** argv) {
-    const options o = parse(argc, argv);
+    const auto parsed = parse(argc, argv, channel_example::is_root());
+    if (const int* status = std::get_if<int>(&parsed)) return *status;
+    const options& o = std::get<options>(parsed);
     const gd::channel::geometry geo{.length = o.length, .width = o.width};
     gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
     // a bed from --from is loaded with the step it was made with, then goes on with --dt

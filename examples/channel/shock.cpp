@@ -21,6 +21,8 @@
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
 //              [--stop-after WALL_SECONDS] [--resume]
+// (--help lists every option with its unit and default; --config FILE and
+// --write-config FILE read and write them as TOML, examples/common/command_line.hpp)
 // --dt is the shock's step (the paper's 1e-6 s by default); a checkpoint
 // prepared with another step is loaded with its own and goes on with this
 // one. --stop-after ends the run after that much wall time with
@@ -78,13 +80,13 @@
 #include <sstream>
 #include <string>
 
+#include "channel_options.hpp"
 #include "cli.hpp"
 #include "program_main.hpp"
 #include "shock_run.hpp"
 
 namespace {
 const char* const program = "shock";
-[[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
 
 using shock_example::read_summary;
 using shock_example::summary;
@@ -109,70 +111,86 @@ using channel_example::is_root;
 
 int shock_program(int argc, char** argv) {
   shock_example::shock_options o;
-#if defined(GRAINDEM_EXAMPLE_MPI)
-  std::array<int, 3> grid{0, 0, 0};  // processes along x, y, z (0, 0, 0: slabs along y)
-#endif
-  bool plot = true, sampling_given = false;
+  bool no_plot = false;
   double expect_acoustic = 0, expect_dz_above = std::nan(""), expect_dz_below = std::nan("");
-  channel_cli::arguments args(program, argc, argv);
-  while (args.next()) {
-    const std::string& a = args.option();
-    if (a == "--bed") o.bed = args.text();
-    else if (a == "--out") o.out = args.text();
-    else if (a == "--wave") {
-      const std::string w = args.text();
-      if (w != "P" && w != "S") usage("--wave is P or S, not '" + w + "'");
-      o.wave = w[0];
-    } else if (a == "--speed") o.source.speed = args.number();
-    else if (a == "--variant") {
-      const std::string v = args.text();
-      namespace w = graindem::wave;
-      if (v == "full") o.source.sheet = w::extent::full;
-      else if (v == "strip") o.source.sheet = w::extent::thin_strip;
-      else if (v == "top") o.source.sheet = w::extent::top_half;
-      else if (v == "bottom") o.source.sheet = w::extent::bottom_half;
-      else usage("--variant is full, strip, top or bottom, not '" + v + "'");
-    } else if (a == "--both-ends") o.source.where = graindem::wave::ends::both;
-    else if (a == "--no-frozen-floor") o.source.freeze_floor = false;
-    else if (a == "--floor-in-piston") o.source.floor_in_piston = true;
-    else if (a == "--half-depth") o.source.half_depth = args.number();
-    else if (a == "--frequency") o.frequency = args.number();
-    else if (a == "--duration") o.duration = args.number();
-    else if (a == "--resettle") o.resettle = args.number();
-    else if (a == "--resettle-threshold") o.resettle_threshold = args.number();
-    else if (a == "--zero-velocities") o.zero_velocities = true;
-    else if (a == "--torsion-torque") o.torsion_torque = true;
-    else if (a == "--length") o.length = args.number();
-    else if (a == "--width") o.width = args.number();
-    else if (a == "--height") o.height = args.number();
-    else if (a == "--threads") o.threads = int(args.number());
-    else if (a == "--dt") o.dt = args.number();
-    else if (a == "--max-overlap") o.max_overlap = args.number();
-    else if (a == "--guard-every") o.guard_every = long(args.number());
-    else if (a == "--fine-every") o.when.fine_every = args.number(), sampling_given = true;
-    else if (a == "--fine-until") o.when.fine_until = args.number(), sampling_given = true;
-    else if (a == "--coarse-every") o.when.coarse_every = args.number(), sampling_given = true;
-    else if (shock_example::analysis_option(args, a, o.analysis)) continue;
-    else if (a == "--dump-at") o.dump_at = args.list();
-    else if (a == "--vtk") o.vtk = true;
-    else if (a == "--tracers") {
-      for (double id : args.list()) o.tracer_ids.push_back(std::int64_t(id));
-    } else if (a == "--no-plot") plot = false;
-    else if (a == "--stop-after") o.stop_after = args.number();
-    else if (a == "--resume") o.resume = true;
-    else if (a == "--expect-acoustic") expect_acoustic = args.number();
-    else if (a == "--expect-dz-above") expect_dz_above = args.number();
-    else if (a == "--expect-dz-below") expect_dz_below = args.number();
+  graindem_programs::command_line cli(
+      program,
+      "A single P or S wave through a prepared bed, as in the seed paper: the end sheet 0 <= y < 2R is given v_p "
+      "along +y (P, virtual piston) or follows one period of z0 + A sin(2 pi f t) (S, virtual bender), the floor "
+      "sheet 0 <= z < 2R frozen first; in-situ sensors record the run, which is analysed (c_w and c_p per "
+      "depth, delta_m, v_m, the at-rest dilation Delta z, the theory beside them). Writes DIR/sensors.gdsn, "
+      "arrivals.csv, depth.csv, profile.csv, dilation.csv, height_vs_time.csv, summary.csv, report.txt, "
+      "final.gdck, shock.png. shock --compare DIR_A DIR_B [TOLERANCE [COLUMNS]] compares two runs' summaries.");
+  cli.set_root(is_root());
+  const std::string b = "Bed and source", c = "Channel (0: from the bed)", d = "Outputs", t = "Tests";
+  cli.text("--bed", o.bed, "the bed: a prepare checkpoint (bed.gdck) or a dump of a settled bed", "FILE")
+      ->required()
+      ->check(CLI::ExistingFile)
+      ->group(b);
+  cli.text("--out", o.out, "folder for the outputs", "DIR")->group(d);
+  cli.number("--speed", o.source.speed, "v_p: the piston's speed, or the bender's peak v_z", "m/s")
+      ->check(cli.positive)
+      ->group(b);
+  std::string variant = "full";
+  cli.choice("--variant", variant, {"full", "strip", "top", "bottom"},
+             "which part of the end sheet moves: all of it, a thin strip (|x| < 2R), the top or the bottom half")
+      ->group(b);
+  bool both_ends = false, no_frozen_floor = false;
+  cli.flag("--both-ends", both_ends, "a source at each end wall")->group(b);
+  cli.flag("--no-frozen-floor", no_frozen_floor, "leave the floor sheet free")->group(b);
+  cli.number("--half-depth", o.source.half_depth, "the top and bottom halves' depth", "m")->check(cli.positive)->group(b);
+  cli.number("--frequency", o.frequency, "the bender's frequency", "Hz")->check(cli.positive)->group(b);
+  cli.number("--resettle", o.resettle, "a dump (no contact history) settles for at most this long", "s")
+      ->check(cli.non_negative)
+      ->group(b);
+  cli.number("--resettle-threshold", o.resettle_threshold, "... or until the mean net force per particle is below",
+             "N")
+      ->check(cli.positive)
+      ->group(b);
+  cli.optional_number("--length", o.length, "channel length along y", "m")->check(cli.positive)->group(c);
+  cli.optional_number("--width", o.width, "periodic width along x", "m")->check(cli.positive)->group(c);
+  cli.optional_number("--height", o.height, "fill height", "m")->check(cli.positive)->group(c);
+  cli.number("--max-overlap", o.max_overlap, "stop (DIR/stopped.gdck) if a contact overlaps by more than this "
+                                             "fraction of the radius")
+      ->check(cli.positive)
+      ->group(c);
+  cli.count("--guard-every", o.guard_every, "steps between the overlap checks")->check(CLI::Range(1L, 1000000000L))
+      ->group(c);
+  shock_example::run_inputs run;
+  run.add(cli, o);
+  shock_example::sampling_inputs sampling;
+  sampling.add(cli);
+  shock_example::analysis_inputs analysis;
+  analysis.add(cli);
+  cli.list("--dump-at", o.dump_at, "times after the start for full dumps (LAMMPS text, and VTK with --vtk)",
+           "T1,T2,...")
+      ->group(d);
+  cli.flag("--vtk", o.vtk, "VTK files beside the dumps")->group(d);
+  cli.list("--tracers", o.tracer_ids, "particle ids whose paths are written", "ID1,ID2,...")->group(d);
+  cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(d);
+  cli.optional_number("--expect-acoustic", expect_acoustic,
+                      "exit status 3 unless c_w is within this fraction of (sqrt(3)/2) c0(delta0)")
+      ->check(cli.positive)
+      ->group(t);
+  cli.optional_number("--expect-dz-above", expect_dz_above, "exit status 3 unless Delta z (two standard errors to "
+                                                            "the safe side) is above", "mm")
+      ->group(t);
+  cli.optional_number("--expect-dz-below", expect_dz_below, "... or below", "mm")->group(t);
+  if (const auto done = cli.parse(argc, argv, "shock --bed BED.gdck")) return *done;
+  run.apply(o);
+  sampling.apply(o);
+  analysis.apply(o.analysis);
+  namespace w = graindem::wave;
+  o.source.sheet = variant == "strip" ? w::extent::thin_strip
+                   : variant == "top" ? w::extent::top_half
+                   : variant == "bottom" ? w::extent::bottom_half
+                                         : w::extent::full;
+  if (both_ends) o.source.where = w::ends::both;
+  o.source.freeze_floor = !no_frozen_floor;
+  const bool plot = !no_plot;
 #if defined(GRAINDEM_EXAMPLE_MPI)
-    else if (a == "--grid") grid = args.process_grid();
+  const std::array<int, 3> grid = run.grid;
 #endif
-    else usage("unknown option " + a);
-  }
-  if (o.bed.empty()) usage("--bed is required (a prepare checkpoint bed.gdck or a dump of a settled bed)");
-  if (!(o.source.speed > 0)) usage("--speed must be positive");
-  o.scale_sampling = !sampling_given;
-  if (sampling_given && !(o.when.fine_every > 0 && o.when.coarse_every > 0 && o.when.fine_until >= 0))
-    usage("--fine-every and --coarse-every must be positive, --fine-until non-negative");
 
 #if defined(GRAINDEM_EXAMPLE_MPI)
   const shock_example::shock_outcome r =

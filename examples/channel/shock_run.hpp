@@ -256,52 +256,6 @@ dump_fields fields_of(const Sim& sim, const std::map<std::int64_t, gd::vec3d>& s
   return d;
 }
 
-// The analysis options shared by shock, sweep and analyze; true when `a` was one.
-// One of two named values: true for `yes`; anything else is refused, naming both.
-inline bool either(channel_cli::arguments& args, const char* yes, const char* no, const char* meaning) {
-  const std::string v = args.text();
-  if (v != yes && v != no) args.refuse(std::string("is ") + meaning + ", not '" + v + "'");
-  return v == yes;
-}
-
-inline bool analysis_option(channel_cli::arguments& args, const std::string& a, ga::shock_analysis_params& p) {
-  if (a == "--cw-window") p.cw_window = args.window();
-  else if (a == "--cp-window") p.cp_window = args.window();
-  else if (a == "--margin") p.margin = args.number();
-  else if (a == "--c0") p.c0 = args.number();
-  else if (a == "--arrival")
-    p.arrival = either(args, "baseline", "initial", "initial or baseline") ? ga::arrival_rule::baseline
-                                                                          : ga::arrival_rule::initial_sample;
-  else if (a == "--baseline-samples") {
-    const double n = args.number();
-    if (!(n >= 1) || n != std::floor(n)) args.refuse("is a whole number of at least 1");
-    p.baseline_samples = std::size_t(n);
-  } else if (a == "--arrival-signal")
-    p.arrival_on_force_y = either(args, "force_y", "force", "force (mean |F|) or force_y (|mean F_y|)");
-  else if (a == "--keep-floor-row") p.floor_sheet = -1;  // resolved to 0 below
-  else if (a == "--measures")
-    // all of the measurement's definitions at once; the options below then change one
-    p.measures = either(args, "paper", "centre",
-                        "paper (the paper's definitions, the default) or centre (every centre in a bin, overlap per "
-                        "contact, mean |v|, maxima after the arrival, t fitted against y)")
-                     ? ga::measure_choices{}
-                     : ga::centre_binned_measures();
-  else if (a == "--bins")
-    p.measures.wholly_inside = either(args, "inside", "centre", "inside (particles wholly inside a bin) or centre (every centre in it)");
-  else if (a == "--overlap")
-    p.measures.overlap_per_particle = either(args, "particle", "contact", "particle (per-particle means, none: 0) or contact (per contact)");
-  else if (a == "--vm")
-    p.measures.speed_of_mean_velocity = either(args, "velocity", "speed", "velocity (|mean v| of a bin) or speed (its mean |v|)");
-  else if (a == "--maxima")
-    p.measures.whole_series = either(args, "whole", "after-arrival", "whole (over the whole series) or after-arrival");
-  else if (a == "--fit")
-    p.measures.fit = either(args, "position", "time", "position (y fitted against t) or time (t fitted against y)")
-                         ? ga::speed_fit_axis::position_on_time
-                         : ga::speed_fit_axis::time_on_position;
-  else return false;
-  return true;
-}
-
 // The measurement the analysis used, in words (measure_choices).
 inline std::string measures_text(const ga::shock_result& r) {
   const ga::measure_choices& m = r.params.measures;

@@ -8,6 +8,8 @@
 //              [--label NAME] [--strong-from V] [--expect-exponent LO,HI] [--no-plot]
 //              [--stop-after WALL_SECONDS] [--resume] [--zero-velocities] [--floor-in-piston] [--torsion-torque]
 //              (and shock's --fine-every etc.)
+// (--help lists every option with its unit and default; --config FILE and
+// --write-config FILE read and write them as TOML, examples/common/command_line.hpp)
 // v_p = 10^n m/s for the exponents (default the paper's: -2 -1 -0.5 -0.25 0
 // 0.25 0.5 0.75 1), or the speeds given.
 // writes DIR/runs.csv (one row per bed and v_p, shock's summary columns),
@@ -30,15 +32,13 @@
 #include <fstream>
 #include <string>
 
-#include "cli.hpp"
+#include "channel_options.hpp"
 #include "program_main.hpp"
 #include "shock_run.hpp"
 
 namespace {
 
 const char* const program = "sweep";
-[[noreturn]] void usage(const std::string& why) { channel_cli::usage(program, why); }
-using channel_cli::split;
 
 // One run's depth-averaged values, in summary.csv's units (mm/s, um, mm).
 struct row {
@@ -58,51 +58,55 @@ double agreed_elapsed(std::chrono::steady_clock::time_point from) {
 
 int sweep_program(int argc, char** argv) {
   const bool root = is_root();
-#if defined(GRAINDEM_EXAMPLE_MPI)
-  std::array<int, 3> grid{0, 0, 0};  // processes along x, y, z (0, 0, 0: slabs along y)
-#endif
   shock_example::shock_options base;
   std::vector<std::string> beds;
-  std::vector<double> speeds, exponents{-2, -1, -0.5, -0.25, 0, 0.25, 0.5, 0.75, 1};
+  std::vector<double> speeds, exponents;
+  const std::vector<double> paper_exponents{-2, -1, -0.5, -0.25, 0, 0.25, 0.5, 0.75, 1};
   std::string out = "out/sweep", label = "bed";
   double strong = 1.0;  // [m/s] the v_p from which impacts count as strong for the exponent fit
-  std::array<double, 2> expect{std::nan(""), std::nan("")};
-  bool plot = true, sampling_given = false, resume = false;
-  double stop_after = 0;  // [s] of wall time for this invocation (0: no limit)
-  channel_cli::arguments args(program, argc, argv);
-  while (args.next()) {
-    const std::string& a = args.option();
-    if (a == "--beds") beds = split(args.text());
-    else if (a == "--out") out = args.text();
-    else if (a == "--exponents") exponents = args.list(), speeds.clear();
-    else if (a == "--speeds") speeds = args.list();
-    else if (a == "--wave") {
-      const std::string w = args.text();
-      if (w != "P" && w != "S") usage("--wave is P or S");
-      base.wave = w[0];
-    } else if (a == "--duration") base.duration = args.number();
-    else if (a == "--threads") base.threads = int(args.number());
-    else if (a == "--dt") base.dt = args.number();
-    else if (a == "--label") label = args.text();
-    else if (a == "--strong-from") strong = args.number();
-    else if (a == "--expect-exponent") expect = args.window();
-    else if (a == "--fine-every") base.when.fine_every = args.number(), sampling_given = true;
-    else if (a == "--fine-until") base.when.fine_until = args.number(), sampling_given = true;
-    else if (a == "--coarse-every") base.when.coarse_every = args.number(), sampling_given = true;
-    else if (shock_example::analysis_option(args, a, base.analysis)) continue;
-    else if (a == "--zero-velocities") base.zero_velocities = true;
-    else if (a == "--torsion-torque") base.torsion_torque = true;
-    else if (a == "--floor-in-piston") base.source.floor_in_piston = true;
-    else if (a == "--no-plot") plot = false;
-    else if (a == "--stop-after") stop_after = args.number();
-    else if (a == "--resume") resume = true;
+  std::vector<double> expect_list;
+  bool no_plot = false;
+  graindem_programs::command_line cli(
+      program,
+      "A v_p sweep of single P (or S) waves over one or more prepared beds, writing the columns of the seed "
+      "paper's wave-sweep table; with several beds (seeds) each row carries the spread across them. Writes "
+      "DIR/runs.csv, DIR/sweep.csv, DIR/sweep.png, DIR/exponent.txt and each run's files under "
+      "DIR/bed<i>_vp<v_p>/.");
+  cli.set_root(root);
+  const std::string g = "Sweep";
+  cli.list("--beds", beds, "the prepared beds (checkpoints or dumps)", "A.gdck,B.gdck,...")->required()->group(g);
+  cli.text("--out", out, "folder for the outputs", "DIR")->group(g);
+  CLI::Option* exps = cli.list("--exponents", exponents, "v_p = 10^n m/s for these n (default: the paper's -2, -1, "
+                                                         "-0.5, -0.25, 0, 0.25, 0.5, 0.75, 1)", "N1,N2,...")
+                          ->group(g);
+  cli.list("--speeds", speeds, "the v_p themselves, instead of --exponents", "V1,V2,...")->excludes(exps)->group(g);
+  cli.text("--label", label, "the beds' name in the tables", "NAME")->group(g);
+  cli.number("--strong-from", strong, "v_p from which c_w ~ v_p^a is fitted", "m/s")->check(cli.positive)->group(g);
+  cli.list("--expect-exponent", expect_list, "exit status 3 unless a lies in [LO, HI] (tests)", "LO,HI", 2)
+      ->group("Tests");
+  cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(g);
+  shock_example::run_inputs run;
+  run.add(cli, base);
+  shock_example::sampling_inputs sampling;
+  sampling.add(cli);
+  shock_example::analysis_inputs analysis;
+  analysis.add(cli);
+  if (const auto done = cli.parse(argc, argv, "sweep --beds BED.gdck")) return *done;
+  run.apply(base);
+  sampling.apply(base);
+  analysis.apply(base.analysis);
+  // the sweep's own budget and resume; each run gets what is left of it
+  const double stop_after = base.stop_after;  // [s] of wall time for this invocation (0: no limit)
+  const bool resume = base.resume, plot = !no_plot;
+  base.stop_after = 0;
+  base.resume = false;
+  if (exponents.empty() && speeds.empty()) exponents = paper_exponents;
+  const std::array<double, 2> expect =
+      expect_list.size() == 2 ? std::array<double, 2>{expect_list[0], expect_list[1]}
+                              : std::array<double, 2>{std::nan(""), std::nan("")};
 #if defined(GRAINDEM_EXAMPLE_MPI)
-    else if (a == "--grid") grid = args.process_grid();
+  const std::array<int, 3> grid = run.grid;
 #endif
-    else usage("unknown option " + a);
-  }
-  if (beds.empty()) usage("--beds is required");
-  base.scale_sampling = !sampling_given;
   if (speeds.empty())
     for (double n : exponents) speeds.push_back(std::pow(10.0, n));
   // the files are process 0's (the streams of the other processes stay closed)

@@ -63,13 +63,17 @@ class command_line {
                     "with --config)")
         ->configurable(false)
         ->type_name("FILE");
-    app_.option_defaults()->always_capture_default();
+    // an option given twice takes its last value, as a later option
+    // overrides an earlier one (a script's defaults, then the case's)
+    app_.option_defaults()->always_capture_default()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     app_.failure_message([](const CLI::App* app, const CLI::Error& e) {
       return app->get_name() + ": " + e.what() + "\n(" + app->get_name() + " --help lists the options)\n";
     });
   }
 
   CLI::App& app() { return app_; }
+  // Under MPI every process parses and only process 0 prints and writes.
+  void set_root(bool root) { root_ = root; }
   const std::string& name() const { return name_; }
 
   // A real number: finite, in decimal or exponent notation; `unit` is shown
@@ -90,10 +94,42 @@ class command_line {
                       const std::string& what) {
     return app_.add_option(flags, value, what)->check(CLI::IsMember(words))->type_name("WORD");
   }
+  // Text; an empty default means "not given" and stays out of --write-config.
   CLI::Option* text(const std::string& flags, std::string& value, const std::string& what,
                     const std::string& type = "TEXT") {
-    return app_.add_option(flags, value, what)->type_name(type);
+    CLI::Option* o = app_.add_option(flags, value, what)->type_name(type);
+    return value.empty() ? without_default(o) : o;
   }
+  // A number with no fixed default ("from the bed", "scaled to the channel"):
+  // `value` keeps what the program set when it is not given, and --write-config
+  // leaves it out, so a run read back from its file decides the same way.
+  // given(option) tells whether it was given (on the command line or in a file).
+  template <class T>
+  CLI::Option* optional_number(const std::string& flags, T& value, const std::string& what,
+                               const std::string& unit = "") {
+    return without_default(number(flags, value, what, unit));
+  }
+  // An option left out of --write-config unless given: its "default" is a
+  // rule ("from the bed"), not a value.
+  static CLI::Option* without_default(CLI::Option* o) {
+    return o->always_capture_default(false)->default_str("")->run_callback_for_default(false);
+  }
+  static bool given(const CLI::Option* o) { return o && o->count() > 0; }
+
+  // A comma-separated list (--speeds 1,3.16,10); `n` > 0: exactly n values
+  // (given twice, the last n), otherwise given twice the lists are joined.
+  // Unset, it has no default (nothing in --write-config).
+  template <class T>
+  CLI::Option* list(const std::string& flags, std::vector<T>& v, const std::string& what, const std::string& type,
+                    int n = 0) {
+    CLI::Option* o = app_.add_option(flags, v, what)->delimiter(',')->type_name(type);
+    if (n > 0) o->expected(n);
+    else o->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    if constexpr (std::is_floating_point_v<T>) o->check(finite);
+    if constexpr (std::is_integral_v<T>) o->check(whole);
+    return without_default(o);
+  }
+
   // `n` values at a time (`--box XLO XHI ...`); `repeatable`: the option may
   // come again, each time with n more (`--wall zplane 0 --wall yplane 0.1`).
   // Numbers are checked finite. Unset, it has no default (nothing in --write-config).
@@ -103,7 +139,7 @@ class command_line {
     CLI::Option* o = app_.add_option(flags, v, what)->expected(n)->type_name(type);
     if (repeatable) o->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     if constexpr (std::is_floating_point_v<T>) o->check(finite);
-    return o->always_capture_default(false)->default_str("")->run_callback_for_default(false);
+    return without_default(o);
   }
   CLI::Option* flag(const std::string& flags, bool& value, const std::string& what) {
     return app_.add_flag(flags, value, what);
@@ -116,6 +152,7 @@ class command_line {
   // --write-config the options are written before the run starts.
   std::optional<int> parse(int argc, char** argv, const std::string& bare_hint = "") {
     if (!bare_hint.empty() && argc <= 1) {
+      if (!root_) return 0;
       std::cout << app_.help() << "\n" << name_ << " with no arguments shows this; to run with every default: "
                 << bare_hint << "\n";
       return 0;
@@ -123,10 +160,11 @@ class command_line {
     try {
       app_.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-      const int status = app_.exit(e);
+      std::ostringstream quiet;
+      const int status = root_ ? app_.exit(e) : app_.exit(e, quiet, quiet);
       return status == 0 ? 0 : 2;
     }
-    if (!write_config_.empty()) {
+    if (!write_config_.empty() && root_) {
       std::ofstream out(write_config_);
       out << "# " << version_text(name_) << "\n" << effective_config();
       if (!out) {
@@ -172,6 +210,7 @@ class command_line {
   CLI::App app_;
   std::string name_;
   std::string write_config_;
+  bool root_ = true;
 };
 
 }  // namespace graindem_programs

@@ -4,7 +4,8 @@
 #   cli_checks.sh PROGRAM WORKDIR BAD_OPTION BAD_VALUE OVERRIDE_OPTION OVERRIDE_VALUE [RUN_ARGS...]
 # --help exits 0 with the usage on stdout; --version names graindem and the
 # commit; an unknown option and BAD_OPTION BAD_VALUE are refused with exit
-# status 2, naming the option; with RUN_ARGS (a short run) the options written
+# status 2, naming the option (the unknown one given with RUN_ARGS, so that
+# nothing required is missing); with RUN_ARGS (a short run) the options written
 # by --write-config read back by --config give the same file, and an option
 # on the command line overrides the file's.
 set -u
@@ -26,7 +27,8 @@ grep -Eq "^$name \(graindem [0-9]+\.[0-9]+\.[0-9]+, commit [^)]+\)$" version.txt
 [ $rc -eq 2 ] || fail "an unknown option exits $rc"
 grep -q -- "--no-such-option" unknown.err || fail "an unknown option is not named: $(cat unknown.err)"
 
-"$prog" "$@" "$bad_opt" "$bad_val" > /dev/null 2> bad.err; rc=$?
+# (alone: a refused value is reported before a missing required option)
+"$prog" "$bad_opt" "$bad_val" > /dev/null 2> bad.err; rc=$?
 [ $rc -eq 2 ] || fail "$bad_opt $bad_val exits $rc"
 grep -q -- "$bad_opt" bad.err || fail "$bad_opt $bad_val is refused without naming it: $(cat bad.err)"
 
