@@ -19,10 +19,11 @@ not measure (NaN: an unreliable fit) is shown as "--".
 --check exits 1 unless every run has its summary.csv and every row matches
 exactly one row of its table (for the test that keeps the manifest honest).
 """
-import csv
 import math
 import os
 import sys
+
+from paper_tables import number, read_rows
 
 # (paper column, its sigma column, graindem column, scale to the paper's unit, label, unit)
 QUANTITIES = [
@@ -35,19 +36,6 @@ QUANTITIES = [
     ("mu_dz_cm", "sigma_dz_cm", "dz_mm", 0.1, "Delta z", "cm"),
     ("drho_pct", None, "drho_pct", 1.0, "Delta rho", "%"),
 ]
-
-
-def read_rows(path):
-    with open(path) as f:
-        lines = [l for l in f if not l.startswith("#") and l.strip()]
-    return list(csv.DictReader(lines))
-
-
-def number(text):
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return math.nan
 
 
 def same(a, b):

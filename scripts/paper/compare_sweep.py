@@ -11,22 +11,10 @@ graindem's value, the paper's mean +- sigma, and the difference in units of
 the paper's sigma. A quantity graindem could not measure (an unreliable fit)
 is shown as "--". Exit status 2 when no v_p matches.
 """
-import csv
 import math
 import sys
 
-
-def read_rows(path):
-    with open(path) as f:
-        lines = [l for l in f if not l.startswith("#")]
-    return list(csv.DictReader(lines))
-
-
-def number(text):
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return math.nan
+from paper_tables import number, read_rows
 
 
 # (paper column, its sigma column, graindem column, label, unit)
