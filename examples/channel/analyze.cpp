@@ -26,6 +26,7 @@
 #include <string>
 
 #include "channel_options.hpp"
+#include "cli.hpp"
 #include "shock_run.hpp"
 
 namespace {
@@ -87,10 +88,7 @@ int main(int argc, char** argv) try {
   phi /= 100;
   if (!graindem_programs::command_line::given(start)) start_step = -1;
   const bool plot = !no_plot;
-  if (record.empty() == dumps.empty()) {
-    std::fprintf(stderr, "analyze: give either --record or --dumps\n(analyze --help lists the options)\n");
-    return 2;
-  }
+  if (record.empty() == dumps.empty()) channel_cli::usage(program, "give either --record or --dumps");
   std::filesystem::create_directories(out);
 
   shock_example::shock_outcome r;
@@ -131,10 +129,8 @@ int main(int argc, char** argv) try {
     o.dt = dt;
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
   }
-  if (!(length > 0) || !(height > 0)) {
-    std::fprintf(stderr, "analyze: the channel length and fill height are not known; give --length and --height\n");
-    return 2;
-  }
+  if (!(length > 0) || !(height > 0))
+    channel_cli::usage(program, "the channel length and fill height are not known; give --length and --height");
   r.bed.length = length;
   r.bed.width = width;
   r.bed.height = height;

@@ -128,8 +128,7 @@ struct sampling_inputs {
 // The run options shock and sweep share.
 struct run_inputs {
   std::string wave = "P";
-  std::array<int, 3> grid{0, 0, 0};  // MPI: processes along x, y, z (0, 0, 0: slabs along y)
-  std::vector<int> grid_list;
+  std::vector<int> grid_list;  // MPI: processes along x, y, z (empty: slabs along y)
 
   void add(graindem_programs::command_line& cli, shock_options& o) {
     const std::string g = "Run";
@@ -159,9 +158,10 @@ struct run_inputs {
     cli.list("--grid", grid_list, "MPI processes along x, y and z (0,0,0: slabs along y)", "PX,PY,PZ", 3)->group(g);
 #endif
   }
-  void apply(shock_options& o) {
-    o.wave = wave[0];
-    if (grid_list.size() == 3) grid = {grid_list[0], grid_list[1], grid_list[2]};
+  void apply(shock_options& o) const { o.wave = wave[0]; }
+  std::array<int, 3> grid() const {
+    return grid_list.size() == 3 ? std::array<int, 3>{grid_list[0], grid_list[1], grid_list[2]}
+                                 : std::array<int, 3>{0, 0, 0};
   }
 };
 

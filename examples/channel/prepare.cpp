@@ -56,6 +56,7 @@
 #include <graindem/prepare/channel.hpp>
 
 #include "../common/command_line.hpp"
+#include "cli.hpp"
 #include "program_main.hpp"
 #include "whole_bed.hpp"
 
@@ -104,10 +105,7 @@ struct options {
   bool trim = false;  // with --from: cut the loaded bed down to --height first
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr, "prepare: %s\n(prepare --help lists the options)\n", why.c_str());
-  std::exit(2);
-}
+[[noreturn]] void usage(const std::string& why) { channel_cli::usage("prepare", why); }
 
 // The options, or the exit status when the program is to stop here.
 std::variant<options, int> parse(int argc, char** argv, bool root) {

@@ -189,7 +189,7 @@ int shock_program(int argc, char** argv) {
   o.source.freeze_floor = !no_frozen_floor;
   const bool plot = !no_plot;
 #if defined(GRAINDEM_EXAMPLE_MPI)
-  const std::array<int, 3> grid = run.grid;
+  const std::array<int, 3> grid = run.grid();
 #endif
 
 #if defined(GRAINDEM_EXAMPLE_MPI)

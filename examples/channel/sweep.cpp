@@ -105,7 +105,7 @@ int sweep_program(int argc, char** argv) {
       expect_list.size() == 2 ? std::array<double, 2>{expect_list[0], expect_list[1]}
                               : std::array<double, 2>{std::nan(""), std::nan("")};
 #if defined(GRAINDEM_EXAMPLE_MPI)
-  const std::array<int, 3> grid = run.grid;
+  const std::array<int, 3> grid = run.grid();
 #endif
   if (speeds.empty())
     for (double n : exponents) speeds.push_back(std::pow(10.0, n));

@@ -74,7 +74,6 @@ class command_line {
   CLI::App& app() { return app_; }
   // Under MPI every process parses and only process 0 prints and writes.
   void set_root(bool root) { root_ = root; }
-  const std::string& name() const { return name_; }
 
   // A real number: finite, in decimal or exponent notation; `unit` is shown
   // in --help before the default ("--length [m]=0.08"; empty for a pure number).
