@@ -81,8 +81,13 @@ int main(int argc, char** argv) try {
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(in);
   shock_example::analysis_inputs analysis;
   analysis.add(cli);
+  // the theory's material: the record's unless given (dumps: the paper's,
+  // with the grains' radii and masses read from the first frame)
+  channel_example::world_inputs world_in(channel_example::world_use::recorded_bed);
+  world_in.add(cli);
   if (const auto done = cli.parse(argc, argv, "analyze --record DIR/sensors.gdsn")) return *done;
   analysis.apply(o.analysis);
+  o.provenance = cli.provenance();
   if (graindem_programs::command_line::given(wave_opt)) o.wave = wave[0];
   o.source.freeze_floor = !no_frozen_floor;
   phi /= 100;
@@ -90,6 +95,7 @@ int main(int argc, char** argv) try {
   const bool plot = !no_plot;
   if (record.empty() == dumps.empty()) channel_cli::usage(program, "give either --record or --dumps");
   std::filesystem::create_directories(out);
+  std::ofstream(std::filesystem::path(out) / "run.toml") << o.provenance;
 
   shock_example::shock_outcome r;
   if (!record.empty()) {
@@ -112,6 +118,9 @@ int main(int argc, char** argv) try {
     // the run's step, for the report (0: a record written before it was kept)
     o.dt = meta.count("dt") ? std::stod(meta.at("dt")) : 0.0;
     r.bed.source = record;
+    r.bed.world = channel_example::resolved_world(meta, world_in.overrides(), "the record", &r.bed.world_source);
+    r.bed.mean_radius = meta.count("radius_mean") ? std::stod(meta.at("radius_mean")) : r.bed.world.radius;
+    r.bed.largest_radius = meta.count("radius_max") ? std::stod(meta.at("radius_max")) : r.bed.world.radius;
   } else {
     graindem::io::particle_import import;
     if (density > 0) import.density = density;
@@ -128,6 +137,24 @@ int main(int argc, char** argv) try {
     r.record = ga::record_from_dumps(dumps, l, {.dt = dt, .start_step = start_step, .import = import});
     o.dt = dt;
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
+    // the grains' sizes and density from the first frame, the rest of the material from the options
+    const graindem::particles grains = ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import);
+    double rsum = 0, rmax = 0, rmin = 1e300, msum = 0, vsum = 0;
+    for (std::size_t i = 0; i < grains.size(); ++i) {
+      const double rad = grains.radius(i);
+      rsum += rad;
+      rmax = std::max(rmax, rad);
+      rmin = std::min(rmin, rad);
+      msum += grains.mass(i);
+      vsum += 4.0 / 3.0 * 3.14159265358979323846 * rad * rad * rad;
+    }
+    auto given = world_in.overrides();
+    given["world.density"] = channel_example::world::exact(msum / vsum);
+    r.bed.world = channel_example::resolved_world({}, given, "the dumps", &r.bed.world_source);
+    r.bed.world_source += " (the density from the first frame's masses)";
+    // one size: that radius exactly (a sum of n equal terms over n need not give it back)
+    r.bed.mean_radius = !grains.size() ? r.bed.world.radius : rmin == rmax ? rmax : rsum / double(grains.size());
+    r.bed.largest_radius = rmax > 0 ? rmax : r.bed.world.radius;
   }
   if (!(length > 0) || !(height > 0))
     channel_cli::usage(program, "the channel length and fill height are not known; give --length and --height");
@@ -140,9 +167,9 @@ int main(int argc, char** argv) try {
   ap.length = length;
   ap.fill_height = height;
   ap.packing_fraction = phi;
-  ap.material = shock_example::paper_bed_material();
+  ap.material = r.bed.world.bed_material(r.bed.mean_radius);
   // the frozen floor sheet's row is left out of the depth means, as shock does
-  ap.floor_sheet = ap.floor_sheet < 0 || !o.source.freeze_floor ? 0.0 : 2 * graindem::paper::radius;
+  ap.floor_sheet = ap.floor_sheet < 0 || !o.source.freeze_floor ? 0.0 : 2 * r.bed.largest_radius;
   r.result = ga::analyze_shock(r.record, ap);
   o.duration = r.record.times().back();
   const std::string report = shock_example::write_results(r, o, out);

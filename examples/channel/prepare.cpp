@@ -59,6 +59,7 @@
 #include "cli.hpp"
 #include "program_main.hpp"
 #include "whole_bed.hpp"
+#include "world_options.hpp"
 
 namespace gd = graindem;
 namespace fs = std::filesystem;
@@ -97,7 +98,9 @@ struct options {
   double length = 0.2, width = 0.02, height = 0.05, rate = 0, particles = 0, margin = 0.03;
   double tap = 0, tap_height = 0, settle_limit = 1.0, threshold = 1e-11, dt = 1e-6;
   double stop_after = 0, expect_phi = 0, tolerance = 1.5;
-  double pour_restitution = 0;  // the paper's text; its authors' pour script has 0.06
+  channel_example::world world;  // the material, the grains' sizes and gravity (the paper's by default)
+  std::string world_source;      // where the world came from, for the report
+  std::string provenance;        // the program, version, commit and every option, as TOML
   bool torsion_torque = false;  // LIGGGHTS' default; the authors' scripts have it on
   std::uint64_t seed = 1;
   int threads = 0;
@@ -147,10 +150,6 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
                                          "1e-11 N)", "N")
       ->check(cli.positive)
       ->group(b);
-  cli.number("--pour-restitution", o.pour_restitution,
-             "e while pouring (0, the paper's text; its authors' script has 0.06)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->group(b);
   cli.flag("--torsion-torque", o.torsion_torque,
            "the rolling spring resists twisting about the contact normal between grains too (LIGGGHTS "
            "torsionTorque on, as the authors' scripts; not at the walls); the bed records it for shock")
@@ -177,8 +176,21 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
   cli.number("--tolerance", o.tolerance, "the points --expect-phi allows", "%")->check(cli.non_negative)->group(t);
   bool no_plot = false;
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(r);
+  channel_example::world_inputs world;
+  world.add(cli);
   if (const auto done = cli.parse(argc, argv, "prepare --out DIR")) return *done;
   o.plot = !no_plot;
+  // a bed continued with --from or --resume keeps the world it was made in, but for the options given
+  const std::string& continued = o.resume.empty() ? o.from : o.resume;
+  const std::unique_ptr<channel_example::world> recorded =
+      continued.empty() ? nullptr : channel_example::recorded_world(continued);
+  std::vector<std::string> given;
+  o.world = world.apply(recorded.get(), &given);
+  o.world_source = recorded ? "from " + continued
+                   : continued.empty() ? "the options'"
+                                       : continued + " records none: the paper's";
+  if (!given.empty()) o.world_source += ", with " + channel_example::joined(given) + " as given";
+  o.provenance = cli.provenance();
   if (o.trim && o.from.empty()) usage("--trim cuts a bed given with --from down to --height; there is no --from");
   if (o.tap_height == 0) o.tap_height = 0.75 * o.height;  // the paper trims tapped 20 cm beds to 15 cm
   return o;
@@ -223,9 +235,9 @@ double analyse(const gd::particles& bed, const gd::domain& box, const options& o
                                                             .z_hi = final_height, .bin = 0.005, .width = o.width});
   const ga::packing_report inner = ga::packing_fraction(
       bed, {.y_lo = 0, .y_hi = o.length, .z_lo = 0, .z_hi = final_height, .bin = 0.005, .width = o.width}, 2);
-  const ga::overlap_profile ov = ga::overlap_by_depth(bed, box, 0.0, final_height, 0.005, gd::paper::youngs_modulus,
-                                                      gd::paper::poisson_ratio, gd::paper::density, inner.mean,
-                                                      gd::paper::lunar_gravity);
+  const channel_example::world& w = o.world;
+  const ga::overlap_profile ov = ga::overlap_by_depth(bed, box, 0.0, final_height, 0.005, w.youngs_modulus,
+                                                      w.poisson_ratio, w.density, inner.mean, w.vertical_gravity());
   {
     std::ofstream csv(fs::path(o.out) / "packing.csv");
     csv << "depth_m,z_m,phi_mean,phi_sigma,phi_interior_mean,delta0_mean_m,delta0_coste_m,contacts,coordination\n";
@@ -279,18 +291,22 @@ int prepare(Sim& sim, const options& o) {
   std::ostringstream report;
   report << "graindem prepare: " << o.length << " m x " << o.width << " m channel, fill height " << o.height
          << " m, seed " << o.seed << "\n";
+  report << "made by " << graindem_programs::version_text("prepare") << "; its options: " << o.out << "/run.toml\n";
+  report << "material and world (" << o.world_source << "): " << o.world.describe() << "\n";
   report << "twisting about the contact normal: "
          << (o.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque on "
                                 "in the pair style, as the authors' scripts)"
                               : "free (LIGGGHTS' default)")
          << "\n";
   counter work;
-  const double R = gd::paper::radius;
+  if (root) std::ofstream(fs::path(o.out) / "run.toml") << o.provenance;
+  // the largest grain: the tapped floor sheet is the floor's first layer
+  const double R = o.world.largest_radius();
 
-  gd::stream_insertion<gd::monodisperse> pour(
+  gd::stream_insertion<channel_example::any_sizes> pour(
       {.x_lo = 0, .x_hi = o.width, .y_lo = 0, .y_hi = o.length, .z_face = o.height + 0.10, .extrude = 0.20,
-       .velocity = {0, 0, -2}, .total = total, .rate = rate, .density = gd::paper::density, .seed = o.seed},
-      gd::monodisperse(R));
+       .velocity = {0, 0, -2}, .total = total, .rate = rate, .density = o.world.density, .seed = o.seed},
+      o.world.size_distribution());
 
   if (!o.resume.empty()) {
     gd::io::checkpoint_reader r(o.resume);
@@ -304,11 +320,11 @@ int prepare(Sim& sim, const options& o) {
   if (o.from.empty()) {
     report << "pouring: " << total << " particles at " << rate << " particles/s (preset " << pre.name
            << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s, e = "
-           << o.pour_restitution << " while pouring\n";
+           << o.world.pour_restitution << " and eta_r = " << o.world.pour_rolling_damping << " while pouring\n";
     // pour until every batch is in and the bed has come to rest (e = 0 stops it quickly)
     // time for a particle crossing the insertion face to reach the floor
-    const double z_top = o.height + 0.10, v0 = 2.0, g = gd::paper::lunar_gravity;
-    const double fall_time = (-v0 + std::sqrt(v0 * v0 + 2 * g * z_top)) / g;
+    const double z_top = o.height + 0.10, v0 = 2.0, g = o.world.vertical_gravity();
+    const double fall_time = g > 0 ? (-v0 + std::sqrt(v0 * v0 + 2 * g * z_top)) / g : z_top / v0;
     const double expected = pour.end_time() + fall_time + 0.05;
     // (a resumed pour starts part-way)
     gd::io::progress_bar bar("pouring", root ? stderr : nullptr, std::min(1.0, sim.time() / expected));
@@ -326,6 +342,7 @@ int prepare(Sim& sim, const options& o) {
         gd::io::checkpoint_writer w;
         sim.save_state(w.section("simulation"));
         pour.save_state(w.section("insertion"));
+        w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" + o.world.meta());
         const std::string path = (fs::path(o.out) / "partial.gdck").string();
         const std::size_t now = sim.total_count();
         if (!root) return 0;
@@ -360,13 +377,14 @@ int prepare(Sim& sim, const options& o) {
     bar.finish(sim.time(), poured_work);
     report << "  poured in " << t_rest << " s of simulated time, " << bar.elapsed() << " s of wall time, "
            << poured_work / bar.elapsed() / 1e6 << " M particle-steps/s\n";
-    sim.set_materials(gd::paper::materials());
+    sim.set_materials(o.world.materials());
     const double trimmed = whole.sum(double(gd::trim_above(sim, o.height).size()));
     report << "trim to " << o.height << " m: " << trimmed << " particles removed, " << sim.total_count()
            << " remain\n";
     gd::io::checkpoint_writer w;
     sim.save_state(w.section("simulation"));
     pour.save_state(w.section("insertion"));
+    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" + o.world.meta());
     if (root) w.write((fs::path(o.out) / "poured.gdck").string());
   } else {
     gd::io::checkpoint_reader r(o.from);
@@ -448,7 +466,8 @@ int prepare(Sim& sim, const options& o) {
     std::ostringstream m;
     m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
       << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap
-      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\n";
+      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\nmade_by " << graindem_programs::version_text("prepare")
+      << "\n" << o.world.meta();
     w.section("meta").put_string(m.str());
     if (root) w.write(bed_path);
   }
@@ -464,7 +483,7 @@ int prepare(Sim& sim, const options& o) {
     phi = analyse(bed, box, o, pre, final_height, lost, report);
   };
   if constexpr (Sim::distributed) {
-    auto whole_run = gd::channel::make(gd::particles{}, {.length = o.length, .width = o.width}, gd::paper::materials(),
+    auto whole_run = gd::channel::make(gd::particles{}, {.length = o.length, .width = o.width}, o.world.materials(),
                                        sim.options());
     const gd::io::checkpoint_reader r(bed_path);
     gd::io::binary_reader s = r.section("simulation");
@@ -498,16 +517,20 @@ int main(int argc, char** argv) {
     const auto parsed = parse(argc, argv, channel_example::is_root());
     if (const int* status = std::get_if<int>(&parsed)) return *status;
     const options& o = std::get<options>(parsed);
-    const gd::channel::geometry geo{.length = o.length, .width = o.width};
+    const gd::channel::geometry geo{.length = o.length, .width = o.width, .gravity = o.world.gravity,
+                                    .gravity_direction = o.world.gravity_vector_direction()};
     gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
     // a bed from --from is loaded with the step it was made with, then goes on with --dt
     if (!o.from.empty()) so.dt = gd::saved_time_step(gd::io::checkpoint_reader(o.from).section("simulation"));
-    const gd::channel::laws laws = o.torsion_torque ? gd::channel::twisting() : gd::channel::laws{};
+    const gd::channel::laws laws = gd::channel::laws_for(o.torsion_torque);
+    // the pour's grains meet at up to the insertion speed plus their fall from the insertion plane
+    const double g = std::max(0.0, o.world.vertical_gravity());
+    o.world.check_time_step(o.dt, 2.0 + std::sqrt(2 * g * (o.height + 0.10)));
 #if defined(GRAINDEM_EXAMPLE_MPI)
     auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo,
-                                 gd::paper::pouring_materials(o.pour_restitution), so, laws);
+                                 o.world.materials(true), so, laws);
 #else
-    auto sim = gd::channel::make(gd::particles{}, geo, gd::paper::pouring_materials(o.pour_restitution), so, laws);
+    auto sim = gd::channel::make(gd::particles{}, geo, o.world.materials(true), so, laws);
 #endif
     return prepare(sim, o);
   });

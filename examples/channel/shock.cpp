@@ -162,6 +162,9 @@ int shock_program(int argc, char** argv) {
   sampling.add(cli);
   shock_example::analysis_inputs analysis;
   analysis.add(cli);
+  // the material and gravity of the run: the bed's unless given
+  channel_example::world_inputs world(channel_example::world_use::recorded_bed);
+  world.add(cli);
   cli.list("--dump-at", o.dump_at, "times after the start for full dumps (LAMMPS text, and VTK with --vtk)",
            "T1,T2,...")
       ->group(d);
@@ -180,6 +183,8 @@ int shock_program(int argc, char** argv) {
   run.apply(o);
   sampling.apply(o);
   analysis.apply(o.analysis);
+  o.world_overrides = world.overrides();
+  o.provenance = cli.provenance();
   namespace w = graindem::wave;
   o.source.sheet = variant == "strip" ? w::extent::thin_strip
                    : variant == "top" ? w::extent::top_half

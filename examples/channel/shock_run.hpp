@@ -29,6 +29,7 @@
 
 #include "cli.hpp"
 #include "whole_bed.hpp"
+#include "world_options.hpp"
 
 namespace shock_example {
 
@@ -72,6 +73,11 @@ struct shock_options {
   // DIR/resume.gdck, which a run with the same options and `resume` continues
   double stop_after = 0;  // [s]
   bool resume = false;
+  // the material and gravity: the bed's recorded world (the paper's for a
+  // bed that records none, or a dump) with these "world.<key>" values over
+  // it (channel_example::world_inputs::overrides)
+  std::map<std::string, std::string> world_overrides;
+  std::string provenance;  // the program, version, commit and options: DIR/run.toml
 };
 
 struct bed_info {
@@ -85,6 +91,9 @@ struct bed_info {
   bool resettle_reached = false;
   std::string source;
   int torsion_torque = -1;  // the bed's preparation twisted with it on (1) or off (0); -1: not recorded
+  channel_example::world world;  // the material and gravity of the run
+  std::string world_source;      // where they came from, in words
+  double mean_radius = 0, largest_radius = 0;  // [m] of the bed's grains
 };
 
 struct shock_outcome {
@@ -135,6 +144,7 @@ inline std::string run_fingerprint(const shock_options& o) {
   f << "\ntracers";
   for (std::int64_t id : o.tracer_ids) f << ' ' << id;
   f << '\n';
+  for (const auto& [k, v] : o.world_overrides) f << k << ' ' << v << '\n';
   return f.str();
 }
 
@@ -268,18 +278,6 @@ inline std::string measures_text(const ga::shock_result& r) {
   return t;
 }
 
-// The paper's material, for the theory beside the measurements.
-inline ga::bed_material paper_bed_material() {
-  const gd::interaction_properties in = gd::paper::interaction();
-  return {.youngs_modulus = gd::paper::youngs_modulus,
-          .poisson_ratio = gd::paper::poisson_ratio,
-          .radius = gd::paper::radius,
-          .density = gd::paper::density,
-          .restitution = in.restitution,
-          .cohesion_energy_density = in.cohesion_energy_density,
-          .gravity = gd::paper::lunar_gravity};
-}
-
 // The whole bed's particles and dump columns on process 0 (`all`, `all_f`;
 // true there); a serial run's are its own.
 template <class Sim>
@@ -329,7 +327,10 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   bed_info& bed = out.bed;
   bed.source = o.bed;
   gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
-  const double R = gd::paper::radius;
+  // the guard checks the step against the grains meeting at twice v_p
+  so.guard.expected_speed = o.source.speed;
+  // the bed's (or the stopped run's) meta: its world, length, width, height
+  std::map<std::string, std::string> bed_meta;
 
   // the bed and its geometry (a resumed run: from its own checkpoint)
   const std::string resume_path = (fs::path(o.out) / "resume.gdck").string();
@@ -344,11 +345,13 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     resumed = read_resume_point(*ck, o);
     bed = resumed->bed;
     so.dt = gd::saved_time_step(ck->section("simulation"));
+    bed_meta = read_meta(*ck);
   } else if (ends_with(o.bed, ".gdck")) {
     ck.emplace(o.bed);
     // loaded with the step it was prepared with, then run with the shock's
     bed.dt = so.dt = gd::saved_time_step(ck->section("simulation"));
-    const auto meta = read_meta(*ck);
+    bed_meta = read_meta(*ck);
+    const auto& meta = bed_meta;
     auto from_meta = [&](const char* key, double given) {
       if (given > 0) return given;
       const auto it = meta.find(key);
@@ -369,12 +372,22 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       throw gd::configuration_error(gd::detail::message("shock: the dump's box starts at x = ", frame->lo[0], ", y = ",
                                                         frame->lo[1], "; the channel runs from 0"));
   }
+  bed.world = channel_example::resolved_world(bed_meta, o.world_overrides,
+                                              resumed ? "the stopped run"
+                                              : frame ? "the dump " + o.bed
+                                                      : o.bed,
+                                              &bed.world_source);
+  const channel_example::world& world = bed.world;
   auto sim = gd::channel::make(std::move(decomposition), frame ? gd::io::to_particles(*frame) : gd::particles{},
-                               {.length = bed.length, .width = bed.width}, gd::paper::materials(), so,
-                               o.torsion_torque ? gd::channel::twisting() : gd::channel::laws{});
+                               {.length = bed.length, .width = bed.width, .gravity = world.gravity,
+                                .gravity_direction = world.gravity_vector_direction()},
+                               world.materials(), so, gd::channel::laws_for(o.torsion_torque));
   const channel_example::whole_bed<decltype(sim)> whole{sim};
   const bool root = whole.root();
-  if (root) fs::create_directories(o.out);
+  if (root) {
+    fs::create_directories(o.out);
+    if (!o.provenance.empty()) std::ofstream(fs::path(o.out) / "run.toml") << o.provenance;
+  }
   if (ck) {
     auto s = ck->section("simulation");
     sim.load_state(s);
@@ -401,6 +414,23 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
     for (std::size_t i = 0; i < p.size(); ++i) p.set_velocity(i, {});
     sim.run(1);
   }
+  // the grains' sizes: the theory takes the mean radius, the source and
+  // floor sheets the largest (one layer of the largest grains)
+  {
+    double rsum = 0, rmin = std::numeric_limits<double>::infinity(), rmax = 0;
+    for (std::size_t i = 0; i < sim.share_count(); ++i) {
+      const double r = sim.state().radius(i);
+      rsum += r;
+      rmin = std::min(rmin, r);
+      rmax = std::max(rmax, r);
+    }
+    const double n = whole.sum(double(sim.share_count()));
+    bed.largest_radius = whole.max(rmax);
+    const double smallest = -whole.max(-rmin);
+    // one size: that radius exactly (a sum of n equal terms over n need not give it back)
+    bed.mean_radius = smallest == bed.largest_radius ? smallest : whole.sum(rsum) / n;
+  }
+  const double R = bed.largest_radius;
   if (!resumed) {
     bed.particles = sim.total_count();
     if (!ck)
@@ -425,7 +455,11 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   std::ostringstream meta;
   meta << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nlength " << bed.length
        << "\nwidth " << bed.width << "\nheight " << bed.height << "\nphi " << bed.phi << "\nparticles "
-       << bed.particles << "\nduration " << o.duration << "\ndt " << o.dt << "\n";
+       << bed.particles << "\nduration " << o.duration << "\ndt " << o.dt << "\nradius_mean "
+       << channel_example::world::exact(bed.mean_radius) << "\nradius_max "
+       << channel_example::world::exact(bed.largest_radius) << "\nmade_by "
+       << graindem_programs::version_text("shock") << "\n"
+       << world.meta();
   ga::record_layout layout{
       .grid = {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = std::ceil(bed.height / 0.005 - 1e-9) * 0.005,
                .bin = 0.005, .width = bed.width, .inside_bins = true},
@@ -536,6 +570,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
       const double removed = whole.sum(ploughs_removed);
       if (o.source.floor_in_piston) w.section("ploughs").put(std::uint64_t(removed));
       if (bed.torsion_torque >= 0) w.section("bed contact").put(std::int32_t(bed.torsion_torque));
+      w.section("meta").put_string(layout.meta);
       if (root) w.write(resume_path);
       out.stopped = true;
       out.bed = bed;
@@ -576,7 +611,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   ap.length = bed.length;
   ap.fill_height = bed.height;
   ap.packing_fraction = bed.phi;
-  ap.material = paper_bed_material();
+  ap.material = world.bed_material(bed.mean_radius);
   // the frozen floor sheet's row is left out of the depth means unless asked for
   ap.floor_sheet = ap.floor_sheet < 0 || !o.source.freeze_floor ? 0.0 : 2 * R;
   out.result = ga::analyze_shock(out.record, ap);
@@ -789,6 +824,11 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                 opt.wave, opt.source.speed, o.bed.source.c_str(), o.bed.length, o.bed.width, o.bed.height,
                 o.bed.particles, phi_text);
   t << line;
+  if (!opt.provenance.empty())  // its first line: "# program (graindem version, commit ...)"
+    t << "  made by " << opt.provenance.substr(2, opt.provenance.find('\n') - 2) << "; its options: " << dir
+      << "/run.toml\n";
+  if (!o.bed.world_source.empty())
+    t << "  material and world (" << o.bed.world_source << "): " << o.bed.world.describe() << "\n";
   if (o.wall > 0) {
     char ploughs[240] = "";
     if (opt.source.floor_in_piston)

@@ -91,10 +91,15 @@ int sweep_program(int argc, char** argv) {
   sampling.add(cli);
   shock_example::analysis_inputs analysis;
   analysis.add(cli);
+  // the material and gravity of the run: the bed's unless given
+  channel_example::world_inputs world(channel_example::world_use::recorded_bed);
+  world.add(cli);
   if (const auto done = cli.parse(argc, argv, "sweep --beds BED.gdck")) return *done;
   run.apply(base);
   sampling.apply(base);
   analysis.apply(base.analysis);
+  base.world_overrides = world.overrides();
+  base.provenance = cli.provenance();
   // the sweep's own budget and resume; each run gets what is left of it
   const double stop_after = base.stop_after;  // [s] of wall time for this invocation (0: no limit)
   const bool resume = base.resume, plot = !no_plot;
@@ -113,6 +118,7 @@ int sweep_program(int argc, char** argv) {
   std::ofstream runs, sweep;
   if (root) {
     std::filesystem::create_directories(out);
+    std::ofstream(std::filesystem::path(out) / "run.toml") << base.provenance;
     runs.open(std::filesystem::path(out) / "runs.csv");
     sweep.open(std::filesystem::path(out) / "sweep.csv");
   }

@@ -165,7 +165,7 @@ class command_line {
     }
     if (!write_config_.empty() && root_) {
       std::ofstream out(write_config_);
-      out << "# " << version_text(name_) << "\n" << effective_config();
+      out << provenance();
       if (!out) {
         std::cerr << name_ << ": --write-config: cannot write '" << write_config_ << "'\n";
         return 2;
@@ -176,6 +176,11 @@ class command_line {
 
   // The options this run uses, every default included, as TOML.
   std::string effective_config() const { return app_.config_to_str(true, true); }
+  // What made a run's outputs: the program, graindem's version and commit
+  // as a comment, then the effective options (the file --write-config
+  // writes and --config reads back).
+  std::string provenance() const { return "# " + version_text(name_) + "\n" + effective_config(); }
+  const std::string& program() const { return name_; }
 
   // Validators, also for options a program adds through app().
   const CLI::Validator finite{[](std::string& t) {

@@ -1,7 +1,8 @@
 #pragma once
 // The seed paper's channel as one composition: periodic in x over the width,
 // plane end walls at y = 0 and y = length, a plane floor at z = 0, an open
-// top, lunar gravity, the paper's contact stack for particle pairs and walls.
+// top, gravity (lunar along -z unless the geometry gives another), the
+// paper's contact stack for particle pairs and walls.
 // Preparation and shock programs share this type, so a checkpoint written by
 // one is restored by the other.
 //
@@ -30,11 +31,14 @@ struct laws {
   law walls{};
 };
 inline laws twisting() { return {.pairs = law{.rolling = epsd{{.torsion = true}}}, .walls = law{}}; }
+// The laws with twisting resisted between grains or not (a program's --torsion-torque).
+inline laws laws_for(bool torsion_torque) { return torsion_torque ? twisting() : laws{}; }
 
 struct geometry {
   double length = 2.0;                   // [m] along y, between the end walls
   double width = paper::channel_width;   // [m] periodic x
-  double gravity = paper::lunar_gravity; // [m/s^2] along -z
+  double gravity = paper::lunar_gravity; // [m/s^2]
+  vec3d gravity_direction{0.0, 0.0, -1.0};  // the floor is at z = 0, so -z loads the bed
 };
 
 // The channel over a decomposition (e.g. mpi_slabs: every process passes
@@ -49,7 +53,7 @@ auto make(Decomposition dec, particles p, const geometry& g, material_table m, s
                                      plane_wall<law>({.normal = axis::y, .position = g.length, .law = l.walls})};
   return make_distributed_simulation(std::move(dec), std::move(p), domain::channel(g.width, g.length), std::move(m),
                                      l.pairs, velocity_verlet{}, o, plane_walls<law>(std::move(walls)),
-                                     gravity::from_direction(g.gravity, {0.0, 0.0, -1.0}));
+                                     gravity::from_direction(g.gravity, g.gravity_direction));
 }
 inline auto make(particles p, const geometry& g, material_table m, simulation_options o = {}, const laws& l = {}) {
   return make(serial_decomposition{}, std::move(p), g, std::move(m), o, l);
