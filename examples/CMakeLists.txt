@@ -135,6 +135,19 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_torsion.sh $<TARGET_FILE:shock>
                    ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/torsion_smoke)
   set_tests_properties(example_shock_torsion_torque PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  # The material and the world as options: the shipped configs (examples/configs),
+  # a bed under Earth gravity with another E shocked and analysed, the
+  # time-step guard on the material given (tests/programs/world_checks.sh).
+  add_test(NAME example_world_options
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/world_checks.sh $<TARGET_FILE:prepare> $<TARGET_FILE:shock>
+                   $<TARGET_FILE:analyze> ${PROJECT_SOURCE_DIR}/examples/configs ${CMAKE_CURRENT_BINARY_DIR}/world_checks)
+  set_tests_properties(example_world_options PROPERTIES LABELS "example;cli"
+                       PASS_REGULAR_EXPRESSION "material and world options: all checks passed")
+  # docs/options.md is the programs' --help as tables (scripts/docs/option_tables.py)
+  add_test(NAME docs_options_current
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/docs/option_tables.py --bin ${CMAKE_CURRENT_BINARY_DIR}
+                   --source ${PROJECT_SOURCE_DIR} --check ${PROJECT_SOURCE_DIR}/docs/options.md)
+  set_tests_properties(docs_options_current PROPERTIES LABELS "example;cli")
   # a restitution while pouring outside [0, 1] is refused (the material itself: test_materials)
   add_test(NAME example_prepare_pour_restitution_refused
            COMMAND prepare --out ${_smoke}_e15 ${_smoke_args} --pour-restitution 1.5)

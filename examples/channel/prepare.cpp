@@ -3,13 +3,18 @@
 // insert/stream semantics, e = 0 and no rolling damping while pouring), the
 // surface is trimmed to the fill height, the bed is optionally tapped by its
 // floor sheet (z0 + A sin(2 pi f t)) and trimmed again, and it settles under
-// lunar gravity with all velocities zeroed every 25 ms until the mean net
-// force per particle falls below the threshold (or a time limit).
+// gravity (the Moon's unless --gravity gives another) with all velocities
+// zeroed every 25 ms until the mean net force per particle falls below the
+// threshold (or a time limit). The material, grain sizes and gravity are
+// options (examples/channel/world_options.hpp; the paper's by default) and
+// the bed records them for shock.
 //
 // Presets are the paper's loose / medium / compact insertion rates for its
 // 2 m x 2 cm channel, scaled by the floor area (rate per unit floor area is
 // what sets the packing); the particle count is the paper's for that preset
-// scaled by volume, plus a margin the trimming removes.
+// scaled by volume, plus a margin the trimming removes. Grains of another
+// size keep the preset's volume of grains (rate and count times the paper
+// grain's volume over the mean grain volume).
 //
 // usage: prepare [--out DIR] [--length 0.2] [--width 0.02] [--height 0.05]
 //                [--preset loose|medium|compact | --rate N] [--particles N]
@@ -17,6 +22,7 @@
 //                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT [--trim]]
 //                [--stop-after WALL_SECONDS] [--resume CHECKPOINT] [--pour-restitution E] [--torsion-torque]
 //                [--expect-phi PERCENT --tolerance POINTS] [--no-plot]
+//                [the material and world: --sizes, --radius, --density, --youngs-modulus, ...; docs/options.md]
 // (--help lists every option with its unit and default; --config FILE and
 // --write-config FILE read and write them as TOML, examples/common/command_line.hpp)
 // --from starts from a poured and trimmed bed (poured.gdck) and skips the
@@ -117,8 +123,8 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
       "prepare",
       "A granular bed made as in the seed paper: spheres poured through an insertion plane 10 cm above the fill "
       "height (e = 0 and no rolling damping while pouring), the surface trimmed to the fill height, optionally "
-      "tapped by the floor sheet and trimmed again, then settled under lunar gravity with every velocity zeroed "
-      "every 25 ms until the mean net force per particle is below the threshold. Writes DIR/bed.gdck, "
+      "tapped by the floor sheet and trimmed again, then settled under gravity (the Moon's unless given) with every "
+      "velocity zeroed every 25 ms until the mean net force per particle is below the threshold. Writes DIR/bed.gdck, "
       "poured.gdck, bed.dump, packing.csv, packing_grid.csv, settle.csv, report.txt, packing.png.");
   cli.set_root(root);
   const std::string b = "Bed", r = "Run", t = "Tests";
@@ -187,7 +193,7 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
   std::vector<std::string> given;
   o.world = world.apply(recorded.get(), &given);
   o.world_source = recorded ? "from " + continued
-                   : continued.empty() ? "the options'"
+                   : continued.empty() ? "the paper's"
                                        : continued + " records none: the paper's";
   if (!given.empty()) o.world_source += ", with " + channel_example::joined(given) + " as given";
   o.provenance = cli.provenance();
@@ -283,10 +289,15 @@ int prepare(Sim& sim, const options& o) {
   if (root) fs::create_directories(o.out);
   const preset& pre = find_preset(o.preset);
   const double floor_area = o.length * o.width;
-  const double rate = o.rate > 0 ? o.rate : pre.rate * floor_area / paper_floor;
-  const std::size_t total = o.particles > 0 ? std::size_t(o.particles)
-                                            : std::size_t(std::ceil(pre.particles * floor_area * o.height / paper_volume *
-                                                                    (1 + o.margin)));
+  // the preset's volume of grains per second and in the bed, in grains of
+  // this world's mean volume (1 for the paper's 1.25 mm spheres)
+  const double grains_per_paper_grain = gd::monodisperse(gd::paper::radius).mean_volume() /
+                                        o.world.size_distribution().mean_volume();
+  const double rate = o.rate > 0 ? o.rate : pre.rate * floor_area / paper_floor * grains_per_paper_grain;
+  const std::size_t total =
+      o.particles > 0 ? std::size_t(o.particles)
+                      : std::size_t(std::ceil(pre.particles * floor_area * o.height / paper_volume *
+                                              grains_per_paper_grain * (1 + o.margin)));
   std::map<std::string, std::string> meta;
   std::ostringstream report;
   report << "graindem prepare: " << o.length << " m x " << o.width << " m channel, fill height " << o.height
