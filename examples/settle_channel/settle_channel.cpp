@@ -1,6 +1,7 @@
 // settle_channel: the quick-start run. A short slice of the seed paper's
 // channel (periodic in x, end walls, floor, open top, lunar gravity, the
-// paper's cohesive material and contact stack) is filled with spheres at
+// paper's cohesive material and contact stack; the material and gravity
+// are options, examples/channel/world_options.hpp) is filled with spheres at
 // random non-overlapping positions, which fall onto the floor (0.1 s) and are
 // then left to settle with all velocities zeroed every 25 ms, as in the
 // paper's preparation. It prints what happened and writes
@@ -22,18 +23,20 @@
 
 #include <graindem/graindem.hpp>
 
+#include "../channel/world_options.hpp"
 #include "../common/command_line.hpp"
 
 namespace gd = graindem;
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   std::string out = "out";
   double length = 0.08, height = 0.02, duration = 0.25;
   std::uint64_t seed = 1;
   graindem_programs::command_line cli(
       "settle_channel",
       "The quick-start run: a short slice of the seed paper's channel (periodic in x, end walls, floor, open "
-      "top, lunar gravity, the paper's cohesive material) filled with spheres that fall and settle, velocities "
+      "top, lunar gravity and the paper's cohesive material unless given) filled with spheres that fall and "
+      "settle, velocities "
       "zeroed every 25 ms. Writes OUT/settle.csv, OUT/profile.csv and OUT/bed.dump.");
   cli.text("OUT", out, "folder for the outputs", "DIR");
   // at least a few diameters (R = 1.25 mm), or no sphere fits
@@ -41,15 +44,24 @@ int main(int argc, char** argv) {
   cli.number("--height", height, "bed height the particle count is made for", "m")->check(CLI::Range(0.005, 1.0));
   cli.number("--time", duration, "simulated time in all: 0.1 s of fall, then settling", "s")->check(cli.positive);
   cli.count("--seed", seed, "seed of the random placement");
+  // the material and gravity (the paper's by default); one grain size: the
+  // random placement is for equal spheres (prepare pours distributions)
+  channel_example::world_inputs world_in;
+  world_in.pouring = false;
+  world_in.add(cli);
   if (const auto done = cli.parse(argc, argv, "settle_channel out")) return *done;
+  const channel_example::world world = world_in.apply(nullptr);
+  if (world.sizes != "mono")
+    throw gd::configuration_error("--sizes " + world.sizes +
+                                  ": the random placement is for one radius; prepare pours a distribution");
   std::filesystem::create_directories(out);
+  std::ofstream(out + "/run.toml") << cli.provenance();
 
-  // The seed paper's material and contact stack, with its corrected Coulomb limit.
+  // The seed paper's contact stack, with its corrected Coulomb limit.
   using law = gd::paper_law<gd::coulomb::total_force>;
-  const double R = 1.25e-3, rho = 2500, width = 0.01, dt = 1e-6;
-  const gd::material_table materials({{.youngs_modulus = 5e6, .poisson_ratio = 0.2}},
-                                     {.restitution = 0.5, .friction = 1.0, .rolling_friction = 0.8,
-                                      .rolling_damping = 2.0, .cohesion_energy_density = 1000.0});
+  const double R = world.radius, rho = world.density, width = 0.01, dt = 1e-6;
+  const gd::material_table materials = world.materials();
+  world.check_time_step(dt, 0.3 + std::sqrt(2 * std::max(0.0, world.vertical_gravity()) * 2.0 * height));
 
   // Random sequential placement at 25% volume fraction in a region twice as
   // tall as the bed will be, falling at 0.3 m/s (as from an insertion plane).
@@ -73,13 +85,14 @@ int main(int argc, char** argv) {
   }
 
   auto sim = gd::make_simulation(std::move(bed), gd::domain::channel(width, length), materials, law{},
-                                 gd::velocity_verlet{}, {.dt = dt, .skin = 5e-4}, gd::gravity::lunar(),
+                                 gd::velocity_verlet{}, {.dt = dt, .skin = 5e-4},
+                                 gd::gravity::from_direction(world.gravity, world.gravity_vector_direction()),
                                  gd::plane_wall<law>({.normal = gd::axis::z, .position = 0.0}),
                                  gd::plane_wall<law>({.normal = gd::axis::y, .position = 0.0}),
                                  gd::plane_wall<law>({.normal = gd::axis::y, .position = length}));
   const std::size_t n = sim.state().size();
-  std::printf("settle_channel: %zu spheres (R = %g mm) in a %g cm x %g cm channel, lunar gravity, dt = %g s\n", n,
-              R * 1e3, width * 100, length * 100, dt);
+  std::printf("settle_channel: %zu spheres in a %g cm x %g cm channel, dt = %g s\n  %s\n", n, width * 100,
+              length * 100, dt, world.describe().c_str());
 
   std::ofstream series(out + "/settle.csv");
   series << "time_s,kinetic_energy_J,pair_contacts,floor_contacts,mean_height_m,max_overlap_over_R\n";
@@ -155,7 +168,10 @@ int main(int argc, char** argv) {
               top * 100, phi_bulk, sim.contact_count(), 2.0 * double(sim.contact_count()) / double(n));
   std::printf("  kinetic energy %.3g J, mean net force per particle %.3g N (weight %.3g N), %zu neighbour builds\n",
               sim.translational_kinetic_energy() + sim.rotational_kinetic_energy(), mean_force,
-              gd::sphere_mass(R, rho) * 1.625, sim.rebuild_count());
+              gd::sphere_mass(R, rho) * world.gravity, sim.rebuild_count());
   std::printf("  wrote %s/settle.csv, %s/profile.csv and %s/bed.dump\n", out.c_str(), out.c_str(), out.c_str());
   return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "settle_channel: %s\n", e.what());
+  return 1;
 }
