@@ -119,6 +119,7 @@ int main(int argc, char** argv) try {
     o.dt = meta.count("dt") ? std::stod(meta.at("dt")) : 0.0;
     r.bed.source = record;
     r.bed.world = channel_example::resolved_world(meta, world_in.overrides(), "the record", &r.bed.world_source);
+    if (meta.count("coulomb")) r.bed.coulomb = meta.at("coulomb");
     r.bed.mean_radius = meta.count("radius_mean") ? std::stod(meta.at("radius_mean")) : r.bed.world.radius;
     r.bed.largest_radius = meta.count("radius_max") ? std::stod(meta.at("radius_max")) : r.bed.world.radius;
   } else {

@@ -145,6 +145,12 @@ struct run_inputs {
              "the rolling spring resists twisting about the contact normal between grains too (LIGGGHTS "
              "torsionTorque on, the authors' scripts; not at the walls)")
         ->group(g);
+    graindem_programs::command_line::without_default(
+        cli.choice("--coulomb", o.coulomb, {"liggghts", "total_force"},
+                   "the Coulomb limit: the tangential spring capped (liggghts, LIGGGHTS 3.8.0 and the paper's runs) "
+                   "or the whole tangential force (total_force, the corrected limit) (default: the bed's, else "
+                   "liggghts)"))
+        ->group(g);
     cli.flag("--floor-in-piston", o.source.floor_in_piston,
              "the frozen floor's particles inside the piston sheet get v_p too and plough on (the authors' "
              "script; docs/metre.md)")

@@ -63,6 +63,7 @@
 
 #include "../common/command_line.hpp"
 #include "cli.hpp"
+#include "coulomb_choice.hpp"
 #include "program_main.hpp"
 #include "whole_bed.hpp"
 #include "world_options.hpp"
@@ -108,6 +109,7 @@ struct options {
   std::string world_source;      // where the world came from, for the report
   std::string provenance;        // the program, version, commit and every option, as TOML
   bool torsion_torque = false;  // LIGGGHTS' default; the authors' scripts have it on
+  std::string coulomb = "liggghts";  // the Coulomb limit (coulomb_choice.hpp)
   std::uint64_t seed = 1;
   int threads = 0;
   bool plot = true;
@@ -160,6 +162,12 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
            "the rolling spring resists twisting about the contact normal between grains too (LIGGGHTS "
            "torsionTorque on, as the authors' scripts; not at the walls); the bed records it for shock")
       ->group(b);
+  CLI::Option* coulomb_opt =
+      cli.choice("--coulomb", o.coulomb, {"liggghts", "total_force"},
+                 "the Coulomb limit: the tangential spring capped (liggghts, LIGGGHTS 3.8.0 and the paper's runs) or "
+                 "the whole tangential force (total_force, the corrected limit); a bed from --from keeps its own unless "
+                 "given; the bed records it for shock")
+          ->group(b);
   cli.count("--threads", o.threads, "threads (0: all the machine's)")->group(r);
   cli.number("--dt", o.dt, "time step (a bed from --from is loaded with its own, then goes on with this one)", "s")
       ->check(cli.positive)
@@ -192,6 +200,13 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
       continued.empty() ? nullptr : channel_example::recorded_world(continued);
   std::vector<std::string> given;
   o.world = world.apply(recorded.get(), &given);
+  if (!continued.empty() && !graindem_programs::command_line::given(coulomb_opt)) {
+    const gd::io::checkpoint_reader r(continued);
+    if (r.has("meta")) {
+      const auto meta = gd::analyze::parse_meta(r.section("meta").get_string("meta"));
+      if (meta.count("coulomb")) o.coulomb = meta.at("coulomb");
+    }
+  }
   o.world_source = recorded ? "from " + continued
                    : continued.empty() ? "the paper's"
                                        : continued + " records none: the paper's";
@@ -304,6 +319,7 @@ int prepare(Sim& sim, const options& o) {
          << " m, seed " << o.seed << "\n";
   report << "made by " << graindem_programs::version_text("prepare") << "; its options: " << o.out << "/run.toml\n";
   report << "material and world (" << o.world_source << "): " << o.world.describe() << "\n";
+  report << "Coulomb limit: " << channel_example::coulomb_text(o.coulomb) << "\n";
   report << "twisting about the contact normal: "
          << (o.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque on "
                                 "in the pair style, as the authors' scripts)"
@@ -353,7 +369,8 @@ int prepare(Sim& sim, const options& o) {
         gd::io::checkpoint_writer w;
         sim.save_state(w.section("simulation"));
         pour.save_state(w.section("insertion"));
-        w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" + o.world.meta());
+        w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\ncoulomb " + o.coulomb +
+                                 "\n" + o.world.meta());
         const std::string path = (fs::path(o.out) / "partial.gdck").string();
         const std::size_t now = sim.total_count();
         if (!root) return 0;
@@ -395,7 +412,8 @@ int prepare(Sim& sim, const options& o) {
     gd::io::checkpoint_writer w;
     sim.save_state(w.section("simulation"));
     pour.save_state(w.section("insertion"));
-    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" + o.world.meta());
+    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\ncoulomb " + o.coulomb +
+                                 "\n" + o.world.meta());
     if (root) w.write((fs::path(o.out) / "poured.gdck").string());
   } else {
     gd::io::checkpoint_reader r(o.from);
@@ -477,7 +495,7 @@ int prepare(Sim& sim, const options& o) {
     std::ostringstream m;
     m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
       << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap
-      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\nmade_by " << graindem_programs::version_text("prepare")
+      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\ncoulomb " << o.coulomb << "\nmade_by " << graindem_programs::version_text("prepare")
       << "\n" << o.world.meta();
     w.section("meta").put_string(m.str());
     if (root) w.write(bed_path);
@@ -533,16 +551,18 @@ int main(int argc, char** argv) {
     gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
     // a bed from --from is loaded with the step it was made with, then goes on with --dt
     if (!o.from.empty()) so.dt = gd::saved_time_step(gd::io::checkpoint_reader(o.from).section("simulation"));
-    const gd::channel::laws laws = gd::channel::laws_for(o.torsion_torque);
     // the pour's grains meet at up to the insertion speed plus their fall from the insertion plane
     const double g = std::max(0.0, o.world.vertical_gravity());
     o.world.check_time_step(o.dt, 2.0 + std::sqrt(2 * g * (o.height + 0.10)));
+    return channel_example::with_coulomb(o.coulomb, [&](auto limit) {
+      const auto laws = gd::channel::laws_for<decltype(limit)>(o.torsion_torque);
 #if defined(GRAINDEM_EXAMPLE_MPI)
-    auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo,
-                                 o.world.materials(true), so, laws);
+      auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo, o.world.materials(true), so,
+                                   laws);
 #else
-    auto sim = gd::channel::make(gd::particles{}, geo, o.world.materials(true), so, laws);
+      auto sim = gd::channel::make(gd::particles{}, geo, o.world.materials(true), so, laws);
 #endif
-    return prepare(sim, o);
+      return prepare(sim, o);
+    });
   });
 }

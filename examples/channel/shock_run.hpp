@@ -28,6 +28,7 @@
 #include <graindem/prepare/settle.hpp>
 
 #include "cli.hpp"
+#include "coulomb_choice.hpp"
 #include "whole_bed.hpp"
 #include "world_options.hpp"
 
@@ -77,6 +78,8 @@ struct shock_options {
   // bed that records none, or a dump) with these "world.<key>" values over
   // it (channel_example::world_inputs::overrides)
   std::map<std::string, std::string> world_overrides;
+  // the Coulomb limit (coulomb_choice.hpp); empty: the bed's, else liggghts
+  std::string coulomb;
   std::string provenance;  // the program, version, commit and options: DIR/run.toml
 };
 
@@ -93,6 +96,7 @@ struct bed_info {
   int torsion_torque = -1;  // the bed's preparation twisted with it on (1) or off (0); -1: not recorded
   channel_example::world world;  // the material and gravity of the run
   std::string world_source;      // where they came from, in words
+  std::string coulomb;           // the Coulomb limit of the run (empty: an analysis that does not know it)
   double mean_radius = 0, largest_radius = 0;  // [m] of the bed's grains
 };
 
@@ -145,6 +149,8 @@ inline std::string run_fingerprint(const shock_options& o) {
   for (std::int64_t id : o.tracer_ids) f << ' ' << id;
   f << '\n';
   for (const auto& [k, v] : o.world_overrides) f << k << ' ' << v << '\n';
+  // (only where it is not LIGGGHTS', so runs stopped before the choice existed still resume)
+  if (!o.coulomb.empty() && o.coulomb != "liggghts") f << "coulomb " << o.coulomb << '\n';
   return f.str();
 }
 
@@ -318,8 +324,9 @@ bool gather_for_dump(const Sim& sim, const dump_fields& f, gd::particles& all, d
   }
 }
 
-template <class Decomposition = gd::serial_decomposition>
-shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
+// The run under one Coulomb limit (o.coulomb resolved: run_shock).
+template <class Limit, class Decomposition>
+shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
   if (o.wave != 'P' && o.wave != 'S')
     throw gd::configuration_error(gd::detail::message("shock: wave '", o.wave, "' is not P or S"));
   if (!(o.duration > 0)) throw gd::configuration_error(gd::detail::message("shock: duration ", o.duration, " s"));
@@ -381,7 +388,8 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   auto sim = gd::channel::make(std::move(decomposition), frame ? gd::io::to_particles(*frame) : gd::particles{},
                                {.length = bed.length, .width = bed.width, .gravity = world.gravity,
                                 .gravity_direction = world.gravity_vector_direction()},
-                               world.materials(), so, gd::channel::laws_for(o.torsion_torque));
+                               world.materials(), so, gd::channel::laws_for<Limit>(o.torsion_torque));
+  bed.coulomb = o.coulomb;
   const channel_example::whole_bed<decltype(sim)> whole{sim};
   const bool root = whole.root();
   if (root) {
@@ -458,7 +466,7 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
        << bed.particles << "\nduration " << o.duration << "\ndt " << o.dt << "\nradius_mean "
        << channel_example::world::exact(bed.mean_radius) << "\nradius_max "
        << channel_example::world::exact(bed.largest_radius) << "\nmade_by "
-       << graindem_programs::version_text("shock") << "\n"
+       << graindem_programs::version_text("shock") << "\ncoulomb " << o.coulomb << "\n"
        << world.meta();
   ga::record_layout layout{
       .grid = {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = std::ceil(bed.height / 0.005 - 1e-9) * 0.005,
@@ -616,6 +624,27 @@ shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
   ap.floor_sheet = ap.floor_sheet < 0 || !o.source.freeze_floor ? 0.0 : 2 * R;
   out.result = ga::analyze_shock(out.record, ap);
   return out;
+}
+
+// The Coulomb limit a run uses: the one given, else the one its bed (or the
+// stopped run it continues) records, else LIGGGHTS'.
+inline std::string run_coulomb(const shock_options& o) {
+  if (!o.coulomb.empty()) return o.coulomb;
+  const std::string path = o.resume ? (fs::path(o.out) / "resume.gdck").string() : o.bed;
+  if (ends_with(path, ".gdck") && fs::exists(path)) {
+    const auto meta = read_meta(gd::io::checkpoint_reader(path));
+    if (const auto it = meta.find("coulomb"); it != meta.end()) return it->second;
+  }
+  return "liggghts";
+}
+
+// One shock run (serial, or every process of a distributed one).
+template <class Decomposition = gd::serial_decomposition>
+shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
+  o.coulomb = run_coulomb(o);
+  return channel_example::with_coulomb(o.coulomb, [&](auto limit) {
+    return run_shock_as<decltype(limit)>(o, std::move(decomposition));
+  });
 }
 
 // The paper's wave-sweep table columns (wave_sweep.csv), then the theory.
@@ -861,6 +890,7 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                                       : "");
     t << line;
   }
+  if (!o.bed.coulomb.empty()) t << "  Coulomb limit: " << channel_example::coulomb_text(o.bed.coulomb) << "\n";
   // a run knows its law; an analysis of a record or of dumps does not
   if (o.wall > 0)
     t << "  twisting about the contact normal: "

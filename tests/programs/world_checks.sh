@@ -10,8 +10,10 @@
 #   material (analyze on the record gives the same c0), and analyze with
 #   --youngs-modulus 5e6 gives c0 half as large (c0 ~ sqrt(E) at a given
 #   delta0), naming the option it applied over the record's material;
+# - the Coulomb limit (--coulomb) is recorded by the bed, restored by shock
+#   and overridden on its command line, and the two limits differ;
 # - a time step above the guard's limit for the material given is refused,
-#   naming --dt and the limit; run.toml, written by each run, repeats it.
+#   naming --dt and the limit.
 set -u
 prepare="$1"; shock="$2"; analyze="$3"; configs="$4"; work="$5"
 mkdir -p "$work"; cd "$work" || exit 1
@@ -88,6 +90,18 @@ shock_c0=$(c0 shock_stiff.txt); stiff_c0=$(c0 analyze_stiff.txt); soft_c0=$(c0 a
 [ -n "$shock_c0" ] && [ "$shock_c0" = "$stiff_c0" ] || fail "c0: shock $shock_c0 m/s, analyze of its record $stiff_c0 m/s"
 awk -v a="$stiff_c0" -v b="$soft_c0" 'BEGIN { r = a / b; exit (r > 1.995 && r < 2.005) ? 0 : 1 }' ||
   fail "c0 at E = 2e7 Pa ($stiff_c0 m/s) is not twice that at 5e6 Pa ($soft_c0 m/s)"
+
+# the Coulomb limit: the bed records it, shock restores it, --coulomb overrides
+# it, and the two limits make different runs
+"$prepare" --coulomb total_force "${tiny[@]}" --out bed_total > bed_total.txt 2>&1 || fail "prepare --coulomb total_force failed"
+grep -q "^Coulomb limit: .*(total_force" bed_total.txt || fail "the bed's report: $(grep Coulomb bed_total.txt)"
+"$shock" --bed bed_total/bed.gdck --dt 4e-6 --speed 1 --duration 0.004 --no-plot --threads 1 --out shock_total \
+  > shock_total.txt 2>&1 || fail "shock on the total_force bed failed"
+grep -q "^  Coulomb limit: .*(total_force" shock_total.txt || fail "shock did not restore the bed's limit: $(grep Coulomb shock_total.txt)"
+"$shock" --bed bed_total/bed.gdck --dt 4e-6 --speed 1 --duration 0.004 --no-plot --threads 1 --out shock_spring \
+  --coulomb liggghts > shock_spring.txt 2>&1 || fail "shock --coulomb liggghts failed"
+grep -q "^  Coulomb limit: .*(liggghts" shock_spring.txt || fail "--coulomb liggghts: $(grep Coulomb shock_spring.txt)"
+cmp -s shock_total/final.gdck shock_spring/final.gdck && fail "the two Coulomb limits gave the same run"
 
 # the time-step guard on the material given
 "$prepare" --config "$configs/simulant.toml" --length 0.06 --height 0.015 --dt 2e-5 --no-plot --out bed_dt > bed_dt.txt 2>&1

@@ -19,20 +19,29 @@
 
 namespace graindem::channel {
 
-// LIGGGHTS' Coulomb limit (the paper ran LIGGGHTS 3.8.0).
+// LIGGGHTS' Coulomb limit (the paper ran LIGGGHTS 3.8.0); laws_of<
+// coulomb::total_force> is the corrected limit the paper proposes.
 using law = paper_law<coulomb::spring_only>;
 
 // The laws of the grain pairs and of the walls, with their slots' parameters:
 // the seed paper's authors resist twisting between grains (`torsionTorque
 // on` in LIGGGHTS' pair style) and not at the walls, which channel::twisting()
 // gives.
-struct laws {
-  law pairs{};
-  law walls{};
+template <class Limit = coulomb::spring_only>
+struct laws_of {
+  paper_law<Limit> pairs{};
+  paper_law<Limit> walls{};
 };
-inline laws twisting() { return {.pairs = law{.rolling = epsd{{.torsion = true}}}, .walls = law{}}; }
+using laws = laws_of<>;
+template <class Limit = coulomb::spring_only>
+laws_of<Limit> twisting() {
+  return {.pairs = paper_law<Limit>{.rolling = epsd{{.torsion = true}}}, .walls = paper_law<Limit>{}};
+}
 // The laws with twisting resisted between grains or not (a program's --torsion-torque).
-inline laws laws_for(bool torsion_torque) { return torsion_torque ? twisting() : laws{}; }
+template <class Limit = coulomb::spring_only>
+laws_of<Limit> laws_for(bool torsion_torque) {
+  return torsion_torque ? twisting<Limit>() : laws_of<Limit>{};
+}
 
 struct geometry {
   double length = 2.0;                   // [m] along y, between the end walls
@@ -43,19 +52,21 @@ struct geometry {
 
 // The channel over a decomposition (e.g. mpi_slabs: every process passes
 // the same arguments).
-template <class Decomposition>
+template <class Decomposition, class Limit = coulomb::spring_only>
 auto make(Decomposition dec, particles p, const geometry& g, material_table m, simulation_options o = {},
-          const laws& l = {}) {
+          const laws_of<Limit>& l = {}) {
+  using wall = plane_wall<paper_law<Limit>>;
   if (!(g.length > 0) || !(g.width > 0))
     throw configuration_error(detail::message("channel: length ", g.length, " m and width ", g.width, " m must be positive"));
-  std::vector<plane_wall<law>> walls{plane_wall<law>({.normal = axis::z, .position = 0, .law = l.walls}),
-                                     plane_wall<law>({.normal = axis::y, .position = 0, .law = l.walls}),
-                                     plane_wall<law>({.normal = axis::y, .position = g.length, .law = l.walls})};
+  std::vector<wall> walls{wall({.normal = axis::z, .position = 0, .law = l.walls}),
+                          wall({.normal = axis::y, .position = 0, .law = l.walls}),
+                          wall({.normal = axis::y, .position = g.length, .law = l.walls})};
   return make_distributed_simulation(std::move(dec), std::move(p), domain::channel(g.width, g.length), std::move(m),
-                                     l.pairs, velocity_verlet{}, o, plane_walls<law>(std::move(walls)),
+                                     l.pairs, velocity_verlet{}, o, plane_walls<paper_law<Limit>>(std::move(walls)),
                                      gravity::from_direction(g.gravity, g.gravity_direction));
 }
-inline auto make(particles p, const geometry& g, material_table m, simulation_options o = {}, const laws& l = {}) {
+template <class Limit = coulomb::spring_only>
+auto make(particles p, const geometry& g, material_table m, simulation_options o = {}, const laws_of<Limit>& l = {}) {
   return make(serial_decomposition{}, std::move(p), g, std::move(m), o, l);
 }
 
