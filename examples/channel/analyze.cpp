@@ -150,7 +150,7 @@ int main(int argc, char** argv) try {
       vsum += 4.0 / 3.0 * 3.14159265358979323846 * rad * rad * rad;
     }
     auto given = world_in.overrides();
-    given["world.density"] = channel_example::world::exact(msum / vsum);
+    given["world.density"] = channel_example::exact(msum / vsum);
     r.bed.world = channel_example::resolved_world({}, given, "the dumps", &r.bed.world_source);
     r.bed.world_source += " (the density from the first frame's masses)";
     // one size: that radius exactly (a sum of n equal terms over n need not give it back)

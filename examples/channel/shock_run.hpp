@@ -464,8 +464,8 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
   meta << "bed " << o.bed << "\nwave " << o.wave << "\nspeed " << o.source.speed << "\nlength " << bed.length
        << "\nwidth " << bed.width << "\nheight " << bed.height << "\nphi " << bed.phi << "\nparticles "
        << bed.particles << "\nduration " << o.duration << "\ndt " << o.dt << "\nradius_mean "
-       << channel_example::world::exact(bed.mean_radius) << "\nradius_max "
-       << channel_example::world::exact(bed.largest_radius) << "\nmade_by "
+       << channel_example::exact(bed.mean_radius) << "\nradius_max "
+       << channel_example::exact(bed.largest_radius) << "\nmade_by "
        << graindem_programs::version_text("shock") << "\ncoulomb " << o.coulomb << "\n"
        << world.meta();
   ga::record_layout layout{
@@ -653,14 +653,7 @@ inline const char* summary_header() {
          "delta_m_sigma,vm_over_cp_e3,dz_mm,dz_sigma_mm,drho_pct,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,"
          "particles,lost,dz_drift_mm,at_rest,cw_depths,cp_depths,rest_force_N,dz_reselected_mm,dz_reselected_sigma_mm";
 }
-// The shortest text that reads back as the same double ("nan" for NaN), so
-// that a table rebuilt from summary.csv equals the one computed in memory.
-inline std::string exact(double v) {
-  if (std::isnan(v)) return "nan";
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
-}
+using channel_example::exact;
 
 // One record analysed under each definition in turn: the paper's (the
 // base, as given), each of its choices alone set back to graindem's first

@@ -35,6 +35,15 @@ namespace channel_example {
 
 namespace gd = graindem;
 
+// The shortest text that reads back as the same double ("nan" for NaN):
+// meta lines and summary tables rebuilt from text equal what was computed.
+inline std::string exact(double v) {
+  if (std::isnan(v)) return "nan";
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+
 // A size distribution chosen at run time; satisfies graindem::size_distribution.
 class any_sizes {
  public:
@@ -242,11 +251,6 @@ struct world {
     return s.str();
   }
 
-  static std::string exact(double v) {
-    char b[32];
-    const auto r = std::to_chars(b, b + sizeof b, v);
-    return std::string(b, r.ptr);
-  }
 
  private:
   static double number_of(const std::string& t, const char* key) {
