@@ -79,7 +79,8 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME cli_settle_channel
            COMMAND ${_cli} $<TARGET_FILE:settle_channel> ${_cli_dir}/settle_channel --seed -3 --length 0.02
                    out --time 0.002 --length 0.01 --height 0.005)
-  add_test(NAME cli_chain1d COMMAND ${_cli} $<TARGET_FILE:chain1d> ${_cli_dir}/chain1d --vmin nan --vmax 5)
+  add_test(NAME cli_chain1d COMMAND ${_cli} $<TARGET_FILE:chain1d> ${_cli_dir}/chain1d --vmin nan --out run2
+                   --material soft --vmin 1 --vmax 10 --per-decade 1 --no-straight --no-plot --out run)
   set_tests_properties(cli_compare_dumps cli_continue_dump cli_settle_channel cli_chain1d PROPERTIES LABELS "example;cli")
   # a typo in an option is refused, never ignored (it once passed any comparison)
   add_test(NAME cli_compare_dumps_refuses_a_typo
@@ -165,7 +166,9 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME cli_sweep
            COMMAND ${_cli} $<TARGET_FILE:sweep> ${_cli_dir}/sweep --speeds 1,x --duration 0.002
                    --beds ${_smoke}/bed.gdck --speeds 1 --dt 4e-6 --duration 0.001 --out run --no-plot)
-  add_test(NAME cli_analyze COMMAND ${_cli} $<TARGET_FILE:analyze> ${_cli_dir}/analyze --measures median --fit time)
+  add_test(NAME cli_analyze COMMAND ${_cli} $<TARGET_FILE:analyze> ${_cli_dir}/analyze --measures median --fit time
+                   --record ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke/sensors.gdsn --margin 0.01 --out run --no-plot)
+  set_tests_properties(cli_analyze PROPERTIES DEPENDS example_shock_checkpoint)
   set_tests_properties(cli_prepare cli_shock cli_sweep PROPERTIES DEPENDS example_prepare_resume)
   set_tests_properties(cli_prepare cli_shock cli_sweep cli_analyze PROPERTIES LABELS "example;cli")
   # The seed paper's sweep end to end at the smallest scale, with the table beside the paper's.
