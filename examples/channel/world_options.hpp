@@ -276,6 +276,30 @@ inline std::unique_ptr<world> recorded_world(const std::string& checkpoint) {
   return world::from_meta(gd::analyze::parse_meta(r.section("meta").get_string("meta")));
 }
 
+// The world of a run: the one `meta` records (the paper's when it records
+// none) with `overrides` (world_inputs::overrides) over it; `source` says
+// which, naming `what` (the bed, the record) and the options given.
+inline world resolved_world(const std::map<std::string, std::string>& meta,
+                            const std::map<std::string, std::string>& overrides, const std::string& what,
+                            std::string* source = nullptr) {
+  const bool recorded = meta.count("world.sizes") != 0;
+  std::map<std::string, std::string> m = recorded ? meta : gd::analyze::parse_meta(world{}.meta());
+  std::vector<std::string> given;
+  for (const auto& [k, v] : overrides) {
+    m[k] = v;
+    std::string flag = "--" + k.substr(6);
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    given.push_back(flag);
+  }
+  const std::unique_ptr<world> w = world::from_meta(m);
+  w->check();
+  if (source) {
+    *source = recorded ? "from " + what : what + " records none: the paper's";
+    if (!given.empty()) *source += ", with " + joined(given) + " as given";
+  }
+  return *w;
+}
+
 // The world's options on a program's command line. `prepare` shows the
 // paper's values as their defaults; shock and analyze (`from_record`) leave
 // each one out of --write-config unless given. Over a recorded world (a bed's,
@@ -344,42 +368,11 @@ struct world_inputs {
   // The world to run: the recorded one (or the paper's, when nothing is
   // recorded), with the options given over it; `changed` names them.
   world apply(const world* recorded, std::vector<std::string>* changed = nullptr) {
-    if (gravity_direction_list.size() == 3)
-      w.gravity_direction = {gravity_direction_list[0], gravity_direction_list[1], gravity_direction_list[2]};
-    if (!recorded) {
-      w.check();
-      if (changed)
-        for (const auto& [flag, o] : options)
-          if (graindem_programs::command_line::given(o)) changed->push_back(flag);
-      return w;
-    }
-    world out = *recorded;
-    auto take = [&](const char* flag, auto member) {
-      for (const auto& [f, o] : options)
-        if (f == flag && graindem_programs::command_line::given(o)) {
-          out.*member = w.*member;
-          if (changed) changed->push_back(flag);
-        }
-    };
-    take("--sizes", &world::sizes);
-    take("--radius", &world::radius);
-    take("--radii", &world::radii);
-    take("--mass-fractions", &world::mass_fractions);
-    take("--lognormal", &world::lognormal);
-    take("--density", &world::density);
-    take("--youngs-modulus", &world::youngs_modulus);
-    take("--poisson-ratio", &world::poisson_ratio);
-    take("--restitution", &world::restitution);
-    take("--pour-restitution", &world::pour_restitution);
-    take("--friction", &world::friction);
-    take("--rolling-friction", &world::rolling_friction);
-    take("--rolling-damping", &world::rolling_damping);
-    take("--pour-rolling-damping", &world::pour_rolling_damping);
-    take("--cohesion", &world::cohesion);
-    take("--gravity", &world::gravity);
-    take("--gravity-direction", &world::gravity_direction);
-    out.check();
-    return out;
+    if (changed)
+      for (const auto& [flag, o] : options)
+        if (graindem_programs::command_line::given(o)) changed->push_back(flag);
+    return resolved_world(recorded ? gd::analyze::parse_meta(recorded->meta()) : std::map<std::string, std::string>{},
+                          overrides(), "");
   }
 
   // The options given, as the meta lines they replace ("world.<key>" ->
@@ -402,28 +395,5 @@ struct world_inputs {
   std::vector<double> gravity_direction_list;  // --gravity-direction as given
 };
 
-// The world of a run: the one `meta` records (the paper's when it records
-// none) with `overrides` (world_inputs::overrides) over it; `source` says
-// which, naming `what` (the bed, the record) and the options given.
-inline world resolved_world(const std::map<std::string, std::string>& meta,
-                            const std::map<std::string, std::string>& overrides, const std::string& what,
-                            std::string* source = nullptr) {
-  const bool recorded = meta.count("world.sizes") != 0;
-  std::map<std::string, std::string> m = recorded ? meta : gd::analyze::parse_meta(world{}.meta());
-  std::vector<std::string> given;
-  for (const auto& [k, v] : overrides) {
-    m[k] = v;
-    std::string flag = "--" + k.substr(6);
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    given.push_back(flag);
-  }
-  const std::unique_ptr<world> w = world::from_meta(m);
-  w->check();
-  if (source) {
-    *source = recorded ? "from " + what : what + " records none: the paper's";
-    if (!given.empty()) *source += ", with " + joined(given) + " as given";
-  }
-  return *w;
-}
 
 }  // namespace channel_example
