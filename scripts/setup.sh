@@ -3,7 +3,7 @@
 # and any further packages named as arguments (e.g. clang for fuzzing).
 set -euo pipefail
 packages=(g++ cmake make libeigen3-dev libxsimd-dev xtl-dev libnanoflann-dev doctest-dev
-          libbenchmark-dev libcli11-dev gnuplot-nox xz-utils python3
+          libbenchmark-dev libcli11-dev gnuplot-nox xz-utils python3 python3-numpy
           libopenmpi-dev openmpi-bin "$@")
 missing=()
 for p in "${packages[@]}"; do

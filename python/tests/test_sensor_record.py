@@ -1,0 +1,83 @@
+"""The Python reader against a record written by a real shock run.
+
+GRAINDEM_SHOCK_DIR names a shock run's output folder (sensors.gdsn beside
+the arrivals.csv the C++ analysis wrote from the same record)."""
+import csv
+import os
+import shutil
+import tempfile
+import unittest
+
+import numpy as np
+
+from graindem import RecordError, read_record
+
+
+def run_dir():
+    d = os.environ.get("GRAINDEM_SHOCK_DIR")
+    if not d:
+        raise unittest.SkipTest("GRAINDEM_SHOCK_DIR is not set")
+    return d
+
+
+class SensorRecordTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = run_dir()
+        self.path = os.path.join(self.dir, "sensors.gdsn")
+
+    def test_matches_the_analysis_of_the_same_record(self):
+        r = read_record(self.path, verify=True)
+        self.assertEqual(r.quantities[:3], ["count", "force", "force_y"])
+        self.assertGreater(len(r.times), 2)
+        self.assertTrue(np.all(np.diff(r.times) > 0))
+        count = r.grid("count_in")[0]
+        overlap = r.grid("overlap_pp_in")[0]
+        with open(os.path.join(self.dir, "arrivals.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), r.ny * r.nz)
+        for n, row in enumerate(rows):
+            k, j = divmod(n, r.ny)
+            self.assertAlmostEqual(float(row["y_m"]), r.y_center[j], places=6)
+            self.assertAlmostEqual(float(row["z_m"]), r.z_center[k], places=6)
+            self.assertEqual(float(row["count0"]), float(count[k, j]))
+            self.assertAlmostEqual(float(row["delta0_m"]), float(overlap[k, j]), delta=1e-5 * abs(float(overlap[k, j])))
+        self.assertEqual(r.heights.shape, (len(r.times), len(r.column_center)))
+        self.assertIn("speed", r.meta)
+
+    def test_a_corrupted_byte_is_refused_with_verification(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            bad = os.path.join(tmp, "bad.gdsn")
+            shutil.copy(self.path, bad)
+            size = os.path.getsize(bad)
+            with open(bad, "r+b") as f:
+                f.seek(size - 20)
+                b = f.read(1)
+                f.seek(size - 20)
+                f.write(bytes([b[0] ^ 0xFF]))
+            with self.assertRaisesRegex(RecordError, "checksum mismatch"):
+                read_record(bad, verify=True)
+
+    def test_a_truncated_tail_is_refused_or_dropped(self):
+        whole = read_record(self.path)
+        with tempfile.TemporaryDirectory() as tmp:
+            cut = os.path.join(tmp, "cut.gdsn")
+            with open(self.path, "rb") as f, open(cut, "wb") as g:
+                data = f.read()
+                g.write(data[: len(data) - 30])
+            with self.assertRaisesRegex(RecordError, "truncated"):
+                read_record(cut)
+            kept = read_record(cut, keep_complete=True)
+            self.assertEqual(len(kept.times), len(whole.times) - 1)
+            np.testing.assert_array_equal(kept.grid("force")[-1], whole.grid("force")[-2])
+
+    def test_not_a_record(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            other = os.path.join(tmp, "other.gdsn")
+            with open(other, "wb") as f:
+                f.write(b"GDCHECKP" + bytes(40))
+            with self.assertRaisesRegex(RecordError, "not a graindem sensor record"):
+                read_record(other)
+
+
+if __name__ == "__main__":
+    unittest.main()
