@@ -187,16 +187,18 @@ if(GRAINDEM_BUILD_TESTS)
                    --dt 4e-6 --margin 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/analyze_smoke_dumps --no-plot)
   set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES DEPENDS example_shock_checkpoint
                        LABELS example)
-  # Python reads the same record (python/graindem): the bins and values the
-  # C++ analysis wrote, checksums, a truncated tail. Debian's python3 with numpy.
+  # Python reads the same outputs (python/graindem): the record's bins and
+  # values against the C++ analysis of it, checksums, a truncated tail; the
+  # dumps of LIGGGHTS; the tables and figures of the smoke shock and sweep.
+  # Debian's python3 with numpy and matplotlib.
   find_program(GRAINDEM_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
   if(GRAINDEM_SYSTEM_PYTHON3)
-    add_test(NAME python_sensor_record
+    add_test(NAME python_package
              COMMAND ${GRAINDEM_SYSTEM_PYTHON3} -W error::ResourceWarning -m unittest discover
                      -s ${PROJECT_SOURCE_DIR}/python/tests -v)
-    set_tests_properties(python_sensor_record PROPERTIES DEPENDS example_shock_checkpoint LABELS "example;python"
-      ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;GRAINDEM_SHOCK_DIR=${CMAKE_CURRENT_BINARY_DIR}/shock_smoke"
-      FAIL_REGULAR_EXPRESSION "skipped")
+    set_tests_properties(python_package PROPERTIES DEPENDS "example_shock_checkpoint;example_sweep"
+      LABELS "example;python" FAIL_REGULAR_EXPRESSION "skipped"
+      ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;GRAINDEM_SHOCK_DIR=${CMAKE_CURRENT_BINARY_DIR}/shock_smoke;GRAINDEM_SWEEP_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke;MPLBACKEND=Agg")
   endif()
   # the report gives the run's own time step, read from the record or given for dumps
   set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES PASS_REGULAR_EXPRESSION
