@@ -198,7 +198,7 @@ if(GRAINDEM_BUILD_TESTS)
                      -s ${PROJECT_SOURCE_DIR}/python/tests -v)
     set_tests_properties(python_package PROPERTIES DEPENDS "example_shock_checkpoint;example_sweep"
       LABELS "example;python" FAIL_REGULAR_EXPRESSION "skipped"
-      ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;GRAINDEM_SHOCK_DIR=${CMAKE_CURRENT_BINARY_DIR}/shock_smoke;GRAINDEM_SWEEP_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke;MPLBACKEND=Agg")
+      ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;GRAINDEM_PREPARE_DIR=${_smoke};GRAINDEM_SHOCK_DIR=${CMAKE_CURRENT_BINARY_DIR}/shock_smoke;GRAINDEM_SWEEP_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke;MPLBACKEND=Agg")
   endif()
   # the report gives the run's own time step, read from the record or given for dumps
   set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES PASS_REGULAR_EXPRESSION

@@ -1,0 +1,60 @@
+"""The checkpoint reader on a bed prepared by the test suite's smoke run,
+against the LAMMPS dump prepare wrote of the same bed."""
+import os
+import tempfile
+import unittest
+
+import numpy as np
+
+from graindem.checkpoint import CheckpointError, read_checkpoint
+from graindem.dump import last_frame
+
+
+def prepare_dir():
+    d = os.environ.get("GRAINDEM_PREPARE_DIR")
+    if not d:
+        raise unittest.SkipTest("GRAINDEM_PREPARE_DIR is not set")
+    return d
+
+
+class CheckpointTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = prepare_dir()
+        self.path = os.path.join(self.dir, "bed.gdck")
+
+    def test_the_bed_equals_its_dump(self):
+        ck = read_checkpoint(self.path)
+        dump = last_frame(os.path.join(self.dir, "bed.dump"))
+        self.assertEqual(len(ck), len(dump))
+        a, b = np.argsort(ck.particles["id"]), np.argsort(dump.ids())
+        np.testing.assert_array_equal(ck.particles["id"][a], dump.ids()[b])
+        for name in ("x", "y", "z", "radius", "mass", "vx"):
+            np.testing.assert_array_equal(ck.particles[name][a], dump[name][b])
+        self.assertGreater(ck.dt, 0)
+        self.assertIn("made_by", ck.meta)
+        self.assertIn("world.density", ck.meta)
+        self.assertEqual(len(ck.materials["types"]), 1)
+        self.assertTrue(0 <= ck.materials["interactions"][0][0]["restitution"] <= 1)
+
+    def test_a_corrupted_byte_is_refused(self):
+        with open(self.path, "rb") as f:
+            data = bytearray(f.read())
+        data[len(data) // 2] ^= 0x01
+        with tempfile.TemporaryDirectory() as tmp:
+            bad = os.path.join(tmp, "bad.gdck")
+            with open(bad, "wb") as f:
+                f.write(data)
+            with self.assertRaisesRegex(CheckpointError, "checksum mismatch"):
+                read_checkpoint(bad)
+            with open(bad, "wb") as f:
+                f.write(bytes(data[:-10]))
+            with self.assertRaisesRegex(CheckpointError, "announces"):
+                read_checkpoint(bad)
+            with open(bad, "wb") as f:
+                f.write(b"GDSENSOR" + bytes(64))
+            with self.assertRaisesRegex(CheckpointError, "not a graindem checkpoint"):
+                read_checkpoint(bad)
+
+
+if __name__ == "__main__":
+    unittest.main()
