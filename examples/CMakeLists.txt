@@ -199,6 +199,12 @@ if(GRAINDEM_BUILD_TESTS)
     set_tests_properties(python_package PROPERTIES DEPENDS "example_shock_checkpoint;example_sweep"
       LABELS "example;python" FAIL_REGULAR_EXPRESSION "skipped"
       ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;GRAINDEM_PREPARE_DIR=${_smoke};GRAINDEM_SHOCK_DIR=${CMAKE_CURRENT_BINARY_DIR}/shock_smoke;GRAINDEM_SWEEP_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke;MPLBACKEND=Agg")
+    # pip installs it from the checkout (offline: Debian's setuptools)
+    add_test(NAME python_package_installs
+             COMMAND bash ${PROJECT_SOURCE_DIR}/python/tests/install_check.sh ${GRAINDEM_SYSTEM_PYTHON3}
+                     ${PROJECT_SOURCE_DIR}/python ${CMAKE_CURRENT_BINARY_DIR}/python_install)
+    set_tests_properties(python_package_installs PROPERTIES LABELS "example;python"
+      PASS_REGULAR_EXPRESSION "installed: .*python_install/site/graindem/__init__.py")
   endif()
   # the report gives the run's own time step, read from the record or given for dumps
   set_tests_properties(example_analyze_record example_analyze_dumps PROPERTIES PASS_REGULAR_EXPRESSION

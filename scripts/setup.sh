@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(g++ cmake make libeigen3-dev libxsimd-dev xtl-dev libnanoflann-dev doctest-dev
           libbenchmark-dev libcli11-dev gnuplot-nox xz-utils python3 python3-numpy
-          python3-matplotlib
+          python3-matplotlib python3-h5py python3-pip python3-setuptools
           libopenmpi-dev openmpi-bin "$@")
 missing=()
 for p in "${packages[@]}"; do

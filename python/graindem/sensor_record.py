@@ -190,3 +190,53 @@ class SensorRecord:
 
 def read_record(path, verify=False, keep_complete=False):
     return SensorRecord(path, verify=verify, keep_complete=keep_complete)
+
+
+# The unit of each grid quantity (docs/sensors.md).
+UNITS = {
+    "count": "particles", "count_in": "particles",
+    "force": "N", "force_y": "N", "force_in": "N", "force_y_in": "N",
+    "overlap": "m", "overlap_pp": "m", "overlap_in": "m", "overlap_pp_in": "m",
+    "vx": "m/s", "vy": "m/s", "vz": "m/s", "speed": "m/s",
+    "vx_in": "m/s", "vy_in": "m/s", "vz_in": "m/s", "speed_in": "m/s",
+    "sxx": "N m", "syy": "N m", "szz": "N m", "sxy": "N m", "sxz": "N m", "syz": "N m",
+    "phi": "1",
+}
+
+
+def to_hdf5(record, path, compression="gzip"):
+    """Writes a record to HDF5 (h5py): /grid/<quantity> (samples x nz x ny,
+    with its unit), /time, /y_center, /z_center, /columns/{center,height,
+    tracked}, /tracers/{id,position,velocity,force,present}, and the run's
+    meta lines as attributes of the root. MATLAB reads it with h5read."""
+    import h5py
+
+    with h5py.File(path, "w") as h:
+        h.attrs["graindem_record_version"] = record.version
+        h.attrs["source"] = str(record.path)
+        for key, value in record.meta.items():
+            h.attrs["meta." + key] = value
+        for key, value in record.grid_spec.items():
+            h.attrs["grid." + key] = value
+        h.create_dataset("time", data=record.times).attrs["unit"] = "s"
+        h.create_dataset("y_center", data=record.y_center).attrs["unit"] = "m"
+        h.create_dataset("z_center", data=record.z_center).attrs["unit"] = "m"
+        g = h.create_group("grid")
+        for name in record.quantities:
+            d = g.create_dataset(name, data=record.grid(name), compression=compression)
+            d.attrs["unit"] = UNITS.get(name, "")
+            d.attrs["dimensions"] = "time, z, y"
+        c = h.create_group("columns")
+        c.create_dataset("center", data=record.column_center).attrs["unit"] = "m"
+        c.create_dataset("height", data=record.heights).attrs["unit"] = "m"
+        if record.tracked is not None:
+            c.create_dataset("tracked", data=record.tracked).attrs["unit"] = "m"
+            c.create_dataset("tracked_ids", data=record.tracked_ids)
+        if len(record.tracer_ids):
+            t = h.create_group("tracers")
+            t.create_dataset("id", data=record.tracer_ids)
+            for k, name in enumerate(("position", "velocity", "force"), start=1):
+                arr = np.array([[row[k] for row in sample] for sample in record.tracers])
+                t.create_dataset(name, data=arr).attrs["unit"] = ("m", "m/s", "N")[k - 1]
+            t.create_dataset("present", data=np.array([[row[4] for row in s] for s in record.tracers]))
+    return path

@@ -81,3 +81,25 @@ class SensorRecordTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class Hdf5Test(unittest.TestCase):
+    def test_export_round_trip(self):
+        try:
+            import h5py
+        except ImportError:
+            raise unittest.SkipTest("h5py is not installed (Debian: python3-h5py)")
+        from graindem.sensor_record import to_hdf5
+
+        path = os.path.join(run_dir(), "sensors.gdsn")
+        r = read_record(path)
+        with tempfile.TemporaryDirectory() as tmp:
+            out = to_hdf5(r, os.path.join(tmp, "sensors.h5"))
+            with h5py.File(out, "r") as h:
+                np.testing.assert_array_equal(h["time"][:], r.times)
+                np.testing.assert_array_equal(h["grid/force_in"][:], r.grid("force_in"))
+                self.assertEqual(h["grid/force"].attrs["unit"], "N")
+                self.assertEqual(h.attrs["meta.speed"], r.meta["speed"])
+                np.testing.assert_array_equal(h["columns/height"][:], r.heights)
+                if len(r.tracer_ids):
+                    self.assertEqual(h["tracers/position"].shape, (len(r.times), len(r.tracer_ids), 3))
