@@ -22,7 +22,7 @@
 #include <vector>
 
 #include <graindem/graindem.hpp>
-#include <graindem/integrate/stability_guard.hpp>
+#include <graindem/run/guarded_run.hpp>
 
 #include "benchmark_bed.hpp"
 

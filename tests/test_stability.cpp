@@ -7,7 +7,7 @@
 #include <string>
 
 #include <graindem/graindem.hpp>
-#include <graindem/integrate/stability_guard.hpp>
+#include <graindem/run/guarded_run.hpp>
 #include <graindem/prepare/channel.hpp>
 
 namespace gd = graindem;

@@ -1,24 +1,15 @@
 #pragma once
-// Reductions over the processes of a distributed run, for the channel
-// programs built with MPI (nothing to reduce in a serial one). Every
-// process must make the same calls; process 0 (the root) writes the files.
+// Reductions over the processes of a run, for the channel programs (a
+// serial run's decomposition returns each value as it is). Every process
+// must make the same calls; process 0 (the root) writes the files.
 namespace channel_example {
 
 template <class Sim>
 struct whole_bed {
   const Sim& sim;
-  double sum(double x) const {
-    if constexpr (Sim::distributed) return sim.decomposition().sum(x);
-    else return x;
-  }
-  double max(double x) const {
-    if constexpr (Sim::distributed) return sim.decomposition().max(x);
-    else return x;
-  }
-  bool root() const {
-    if constexpr (Sim::distributed) return sim.decomposition().rank() == 0;
-    else return true;
-  }
+  double sum(double x) const { return sim.decomposition().sum(x); }
+  double max(double x) const { return sim.decomposition().max(x); }
+  bool root() const { return sim.decomposition().rank() == 0; }
 };
 
 // Particle-steps counted as the run goes (this process's share; the whole

@@ -33,13 +33,16 @@
 #include <graindem/neighbor/verlet_list.hpp>
 
 #include <graindem/boundary/domain.hpp>
+#include <graindem/boundary/domain_upkeep.hpp>
 #include <graindem/boundary/gravity.hpp>
 #include <graindem/boundary/group_force.hpp>
 #include <graindem/boundary/plane_wall.hpp>
 
-#include <graindem/integrate/stability_guard.hpp>
+#include <graindem/run/guarded_run.hpp>
+#include <graindem/run/stability_guard.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
 
+#include <graindem/drive/driver_set.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/drive/wave_generator.hpp>
 

@@ -23,7 +23,6 @@
 // does for atoms created or deleted by a fix within a run.
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <bit>
 #include <cstdint>
@@ -36,10 +35,13 @@
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
+#include <graindem/boundary/domain_upkeep.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>
 #include <graindem/core/force_context.hpp>
+#include <graindem/core/part_clock.hpp>
 #include <graindem/decompose/serial.hpp>
+#include <graindem/drive/driver_set.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
 #include <graindem/io/binary_archive.hpp>
@@ -89,21 +91,6 @@ struct simulation_options {
   int threads = 1;              // threads for the vectorized loop (0: OpenMP's default)
 };
 
-struct lost_particle {
-  particle last_state;
-  std::int64_t step;
-  double time;
-};
-
-namespace detail {
-// A group's prescribed motion and when it started.
-struct prescribed_driver {
-  std::uint32_t mask;
-  group_motion m;
-  double t0;
-};
-}  // namespace detail
-
 // The simulation over a decomposition (serial_decomposition: one process
 // holding every particle; see decompose/serial.hpp). `simulation` is the
 // serial one.
@@ -111,8 +98,8 @@ template <class Decomposition, class Law, class Integrator, class... Externals>
 class basic_simulation {
   static_assert(decomposition_policy<Decomposition>,
                 "[graindem] simulation: the decomposition must be serial_decomposition or model "
-                "graindem::distributed_decomposition (any, max, exchange_ghosts, drop_ghosts, migrate, add_ghosts, "
-                "owned; see decompose/serial.hpp)");
+                "graindem::decomposition_policy (the collectives any, max, sum, sum_in_place, gather, allgather, "
+                "rank, size, and holds_whole_bed, ghosts, owned_of, exchange_ghosts, restart; see decompose/serial.hpp)");
   static_assert(contact_law_type<Law>,
                 "[graindem] simulation: the pair law must be a graindem::contact_law<normal, tangential, "
                 "cohesion, rolling> (or provide lifetime, history_size and apply(contact&, coefficients, history*))");
@@ -152,12 +139,8 @@ class basic_simulation {
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
     std::size_t k = 0;
     std::apply([&](auto&... e) { (attach_one(e, k), ...); }, ext_);
-    if constexpr (distributed) {
-      // the walls' parking fields now, so every process has the same
-      // attached fields in the same order (particle records copy them by position)
-      park_external_history();
-      std::apply([&](auto&... e) { (unpark_one(e), ...); }, ext_);
-    }
+    dec_.prepare_carried_fields([&] { park_external_history(); },
+                                [&] { std::apply([&](auto&... e) { (unpark_one(e), ...); }, ext_); });
   }
 
   // ---- running --------------------------------------------------------------
@@ -183,50 +166,13 @@ class basic_simulation {
   // ---- prescribed motion ------------------------------------------------------
   // Prescribes the motion of every particle now in the group(s) `mask`.
   // Returns the number of particles driven.
-  std::size_t drive(std::uint32_t mask, group_motion m) {
-    if (const auto* t = std::get_if<prescribed_trajectory>(&m))
-      if (!t->displacement || !t->velocity)
-        throw configuration_error(detail::message("prescribed_trajectory needs both a displacement and a velocity function"));
-    if (const auto* o = std::get_if<oscillation>(&m)) {
-      const vec3d a = o->amplitude;
-      if (!(o->frequency > 0) || !std::isfinite(o->frequency) || !std::isfinite(a.x) || !std::isfinite(a.y) ||
-          !std::isfinite(a.z) || !(o->duration >= 0))
-        throw configuration_error(detail::message("oscillation: frequency ", o->frequency, " Hz must be positive, amplitude (",
-                                                  a.x, ", ", a.y, ", ", a.z, ") m finite, duration ", o->duration,
-                                                  " s non-negative"));
-    }
-    if (origin_ == std::size_t(-1)) origin_ = p_.attach("drive.origin", 3);
-    std::size_t n = 0;
-    double* o = p_.attached(origin_);
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      if (!(p_.groups()[i] & mask)) continue;
-      for (const driver& other : drivers_)
-        if (p_.groups()[i] & other.mask)
-          throw configuration_error(detail::message("particle ", p_.id()[i],
-                                                    " is already driven by another group motion"));
-      p_.set_motion(i, motion::driven);
-      o[3 * i] = p_[field::x][i];
-      o[3 * i + 1] = p_[field::y][i];
-      o[3 * i + 2] = p_[field::z][i];
-      ++n;
-    }
-    drivers_.push_back(driver{mask, std::move(m), time()});
-    apply_driver(drivers_.back(), time());
-    return n;
-  }
+  std::size_t drive(std::uint32_t mask, group_motion m) { return drivers_.drive(p_, mask, std::move(m), time(), o_.dt); }
   // Takes the particles of group(s) `mask` for which pred(index) holds out of
   // the group and, unless another motion drives them, back to the integrator
   // (a stream's particles crossing its insertion face). Returns how many.
   template <class Pred>
   std::size_t release_if(std::uint32_t mask, Pred pred) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      if (!(p_.groups()[i] & mask) || !pred(i)) continue;
-      p_.groups()[i] &= ~mask;
-      if (!driven_by_any(i)) p_.set_motion(i, motion::integrated);
-      ++n;
-    }
-    return n;
+    return drivers_.release_if(p_, mask, pred);
   }
 
   // ---- adding and removing particles -----------------------------------------
@@ -238,20 +184,9 @@ class basic_simulation {
   // ids are the same on every process (from the largest next id of any),
   // process 0 stores the batch (every process, while each holds the whole
   // bed) and the next step's rebuild hands each particle to the process
-  // owning its position. Ids must be left to the simulation (id -1).
+  // owning its position. Ids must be left to the simulation (id -1). A
+  // serial run keeps the ids it is given and numbers the others on.
   std::vector<std::int64_t> add_particles(const std::vector<particle>& batch) {
-    if constexpr (distributed) return add_particles_distributed(batch);
-    begin_structural_change();
-    std::vector<std::int64_t> ids;
-    ids.reserve(batch.size());
-    p_.reserve(p_.size() + batch.size());
-    for (const particle& q : batch) {
-      m_.check_range(q.type);
-      ids.push_back(p_.id()[p_.add(q)]);
-    }
-    return ids;
-  }
-  std::vector<std::int64_t> add_particles_distributed(const std::vector<particle>& batch) {
     // the largest next id of any process: ids are only ever handed out together
     const auto first = std::int64_t(dec_.max(double(p_.next_id())));
     begin_structural_change();
@@ -260,20 +195,27 @@ class basic_simulation {
     ids.reserve(batch.size());
     p_.reserve(p_.size() + (store ? batch.size() : 0));
     // every process checks the whole batch, so a bad particle stops them all
-    together([&] {
-      for (std::size_t k = 0; k < batch.size(); ++k) {
-        particle q = batch[k];
-        if (q.id != -1)
-          throw configuration_error(detail::message("add_particles: particle ", k, " of the batch has id ", q.id,
-                                                    "; a distributed run hands out the ids itself (leave them -1)"));
-        m_.check_range(q.type);
-        q.id = first + std::int64_t(k);
-        ids.push_back(q.id);
-        if (store) p_.add(q);
-        else particles::validate(q);
-      }
-    });
-    p_.reserve_ids_below(first + std::int64_t(batch.size()));
+    dec_.together(
+        [&] {
+          for (std::size_t k = 0; k < batch.size(); ++k) {
+            particle q = batch[k];
+            if constexpr (Decomposition::hands_out_ids) {
+              if (q.id != -1)
+                throw configuration_error(detail::message("add_particles: particle ", k, " of the batch has id ", q.id,
+                                                          "; a distributed run hands out the ids itself (leave them -1)"));
+              q.id = first + std::int64_t(k);
+            }
+            m_.check_range(q.type);
+            if (store) {
+              ids.push_back(p_.id()[p_.add(q)]);
+            } else {
+              particles::validate(q);
+              ids.push_back(q.id);
+            }
+          }
+        },
+        step_);
+    if constexpr (Decomposition::hands_out_ids) p_.reserve_ids_below(first + std::int64_t(batch.size()));
     return ids;
   }
   // Removes every particle for which pred(index) holds; returns them. Under
@@ -301,13 +243,7 @@ class basic_simulation {
   }
 
   // Returns the group(s) `mask` to the integrator.
-  void release(std::uint32_t mask) {
-    drivers_.erase(std::remove_if(drivers_.begin(), drivers_.end(),
-                                  [&](const driver& d) { return d.mask == mask; }),
-                   drivers_.end());
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if ((p_.groups()[i] & mask) && !driven_by_any(i)) p_.set_motion(i, motion::integrated);
-  }
+  void release(std::uint32_t mask) { drivers_.release(p_, mask); }
 
   // ---- state ----------------------------------------------------------------
   // This process's particles: under a distributed decomposition the owned
@@ -316,24 +252,17 @@ class basic_simulation {
   // (Before the first step of a replicated start every process holds, and
   // counts, the whole bed; after an add or remove, before the next step, a
   // process holds only its own.)
-  std::size_t owned_count() const {
-    if constexpr (distributed) return dec_.ghosts() > 0 ? dec_.owned() : p_.size();
-    else return p_.size();
-  }
+  std::size_t owned_count() const { return dec_.owned_of(p_); }
   // The particles this process adds to a sum over the whole bed, [0,
   // share_count()): its owned ones; before the first step of a replicated
   // start, when every process holds the whole bed, all of them on process 0
   // and none on the others.
   std::size_t share_count() const {
-    if constexpr (distributed)
-      return dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0) : owned_count();
-    else return p_.size();
+    return dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0) : owned_count();
   }
   // The particles of the whole run, on every process (collective when distributed).
   std::size_t total_count() const {
-    if constexpr (distributed)
-      return dec_.holds_whole_bed() ? p_.size() : std::size_t(dec_.sum(double(owned_count())));
-    else return p_.size();
+    return dec_.holds_whole_bed() ? p_.size() : std::size_t(dec_.sum(double(owned_count())));
   }
   const Decomposition& decomposition() const { return dec_; }
   Decomposition& decomposition() { return dec_; }
@@ -444,10 +373,6 @@ class basic_simulation {
   }
 
   // ---- checkpoints ----------------------------------------------------------
- private:
-  using driver = detail::prescribed_driver;
-
- public:
   // The whole dynamic state: particles with every field, group and attached
   // value, the neighbour list with the positions it was built from, pair and
   // wall history, prescribed motions, lost particles, materials and the
@@ -484,10 +409,9 @@ class basic_simulation {
     w.put(std::uint8_t(pending_.has_value()));
     if (pending_) pending_->save_state(w);
     w.put(std::uint8_t(rebuild_due_));
-    w.put(std::uint64_t(drivers_.size()));
-    for (const driver& d : drivers_) save_driver(w, d);
+    drivers_.save_motions(w);
     w.put_array(lost_);
-    w.put(std::uint64_t(origin_));
+    drivers_.save_origin(w);
     w.put(std::uint64_t(contacts_));
     w.put(step_);
     w.put(step0_);
@@ -530,15 +454,9 @@ class basic_simulation {
     }
     rebuild_due_ = r.get<std::uint8_t>("rebuild flag") != 0;
     if (!rebuild_due_ && list_.rows() != p_.size()) r.fail("the neighbour list does not cover the particles");
-    const auto nd = r.get<std::uint64_t>("driver count");
-    if (nd > 64) r.fail(detail::concat(nd, " prescribed motions is not plausible"));
-    drivers_.clear();
-    for (std::uint64_t k = 0; k < nd; ++k) drivers_.push_back(load_driver(r));
+    drivers_.load_motions(r);
     r.get_array(lost_, "lost particles");
-    origin_ = std::size_t(r.get<std::uint64_t>("drive origin field"));
-    if (origin_ != std::size_t(-1) && (origin_ >= 1024 || p_.find_attached("drive.origin") != std::ptrdiff_t(origin_)))
-      r.fail("the drive origin field is missing");
-    if (!drivers_.empty() && origin_ == std::size_t(-1)) r.fail("prescribed motions without their origin field");
+    drivers_.load_origin(r, p_);
     contacts_ = std::size_t(r.get<std::uint64_t>("contact count"));
     step_ = r.get<std::int64_t>("step");
     step0_ = r.get<std::int64_t>("clock step");
@@ -615,7 +533,6 @@ class basic_simulation {
     s.lost_.clear();
     for (std::size_t k = 0; k + lost_values <= all_lost.size(); k += lost_values)
       s.lost_.push_back(unpack_lost(&all_lost[k]));
-    s.origin_ = origin_;
     s.contacts_ = contacts_;
     s.step_ = step_;
     s.step0_ = step0_;
@@ -644,7 +561,6 @@ class basic_simulation {
     rebuild_due_ = true;
     drivers_ = std::move(s.drivers_);
     lost_ = dec_.rank() == 0 ? std::move(s.lost_) : std::vector<lost_particle>{};
-    origin_ = s.origin_;
     contacts_ = s.contacts_;
     step_ = s.step_;
     step0_ = s.step0_;
@@ -713,51 +629,6 @@ class basic_simulation {
     }
   }
 
-  void save_driver(io::binary_writer& w, const driver& d) const {
-    w.put(d.mask);
-    w.put(d.t0);
-    w.put(std::uint32_t(d.m.index()));
-    std::visit(
-        [&](const auto& m) {
-          using M = std::decay_t<decltype(m)>;
-          if constexpr (std::is_same_v<M, prescribed_velocity>) {
-            w.put(m.velocity);
-            w.put(m.angular_velocity);
-          } else if constexpr (std::is_same_v<M, oscillation>) {
-            w.put(m.amplitude);
-            w.put(m.frequency);
-            w.put(m.duration);
-          } else if constexpr (std::is_same_v<M, prescribed_trajectory>) {
-            throw configuration_error(detail::message(
-                "a prescribed_trajectory (a user function) cannot be stored in a checkpoint; use "
-                "oscillation or prescribed_velocity, or release the group before saving"));
-          }
-        },
-        d.m);
-  }
-  driver load_driver(io::binary_reader& r) {
-    const auto mask = r.get<std::uint32_t>("driver group");
-    const double t0 = r.get<double>("driver start");
-    const auto kind = r.get<std::uint32_t>("driver kind");
-    switch (kind) {
-      case 0: return {mask, frozen{}, t0};
-      case 1: {
-        prescribed_velocity v;
-        v.velocity = r.get<vec3d>("driver velocity");
-        v.angular_velocity = r.get<vec3d>("driver angular velocity");
-        return {mask, v, t0};
-      }
-      case 2: {
-        oscillation o;
-        o.amplitude = r.get<vec3d>("oscillation amplitude");
-        o.frequency = r.get<double>("oscillation frequency");
-        o.duration = r.get<double>("oscillation duration");
-        return {mask, o, t0};
-      }
-      default: r.fail(detail::concat("unknown prescribed motion kind ", kind));
-    }
-  }
-
   template <class E>
   static void save_external(io::binary_writer& w, const E& e) {
     w.tag("external");
@@ -780,7 +651,7 @@ class basic_simulation {
     o_.guard.check(p_, m_, o_.dt);
     rebuild();
     compute_forces(false);
-    if constexpr (distributed) dec_.exchange_ghosts(p_);
+    dec_.exchange_ghosts(p_);
     ready_ = true;
   }
 
@@ -794,69 +665,56 @@ class basic_simulation {
 
   void advance() {
     if constexpr (range_composition)
-      if (o_.loop == force_loop::vectorized) return advance_fused();
-    if (profiling_) return advance_profiled();
-    initial_integrate();
-    ++step_;
-    for (const driver& dr : drivers_) apply_driver(dr, time());
-    if (rebuild_decision()) rebuild();
-    compute_forces(true);
-    final_integrate();
-    if constexpr (distributed) dec_.exchange_ghosts(p_);
-  }
-  void advance_profiled() {
-    using clock = std::chrono::steady_clock;
-    clock::time_point mark = clock::now();
-    auto lap = [&](double& into) {
-      const clock::time_point now = clock::now();
-      into += std::chrono::duration<double>(now - mark).count();
-      mark = now;
-    };
-    initial_integrate();
-    ++step_;
-    for (const driver& dr : drivers_) apply_driver(dr, time());
-    lap(profile_.integration);
-    const bool due = rebuild_decision();
-    lap(profile_.rebuild_check);
-    if (due) rebuild();
-    lap(profile_.rebuild);
-    compute_pair_forces_now(true);
-    lap(profile_.pair_forces);
-    compute_external_forces(true);
-    lap(profile_.external_forces);
-    final_integrate();
-    if constexpr (distributed) dec_.exchange_ghosts(p_);
-    lap(profile_.integration);
-    ++profile_.steps;
+      if (o_.loop == force_loop::vectorized) return profiling_ ? step<true, true>() : step<true, false>();
+    profiling_ ? step<false, true>() : step<false, false>();
   }
 
-  void advance_fused() {
-    using clock = std::chrono::steady_clock;
-    clock::time_point mark = profiling_ ? clock::now() : clock::time_point{};
-    auto lap = [&](double& into) {
-      if (!profiling_) return;
-      const clock::time_point now = clock::now();
-      into += std::chrono::duration<double>(now - mark).count();
-      mark = now;
-    };
-    ++step_;
-    const bool moved = move_drive_and_check();
-    lap(profile_.integration);
-    bool due = rebuild_due_ || moved;
-    if constexpr (distributed) due = dec_.any(due);
-    lap(profile_.rebuild_check);
+  // One step in LIGGGHTS' order. Fused: the integrator, the prescribed
+  // motions, the displacement check, the external forces and the second
+  // half kick run inside the two parallel passes (move_drive_and_check,
+  // forces_and_kick); otherwise each part is its own loop. Profiled: the
+  // wall time of each part goes to profile_ (the clock reads vanish when
+  // not).
+  template <bool Fused, bool Profiled>
+  void step() {
+    detail::part_clock<Profiled> clock;
+    bool due = false;
+    if constexpr (Fused) {
+      ++step_;
+      const bool moved = move_drive_and_check();
+      clock.lap(profile_.integration);
+      due = rebuild_due_ || moved;
+    } else {
+      initial_integrate();
+      ++step_;
+      drivers_.apply_all(p_, time(), o_.dt);
+      clock.lap(profile_.integration);
+      due = rebuild_due_ || list_.needs_rebuild(p_, o_.threads);
+    }
+    due = dec_.any(due);  // every process rebuilds when any must
+    clock.lap(profile_.rebuild_check);
     if (due) rebuild();
-    lap(profile_.rebuild);
-    const double tail_before = work_.phase_seconds[3];
-    forces_and_kick();
-    lap(profile_.pair_forces);
-    // the tail (external forces, second half kick) counts as external forces
-    const double tail = work_.phase_seconds[3] - tail_before;
-    profile_.pair_forces -= tail;
-    profile_.external_forces += tail;
-    if constexpr (distributed) dec_.exchange_ghosts(p_);
-    lap(profile_.integration);
-    if (profiling_) ++profile_.steps;
+    clock.lap(profile_.rebuild);
+    if constexpr (Fused) {
+      [[maybe_unused]] const double tail_before = work_.phase_seconds[3];
+      forces_and_kick();
+      clock.lap(profile_.pair_forces);
+      if constexpr (Profiled) {
+        // the tail (external forces, second half kick) counts as external forces
+        const double tail = work_.phase_seconds[3] - tail_before;
+        profile_.pair_forces -= tail;
+        profile_.external_forces += tail;
+      }
+    } else {
+      compute_pair_forces_now(true);
+      clock.lap(profile_.pair_forces);
+      compute_external_forces(true);
+      clock.lap(profile_.external_forces);
+      final_integrate();
+    }
+    dec_.exchange_ghosts(p_);
+    clock.lap(profile_.integration);
+    if constexpr (Profiled) ++profile_.steps;
   }
 
   // The first half kick and drift, the prescribed motions at the new time,
@@ -864,8 +722,7 @@ class basic_simulation {
   // thread for its own particles in one pass. (This and forces_and_kick()
   // are reached, and so compiled, only for a range composition.)
   bool move_drive_and_check() {
-    drivers_now_.resize(drivers_.size());
-    for (std::size_t k = 0; k < drivers_.size(); ++k) drivers_now_[k] = resolve_driver(drivers_[k], time());
+    drivers_.resolve(time());
     const std::size_t n = p_.size(), blocks = p_.padded_size() / particles::pad;
     const bool listed = list_.built_for(p_);
     bool moved = !listed;
@@ -878,7 +735,7 @@ class basic_simulation {
       integ_.initial_integrate_range(p_, o_.dt, b, e);
       const std::size_t last = std::min(e, n);
       if (b < last) {
-        apply_drivers(drivers_now_.data(), drivers_now_.size(), b, last);
+        drivers_.apply_resolved(p_, o_.dt, b, last);
         if (listed) moved = moved || list_.moved_too_far(p_, b, last);
       }
     }
@@ -902,13 +759,6 @@ class basic_simulation {
                     })
                     .contacts;
     std::apply([&](auto&... e) { (detail::end_ranges(e), ...); }, ext_);
-  }
-
-  // Every process rebuilds when any must.
-  bool rebuild_decision() {
-    const bool due = rebuild_due_ || list_.needs_rebuild(p_, o_.threads);
-    if constexpr (distributed) return dec_.any(due);
-    else return due;
   }
 
   // Integrators may take a thread count as a third argument.
@@ -947,11 +797,7 @@ class basic_simulation {
   // storage; the next step rebuilds.
   void begin_structural_change() {
     if (!pending_ && list_.rows() == p_.size() && list_.pair_count() > 0) pending_ = history_.save(list_, p_, o_.threads);
-    if constexpr (distributed) {
-      // the change sees this process's own particles only
-      park_external_history();
-      dec_.drop_ghosts(p_);
-    }
+    dec_.before_structural_change(p_, [&] { park_external_history(); });
     rebuild_due_ = true;
   }
 
@@ -962,31 +808,16 @@ class basic_simulation {
       history_.save(list_, p_, saved_, o_.threads);
     pending_.reset();
     rebuild_due_ = false;
-    if constexpr (distributed) {
-      park_external_history();
-      dec_.drop_ghosts(p_);
-      // a failure on one process stops every process (no process may be
-      // left waiting in a collective call)
-      together([&] {
-        check_finite();
-        wrap_and_collect_lost();
-      });
-      dec_.migrate(p_, saved_, d_);
-    } else {
-      check_finite();
-      wrap_and_collect_lost();
-    }
+    // a failure on one process stops every process
+    dec_.redistribute(
+        p_, saved_, d_, [&] { park_external_history(); },
+        [&] {
+          check_finite();
+          wrap_and_collect_lost();
+        },
+        step_);
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    if constexpr (distributed) {
-      // the widest listed pair anywhere: every process lists the same pairs of its particles
-      const double width = 2 * dec_.max(p_.max_radius()) + o_.skin;
-      together([&] {
-        dec_.add_ghosts(p_, d_, width);
-        build_lists(dec_.owned());
-      });
-    } else {
-      build_lists(p_.size());
-    }
+    dec_.add_ghosts_and_list(p_, d_, o_.skin, [&](std::size_t owned) { build_lists(owned); }, step_);
   }
 
   // The neighbour list of particles [0, owned) and their ghosts, the pair
@@ -995,29 +826,6 @@ class basic_simulation {
     list_.build(p_, d_, o_.skin, o_.threads, owned);
     history_.restore(list_, p_, d_, saved_, o_.threads);
     std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
-  }
-
-  // Runs f on every process; if it fails on any, every process throws (the
-  // failing one its own error, the others one naming it).
-  template <class F>
-  void together(F&& f) {
-    std::string why;
-    bool instability = false;
-    try {
-      f();
-    } catch (const instability_error& e) {
-      why = e.what();
-      instability = true;
-    } catch (const error& e) {
-      why = e.what();
-    }
-    const bool failed = dec_.any(!why.empty());
-    if (!failed) return;
-    const bool unstable = dec_.any(instability);
-    if (why.empty())
-      why = detail::message("another process stopped the run at step ", step_, " (its message says why)");
-    if (unstable) throw instability_error(why);
-    throw configuration_error(why);
   }
 
   // Walls' history onto the particles, so it moves with them between processes.
@@ -1034,68 +842,8 @@ class basic_simulation {
     if constexpr (requires { e.rebuild(p_, m_, o_.skin); }) e.rebuild(p_, m_, o_.skin);
   }
 
-  // Every per-particle value must be finite: positions, velocities, angular
-  // velocities, the forces and torques of the last evaluation, radii and
-  // masses. Runs at every rebuild; a non-finite position always triggers one.
-  void check_finite() const {
-    // in causal order, so the first field named is where the bad value entered
-    static constexpr field checked[] = {field::radius, field::mass, field::fx, field::fy, field::fz,
-                                        field::tx,     field::ty,   field::tz, field::vx, field::vy,
-                                        field::vz,     field::wx,   field::wy, field::wz, field::x,
-                                        field::y,      field::z};
-    static constexpr const char* names[] = {"radius", "mass", "fx", "fy", "fz", "tqx", "tqy", "tqz", "vx",
-                                            "vy", "vz", "omegax", "omegay", "omegaz", "x", "y", "z"};
-    const std::size_t n = p_.size();
-    for (std::size_t f = 0; f < std::size(checked); ++f) {
-      const double* v = p_[checked[f]];
-      bool all = true;
-      for (std::size_t i = 0; i < n; ++i) all &= std::isfinite(v[i]);
-      if (all) continue;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (std::isfinite(v[i])) continue;
-        const vec3d x = p_.position(i), u = p_.velocity(i);
-        const time_step_estimate e = estimate_time_step(p_, m_);
-        throw instability_error(detail::message(
-            "particle ", p_.id()[i], " has ", names[f], " = ", v[i], " at step ", step_, " (t = ", time(),
-            " s): position (", x.x, ", ", x.y, ", ", x.z, "), velocity (", u.x, ", ", u.y, ", ", u.z,
-            "); dt = ", o_.dt, " s against the Rayleigh time ", e.rayleigh, " s and the Hertz time ", e.hertz,
-            " s: a time step above about a fifth of either, a driven body pushing too fast, or a non-finite "
-            "value given to the particle or to a force are the likely causes"));
-      }
-    }
-  }
-
-  void wrap_and_collect_lost() {
-    for (int a = 0; a < 3; ++a) {
-      const axis_bounds& b = d_.axes[std::size_t(a)];
-      if (b.kind != axis_kind::periodic) continue;
-      double* x = p_[static_cast<field>(a)];
-      for (std::size_t i = 0; i < p_.size(); ++i) x[i] = detail::wrap_periodic(x[i], b.lo, b.hi);
-    }
-    auto outside = [&](std::size_t i) {
-      for (int a = 0; a < 3; ++a) {
-        const axis_bounds& b = d_.axes[std::size_t(a)];
-        if (b.kind != axis_kind::bounded) continue;
-        const double x = p_[static_cast<field>(a)][i];
-        if (x < b.lo || x >= b.hi) return true;
-      }
-      return false;
-    };
-    bool any = false;
-    for (std::size_t i = 0; i < p_.size() && !any; ++i) any = outside(i);
-    if (!any) return;
-    if (d_.on_lost == lost_particle_policy::stop) {
-      for (std::size_t i = 0; i < p_.size(); ++i)
-        if (outside(i)) {
-          const vec3d x = p_.position(i);
-          throw instability_error(detail::message(
-              "particle ", p_.id()[i], " left the domain at step ", step_, " (t = ", time(),
-              " s) at (", x.x, ", ", x.y, ", ", x.z, "); set domain.on_lost to remove_and_report "
-              "to continue without it"));
-        }
-    }
-    for (particle& q : p_.remove_if(outside)) lost_.push_back({q, step_, time()});
-  }
+  void check_finite() const { check_finite_state(p_, m_, o_.dt, step_, time()); }
+  void wrap_and_collect_lost() { wrap_and_remove_lost(p_, d_, step_, time(), lost_); }
 
   void sort_spatially() {
     // Cell order, as a counting sort already produces it: any order is valid
@@ -1103,72 +851,6 @@ class basic_simulation {
     cell_grid g;
     g.build(p_, d_, 2 * p_.max_radius() + o_.skin);
     p_.permute(std::vector<std::size_t>(g.begin(0), g.begin(0) + p_.size()), o_.threads);
-  }
-
-  // A prescribed motion evaluated at one time: the same for every particle
-  // of its group, so the motion's functions are called once per step (and
-  // never from the step's threads).
-  struct driver_now {
-    const driver* dr;
-    bool drift;           // prescribed velocity: move with it first
-    bool set_position;    // origin + offset * scale, per particle as the motion writes it
-    vec3d offset;
-    double scale;
-    vec3d velocity, angular_velocity;
-  };
-  driver_now resolve_driver(const driver& dr, double t) const {
-    driver_now n{&dr, false, false, {}, 1.0, {}, {}};
-    std::visit(
-        [&](const auto& m) {
-          using M = std::decay_t<decltype(m)>;
-          if constexpr (std::is_same_v<M, prescribed_velocity>) {
-            n.drift = t > dr.t0;
-            n.velocity = m.velocity;
-            n.angular_velocity = m.angular_velocity;
-          } else if constexpr (std::is_same_v<M, oscillation>) {
-            const double tau = std::min(t - dr.t0, m.duration);
-            const double phase = 2 * 3.14159265358979323846 * m.frequency * tau;
-            const double s = std::sin(phase), c = t - dr.t0 < m.duration ? std::cos(phase) : 0.0;
-            const double w = 2 * 3.14159265358979323846 * m.frequency;
-            n.set_position = true;
-            n.offset = m.amplitude;
-            n.scale = s;
-            n.velocity = {w * m.amplitude.x * c, w * m.amplitude.y * c, w * m.amplitude.z * c};
-          } else if constexpr (std::is_same_v<M, prescribed_trajectory>) {
-            n.set_position = true;
-            n.offset = m.displacement(t - dr.t0);
-            n.velocity = m.velocity(t - dr.t0);
-          }  // frozen: zero velocities
-        },
-        dr.m);
-    return n;
-  }
-  // Applies the resolved motions to the group members among [begin, end).
-  void apply_drivers(const driver_now* now, std::size_t count, std::size_t begin, std::size_t end) {
-    const double* o = origin_ == std::size_t(-1) ? nullptr : p_.attached(origin_);
-    const std::uint32_t* groups = p_.groups();
-    for (std::size_t k = 0; k < count; ++k) {
-      const driver_now& n = now[k];
-      for (std::size_t i = begin; i < end; ++i) {
-        if (!(groups[i] & n.dr->mask)) continue;
-        if (n.drift) detail::drift(p_, i, o_.dt);
-        if (n.set_position)
-          p_.set_position(i, {o[3 * i] + n.offset.x * n.scale, o[3 * i + 1] + n.offset.y * n.scale,
-                              o[3 * i + 2] + n.offset.z * n.scale});
-        p_.set_velocity(i, n.velocity);
-        p_.set_angular_velocity(i, n.angular_velocity);
-      }
-    }
-  }
-  void apply_driver(const driver& dr, double t) {
-    const driver_now n = resolve_driver(dr, t);
-    apply_drivers(&n, 1, 0, p_.size());
-  }
-
-  bool driven_by_any(std::size_t i) const {
-    for (const driver& d : drivers_)
-      if (p_.groups()[i] & d.mask) return true;
-    return false;
   }
 
   particles p_;
@@ -1183,13 +865,11 @@ class basic_simulation {
   pair_workspace work_;
   bool profiling_ = false;
   step_profile profile_{};
-  std::vector<driver> drivers_;
-  std::vector<driver_now> drivers_now_;  // drivers_ resolved at the current step (fused step)
+  driver_set drivers_;
   std::vector<lost_particle> lost_;
   std::optional<pair_history::saved> pending_;
   pair_history::saved saved_;  // the history across a rebuild (scratch, kept for its buffers)
   bool rebuild_due_ = false;
-  std::size_t origin_ = std::size_t(-1);
   std::size_t contacts_ = 0;
   std::int64_t step_ = 0, step0_ = 0;
   double time0_ = 0;

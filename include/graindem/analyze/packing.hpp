@@ -221,13 +221,9 @@ inline packing_report packing_fraction(const particles& p, const packing_grid& g
 // whole bed's report.
 template <class Sim>
 packing_report packing_fraction_of(const Sim& sim, const packing_grid& g, std::size_t skip_y = 0) {
-  if constexpr (requires { requires Sim::distributed; }) {
-    packing_volumes v = volumes_in_bins(sim.state(), sim.share_count(), g);
-    sim.decomposition().sum_in_place(v.volume);
-    return packing_from_volumes(v, g, skip_y);
-  } else {
-    return packing_fraction(sim.state(), g, skip_y);
-  }
+  packing_volumes v = volumes_in_bins(sim.state(), sim.share_count(), g);
+  sim.decomposition().sum_in_place(v.volume);
+  return packing_from_volumes(v, g, skip_y);
 }
 
 struct overlap_profile {

@@ -159,37 +159,33 @@ class sensor_grid {
   // processes, so every process gets the sample of the whole bed.
   template <class Sim>
   grid_sample sample(const Sim& sim) const {
-    if constexpr (requires { requires Sim::distributed; }) {
-      const particles& p = sim.state();
-      const particle_measures pm = contact_measures(sim);
-      grid_sample s;
-      std::vector<double> ocnt, ocnt_in;
-      accumulate(p, pm, sim.share_count(), s, ocnt, ocnt_in);
-      // the exact packing fraction from each process's volumes in the bins, in the same reduction
-      packing_volumes pv;
-      if (g_.packing) pv = volumes_in_bins(p, sim.share_count(), packing_grid_of());
-      std::vector<double> all;
-      std::vector<double> count(s.count.begin(), s.count.end());
-      std::vector<std::vector<double>*> sums{&count,        &s.force,      &s.force_y,    &s.overlap,   &s.vx,
-                                             &s.vy,         &s.vz,         &s.speed,      &s.stress[0], &s.stress[1],
-                                             &s.stress[2],  &s.stress[3],  &s.stress[4],  &s.stress[5], &ocnt,
-                                             &pv.volume,    &s.overlap_pp, &ocnt_in};
-      for (std::vector<double>* v : s.inside.all()) sums.push_back(v);
-      for (const std::vector<double>* v : sums) all.insert(all.end(), v->begin(), v->end());
-      sim.decomposition().sum_in_place(all);
-      std::size_t at = 0;
-      for (std::vector<double>* v : sums) {
-        std::copy(all.begin() + std::ptrdiff_t(at), all.begin() + std::ptrdiff_t(at + v->size()), v->begin());
-        at += v->size();
-      }
-      for (std::size_t q = 0; q < count.size(); ++q) s.count[q] = std::uint32_t(count[q]);
-      normalise(s, ocnt, ocnt_in);
-      if (g_.packing) s.phi = packing_from_volumes(pv, packing_grid_of()).phi;
-      s.time = sim.time();
-      return s;
-    } else {
-      return sample(sim.state(), contact_measures(sim), sim.time());
+    const particles& p = sim.state();
+    const particle_measures pm = contact_measures(sim);
+    grid_sample s;
+    std::vector<double> ocnt, ocnt_in;
+    accumulate(p, pm, sim.share_count(), s, ocnt, ocnt_in);
+    // the exact packing fraction from each process's volumes in the bins, in the same reduction
+    packing_volumes pv;
+    if (g_.packing) pv = volumes_in_bins(p, sim.share_count(), packing_grid_of());
+    std::vector<double> all;
+    std::vector<double> count(s.count.begin(), s.count.end());
+    std::vector<std::vector<double>*> sums{&count,        &s.force,      &s.force_y,    &s.overlap,   &s.vx,
+                                           &s.vy,         &s.vz,         &s.speed,      &s.stress[0], &s.stress[1],
+                                           &s.stress[2],  &s.stress[3],  &s.stress[4],  &s.stress[5], &ocnt,
+                                           &pv.volume,    &s.overlap_pp, &ocnt_in};
+    for (std::vector<double>* v : s.inside.all()) sums.push_back(v);
+    for (const std::vector<double>* v : sums) all.insert(all.end(), v->begin(), v->end());
+    sim.decomposition().sum_in_place(all);
+    std::size_t at = 0;
+    for (std::vector<double>* v : sums) {
+      std::copy(all.begin() + std::ptrdiff_t(at), all.begin() + std::ptrdiff_t(at + v->size()), v->begin());
+      at += v->size();
     }
+    for (std::size_t q = 0; q < count.size(); ++q) s.count[q] = std::uint32_t(count[q]);
+    normalise(s, ocnt, ocnt_in);
+    if (g_.packing) s.phi = packing_from_volumes(pv, packing_grid_of()).phi;
+    s.time = sim.time();
+    return s;
   }
 
   // A sample from particle data and per-particle contact measures (from a
@@ -328,17 +324,13 @@ class sensor_columns {
   // mean radius (collective when distributed: a process may hold only its share).
   template <class Sim>
   std::size_t top_count_of(const Sim& sim) const {
-    if constexpr (requires { requires Sim::distributed; }) {
-      const double rsum = sim.decomposition().sum([&] {
-        double r = 0;
-        for (std::size_t i = 0; i < sim.share_count(); ++i) r += sim.state().radius(i);
-        return r;
-      }());
-      const double n = double(sim.total_count());
-      return top_count(n > 0 ? rsum / n : 1.0);
-    } else {
-      return top_count(sim.state());
-    }
+    const double rsum = sim.decomposition().sum([&] {
+      double r = 0;
+      for (std::size_t i = 0; i < sim.share_count(); ++i) r += sim.state().radius(i);
+      return r;
+    }());
+    const double n = double(sim.total_count());
+    return top_count(n > 0 ? rsum / n : 1.0);
   }
 
   // Heights [m] per column of a simulation's particles; under a
@@ -346,18 +338,16 @@ class sensor_columns {
   // of the whole bed (each process's highest N_h per column are gathered).
   template <class Sim>
   std::vector<double> sample_of(const Sim& sim, std::size_t nh) const {
-    if constexpr (requires { requires Sim::distributed; }) {
-      std::vector<std::vector<double>> z = tops(sim.state(), sim.share_count(), nh);
-      std::vector<double> mine(n_ * nh, std::nan(""));
-      for (std::size_t c = 0; c < n_; ++c) std::copy(z[c].begin(), z[c].end(), mine.begin() + std::ptrdiff_t(c * nh));
-      const std::vector<double> all = sim.decomposition().allgather(mine);
-      for (auto& v : z) v.clear();
-      for (std::size_t k = 0; k < all.size(); ++k)
-        if (!std::isnan(all[k])) z[(k % (n_ * nh)) / nh].push_back(all[k]);
-      return heights(z, nh, true);
-    } else {
-      return heights(tops(sim.state(), sim.state().size(), nh), nh);
-    }
+    std::vector<std::vector<double>> z = tops(sim.state(), sim.share_count(), nh);
+    std::vector<double> mine(n_ * nh, std::nan(""));
+    for (std::size_t c = 0; c < n_; ++c) std::copy(z[c].begin(), z[c].end(), mine.begin() + std::ptrdiff_t(c * nh));
+    const std::vector<double> all = sim.decomposition().allgather(std::move(mine));
+    for (auto& v : z) v.clear();
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (!std::isnan(all[k])) z[(k % (n_ * nh)) / nh].push_back(all[k]);
+    // gathered from several processes, a column's heights are summed in an
+    // order that does not depend on which process held them
+    return heights(z, nh, sim.decomposition().size() > 1);
   }
 
   // Heights [m] per column (NaN for a column with no particle).
@@ -412,13 +402,9 @@ class sensor_columns {
   // The same for a simulation's whole bed (collective when distributed).
   template <class Sim>
   double surface_height_of(const Sim& sim) const {
-    if constexpr (requires { requires Sim::distributed; }) {
-      const double h = mean_height(sample_of(sim, top_count_of(sim)));
-      const double radius = sim.decomposition().max(sim.state().max_radius());
-      return std::isnan(h) ? 0.0 : h + radius;
-    } else {
-      return surface_height(sim.state());
-    }
+    const double h = mean_height(sample_of(sim, top_count_of(sim)));
+    const double radius = sim.decomposition().max(sim.state().max_radius());
+    return std::isnan(h) ? 0.0 : h + radius;
   }
 
  private:
@@ -450,27 +436,23 @@ class tracers {
   // each tracer supplies it.
   template <class Sim>
   std::vector<tracer_sample> sample_of(const Sim& sim) const {
-    if constexpr (requires { requires Sim::distributed; }) {
-      const particles& p = sim.state();
-      std::vector<double> v(10 * ids_.size(), 0.0);
-      for (std::size_t k = 0; k < ids_.size(); ++k) {
-        const std::ptrdiff_t i = p.index_of(ids_[k]);
-        if (i < 0 || std::size_t(i) >= sim.share_count()) continue;
-        const vec3d a = p.position(std::size_t(i)), b = p.velocity(std::size_t(i)), c = p.force(std::size_t(i));
-        const double row[10] = {1, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z};
-        std::copy(row, row + 10, v.begin() + std::ptrdiff_t(10 * k));
-      }
-      sim.decomposition().sum_in_place(v);
-      std::vector<tracer_sample> out;
-      for (std::size_t k = 0; k < ids_.size(); ++k) {
-        const double* r = &v[10 * k];
-        if (r[0] > 0) out.push_back({ids_[k], {r[1], r[2], r[3]}, {r[4], r[5], r[6]}, {r[7], r[8], r[9]}, true});
-        else out.push_back({ids_[k], {}, {}, {}, false});
-      }
-      return out;
-    } else {
-      return sample(sim.state());
+    const particles& p = sim.state();
+    std::vector<double> v(10 * ids_.size(), 0.0);
+    for (std::size_t k = 0; k < ids_.size(); ++k) {
+      const std::ptrdiff_t i = p.index_of(ids_[k]);
+      if (i < 0 || std::size_t(i) >= sim.share_count()) continue;
+      const vec3d a = p.position(std::size_t(i)), b = p.velocity(std::size_t(i)), c = p.force(std::size_t(i));
+      const double row[10] = {1, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z};
+      std::copy(row, row + 10, v.begin() + std::ptrdiff_t(10 * k));
     }
+    sim.decomposition().sum_in_place(v);
+    std::vector<tracer_sample> out;
+    for (std::size_t k = 0; k < ids_.size(); ++k) {
+      const double* r = &v[10 * k];
+      if (r[0] > 0) out.push_back({ids_[k], {r[1], r[2], r[3]}, {r[4], r[5], r[6]}, {r[7], r[8], r[9]}, true});
+      else out.push_back({ids_[k], {}, {}, {}, false});
+    }
+    return out;
   }
 
   std::vector<tracer_sample> sample(const particles& p) const {

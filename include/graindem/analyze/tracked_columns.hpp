@@ -74,13 +74,12 @@ class tracked_columns {
   static tracked_columns of(const column_spec& c, std::size_t nh, const Sim& sim) {
     const std::size_t nc = sensor_columns(c).columns();
     auto mine = candidates(c, nh, sim.state(), sim.share_count());
-    if constexpr (requires { requires Sim::distributed; }) {
-      std::vector<double> flat;
-      for (const auto& [z, id] : mine) flat.insert(flat.end(), {z, double(id)});
-      const std::vector<double> all = sim.decomposition().allgather(flat);
-      mine.clear();
-      for (std::size_t k = 0; k + 1 < all.size(); k += 2) mine.push_back({all[k], std::int64_t(all[k + 1])});
-    }
+    // every process's candidates (ids below 2^53 travel exactly as doubles)
+    std::vector<double> flat;
+    for (const auto& [z, id] : mine) flat.insert(flat.end(), {z, double(id)});
+    const std::vector<double> all = sim.decomposition().allgather(std::move(flat));
+    mine.clear();
+    for (std::size_t k = 0; k + 1 < all.size(); k += 2) mine.push_back({all[k], std::int64_t(all[k + 1])});
     return tracked_columns(c, nh, choose(nc, nh, mine));
   }
 
@@ -93,17 +92,15 @@ class tracked_columns {
   template <class Sim>
   std::vector<double> sample_of(const Sim& sim) const {
     std::vector<double> z = slot_heights(sim.state(), sim.share_count());
-    if constexpr (requires { requires Sim::distributed; }) {
-      // each slot is filled on the one process that owns the particle
-      std::vector<double> have(z.size());
-      for (std::size_t k = 0; k < z.size(); ++k) have[k] = std::isnan(z[k]) ? 0.0 : 1.0;
-      for (double& v : z)
-        if (std::isnan(v)) v = 0.0;
-      sim.decomposition().sum_in_place(z);
-      sim.decomposition().sum_in_place(have);
-      for (std::size_t k = 0; k < z.size(); ++k)
-        if (have[k] == 0) z[k] = std::nan("");
-    }
+    // each slot is filled on the one process that owns the particle
+    std::vector<double> have(z.size());
+    for (std::size_t k = 0; k < z.size(); ++k) have[k] = std::isnan(z[k]) ? 0.0 : 1.0;
+    for (double& v : z)
+      if (std::isnan(v)) v = 0.0;
+    sim.decomposition().sum_in_place(z);
+    sim.decomposition().sum_in_place(have);
+    for (std::size_t k = 0; k < z.size(); ++k)
+      if (have[k] == 0) z[k] = std::nan("");
     return heights(z);
   }
 

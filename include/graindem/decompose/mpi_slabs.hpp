@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -225,6 +226,73 @@ class mpi_slabs {
     std::vector<double> all(displacements(counts, displs));
     MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm_);
     return all;
+  }
+
+  // Runs f on every process; if it fails on any, every process throws (the
+  // failing one its own error, the others one naming it), so no process is
+  // left waiting in a collective call.
+  template <class F>
+  void together(F&& f, std::int64_t step) const {
+    std::string why;
+    bool instability = false;
+    try {
+      std::forward<F>(f)();
+    } catch (const instability_error& e) {
+      why = e.what();
+      instability = true;
+    } catch (const error& e) {
+      why = e.what();
+    }
+    if (!any(!why.empty())) return;
+    const bool unstable = any(instability);
+    if (why.empty()) why = detail::message("another process stopped the run at step ", step, " (its message says why)");
+    if (unstable) throw instability_error(why);
+    throw configuration_error(why);
+  }
+
+  // Particles ids are handed out by the run, the same on every process.
+  static constexpr bool hands_out_ids = true;
+  // Particles [0, owned_of(p)) are this process's, the rest ghosts.
+  std::size_t owned_of(const particles& p) const { return ghosts_ > 0 ? owned_ : p.size(); }
+
+  // ---- the simulation's hooks around structural changes and rebuilds ----------
+  // State kept beside the particles (the walls' contact history) must travel
+  // with them: park() puts it onto attached fields. Made once before the
+  // first step, so every process has the same fields in the same order
+  // (particle records copy them by position).
+  template <class Park, class Unpark>
+  void prepare_carried_fields(Park&& park, Unpark&& unpark) {
+    std::forward<Park>(park)();
+    std::forward<Unpark>(unpark)();
+  }
+  // Before particles are added or removed: the change sees this process's
+  // own particles only.
+  template <class Park>
+  void before_structural_change(particles& p, Park&& park) {
+    std::forward<Park>(park)();
+    drop_ghosts(p);
+  }
+  // The rebuild: ghosts dropped, the domain's upkeep on every process
+  // together, then each particle to its owner with its history.
+  template <class Park, class Upkeep>
+  void redistribute(particles& p, pair_history::saved& s, const domain& d, Park&& park, Upkeep&& upkeep,
+                    std::int64_t step) {
+    std::forward<Park>(park)();
+    drop_ghosts(p);
+    together(std::forward<Upkeep>(upkeep), step);
+    migrate(p, s, d);
+  }
+  // Ghosts within the widest listed pair anywhere (every process lists the
+  // same pairs of its particles), then build(owned count).
+  template <class Build>
+  void add_ghosts_and_list(particles& p, const domain& d, double skin, Build&& build, std::int64_t step) {
+    const double width = 2 * max(p.max_radius()) + skin;
+    together(
+        [&] {
+          add_ghosts(p, d, width);
+          std::forward<Build>(build)(owned_);
+        },
+        step);
   }
 
   // The process whose box holds the point (x, y, z).

@@ -2,16 +2,20 @@
 // How a simulation's particles are spread over processes. The simulation
 // calls its decomposition at fixed points of the step: at its end (ghosts
 // take their owners' velocities, forces and torques), at the rebuild
-// decision (every process must agree), and around the rebuild
-// (ghosts are dropped, particles move to the process that owns their
-// place, with their contact history, and ghosts are made again).
+// decision (every process must agree), and around the rebuild (ghosts are
+// dropped, particles move to the process that owns their place, with their
+// contact history, and ghosts are made again). Measurements over the whole
+// bed use its collectives (sum, max, gather, ...).
 //
-// serial_decomposition is one process holding every particle: each hook is
-// empty, and the simulation compiles to exactly the serial step.
-// mpi_slabs (decompose/mpi_slabs.hpp) is the MPI one.
+// serial_decomposition is one process holding every particle: its
+// collectives return their input and its hooks do nothing, so the serial
+// and the distributed run share one code path and the serial one compiles
+// to exactly the serial step. mpi_slabs (decompose/mpi_slabs.hpp) is the
+// MPI one.
 #include <concepts>
-#include <utility>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
@@ -20,38 +24,86 @@
 
 namespace graindem {
 
-struct serial_decomposition {
-  static constexpr bool distributed = false;
-};
-
 // How the particles were handed to the processes of a distributed run:
 // every process the same bed, or each its own part.
 enum class slab_start { replicated, partitioned };
 
-// A decomposition over processes. Ghosts are the particles of other
-// processes near this one's region, stored after the owned ones
-// (indices owned() and up); pairs of two ghosts are not listed.
+struct serial_decomposition {
+  static constexpr bool distributed = false;
+
+  // ---- collectives over the one process -------------------------------------
+  bool any(bool local) const { return local; }
+  double max(double local) const { return local; }
+  double min(double local) const { return local; }
+  double sum(double local) const { return local; }
+  std::uint64_t sum(std::uint64_t local) const { return local; }
+  void sum_in_place(std::vector<double>&) const {}
+  std::vector<double> gather(std::vector<double> mine) const { return mine; }
+  std::vector<double> allgather(std::vector<double> mine) const { return mine; }
+  // Runs f; what it throws is the run's error as it is.
+  template <class F>
+  void together(F&& f, std::int64_t /*step*/) const {
+    std::forward<F>(f)();
+  }
+
+  int rank() const { return 0; }
+  int size() const { return 1; }
+  // The one process always holds the whole bed, and owns all of it.
+  bool holds_whole_bed() const { return true; }
+  std::size_t ghosts() const { return 0; }
+  std::size_t owned_of(const particles& p) const { return p.size(); }
+  // Particles keep the ids they are given (-1: the next free one).
+  static constexpr bool hands_out_ids = false;
+
+  // ---- the step's hooks: nothing moves between processes ---------------------
+  // The fields that travel with a particle are made before the first step
+  // (the walls' parked history: see boundary/plane_wall.hpp); here none travel.
+  template <class Park, class Unpark>
+  void prepare_carried_fields(Park&&, Unpark&&) {}
+  // Before particles are added or removed.
+  template <class Park>
+  void before_structural_change(particles&, Park&&) {}
+  // The rebuild's domain upkeep (wrapping, lost particles, finiteness).
+  template <class Park, class Upkeep>
+  void redistribute(particles&, pair_history::saved&, const domain&, Park&&, Upkeep&& upkeep, std::int64_t) {
+    std::forward<Upkeep>(upkeep)();
+  }
+  // Lists the pairs of every particle (build(owned count)).
+  template <class Build>
+  void add_ghosts_and_list(particles& p, const domain&, double /*skin*/, Build&& build, std::int64_t) {
+    std::forward<Build>(build)(p.size());
+  }
+  void exchange_ghosts(particles&) {}
+  void restart(slab_start) {}
+};
+
+// A decomposition a simulation can run over: the collectives above and the
+// hooks, with the serial one's meaning over several processes.
 template <class D>
-concept distributed_decomposition =
-    D::distributed && requires(D& d, const D& cd, particles& p, pair_history::saved& s, const domain& dom,
-                               double x, bool flag) {
-      { d.any(flag) } -> std::same_as<bool>;                 // true if any process's flag is
-      { d.max(x) } -> std::same_as<double>;                  // largest over processes
-      { d.exchange_ghosts(p) };                              // ghosts take their owners' state
-      { d.drop_ghosts(p) };                                  // before a rebuild
-      { d.migrate(p, s, dom) };                              // owned particles to their owners, with history
-      { d.add_ghosts(p, dom, x) };                           // ghosts within x of this region
-      { cd.owned() } -> std::convertible_to<std::size_t>;    // particles [0, owned()) are this process's
+concept decomposition_policy =
+    requires(D& d, const D& cd, particles& p, const particles& cp, pair_history::saved& s, const domain& dom,
+             double x, bool flag, std::vector<double>& v) {
+      { D::distributed } -> std::convertible_to<bool>;
+      { D::hands_out_ids } -> std::convertible_to<bool>;
+      { cd.any(flag) } -> std::same_as<bool>;                 // true if any process's flag is
+      { cd.max(x) } -> std::same_as<double>;                  // largest over processes
+      { cd.sum(x) } -> std::same_as<double>;
+      { cd.sum_in_place(v) };                                 // element-wise sums
+      { cd.gather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;     // all to process 0
+      { cd.allgather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;  // all to every process
       { cd.rank() } -> std::convertible_to<int>;
-      { cd.gather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;  // all to process 0
-      { d.restart(slab_start::replicated) };                 // every process holds the whole bed again
-      { cd.holds_whole_bed() } -> std::same_as<bool>;         // before the first rebuild of a replicated start
+      { cd.size() } -> std::convertible_to<int>;
+      { cd.holds_whole_bed() } -> std::same_as<bool>;         // every particle here (a replicated start, or serial)
       { cd.ghosts() } -> std::convertible_to<std::size_t>;
-      { cd.sum_in_place(std::declval<std::vector<double>&>()) };        // element-wise sums, for the sensors
-      { cd.allgather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;
+      { cd.owned_of(cp) } -> std::convertible_to<std::size_t>;  // particles [0, owned) are this process's
+      { d.exchange_ghosts(p) };                               // ghosts take their owners' state
+      { d.restart(slab_start::replicated) };                  // every process holds the whole bed again
     };
 
+// A decomposition over several processes. Ghosts are the particles of other
+// processes near this one's region, stored after the owned ones (indices
+// owned_of(p) and up); pairs of two ghosts are not listed.
 template <class D>
-concept decomposition_policy = std::same_as<D, serial_decomposition> || distributed_decomposition<D>;
+concept distributed_decomposition = decomposition_policy<D> && D::distributed;
 
 }  // namespace graindem

@@ -119,19 +119,18 @@ started select(Sim& sim, const channel_frame& f, const source_params& s, const s
       return p.position(i).y > f.length - R2 && !on_floor(i) && in_extent(p.position(i), f, s);
     });
   }
-  // under a distributed decomposition: the counts of the whole bed, the same on every process
-  if constexpr (requires { requires Sim::distributed; }) {
-    auto whole = [&](std::uint32_t mask, std::size_t& count) {
-      if (!mask || sim.decomposition().holds_whole_bed()) return;
-      std::size_t mine = 0;
-      for (std::size_t i = 0; i < sim.owned_count(); ++i) mine += (p.groups()[i] & mask) != 0;
-      count = std::size_t(sim.decomposition().sum(double(mine)));
-    };
-    whole(r.floor_mask, r.floor_particles);
-    whole(r.source_mask, r.source_particles);
-    whole(r.far_source_mask, r.far_source_particles);
-    whole(r.floor_source_mask, r.floor_source_particles);
-  }
+  // the counts of the whole bed, the same on every process (where a process
+  // holds only its share)
+  auto whole = [&](std::uint32_t mask, std::size_t& count) {
+    if (!mask || sim.decomposition().holds_whole_bed()) return;
+    std::size_t mine = 0;
+    for (std::size_t i = 0; i < sim.owned_count(); ++i) mine += (p.groups()[i] & mask) != 0;
+    count = std::size_t(sim.decomposition().sum(double(mine)));
+  };
+  whole(r.floor_mask, r.floor_particles);
+  whole(r.source_mask, r.source_particles);
+  whole(r.far_source_mask, r.far_source_particles);
+  whole(r.floor_source_mask, r.floor_source_particles);
   if (r.source_particles == 0)
     throw configuration_error(graindem::detail::message(name, ": no particle lies in the source sheet (y < ", R2,
                                                         " m with the chosen extent)"));

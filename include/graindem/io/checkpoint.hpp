@@ -153,8 +153,7 @@ void save_checkpoint(const std::string& path, Sim&& sim) {
   checkpoint_writer w;
   sim.save_state(w.section("simulation"));
   // a distributed simulation gathers the whole bed on process 0, which writes it
-  if constexpr (requires { requires std::remove_cvref_t<Sim>::distributed; })
-    if (sim.decomposition().rank() != 0) return;
+  if (sim.decomposition().rank() != 0) return;
   w.write(path);
 }
 

@@ -65,18 +65,14 @@ inline settle_sample force_sample(const particles& p, std::uint32_t ignore, doub
 // sums, counts and largest force of every process.
 template <class Sim>
 settle_sample force_sample(const Sim& sim, std::uint32_t ignore) {
-  if constexpr (Sim::distributed) {
-    std::size_t n = 0;
-    settle_sample s = force_sums(sim.state(), sim.share_count(), ignore, sim.time(), n);
-    std::vector<double> sums{s.mean_force, s.kinetic_energy, double(n)};
-    sim.decomposition().sum_in_place(sums);
-    s.mean_force = sums[2] > 0 ? sums[0] / sums[2] : 0.0;
-    s.kinetic_energy = sums[1];
-    s.max_force = sim.decomposition().max(s.max_force);
-    return s;
-  } else {
-    return force_sample(sim.state(), ignore, sim.time());
-  }
+  std::size_t n = 0;
+  settle_sample s = force_sums(sim.state(), sim.share_count(), ignore, sim.time(), n);
+  std::vector<double> sums{s.mean_force, s.kinetic_energy, double(n)};
+  sim.decomposition().sum_in_place(sums);
+  s.mean_force = sums[2] > 0 ? sums[0] / sums[2] : 0.0;
+  s.kinetic_energy = sums[1];
+  s.max_force = sim.decomposition().max(s.max_force);
+  return s;
 }
 }  // namespace detail
 

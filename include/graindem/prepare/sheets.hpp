@@ -37,7 +37,7 @@ sheet select_sheet(Sim& sim, const std::string& name, int axis, double lo, doubl
   s.mask = sim.define_group(name);
   const double* x = sim.state()[static_cast<field>(axis)];
   s.members = sim.add_to_group(s.mask, [&](std::size_t i) { return x[i] >= lo && x[i] < hi; });
-  if constexpr (Sim::distributed) {
+  if (sim.decomposition().ghosts() > 0 || !sim.decomposition().holds_whole_bed()) {
     // ghosts joined too (they are copies), but only owners count
     std::size_t mine = 0;
     for (std::size_t i = 0; i < sim.share_count(); ++i) mine += (sim.state().groups()[i] & s.mask) != 0;

@@ -170,8 +170,7 @@ class stream_insertion {
       near.insert(near.end(), {per_x ? detail::wrap_periodic(q.x, d.axes[0].lo, d.axes[0].hi) : q.x,
                                per_y ? detail::wrap_periodic(q.y, d.axes[1].lo, d.axes[1].hi) : q.y, q.z, r});
     }
-    if constexpr (Sim::distributed)
-      if (!sim.decomposition().holds_whole_bed()) near = sim.decomposition().allgather(near);
+    if (!sim.decomposition().holds_whole_bed()) near = sim.decomposition().allgather(near);
     for (std::size_t k = 0; k < near.size(); k += 4) put(near[k], near[k + 1], near[k + 2], near[k + 3]);
     // a neighbour cell index along an axis, wrapped with its image shift on a
     // periodic one; false if it lies outside a bounded one
