@@ -72,30 +72,31 @@ def sweep_figure(sweep_dir, out, paper=None, bed="L"):
         p = {k: t[k][keep] for k in t.names if k != "bed"}
     v = s["v_p_m_s"]
     fig, ax = plt.subplots(1, 3, figsize=(15, 5))
+
+    def paper_line(a, column, marker, color, label):
+        if p is not None:
+            a.plot(10 ** p["n"], p[column], marker + "--", mfc="none", color=color, label=f"paper {label} ({bed})")
+
     a = ax[0]
     _errorbar(a, v, s["cw_mean"], s["cw_sigma"], fmt="o", color="#d62728", label="$c_w$")
     _errorbar(a, v, s["cp_mean"], s["cp_sigma"], fmt="s", color="#2ca02c", label="$c_p$")
     a.plot(v, s["c0_predicted_m_s"], ":", color="#333333", label="$(\\sqrt{3}/2)\\,c_0(\\delta_0)$")
-    if p is not None:
-        a.plot(10 ** p["n"], p["cw_mean"], "o--", mfc="none", color="#ff9896", label=f"paper $c_w$ ({bed})")
-        a.plot(10 ** p["n"], p["cp_mean"], "s--", mfc="none", color="#98df8a", label=f"paper $c_p$ ({bed})")
+    paper_line(a, "cw_mean", "o", "#ff9896", "$c_w$")
+    paper_line(a, "cp_mean", "s", "#98df8a", "$c_p$")
     a.set(xscale="log", xlabel="$v_p$ [m/s]", ylabel="wave speed [m/s]")
-    a.legend(fontsize=8)
     a = ax[1]
     a.plot(v, s["vm_mm_s"], "o-", color="#1f77b4", label="$v_m$ [mm/s]")
     a.plot(v, s["delta_m_um"], "s-", color="#9467bd", label="$\\delta_m$ [$\\mu$m]")
-    if p is not None:
-        a.plot(10 ** p["n"], p["vm_mm_s"], "o--", mfc="none", color="#aec7e8", label=f"paper $v_m$ ({bed})")
-        a.plot(10 ** p["n"], p["delta_m_um"], "s--", mfc="none", color="#c5b0d5", label=f"paper $\\delta_m$ ({bed})")
+    paper_line(a, "vm_mm_s", "o", "#aec7e8", "$v_m$")
+    paper_line(a, "delta_m_um", "s", "#c5b0d5", "$\\delta_m$")
     a.set(xscale="log", yscale="log", xlabel="$v_p$ [m/s]")
-    a.legend(fontsize=8)
     a = ax[2]
     _errorbar(a, v, s["dz_mm"], s["dz_sigma_mm"], fmt="o", color="#8c564b", label="$\\Delta z$")
-    if p is not None:
-        a.plot(10 ** p["n"], p["dz_mm"], "o--", mfc="none", color="#c49c94", label=f"paper ({bed})")
+    paper_line(a, "dz_mm", "o", "#c49c94", "")
     a.axhline(0, color="#333333", lw=0.8)
     a.set(xscale="log", xlabel="$v_p$ [m/s]", ylabel="$\\Delta z$ at the end of the run [mm]")
-    a.legend(fontsize=8)
+    for a in ax:
+        a.legend(fontsize=8)
     for a in ax:
         a.grid(True, alpha=0.4)
     fig.tight_layout()

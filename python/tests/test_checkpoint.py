@@ -8,18 +8,12 @@ import numpy as np
 
 from graindem.checkpoint import CheckpointError, read_checkpoint
 from graindem.dump import last_frame
-
-
-def prepare_dir():
-    d = os.environ.get("GRAINDEM_PREPARE_DIR")
-    if not d:
-        raise unittest.SkipTest("GRAINDEM_PREPARE_DIR is not set")
-    return d
+from _support import env_dir
 
 
 class CheckpointTest(unittest.TestCase):
     def setUp(self):
-        self.dir = prepare_dir()
+        self.dir = env_dir("GRAINDEM_PREPARE_DIR")
         self.path = os.path.join(self.dir, "bed.gdck")
 
     def test_the_bed_equals_its_dump(self):

@@ -8,16 +8,10 @@ import numpy as np
 
 from graindem.figures import shock_figure, sweep_figure
 from graindem.tables import read_table
+from _support import env_dir
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
 PAPER = os.path.join(ROOT, "data", "paper", "wave_sweep.csv")
-
-
-def env_dir(name):
-    d = os.environ.get(name)
-    if not d:
-        raise unittest.SkipTest(f"{name} is not set")
-    return d
 
 
 def is_png(path):

@@ -11,18 +11,12 @@ import unittest
 import numpy as np
 
 from graindem import RecordError, read_record
-
-
-def run_dir():
-    d = os.environ.get("GRAINDEM_SHOCK_DIR")
-    if not d:
-        raise unittest.SkipTest("GRAINDEM_SHOCK_DIR is not set")
-    return d
+from _support import env_dir
 
 
 class SensorRecordTest(unittest.TestCase):
     def setUp(self):
-        self.dir = run_dir()
+        self.dir = env_dir("GRAINDEM_SHOCK_DIR")
         self.path = os.path.join(self.dir, "sensors.gdsn")
 
     def test_matches_the_analysis_of_the_same_record(self):
@@ -91,7 +85,7 @@ class Hdf5Test(unittest.TestCase):
             raise unittest.SkipTest("h5py is not installed (Debian: python3-h5py)")
         from graindem.sensor_record import to_hdf5
 
-        path = os.path.join(run_dir(), "sensors.gdsn")
+        path = os.path.join(env_dir("GRAINDEM_SHOCK_DIR"), "sensors.gdsn")
         r = read_record(path)
         with tempfile.TemporaryDirectory() as tmp:
             out = to_hdf5(r, os.path.join(tmp, "sensors.h5"))
