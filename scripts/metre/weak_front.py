@@ -4,8 +4,14 @@ bin's mean |F| over its t = 0 value, the time it first reaches tenfold, and
 the bed's own events (bins moving before the wave: the fastest bin beyond
 a distance at each time, and where the tenfold rule fires first there).
 
-usage: weak_front.py RECORD.gdsn [--z 0.0475] [--y 0.15,0.20,0.25,0.30] [--beyond 0.6]
-(numbers of docs/metre.md's 0.01 m/s discussion)
+Then c_p over the window [--cp-window] per depth row of the run's depth.csv
+(beside the record) by two readings of the tenfold rule: the time a bin's
+mean |F| first reaches ten times its t = 0 value (the front) and the
+analysis's picked arrival, the first local maximum at or above it
+(arrivals.csv); y fitted against t, the mean and spread over the rows.
+
+usage: weak_front.py RECORD.gdsn [--z 0.0475] [--y 0.15,0.20,0.25,0.30] [--beyond 0.6] [--cp-window 0.15,0.25]
+(numbers of docs/metre.md's weak-wave discussion)
 """
 import argparse
 import os
@@ -24,6 +30,7 @@ def main():
     ap.add_argument("--y", default="0.15,0.20,0.25,0.30")
     ap.add_argument("--beyond", type=float, default=0.6)
     ap.add_argument("--until", type=float, default=0.065)
+    ap.add_argument("--cp-window", default="0.15,0.25")
     a = ap.parse_args()
     r = read_record(a.record)
     t = r.times
@@ -62,6 +69,43 @@ def main():
         j = int(np.argmin(abs(r.y_center - y)))
         hit = np.nonzero(f[:, k, j] / f[0, k, j] >= 10)[0]
         print(f"  y = {r.y_center[j]:.4f} m: first tenfold at {t[hit[0]]:.4f} s" if len(hit) else f"  y = {y}: never")
+
+
+    crossing_speeds(r, f, a)
+
+
+def crossing_speeds(r, f, a):
+    import csv
+
+    folder = os.path.dirname(os.path.abspath(a.record))
+    with open(os.path.join(folder, "depth.csv"), newline="") as fh:
+        rows = [float(x["z_m"]) for x in csv.DictReader(fh)]
+    with open(os.path.join(folder, "arrivals.csv"), newline="") as fh:
+        picked = {(round(float(x["y_m"]), 5), round(float(x["z_m"]), 5)): float(x["arrival_s"]) for x in csv.DictReader(fh)}
+    lo, hi = (float(v) for v in a.cp_window.split(","))
+    t = r.times
+    cols = [j for j in range(r.ny) if lo <= r.y_center[j] <= hi]
+    fits = {"front (first reaches tenfold)": [], "picked (first maximum at or above it)": []}
+    for z in rows:
+        k = int(np.argmin(abs(r.z_center - z)))
+        front, peak, ys = [], [], []
+        for j in cols:
+            s = f[:, k, j] / f[0, k, j]
+            hit = np.nonzero(s >= 10)[0]
+            if not len(hit):
+                continue
+            ys.append(r.y_center[j])
+            front.append(t[hit[0]])
+            peak.append(picked.get((round(r.y_center[j], 5), round(r.z_center[k], 5)), np.nan))
+        ys = np.array(ys)
+        for name, times in zip(fits, (np.array(front), np.array(peak))):
+            ok = np.isfinite(times)
+            if ok.sum() >= 5:
+                fits[name].append(np.polyfit(times[ok], ys[ok], 1)[0])
+    print(f"c_p over y in [{lo}, {hi}] m, y fitted against t per depth row ({len(rows)} rows of depth.csv):")
+    for name, c in fits.items():
+        c = np.array(c)
+        print(f"  {name}: {c.mean():.3f} +- {c.std(ddof=1):.3f} m/s over {len(c)} rows")
 
 
 if __name__ == "__main__":
