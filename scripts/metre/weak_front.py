@@ -6,7 +6,8 @@ a distance at each time, and where the tenfold rule fires first there).
 
 Then c_p over the window [--cp-window] per depth row of the run's depth.csv
 (beside the record) by two readings of the tenfold rule: the time a bin's
-mean |F| first reaches ten times its t = 0 value (the front) and the
+mean |F| first reaches ten times its t = 0 value, interpolated between the
+samples around it (the front; analyze --arrival front) and the
 analysis's picked arrival, the first local maximum at or above it
 (arrivals.csv); y fitted against t, the mean and spread over the rows.
 
@@ -85,17 +86,19 @@ def crossing_speeds(r, f, a):
     lo, hi = (float(v) for v in a.cp_window.split(","))
     t = r.times
     cols = [j for j in range(r.ny) if lo <= r.y_center[j] <= hi]
-    fits = {"front (first reaches tenfold)": [], "picked (first maximum at or above it)": []}
+    fits = {"front (first reaches tenfold, interpolated)": [], "picked (first maximum at or above it)": []}
     for z in rows:
         k = int(np.argmin(abs(r.z_center - z)))
         front, peak, ys = [], [], []
         for j in cols:
             s = f[:, k, j] / f[0, k, j]
             hit = np.nonzero(s >= 10)[0]
-            if not len(hit):
+            if not len(hit) or hit[0] == 0:
                 continue
             ys.append(r.y_center[j])
-            front.append(t[hit[0]])
+            q = hit[0]
+            w = (10 - s[q - 1]) / (s[q] - s[q - 1]) if s[q] > s[q - 1] else 1.0
+            front.append(t[q - 1] + min(max(w, 0.0), 1.0) * (t[q] - t[q - 1]))
             peak.append(picked.get((round(r.y_center[j], 5), round(r.z_center[k], 5)), np.nan))
         ys = np.array(ys)
         for name, times in zip(fits, (np.array(front), np.array(peak))):
