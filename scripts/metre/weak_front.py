@@ -7,7 +7,7 @@ a distance at each time, and where the tenfold rule fires first there).
 Then c_p over the window [--cp-window] per depth row of the run's depth.csv
 (beside the record) by two readings of the tenfold rule: the time a bin's
 mean |F| first reaches ten times its t = 0 value, interpolated between the
-samples around it (the front; analyze --arrival front) and the
+samples around it (the front) and the
 analysis's picked arrival, the first local maximum at or above it
 (arrivals.csv); y fitted against t, the mean and spread over the rows.
 
