@@ -176,6 +176,13 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reproduce.sh smoke ${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke 1)
   set_tests_properties(reproduce_smoke PROPERTIES LABELS example ENVIRONMENT "GRAINDEM_BIN=$<TARGET_FILE_DIR:sweep>"
                        PASS_REGULAR_EXPRESSION "\\| 1 \\| Delta z")
+  # The campaign at metre scale (label metre, kept out of the default suite:
+  # hours on two cores, in pieces; run it again to go on, it passes once the
+  # comparison with the paper's table is written)
+  add_test(NAME reproduce_metre
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reproduce.sh metre ${CMAKE_CURRENT_BINARY_DIR}/reproduce_metre 2)
+  set_tests_properties(reproduce_metre PROPERTIES LABELS "example;slow;metre" TIMEOUT 86400
+                       ENVIRONMENT "GRAINDEM_BIN=$<TARGET_FILE_DIR:sweep>" PASS_REGULAR_EXPRESSION "^files: ")
   set_tests_properties(example_shock_checkpoint example_shock_dump PROPERTIES DEPENDS example_prepare_resume)
   set_tests_properties(example_sweep PROPERTIES DEPENDS example_prepare_tap)
   set(_shock ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke)

@@ -8,7 +8,8 @@
 #           test of the pipeline (minutes); its numbers are not the paper's
 #   small   20 cm x 2 cm x 5 cm, settled to 1e-9 N, v_p = 0.01 to 10 m/s,
 #           0.3 s each at dt 5e-6 s (about an hour on two cores)
-#   metre   1 m x 2 cm x 10 cm, settled to 1e-9 N (scripts/metre/prepare_bed.sh),
+#   metre   1 m x 2 cm x 10 cm, settled to the paper's 1e-11 N (scripts/metre/prepare_bed.sh;
+#           the weak waves' c_p needs it at this length, docs/metre.md),
 #           the same speeds, strongest first (10, 1, 0.1, 0.01, 3.16 m/s), for
 #           0.75 s each (the paper's 1.5 s for 2 m, scaled with the length; the
 #           report's at-rest check says whether it sufficed), in pieces of
@@ -47,7 +48,7 @@ case "$scale" in
     sweep=(--beds "$out/bed/bed.gdck" --speeds "$speeds" --dt 5e-6 --duration 0.3) ;;
   metre|paper)
     if [ "$scale" = metre ]; then dims=(1 0.1); else dims=(2 0.2); fi
-    PREPARE="$bin/prepare" "$root/scripts/metre/prepare_bed.sh" "$out/bed_stages" loose "${dims[@]}" 1 1e-9 "$threads"
+    PREPARE="$bin/prepare" "$root/scripts/metre/prepare_bed.sh" "$out/bed_stages" loose "${dims[@]}" 1 1e-11 "$threads"
     [ -e "$out/bed_stages/bed/bed.gdck" ] || { echo "the bed is not settled yet: run the same command again"; exit 0; }
     if [ "$scale" = metre ]; then duration=0.75; else duration=1.5; fi
     sweep=(--beds "$out/bed_stages/bed/bed.gdck" --speeds 10,1,0.1,0.01,3.1623 --dt 5e-6 --duration "$duration"
