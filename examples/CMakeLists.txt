@@ -182,7 +182,7 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME reproduce_metre
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/reproduce.sh metre ${CMAKE_CURRENT_BINARY_DIR}/reproduce_metre 2)
   set_tests_properties(reproduce_metre PROPERTIES LABELS "example;slow;metre" TIMEOUT 86400
-                       ENVIRONMENT "GRAINDEM_BIN=$<TARGET_FILE_DIR:sweep>" PASS_REGULAR_EXPRESSION "^files: ")
+                       ENVIRONMENT "GRAINDEM_BIN=$<TARGET_FILE_DIR:sweep>" PASS_REGULAR_EXPRESSION "files: .*comparison.md")
   set_tests_properties(example_shock_checkpoint example_shock_dump PROPERTIES DEPENDS example_prepare_resume)
   set_tests_properties(example_sweep PROPERTIES DEPENDS example_prepare_tap)
   set(_shock ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke)
