@@ -73,9 +73,6 @@ class SensorRecordTest(unittest.TestCase):
                 read_record(other)
 
 
-if __name__ == "__main__":
-    unittest.main()
-
 
 class Hdf5Test(unittest.TestCase):
     def test_export_round_trip(self):
@@ -97,3 +94,7 @@ class Hdf5Test(unittest.TestCase):
                 np.testing.assert_array_equal(h["columns/height"][:], r.heights)
                 if len(r.tracer_ids):
                     self.assertEqual(h["tracers/position"].shape, (len(r.times), len(r.tracer_ids), 3))
+
+
+if __name__ == "__main__":
+    unittest.main()
