@@ -15,6 +15,7 @@ usage: weak_front.py RECORD.gdsn [--z 0.0475] [--y 0.15,0.20,0.25,0.30] [--beyon
 (numbers of docs/metre.md's weak-wave discussion)
 """
 import argparse
+import csv
 import os
 import sys
 
@@ -76,7 +77,6 @@ def main():
 
 
 def crossing_speeds(r, f, a):
-    import csv
 
     folder = os.path.dirname(os.path.abspath(a.record))
     with open(os.path.join(folder, "depth.csv"), newline="") as fh:
