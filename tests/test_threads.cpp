@@ -318,7 +318,7 @@ TEST_CASE("a near_skin_fraction outside [0, 1] is refused, naming the value") {
 TEST_CASE("the threads' shares of the rows follow their measured speed") {
   // 1,000 rows of equal estimated cost; thread 0 took twice as long as
   // thread 1 for the same cost
-  gd::pair_workspace w;
+  gd::detail::thread_shares w;
   w.cost_before.resize(1001);
   for (std::size_t i = 0; i <= 1000; ++i) w.cost_before[i] = double(i);
   w.share = {0.5, 0.5};
@@ -326,7 +326,7 @@ TEST_CASE("the threads' shares of the rows follow their measured speed") {
   REQUIRE(w.row_start == std::vector<std::size_t>{0, 496, 1000});
   w.busy = {2.0, 1.0};
   // nothing changes until enough calls have been timed
-  for (int c = 1; c < gd::pair_workspace::calls_per_share_update; ++c) gd::detail::update_shares(w);
+  for (int c = 1; c < gd::detail::thread_shares::calls_per_share_update; ++c) gd::detail::update_shares(w);
   CHECK(w.share[0] == 0.5);
   gd::detail::update_shares(w);
   // speeds 496/2 and 504/1: thread 0 should take 0.330 of the work; the
@@ -339,6 +339,6 @@ TEST_CASE("the threads' shares of the rows follow their measured speed") {
   CHECK(w.busy == std::vector<double>{0.0, 0.0});
   // a thread that was not timed (no work) leaves the split alone
   w.busy = {1.0, 0.0};
-  for (int c = 0; c < gd::pair_workspace::calls_per_share_update; ++c) gd::detail::update_shares(w);
+  for (int c = 0; c < gd::detail::thread_shares::calls_per_share_update; ++c) gd::detail::update_shares(w);
   CHECK(w.row_start[1] == 408);
 }

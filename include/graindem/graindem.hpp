@@ -2,8 +2,8 @@
 // Everything graindem offers, in one include.
 #include <graindem/version.hpp>
 
+#include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
-#include <graindem/core/force_context.hpp>
 #include <graindem/core/lanes.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/core/random.hpp>
@@ -34,6 +34,7 @@
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/boundary/domain_upkeep.hpp>
+#include <graindem/boundary/force_context.hpp>
 #include <graindem/boundary/gravity.hpp>
 #include <graindem/boundary/group_force.hpp>
 #include <graindem/boundary/plane_wall.hpp>

@@ -4,7 +4,7 @@
 // with their own laws, gravity), all fixed at compile time.
 //
 //   using law = gd::paper_law<gd::coulomb::total_force>;
-//   auto sim = gd::make_simulation(std::move(bed), materials, gd::domain::channel(0.02, 2.0), law{},
+//   auto sim = gd::make_simulation(std::move(bed), gd::domain::channel(0.02, 2.0), materials, law{},
 //                                  gd::velocity_verlet{}, {.dt = 1e-6},
 //                                  gd::plane_wall<law>({.normal = gd::axis::z}), gd::gravity::lunar());
 //   sim.run(1000);
@@ -36,9 +36,9 @@
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/boundary/domain_upkeep.hpp>
+#include <graindem/boundary/force_context.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>
-#include <graindem/core/force_context.hpp>
 #include <graindem/core/part_clock.hpp>
 #include <graindem/decompose/serial.hpp>
 #include <graindem/drive/driver_set.hpp>
@@ -135,7 +135,7 @@ class basic_simulation {
     if (!(o_.near_skin_fraction >= 0 && o_.near_skin_fraction <= 1))
       throw configuration_error(
           detail::message("near_skin_fraction ", o_.near_skin_fraction, " must be in [0, 1] (a fraction of the skin)"));
-    work_.near_skin = o_.near_skin_fraction * o_.skin;
+    work_.set_near_skin(o_.near_skin_fraction * o_.skin);
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
     std::size_t k = 0;
     std::apply([&](auto&... e) { (attach_one(e, k), ...); }, ext_);
@@ -302,20 +302,20 @@ class basic_simulation {
 
   std::size_t rebuild_count() const { return list_.build_count(); }
   // How often the vectorized loop measured its near pairs (see near_skin_fraction).
-  std::size_t near_pair_measurements() const { return work_.near_passes; }
+  std::size_t near_pair_measurements() const { return work_.near_measurements(); }
   std::size_t contact_count() const { return contacts_; }
 
   // Wall time per part of the step, accumulated while profiling is on
   // (off by default; it costs a few clock reads per step).
   void set_profiling(bool on) {
     profiling_ = on;
-    work_.profile = on;
+    work_.set_profiling(on);
   }
   step_profile profile() const {
     step_profile r = profile_;
-    r.contact_search = work_.phase_seconds[0];
-    r.contact_evaluation = work_.phase_seconds[1];
-    r.contact_sums = work_.phase_seconds[2];
+    r.contact_search = work_.phase_seconds()[0];
+    r.contact_evaluation = work_.phase_seconds()[1];
+    r.contact_sums = work_.phase_seconds()[2];
     return r;
   }
   // Whether a step runs fused (see advance_fused): the integrator and every
@@ -566,7 +566,7 @@ class basic_simulation {
     step0_ = s.step0_;
     time0_ = s.time0_;
     ready_ = s.ready_;
-    dec_.restart(slab_start::replicated);
+    dec_.restart(start_layout::replicated);
   }
 
   // A lost particle as doubles, exactly (ids and steps bit for bit).
@@ -696,12 +696,12 @@ class basic_simulation {
     if (due) rebuild();
     clock.lap(profile_.rebuild);
     if constexpr (Fused) {
-      [[maybe_unused]] const double tail_before = work_.phase_seconds[3];
+      [[maybe_unused]] const double tail_before = work_.phase_seconds()[3];
       forces_and_kick();
       clock.lap(profile_.pair_forces);
       if constexpr (Profiled) {
         // the tail (external forces, second half kick) counts as external forces
-        const double tail = work_.phase_seconds[3] - tail_before;
+        const double tail = work_.phase_seconds()[3] - tail_before;
         profile_.pair_forces -= tail;
         profile_.external_forces += tail;
       }

@@ -3,8 +3,8 @@
 // `fix gravity <magnitude> vector <dx> <dy> <dz>`).
 #include <cmath>
 
+#include <graindem/boundary/force_context.hpp>
 #include <graindem/core/error.hpp>
-#include <graindem/core/force_context.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/storage/particles.hpp>
 

@@ -3,7 +3,7 @@
 // at the ends of a chain, an overburden). LIGGGHTS/LAMMPS `fix addforce`.
 #include <cstdint>
 
-#include <graindem/core/force_context.hpp>
+#include <graindem/boundary/force_context.hpp>
 
 namespace graindem {
 

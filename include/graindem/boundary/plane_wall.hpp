@@ -19,10 +19,11 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <graindem/boundary/force_context.hpp>
 #include <graindem/contact/contact_law.hpp>
 #include <graindem/contact/kinematics.hpp>
+#include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
-#include <graindem/core/force_context.hpp>
 #include <graindem/core/gather.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/material/coefficient_lanes.hpp>
@@ -147,7 +148,8 @@ class plane_wall {
 
   // The near list and its history, for checkpoints (particle indices are
   // those of the restored storage, which keeps the order it was saved in).
-  void save_state(io::binary_writer& w) const {
+  template <archive_writer W>
+  void save_state(W& w) const {
     w.tag("plane_wall");
     w.put(p_.position);
     w.put(std::int32_t(p_.normal));
@@ -157,10 +159,11 @@ class plane_wall {
   }
   // `list_current`: false when particles were added or removed since the
   // last rebuild (the near list is then rebuilt, by id, before it is used).
-  void load_state(io::binary_reader& r, const particles& p, bool list_current) {
+  template <archive_reader R>
+  void load_state(R& r, const particles& p, bool list_current) {
     r.expect_tag("plane_wall");
-    const double pos = r.get<double>("wall position");
-    const auto nrm = r.get<std::int32_t>("wall normal");
+    const double pos = r.template get<double>("wall position");
+    const auto nrm = r.template get<std::int32_t>("wall normal");
     if (pos != p_.position || nrm != std::int32_t(p_.normal))
       r.fail(detail::concat("the file's wall is at ", "xyz"[std::clamp(nrm, 0, 2)], " = ", pos,
                             ", this simulation's at ", "xyz"[axis_index()], " = ", p_.position));
@@ -348,12 +351,14 @@ class plane_walls {
   std::size_t size() const { return walls_.size(); }
   const plane_wall<Law>& operator[](std::size_t k) const { return walls_[k]; }
 
-  void save_state(io::binary_writer& w) const {
+  template <archive_writer W>
+  void save_state(W& w) const {
     w.put(std::uint64_t(walls_.size()));
     for (const auto& x : walls_) x.save_state(w);
   }
-  void load_state(io::binary_reader& r, const particles& p, bool list_current) {
-    const auto n = r.get<std::uint64_t>("wall count");
+  template <archive_reader R>
+  void load_state(R& r, const particles& p, bool list_current) {
+    const auto n = r.template get<std::uint64_t>("wall count");
     if (n != walls_.size()) r.fail(detail::concat("the file has ", n, " walls, this simulation ", walls_.size()));
     for (auto& x : walls_) x.load_state(r, p, list_current);
   }

@@ -12,9 +12,10 @@
 // without sending forces back (pairs across a boundary are evaluated on both
 // sides, as LAMMPS' `newton off`); pairs of two ghosts are not listed. At
 // the end of each step the ghosts take their owners' velocities, forces and
-// torques (12 values each) and are integrated like them. At a rebuild ghosts are dropped, particles that left the slab move
-// to their new owner with all of their contact history (keyed by particle
-// ids), and ghosts are made again. Every `rebalance_every` rebuilds the
+// torques (12 values each) and are integrated like them. At a rebuild
+// ghosts are dropped, particles that left the slab move to their new owner
+// with all of their contact history (keyed by particle ids), and ghosts are
+// made again. Every `rebalance_every` rebuilds the
 // boundaries move so that each slab (along each cut axis) holds about the
 // same number of particles.
 //
@@ -27,15 +28,11 @@
 // (`replicated`, the default; each keeps its slab's particles at setup) or
 // each passes its own part (`partitioned`; they move to their owners at
 // setup).
-// the C interface only (OpenMPI's and MPICH's C++ bindings are deprecated)
-#ifndef OMPI_SKIP_MPICXX
-#define OMPI_SKIP_MPICXX 1
-#endif
-#ifndef MPICH_SKIP_MPICXX
-#define MPICH_SKIP_MPICXX 1
-#endif
-#include <mpi.h>
-
+//
+// The collectives a simulation and its measurements use (any, max, sum,
+// gather, together, ...) are those of its communicator
+// (decompose/mpi_communicator.hpp); this header holds the layout of the
+// boxes and the migration between them.
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -50,6 +47,7 @@
 #include <graindem/boundary/domain.hpp>
 #include <graindem/boundary/plane_wall.hpp>  // graindem::axis
 #include <graindem/core/error.hpp>
+#include <graindem/decompose/mpi_communicator.hpp>
 #include <graindem/decompose/serial.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/neighbor/pair_records.hpp>
@@ -57,46 +55,20 @@
 
 namespace graindem {
 
-namespace detail {
-// A duplicate of a communicator, owned: the decomposition talks on its own,
-// so its messages never meet the program's. Copying duplicates again (a
-// collective call, as the construction is); moving hands it over; it is
-// freed on destruction unless MPI has been finalized by then.
-class duplicated_communicator {
- public:
-  explicit duplicated_communicator(MPI_Comm of) { MPI_Comm_dup(of, &comm_); }
-  duplicated_communicator(const duplicated_communicator& o) { MPI_Comm_dup(o.comm_, &comm_); }
-  duplicated_communicator(duplicated_communicator&& o) noexcept : comm_(std::exchange(o.comm_, MPI_COMM_NULL)) {}
-  duplicated_communicator& operator=(duplicated_communicator o) noexcept {
-    std::swap(comm_, o.comm_);
-    return *this;
-  }
-  ~duplicated_communicator() {
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (comm_ != MPI_COMM_NULL && !finalized) MPI_Comm_free(&comm_);
-  }
-  operator MPI_Comm() const { return comm_; }
-
- private:
-  MPI_Comm comm_ = MPI_COMM_NULL;
-};
-}  // namespace detail
-
 struct slab_options {
   axis along = axis::y;                        // the axis cut into slabs when no grid is given
   // Processes along x, y and z (their product is the communicator's size);
   // all 0: every process along `along`.
   std::array<int, 3> grid{0, 0, 0};
   std::size_t rebalance_every = 10;            // rebuilds between moves of the boundaries (0: never)
-  slab_start initial = slab_start::replicated;
+  start_layout initial = start_layout::replicated;
 };
 
-class mpi_slabs {
+class mpi_slabs : public mpi_communicator {
  public:
   static constexpr bool distributed = true;
   using options = slab_options;
-  using start = slab_start;
+  using start = start_layout;
 
   // Bytes this process sent, split by purpose, for the communication model.
   struct traffic {
@@ -107,19 +79,17 @@ class mpi_slabs {
   };
 
   // Collective over `comm` (the decomposition works on a duplicate of it).
-  explicit mpi_slabs(MPI_Comm comm = MPI_COMM_WORLD, options o = {}) : comm_(comm), o_(o) {
-    MPI_Comm_rank(comm_, &rank_);
-    MPI_Comm_size(comm_, &size_);
+  explicit mpi_slabs(MPI_Comm comm = MPI_COMM_WORLD, options o = {}) : mpi_communicator(comm), o_(o) {
     grid_ = o_.grid;
     if (grid_ == std::array<int, 3>{0, 0, 0}) {
       grid_ = {1, 1, 1};
-      grid_[std::size_t(o_.along)] = size_;
+      grid_[std::size_t(o_.along)] = size();
     }
-    if (grid_[0] < 1 || grid_[1] < 1 || grid_[2] < 1 || grid_[0] * grid_[1] * grid_[2] != size_)
+    if (grid_[0] < 1 || grid_[1] < 1 || grid_[2] < 1 || grid_[0] * grid_[1] * grid_[2] != size())
       throw configuration_error(detail::message("mpi_slabs: a grid of ", grid_[0], " x ", grid_[1], " x ", grid_[2],
-                                                " processes for a communicator of ", size_,
-                                                "; the three counts must be at least 1 and multiply to ", size_));
-    place_ = {rank_ % grid_[0], (rank_ / grid_[0]) % grid_[1], rank_ / (grid_[0] * grid_[1])};
+                                                " processes for a communicator of ", size(),
+                                                "; the three counts must be at least 1 and multiply to ", size()));
+    place_ = {rank() % grid_[0], (rank() / grid_[0]) % grid_[1], rank() / (grid_[0] * grid_[1])};
     for (std::size_t a = 0; a < 3; ++a) {
       bounds_[a].assign(std::size_t(grid_[a]) + 1, 0.0);
       bounds_[a].front() = -std::numeric_limits<double>::infinity();
@@ -127,9 +97,6 @@ class mpi_slabs {
     }
   }
 
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  MPI_Comm communicator() const { return comm_; }
   std::size_t owned() const { return owned_; }
   // True before the first rebuild of a run whose processes were each given the whole bed.
   bool holds_whole_bed() const { return !started_ && o_.initial == start::replicated; }
@@ -161,93 +128,16 @@ class mpi_slabs {
   }
   void set_bounds(const std::vector<double>& inner) { set_bounds(o_.along, inner); }
 
-  // ---- reductions -------------------------------------------------------------
-  bool any(bool local) const {
-    int v = local ? 1 : 0, r = 0;
-    MPI_Allreduce(&v, &r, 1, MPI_INT, MPI_LOR, comm_);
-    return r != 0;
-  }
-  double max(double local) const {
-    double r = 0;
-    MPI_Allreduce(&local, &r, 1, MPI_DOUBLE, MPI_MAX, comm_);
-    return r;
-  }
-  double min(double local) const {
-    double r = 0;
-    MPI_Allreduce(&local, &r, 1, MPI_DOUBLE, MPI_MIN, comm_);
-    return r;
-  }
-  double sum(double local) const {
-    double r = 0;
-    MPI_Allreduce(&local, &r, 1, MPI_DOUBLE, MPI_SUM, comm_);
-    return r;
-  }
-  std::uint64_t sum(std::uint64_t local) const {
-    std::uint64_t r = 0;
-    MPI_Allreduce(&local, &r, 1, MPI_UINT64_T, MPI_SUM, comm_);
-    return r;
-  }
-
-  // Process 0 receives every process's `mine`, in process order; the
-  // others receive nothing.
-  std::vector<double> gather(const std::vector<double>& mine) const {
-    fits_in_a_message(mine.size());
-    const int count = int(mine.size());
-    std::vector<int> counts(std::size_t(size_), 0), displs;
-    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
-    const std::size_t total = displacements(counts, displs);
-    std::vector<double> all(rank_ == 0 ? total : 0);
-    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm_);
-    return all;
-  }
-
   // Forgets the slabs: the next rebuild starts again from particles given
   // as at construction (after a checkpoint is loaded, every process holds
   // the whole bed).
-  void restart(slab_start initial) {
+  void restart(start_layout initial) {
     o_.initial = initial;
     started_ = false;
     owned_ = ghosts_ = 0;
     send_.clear();
     recv_ghosts_.clear();
     requested_ = {};
-  }
-
-  // Element-wise sums over the processes, in place.
-  void sum_in_place(std::vector<double>& v) const {
-    MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_DOUBLE, MPI_SUM, comm_);
-  }
-  // Every process's `mine`, in process order, on every process.
-  std::vector<double> allgather(const std::vector<double>& mine) const {
-    fits_in_a_message(mine.size());
-    const int count = int(mine.size());
-    std::vector<int> counts(std::size_t(size_), 0), displs;
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
-    std::vector<double> all(displacements(counts, displs));
-    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm_);
-    return all;
-  }
-
-  // Runs f on every process; if it fails on any, every process throws (the
-  // failing one its own error, the others one naming it), so no process is
-  // left waiting in a collective call.
-  template <class F>
-  void together(F&& f, std::int64_t step) const {
-    std::string why;
-    bool instability = false;
-    try {
-      std::forward<F>(f)();
-    } catch (const instability_error& e) {
-      why = e.what();
-      instability = true;
-    } catch (const error& e) {
-      why = e.what();
-    }
-    if (!any(!why.empty())) return;
-    const bool unstable = any(instability);
-    if (why.empty()) why = detail::message("another process stopped the run at step ", step, " (its message says why)");
-    if (unstable) throw instability_error(why);
-    throw configuration_error(why);
   }
 
   // Particles ids are handed out by the run, the same on every process.
@@ -310,9 +200,9 @@ class mpi_slabs {
     static constexpr std::size_t F = 12;
     static constexpr field moved[F] = {field::vx, field::vy, field::vz, field::wx, field::wy, field::wz,
                                        field::fx, field::fy, field::fz, field::tx, field::ty, field::tz};
-    if (recv_ghosts_.size() != std::size_t(size_)) return;  // no ghosts made yet
-    out_.resize(std::size_t(size_));
-    for (int q = 0; q < size_; ++q) {
+    if (recv_ghosts_.size() != std::size_t(size())) return;  // no ghosts made yet
+    out_.resize(std::size_t(size()));
+    for (int q = 0; q < size(); ++q) {
       std::vector<double>& b = out_[std::size_t(q)];
       const std::vector<std::uint32_t>& idx = send_[std::size_t(q)];
       b.resize(F * idx.size());
@@ -321,27 +211,27 @@ class mpi_slabs {
     }
     // point to point with the processes that share ghosts with this one (the
     // counts are those of the last rebuild), so a step costs no collective
-    flat_in_.resize(F * ghosts_);
+    ghost_in_.resize(F * ghosts_);
     requests_.clear();
-    for (int q = 0, at = 0; q < size_; ++q) {
+    for (int q = 0, at = 0; q < size(); ++q) {
       const int count = int(F) * recv_ghosts_[std::size_t(q)];
       if (count > 0) {
         requests_.emplace_back();
-        MPI_Irecv(flat_in_.data() + at, count, MPI_DOUBLE, q, ghost_tag, comm_, &requests_.back());
+        MPI_Irecv(ghost_in_.data() + at, count, MPI_DOUBLE, q, ghost_tag, communicator(), &requests_.back());
       }
       at += count;
     }
-    for (int q = 0; q < size_; ++q) {
+    for (int q = 0; q < size(); ++q) {
       const std::vector<double>& b = out_[std::size_t(q)];
       if (b.empty()) continue;
       requests_.emplace_back();
-      MPI_Isend(b.data(), int(b.size()), MPI_DOUBLE, q, ghost_tag, comm_, &requests_.back());
+      MPI_Isend(b.data(), int(b.size()), MPI_DOUBLE, q, ghost_tag, communicator(), &requests_.back());
       sent_.ghost_updates += 8 * b.size();
     }
     MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
     ++sent_.exchanges;
     for (std::size_t g = 0; g < ghosts_; ++g)
-      for (std::size_t f = 0; f < F; ++f) p[moved[f]][owned_ + g] = flat_in_[F * g + f];
+      for (std::size_t f = 0; f < F; ++f) p[moved[f]][owned_ + g] = ghost_in_[F * g + f];
   }
 
   // The ghosts end the storage: a structural change drops them first.
@@ -368,13 +258,13 @@ class mpi_slabs {
     }
     const double *x = p[field::x], *y = p[field::y], *z = p[field::z];
     const std::size_t n = p.size(), rec = p.record_size();
-    std::vector<int> dest(n, rank_);
-    std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+    std::vector<int> dest(n, rank());
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(size()));
     std::vector<std::int64_t> leaving;
     std::vector<int> leaving_to;
     for (std::size_t i = 0; i < n; ++i) {
       dest[i] = owner(x[i], y[i], z[i]);
-      if (dest[i] == rank_) continue;
+      if (dest[i] == rank()) continue;
       std::vector<double>& b = out[std::size_t(dest[i])];
       b.resize(b.size() + rec);
       p.pack(i, b.data() + b.size() - rec);
@@ -384,9 +274,9 @@ class mpi_slabs {
     }
     std::vector<double> arrived = alltoallv(out, sent_.rebuilds);
     if (arrived.size() % rec != 0)
-      throw error(detail::message("mpi_slabs: process ", rank_, " received ", arrived.size(),
+      throw error(detail::message("mpi_slabs: process ", rank(), " received ", arrived.size(),
                                             " values, not whole particles of ", rec));
-    p.remove_if([&](std::size_t i) { return dest[i] != rank_; });
+    p.remove_if([&](std::size_t i) { return dest[i] != rank(); });
     // an error here must not leave the other processes in move_history's collectives
     std::string why;
     try {
@@ -408,20 +298,20 @@ class mpi_slabs {
   void add_ghosts(particles& p, const domain& d, double width) {
     const double* c[3] = {p[field::x], p[field::y], p[field::z]};
     const std::size_t rec = p.record_size();
-    send_.assign(std::size_t(size_), {});
-    std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+    send_.assign(std::size_t(size()), {});
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(size()));
     std::array<std::vector<int>, 3> near;
     for (std::size_t i = 0; i < owned_; ++i) {
       for (std::size_t a = 0; a < 3; ++a) slabs_near(int(a), c[a][i], width, d, near[a]);
       for (const int kz : near[2])
         for (const int ky : near[1])
           for (const int kx : near[0])
-            if (const int q = rank_of({kx, ky, kz}); q != rank_) send_to(p, i, q, rec, out);
+            if (const int q = rank_of({kx, ky, kz}); q != rank()) send_to(p, i, q, rec, out);
     }
     const std::vector<double> in = alltoallv(out, sent_.rebuilds);
     ghosts_ = in.size() / rec;
-    recv_ghosts_.assign(std::size_t(size_), 0);
-    for (std::size_t q = 0; q < std::size_t(size_); ++q) recv_ghosts_[q] = recv_counts_[q] / int(rec);
+    recv_ghosts_.assign(std::size_t(size()), 0);
+    for (std::size_t q = 0; q < std::size_t(size()); ++q) recv_ghosts_[q] = recv_count(int(q)) / int(rec);
     p.reserve(owned_ + ghosts_);
     for (std::size_t k = 0; k < in.size(); k += rec) p.append_packed(&in[k]);
   }
@@ -489,7 +379,7 @@ class mpi_slabs {
         bounds_[a][r] = sorted.empty() ? 0.0 : sorted[sorted.size() * r / std::size_t(grid_[a])];
     }
     const double *x = p[field::x], *y = p[field::y], *z = p[field::z];
-    p.remove_if([&](std::size_t i) { return owner(x[i], y[i], z[i]) != rank_; });
+    p.remove_if([&](std::size_t i) { return owner(x[i], y[i], z[i]) != rank(); });
     owned_ = p.size();
   }
 
@@ -510,11 +400,11 @@ class mpi_slabs {
     hi = max(hi);
     if (!(hi > lo)) return;
     constexpr std::size_t bins = 4096;
-    std::vector<std::uint64_t> local(bins, 0), total(bins, 0);
+    std::vector<std::uint64_t> local(bins, 0), total;
     const double scale = double(bins) / (hi - lo);
     for (std::size_t i = 0; i < p.size(); ++i)
       ++local[std::min(bins - 1, std::size_t((c[i] - lo) * scale))];
-    MPI_Allreduce(local.data(), total.data(), int(bins), MPI_UINT64_T, MPI_SUM, comm_);
+    sum_counts(local, total);
     const std::uint64_t n = std::accumulate(total.begin(), total.end(), std::uint64_t(0));
     const std::uint64_t slabs = std::uint64_t(grid_[a]);
     std::uint64_t below = 0;
@@ -535,13 +425,8 @@ class mpi_slabs {
   // (the previous owner evaluated every pair of its particle).
   void move_history(pair_history::saved& s, const std::vector<std::int64_t>& leaving,
                     const std::vector<int>& leaving_to, std::size_t arrived, std::size_t comps) {
-    const int anything = !leaving.empty() || arrived > 0;
-    int global = 0;
-    MPI_Allreduce(&anything, &global, 1, MPI_INT, MPI_LOR, comm_);
-    if (!global) return;
-    int local_comps = int(comps), h = 0;
-    MPI_Allreduce(&local_comps, &h, 1, MPI_INT, MPI_MAX, comm_);
-    const std::size_t H = std::size_t(h), width = 2 + H;
+    if (!any(!leaving.empty() || arrived > 0)) return;
+    const std::size_t H = std::size_t(max(double(comps))), width = 2 + H;
     std::vector<double> mine;
     append_canonical_records(s, H, mine);
     std::vector<std::pair<std::int64_t, int>> gone(leaving.size());
@@ -551,7 +436,7 @@ class mpi_slabs {
       const auto it = std::lower_bound(gone.begin(), gone.end(), std::pair{id, -1});
       return it != gone.end() && it->first == id ? it->second : -1;
     };
-    std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(size()));
     for (std::size_t k = 0; k < mine.size(); k += width) {
       const int da = destination(std::bit_cast<std::int64_t>(mine[k]));
       const int db = destination(std::bit_cast<std::int64_t>(mine[k + 1]));
@@ -565,67 +450,14 @@ class mpi_slabs {
     s = saved_from_records(in, mine, H);
   }
 
-  // MPI counts and displacements are ints: a collective whose values,
-  // over all processes, pass that is refused on every process (collective;
-  // every count and displacement of the call is then below the limit).
-  void fits_in_a_message(std::size_t mine) const {
-    const std::uint64_t all = sum(std::uint64_t(mine));
-    if (all > std::uint64_t(std::numeric_limits<int>::max()))
-      throw error(detail::message("mpi_slabs: ", all, " values in one exchange, more than MPI's ",
-                                  std::numeric_limits<int>::max(), " (messages are not split yet)"));
-  }
-
-  // Where each process's values start when `counts` are laid end to end;
-  // returns the total.
-  static std::size_t displacements(const std::vector<int>& counts, std::vector<int>& displs) {
-    displs.assign(counts.size(), 0);
-    std::size_t total = 0;
-    for (std::size_t q = 0; q < counts.size(); ++q) {
-      displs[q] = int(total);
-      total += std::size_t(counts[q]);
-    }
-    return total;
-  }
-
-  // Sends out[q] to process q and returns what every process sent here, in
-  // process order; counts the bytes sent (to others) into `bytes`.
-  const std::vector<double>& alltoallv(const std::vector<std::vector<double>>& out, std::uint64_t& bytes) {
-    const std::size_t P = std::size_t(size_);
-    send_counts_.assign(P, 0);
-    recv_counts_.assign(P, 0);
-    send_displs_.assign(P, 0);
-    recv_displs_.assign(P, 0);
-    std::size_t total_out = 0;
-    for (const std::vector<double>& o : out) total_out += o.size();
-    fits_in_a_message(total_out);  // what any process sends or receives is at most the sum
-    for (std::size_t q = 0; q < P; ++q) {
-      send_counts_[q] = int(out[q].size());
-      if (int(q) != rank_) bytes += 8 * out[q].size();
-    }
-    flat_out_.resize(total_out);
-    for (std::size_t q = 0, at = 0; q < P; ++q) {
-      send_displs_[q] = int(at);
-      std::copy(out[q].begin(), out[q].end(), flat_out_.begin() + std::ptrdiff_t(at));
-      at += out[q].size();
-    }
-    MPI_Alltoall(send_counts_.data(), 1, MPI_INT, recv_counts_.data(), 1, MPI_INT, comm_);
-    flat_in_.resize(displacements(recv_counts_, recv_displs_));
-    MPI_Alltoallv(flat_out_.data(), send_counts_.data(), send_displs_.data(), MPI_DOUBLE, flat_in_.data(),
-                  recv_counts_.data(), recv_displs_.data(), MPI_DOUBLE, comm_);
-    return flat_in_;
-  }
-
-  detail::duplicated_communicator comm_;
   options o_;
-  int rank_ = 0, size_ = 1;
   std::array<int, 3> grid_{1, 1, 1}, place_{0, 0, 0};
   std::array<std::vector<double>, 3> bounds_, requested_;  // requested_: set_bounds' inner boundaries, per axis
   std::size_t owned_ = 0, ghosts_ = 0, rebuilds_ = 0;
   bool started_ = false;
   std::vector<std::vector<std::uint32_t>> send_;  // per process: the owned particles it keeps as ghosts
   std::vector<std::vector<double>> out_;
-  std::vector<double> flat_out_, flat_in_;
-  std::vector<int> send_counts_, recv_counts_, send_displs_, recv_displs_;
+  std::vector<double> ghost_in_;
   std::vector<int> recv_ghosts_;  // ghosts from each process, in process order
   std::vector<MPI_Request> requests_;
   static constexpr int ghost_tag = 4711;

@@ -26,7 +26,7 @@ namespace graindem {
 
 // How the particles were handed to the processes of a distributed run:
 // every process the same bed, or each its own part.
-enum class slab_start { replicated, partitioned };
+enum class start_layout { replicated, partitioned };
 
 struct serial_decomposition {
   static constexpr bool distributed = false;
@@ -74,7 +74,7 @@ struct serial_decomposition {
     std::forward<Build>(build)(p.size());
   }
   void exchange_ghosts(particles&) {}
-  void restart(slab_start) {}
+  void restart(start_layout) {}
 };
 
 // A decomposition a simulation can run over: the collectives above and the
@@ -97,7 +97,7 @@ concept decomposition_policy =
       { cd.ghosts() } -> std::convertible_to<std::size_t>;
       { cd.owned_of(cp) } -> std::convertible_to<std::size_t>;  // particles [0, owned) are this process's
       { d.exchange_ghosts(p) };                               // ghosts take their owners' state
-      { d.restart(slab_start::replicated) };                  // every process holds the whole bed again
+      { d.restart(start_layout::replicated) };                // every process holds the whole bed again
     };
 
 // A decomposition over several processes. Ghosts are the particles of other

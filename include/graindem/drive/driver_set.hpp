@@ -19,6 +19,7 @@
 #include <variant>
 #include <vector>
 
+#include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
@@ -124,23 +125,23 @@ class driver_set {
   std::size_t origin_field() const { return origin_; }
 
   // ---- checkpoints (the simulation section keeps this layout) ---------------
-  template <class Writer>
+  template <archive_writer Writer>
   void save_motions(Writer& w) const {
     w.put(std::uint64_t(drivers_.size()));
     for (const driver& d : drivers_) save_one(w, d);
   }
-  template <class Reader>
+  template <archive_reader Reader>
   void load_motions(Reader& r) {
     const auto nd = r.template get<std::uint64_t>("driver count");
     if (nd > 64) r.fail(detail::concat(nd, " prescribed motions is not plausible"));
     drivers_.clear();
     for (std::uint64_t k = 0; k < nd; ++k) drivers_.push_back(load_one(r));
   }
-  template <class Writer>
+  template <archive_writer Writer>
   void save_origin(Writer& w) const {
     w.put(std::uint64_t(origin_));
   }
-  template <class Reader>
+  template <archive_reader Reader>
   void load_origin(Reader& r, const particles& p) {
     origin_ = std::size_t(r.template get<std::uint64_t>("drive origin field"));
     if (origin_ != std::size_t(-1) && (origin_ >= 1024 || p.find_attached("drive.origin") != std::ptrdiff_t(origin_)))
@@ -205,7 +206,7 @@ class driver_set {
     }
   }
 
-  template <class Writer>
+  template <archive_writer Writer>
   static void save_one(Writer& w, const driver& d) {
     w.put(d.mask);
     w.put(d.t0);
@@ -228,7 +229,7 @@ class driver_set {
         },
         d.m);
   }
-  template <class Reader>
+  template <archive_reader Reader>
   static driver load_one(Reader& r) {
     const auto mask = r.template get<std::uint32_t>("driver group");
     const double t0 = r.template get<double>("driver start");

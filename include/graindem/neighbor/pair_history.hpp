@@ -20,8 +20,8 @@
 #include <vector>
 
 #include <graindem/core/aligned_vector.hpp>
+#include <graindem/core/archive.hpp>
 #include <graindem/core/parallel.hpp>
-#include <graindem/io/binary_archive.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -88,14 +88,16 @@ class pair_history {
     std::vector<std::int64_t> partner;    // partner id of each entry
     std::vector<double> values;           // components() values per entry
 
-    void save_state(io::binary_writer& w) const {
+    template <archive_writer W>
+    void save_state(W& w) const {
       w.tag("saved_history");
       w.put_array(ids);
       w.put_array(offset);
       w.put_array(partner);
       w.put_array(values);
     }
-    void load_state(io::binary_reader& r, std::size_t components) {
+    template <archive_reader R>
+    void load_state(R& r, std::size_t components) {
       r.expect_tag("saved_history");
       r.get_array(ids, "saved history rows");
       r.get_array(offset, "saved history offsets");
@@ -111,7 +113,8 @@ class pair_history {
   // The file holds one record per list entry (zero for a pair that has not
   // touched) and a touch flag per entry, plus a zero spare record, so it
   // depends only on the state, not on the slots.
-  void save_state(io::binary_writer& w) const {
+  template <archive_writer W>
+  void save_state(W& w) const {
     w.tag("pair_history");
     w.put(std::uint64_t(components_));
     const std::size_t pairs = slot_.size();
@@ -124,9 +127,10 @@ class pair_history {
     for (std::size_t k = 0; k < pairs; ++k) flags[k] = touched(k) ? 1 : 0;
     w.put_array(flags);
   }
-  void load_state(io::binary_reader& r, std::size_t pair_count) {
+  template <archive_reader R>
+  void load_state(R& r, std::size_t pair_count) {
     r.expect_tag("pair_history");
-    const auto c = r.get<std::uint64_t>("history components");
+    const auto c = r.template get<std::uint64_t>("history components");
     if (c != components_)
       r.fail(detail::concat("the file's contact law keeps ", c, " history values per pair, this one ", components_));
     std::vector<std::vector<double>> per_entry(components_);

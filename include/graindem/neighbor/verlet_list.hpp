@@ -11,8 +11,8 @@
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
+#include <graindem/core/archive.hpp>
 #include <graindem/core/parallel.hpp>
-#include <graindem/io/binary_archive.hpp>
 #include <graindem/neighbor/cell_grid.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -213,7 +213,8 @@ class verlet_list {
   // The list itself and the positions it was built from, so a restored
   // simulation continues with exactly the list (and the rebuild schedule) it
   // had; the cell grid is scratch space of the build and is not kept.
-  void save_state(io::binary_writer& w) const {
+  template <archive_writer W>
+  void save_state(W& w) const {
     w.tag("verlet_list");
     w.put(skin_);
     w.put(cutoff_);
@@ -225,11 +226,12 @@ class verlet_list {
   }
   // (The list may describe more or fewer particles than there are now, if
   // particles were added or removed since the build; the owner checks.)
-  void load_state(io::binary_reader& r) {
+  template <archive_reader R>
+  void load_state(R& r) {
     r.expect_tag("verlet_list");
-    skin_ = r.get<double>("neighbour skin");
-    cutoff_ = r.get<double>("neighbour cutoff");
-    builds_ = std::size_t(r.get<std::uint64_t>("build count"));
+    skin_ = r.template get<double>("neighbour skin");
+    cutoff_ = r.template get<double>("neighbour cutoff");
+    builds_ = std::size_t(r.template get<std::uint64_t>("build count"));
     ++version_;
     r.get_array(offset_, "list offsets");
     r.get_array(partner_, "list partners");

@@ -31,11 +31,11 @@
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
+#include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/random.hpp>
 #include <graindem/core/rounding.hpp>
 #include <graindem/drive/group_motion.hpp>
-#include <graindem/io/binary_archive.hpp>
 #include <graindem/prepare/size_distribution.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -252,19 +252,21 @@ class stream_insertion {
   }
 
   // Progress and the random stream, for checkpoints.
-  void save_state(io::binary_writer& w) const {
+  template <archive_writer W>
+  void save_state(W& w) const {
     w.tag("stream_insertion");
     w.put(rng_.state());
     w.put(std::uint64_t(inserted_));
     w.put(std::uint64_t(batches_));
     w.put(next_time_);
   }
-  void load_state(io::binary_reader& r) {
+  template <archive_reader R>
+  void load_state(R& r) {
     r.expect_tag("stream_insertion");
-    rng_.set_state(r.get<std::array<std::uint64_t, 4>>("insertion random state"));
-    inserted_ = std::size_t(r.get<std::uint64_t>("inserted count"));
-    batches_ = std::size_t(r.get<std::uint64_t>("batch count"));
-    next_time_ = r.get<double>("next batch time");
+    rng_.set_state(r.template get<std::array<std::uint64_t, 4>>("insertion random state"));
+    inserted_ = std::size_t(r.template get<std::uint64_t>("inserted count"));
+    batches_ = std::size_t(r.template get<std::uint64_t>("batch count"));
+    next_time_ = r.template get<double>("next batch time");
     if (inserted_ > p_.total) r.fail(detail::concat(inserted_, " particles inserted of ", p_.total, " requested"));
   }
 

@@ -24,10 +24,10 @@
 #include <vector>
 
 #include <graindem/core/aligned_vector.hpp>
+#include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/core/vec3.hpp>
-#include <graindem/io/binary_archive.hpp>
 
 namespace graindem {
 
@@ -314,7 +314,8 @@ class particles {
 
   // Every array (padding included), the attached fields, the group names and
   // the next free id: a restored storage is indistinguishable from this one.
-  void save_state(io::binary_writer& w) const {
+  template <archive_writer W>
+  void save_state(W& w) const {
     w.tag("particles");
     w.put(std::uint64_t(n_));
     w.put(next_id_);
@@ -331,10 +332,11 @@ class particles {
     }
     for (const auto& g : group_names_) w.put_string(g);
   }
-  void load_state(io::binary_reader& r) {
+  template <archive_reader R>
+  void load_state(R& r) {
     r.expect_tag("particles");
-    const auto n = r.get<std::uint64_t>("particle count");
-    next_id_ = r.get<std::int64_t>("next particle id");
+    const auto n = r.template get<std::uint64_t>("particle count");
+    next_id_ = r.template get<std::int64_t>("next particle id");
     const std::size_t p = round_up(std::size_t(n));
     auto check = [&](std::size_t size, std::size_t per, const char* what) {
       if (size != p * per) r.fail(detail::concat(what, " has ", size, " entries, expected ", p * per));
@@ -351,13 +353,13 @@ class particles {
     check(groups_.size(), 1, "the group array");
     r.get_array(motion_, "particle motion flags");
     check(motion_.size(), 1, "the motion array");
-    const auto na = r.get<std::uint64_t>("attached field count");
+    const auto na = r.template get<std::uint64_t>("attached field count");
     if (na > 1024) r.fail(detail::concat(na, " attached fields is not plausible"));
     attached_.clear();
     for (std::uint64_t k = 0; k < na; ++k) {
       attached_field a;
       a.name = r.get_string("attached field name");
-      a.components = std::size_t(r.get<std::uint64_t>("attached field components"));
+      a.components = std::size_t(r.template get<std::uint64_t>("attached field components"));
       r.get_array(a.values, "attached field values");
       check(a.values.size(), a.components, "an attached field");
       attached_.push_back(std::move(a));
