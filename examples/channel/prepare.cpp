@@ -501,26 +501,15 @@ int prepare(Sim& sim, const options& o) {
     if (root) w.write(bed_path);
   }
   const std::size_t lost = std::size_t(whole.sum(double(sim.lost().size())));
-  if (!root) return 0;
+  // the bed as written, whole on process 0
+  gd::particles bed;
+  std::vector<double> none;
+  if (!whole.gather(bed, {}, none)) return 0;
 
-  // packing fraction on the 0.5 cm yz grid and delta0 against depth, of the
-  // bed as written (a distributed run's process 0 reads the whole of it back)
-  double phi = 0;
-  auto finish = [&](const gd::particles& bed, const gd::domain& box, std::int64_t step) {
-    gd::io::dump_writer dump((fs::path(o.out) / "bed.dump").string());
-    dump.write(bed, box, step);
-    phi = analyse(bed, box, o, pre, final_height, lost, report);
-  };
-  if constexpr (Sim::distributed) {
-    auto whole_run = gd::channel::make(gd::particles{}, {.length = o.length, .width = o.width}, o.world.materials(),
-                                       sim.options());
-    const gd::io::checkpoint_reader r(bed_path);
-    gd::io::binary_reader s = r.section("simulation");
-    whole_run.load_state(s);
-    finish(whole_run.state(), whole_run.box(), whole_run.step_count());
-  } else {
-    finish(sim.state(), sim.box(), sim.step_count());
-  }
+  // packing fraction on the 0.5 cm yz grid and delta0 against depth
+  gd::io::dump_writer dump((fs::path(o.out) / "bed.dump").string());
+  dump.write(bed, sim.box(), sim.step_count());
+  const double phi = analyse(bed, sim.box(), o, pre, final_height, lost, report);
   std::ofstream(fs::path(o.out) / "report.txt") << report.str();
   std::fputs(report.str().c_str(), stdout);
 

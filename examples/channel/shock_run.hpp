@@ -285,43 +285,30 @@ inline std::string measures_text(const ga::shock_result& r) {
 }
 
 // The whole bed's particles and dump columns on process 0 (`all`, `all_f`;
-// true there); a serial run's are its own.
+// true there).
 template <class Sim>
 bool gather_for_dump(const Sim& sim, const dump_fields& f, gd::particles& all, dump_fields& all_f) {
-  if constexpr (Sim::distributed) {
-    const gd::particles& p = sim.state();
-    const std::size_t n = sim.share_count(), rec = p.record_size();
-    constexpr std::size_t F = 10;  // f_mag, six stresses, dx, dy, dz
-    std::vector<double> mine(n * rec), extra(n * F);
-    for (std::size_t i = 0; i < n; ++i) {
-      p.pack(i, mine.data() + i * rec);
-      const double row[F] = {f.fmag[i],      f.stress[0][i], f.stress[1][i], f.stress[2][i], f.stress[3][i],
-                             f.stress[4][i], f.stress[5][i], f.dx[i],        f.dy[i],        f.dz[i]};
-      std::copy(row, row + F, extra.begin() + std::ptrdiff_t(i * F));
-    }
-    const std::vector<double> records = sim.decomposition().gather(mine), values = sim.decomposition().gather(extra);
-    if (sim.decomposition().rank() != 0) return false;
-    all = p;
-    all.truncate(0);
-    const std::size_t total = records.size() / rec;
-    all.reserve(total);
-    for (auto* v : {&all_f.fmag, &all_f.dx, &all_f.dy, &all_f.dz}) v->assign(total, 0.0);
-    for (auto& v : all_f.stress) v.assign(total, 0.0);
-    for (std::size_t k = 0; k < total; ++k) {
-      all.append_packed(&records[k * rec]);
-      const double* row = &values[k * F];
-      all_f.fmag[k] = row[0];
-      for (std::size_t c = 0; c < 6; ++c) all_f.stress[c][k] = row[1 + c];
-      all_f.dx[k] = row[7];
-      all_f.dy[k] = row[8];
-      all_f.dz[k] = row[9];
-    }
-    return true;
-  } else {
-    all = sim.state();
-    all_f = f;
-    return true;
+  const std::size_t n = sim.share_count();
+  constexpr std::size_t F = 10;  // f_mag, six stresses, dx, dy, dz
+  std::vector<double> extra(n * F), values;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double row[F] = {f.fmag[i],      f.stress[0][i], f.stress[1][i], f.stress[2][i], f.stress[3][i],
+                           f.stress[4][i], f.stress[5][i], f.dx[i],        f.dy[i],        f.dz[i]};
+    std::copy(row, row + F, extra.begin() + std::ptrdiff_t(i * F));
   }
+  if (!channel_example::whole_bed<Sim>{sim}.gather(all, extra, values)) return false;
+  const std::size_t total = all.size();
+  for (auto* v : {&all_f.fmag, &all_f.dx, &all_f.dy, &all_f.dz}) v->assign(total, 0.0);
+  for (auto& v : all_f.stress) v.assign(total, 0.0);
+  for (std::size_t k = 0; k < total; ++k) {
+    const double* row = &values[k * F];
+    all_f.fmag[k] = row[0];
+    for (std::size_t c = 0; c < 6; ++c) all_f.stress[c][k] = row[1 + c];
+    all_f.dx[k] = row[7];
+    all_f.dy[k] = row[8];
+    all_f.dz[k] = row[9];
+  }
+  return true;
 }
 
 // The run under one Coulomb limit (o.coulomb resolved: run_shock).
@@ -399,13 +386,10 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
   if (ck) {
     auto s = ck->section("simulation");
     sim.load_state(s);
-    // each process keeps its share and lists its contacts, with a setup
-    // evaluation, before the sensors look at them (a serial run keeps the
-    // checkpoint's list and forces)
-    if constexpr (decltype(sim)::distributed) {
-      sim.invalidate();
-      sim.run(0);
-    }
+    // the contacts listed before the sensors look at them (a distributed
+    // run's processes take their shares with a setup evaluation; a serial
+    // run keeps the checkpoint's list and forces)
+    sim.refresh_contacts();
     if (o.dt != sim.dt()) sim.set_time_step(o.dt);
   } else if (o.resettle > 0) {
     // no contact history in a dump: the tangential springs load again while

@@ -2,6 +2,11 @@
 // Reductions over the processes of a run, for the channel programs (a
 // serial run's decomposition returns each value as it is). Every process
 // must make the same calls; process 0 (the root) writes the files.
+#include <cstddef>
+#include <vector>
+
+#include <graindem/storage/particles.hpp>
+
 namespace channel_example {
 
 template <class Sim>
@@ -10,6 +15,25 @@ struct whole_bed {
   double sum(double x) const { return sim.decomposition().sum(x); }
   double max(double x) const { return sim.decomposition().max(x); }
   bool root() const { return sim.decomposition().rank() == 0; }
+
+  // The whole bed's particles on the root, in process order (a serial
+  // run's own, copied), and with them the values `extra` holds for this
+  // process's share (as many for each particle) into `all_extra`; true on
+  // the root.
+  bool gather(graindem::particles& all, const std::vector<double>& extra, std::vector<double>& all_extra) const {
+    const graindem::particles& p = sim.state();
+    const std::size_t n = sim.share_count(), rec = p.record_size();
+    std::vector<double> mine(n * rec);
+    for (std::size_t i = 0; i < n; ++i) p.pack(i, mine.data() + i * rec);
+    const std::vector<double> records = sim.decomposition().gather(mine);
+    all_extra = sim.decomposition().gather(extra);
+    if (!root()) return false;
+    all = p;
+    all.truncate(0);
+    all.reserve(records.size() / rec);
+    for (std::size_t k = 0; k < records.size(); k += rec) all.append_packed(&records[k]);
+    return true;
+  }
 };
 
 // Particle-steps counted as the run goes (this process's share; the whole

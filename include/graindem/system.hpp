@@ -21,12 +21,16 @@
 // lost particles): contact history is saved by particle id before the change
 // and handed back at the rebuild that follows on the next step, as LIGGGHTS
 // does for atoms created or deleted by a fix within a run.
+//
+// Where the parts live: the dynamic state in simulation_state.hpp; the
+// decomposition (decompose/serial.hpp) holds the step's hooks, the
+// collectives and the checkpoint (io/simulation_archive.hpp, or
+// decompose/gathered_checkpoint.hpp for a distributed run); prescribed
+// motions in drive/driver_set.hpp; the rebuild's domain upkeep in
+// boundary/domain_upkeep.hpp; run control in run/.
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <bit>
 #include <cstdint>
-#include <numeric>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -39,17 +43,18 @@
 #include <graindem/boundary/force_context.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>
+#include <graindem/core/archive.hpp>
 #include <graindem/core/part_clock.hpp>
 #include <graindem/decompose/serial.hpp>
 #include <graindem/drive/driver_set.hpp>
 #include <graindem/drive/group_motion.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
-#include <graindem/io/binary_archive.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/material/time_step.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/neighbor/pair_records.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
+#include <graindem/simulation_state.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
@@ -94,12 +99,22 @@ struct simulation_options {
 // The simulation over a decomposition (serial_decomposition: one process
 // holding every particle; see decompose/serial.hpp). `simulation` is the
 // serial one.
+//
+// The dynamic state (particles, lists, history, motions, clock) is the
+// simulation_state this class derives from (simulation_state.hpp): the part
+// a checkpoint holds, written and read by the decomposition's `checkpoint`.
 template <class Decomposition, class Law, class Integrator, class... Externals>
-class basic_simulation {
+class basic_simulation : private simulation_state<Law, Integrator, Externals...> {
+  using state_type = simulation_state<Law, Integrator, Externals...>;
+  using state_type::p_, state_type::m_, state_type::ext_, state_type::integ_, state_type::list_,
+      state_type::history_, state_type::pending_, state_type::rebuild_due_, state_type::drivers_, state_type::lost_,
+      state_type::contacts_, state_type::step_, state_type::step0_, state_type::time0_, state_type::ready_;
+
   static_assert(decomposition_policy<Decomposition>,
                 "[graindem] simulation: the decomposition must be serial_decomposition or model "
                 "graindem::decomposition_policy (the collectives any, max, sum, sum_in_place, gather, allgather, "
-                "rank, size, and holds_whole_bed, ghosts, owned_of, exchange_ghosts, restart; see decompose/serial.hpp)");
+                "rank, size, and holds_whole_bed, ghosts, owned_of, share_of, exchange_ghosts, restart, checkpoint; "
+                "see decompose/serial.hpp)");
   static_assert(contact_law_type<Law>,
                 "[graindem] simulation: the pair law must be a graindem::contact_law<normal, tangential, "
                 "cohesion, rolling> (or provide lifetime, history_size and apply(contact&, coefficients, history*))");
@@ -125,8 +140,8 @@ class basic_simulation {
   // header), and steps together.
   basic_simulation(Decomposition dec, particles p, domain d, material_table m, Law law, Integrator integ,
                    simulation_options o, Externals... ext)
-      : p_(std::move(p)), d_(std::move(d)), m_(std::move(m)), law_(std::move(law)),
-        integ_(std::move(integ)), o_(o), ext_(std::move(ext)...), history_(Law::history_size), dec_(std::move(dec)) {
+      : state_type(std::move(p), std::move(m), std::tuple<Externals...>(std::move(ext)...), std::move(integ)),
+        d_(std::move(d)), law_(std::move(law)), o_(o), dec_(std::move(dec)) {
     d_.validate();
     if (!(o_.skin >= 0) || !std::isfinite(o_.skin))
       throw configuration_error(detail::message("neighbour skin ", o_.skin, " m must be non-negative"));
@@ -138,9 +153,9 @@ class basic_simulation {
     work_.set_near_skin(o_.near_skin_fraction * o_.skin);
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
     std::size_t k = 0;
-    std::apply([&](auto&... e) { (attach_one(e, k), ...); }, ext_);
+    std::apply([&](auto&... e) { (detail::attach_external(e, p_, k++), ...); }, ext_);
     dec_.prepare_carried_fields([&] { park_external_history(); },
-                                [&] { std::apply([&](auto&... e) { (unpark_one(e), ...); }, ext_); });
+                                [&] { std::apply([&](auto&... e) { (detail::unpark_history(e), ...); }, ext_); });
   }
 
   // ---- running --------------------------------------------------------------
@@ -162,6 +177,15 @@ class basic_simulation {
   // Drops the evaluated forces, so the next run starts with a setup evaluation
   // (needed after particles are changed from outside).
   void invalidate() { ready_ = false; }
+  // Lists the contacts of the state now, with a setup evaluation, if a
+  // rebuild is pending (particles were changed, or a distributed run loaded
+  // a checkpoint, which every process holds whole until its next rebuild),
+  // so sensors can look at them before the next step; else does nothing.
+  void refresh_contacts() {
+    if (!rebuild_due_) return;
+    invalidate();
+    run(0);
+  }
 
   // ---- prescribed motion ------------------------------------------------------
   // Prescribes the motion of every particle now in the group(s) `mask`.
@@ -257,9 +281,7 @@ class basic_simulation {
   // share_count()): its owned ones; before the first step of a replicated
   // start, when every process holds the whole bed, all of them on process 0
   // and none on the others.
-  std::size_t share_count() const {
-    return dec_.holds_whole_bed() ? (dec_.rank() == 0 ? p_.size() : 0) : owned_count();
-  }
+  std::size_t share_count() const { return dec_.share_of(p_); }
   // The particles of the whole run, on every process (collective when distributed).
   std::size_t total_count() const {
     return dec_.holds_whole_bed() ? p_.size() : std::size_t(dec_.sum(double(owned_count())));
@@ -373,279 +395,29 @@ class basic_simulation {
   }
 
   // ---- checkpoints ----------------------------------------------------------
-  // The whole dynamic state: particles with every field, group and attached
-  // value, the neighbour list with the positions it was built from, pair and
-  // wall history, prescribed motions, lost particles, materials and the
-  // clock. A simulation of the same composition that loads it continues
-  // exactly as this one would (see io/checkpoint.hpp).
+  // The whole dynamic state (simulation_state): particles with every field,
+  // group and attached value, the neighbour list with the positions it was
+  // built from, pair and wall history, prescribed motions, lost particles,
+  // materials and the clock. A simulation of the same composition that
+  // loads it continues exactly as this one would (see io/checkpoint.hpp,
+  // io/simulation_archive.hpp).
   //
-  // Under a distributed decomposition both are collective: save_state
-  // writes, on process 0 only, the file a serial run of the whole bed would
-  // write (call checkpoint_writer::write there alone), with the contact and
-  // wall history of every process by particle id and a rebuild pending;
-  // load_state reads such a file (or any serial checkpoint) on every
-  // process, which keeps its slab's share at the next step. So a checkpoint
-  // written by any number of processes is read by any other number,
-  // serial included.
-  void save_state(io::binary_writer& w)
-    requires distributed
-  {
-    save_distributed(w);
+  // The decomposition's `checkpoint` saves and loads it: the serial one as
+  // it is; a distributed one (decompose/gathered_checkpoint.hpp)
+  // collectively, writing on process 0 only the file a serial run of the
+  // whole bed would write, which any number of processes reads.
+  template <archive_writer W>
+  void save_state(W& w) const {
+    Decomposition::checkpoint::save(w, dynamic_state(), o_, dec_);
   }
-  void save_state(io::binary_writer& w) const
-    requires (!distributed)
-  {
-    w.tag("simulation");
-    w.put(std::uint64_t(Law::history_size));
-    w.put(std::uint64_t(sizeof...(Externals)));
-    w.put(o_.dt);
-    w.put(o_.skin);
-    w.put(std::uint64_t(o_.sort_every));
-    w.put(std::int32_t(o_.loop));
-    save_materials(w);
-    p_.save_state(w);
-    list_.save_state(w);
-    history_.save_state(w);
-    w.put(std::uint8_t(pending_.has_value()));
-    if (pending_) pending_->save_state(w);
-    w.put(std::uint8_t(rebuild_due_));
-    drivers_.save_motions(w);
-    w.put_array(lost_);
-    drivers_.save_origin(w);
-    w.put(std::uint64_t(contacts_));
-    w.put(step_);
-    w.put(step0_);
-    w.put(time0_);
-    w.put(std::uint8_t(ready_));
-    std::apply([&](const auto&... e) { (save_external(w, e), ...); }, ext_);
-    if constexpr (requires { integ_.save_state(w); }) integ_.save_state(w);
-  }
-
-  void load_state(io::binary_reader& r) {
-    if constexpr (distributed) return load_distributed(r);
-    r.expect_tag("simulation");
-    const auto hs = r.get<std::uint64_t>("history size");
-    const auto ne = r.get<std::uint64_t>("external count");
-    if (hs != Law::history_size || ne != sizeof...(Externals))
-      r.fail(detail::concat("the file was written by a simulation whose pair law keeps ", hs,
-                            " history values and which has ", ne, " external interactions; this one keeps ",
-                            Law::history_size, " and has ", sizeof...(Externals)));
-    const double dt = r.get<double>("time step"), skin = r.get<double>("skin");
-    const auto sort_every = r.get<std::uint64_t>("sort interval");
-    const auto loop = r.get<std::int32_t>("force loop");
-    if (dt != o_.dt || skin != o_.skin || sort_every != o_.sort_every || loop != std::int32_t(o_.loop))
-      r.fail(detail::concat("the file's run used dt = ", dt, " s, skin = ", skin, " m, sort_every = ", sort_every,
-                            ", force loop ", loop, "; this simulation has dt = ", o_.dt, " s, skin = ", o_.skin,
-                            " m, sort_every = ", o_.sort_every, ", force loop ", std::int32_t(o_.loop),
-                            ": construct it with the file's options to continue the run exactly"));
-    load_materials(r);
-    p_.load_state(r);
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (p_.type()[i] > m_.type_count()) r.fail(detail::concat("particle ", p_.id()[i], " has an undefined type"));
-    list_.load_state(r);
-    history_.load_state(r, list_.pair_count());
-    // files from before pairs were stored in the row of their higher-index
-    // particle: the vectorised loop needs that order
-    if (!list_.oriented()) history_.rearrange(list_.reorient());
-    pending_.reset();
-    if (r.get<std::uint8_t>("pending history flag")) {
-      pending_.emplace();
-      pending_->load_state(r, Law::history_size);
-    }
-    rebuild_due_ = r.get<std::uint8_t>("rebuild flag") != 0;
-    if (!rebuild_due_ && list_.rows() != p_.size()) r.fail("the neighbour list does not cover the particles");
-    drivers_.load_motions(r);
-    r.get_array(lost_, "lost particles");
-    drivers_.load_origin(r, p_);
-    contacts_ = std::size_t(r.get<std::uint64_t>("contact count"));
-    step_ = r.get<std::int64_t>("step");
-    step0_ = r.get<std::int64_t>("clock step");
-    time0_ = r.get<double>("clock time");
-    // a step count is below 2^62 and a clock starts no later than its steps
-    if (step_ < -(std::int64_t(1) << 62) || step_ > (std::int64_t(1) << 62) || step0_ > step_ ||
-        step0_ < -(std::int64_t(1) << 62) || !std::isfinite(time0_))
-      r.fail(detail::concat("the clock (step ", step_, ", started at step ", step0_, ", time ", time0_,
-                            " s) is not a valid one"));
-    ready_ = r.get<std::uint8_t>("ready flag") != 0;
-    std::apply([&](auto&... e) { (load_external(r, e), ...); }, ext_);
-    if constexpr (requires { integ_.load_state(r); }) integ_.load_state(r);
+  template <archive_reader R>
+  void load_state(R& r) {
+    Decomposition::checkpoint::load(r, dynamic_state(), o_, dec_);
   }
 
  private:
-  template <class, class, class, class...>
-  friend class basic_simulation;
-  using serial_type = basic_simulation<serial_decomposition, Law, Integrator, Externals...>;
-
-  // Gathers the whole state on process 0 into the serial simulation of the
-  // whole bed and writes that.
-  void save_distributed(io::binary_writer& w) {
-    // the history of every pair with an owned particle, canonical (lower id first)
-    pair_history::saved here;
-    if (pending_) here = *pending_;
-    else if (list_.rows() == p_.size()) history_.save(list_, p_, here, o_.threads);
-    std::vector<double> records;
-    append_canonical_records(here, Law::history_size, records);
-    // wall history onto the particles (only the walls not parked already
-    // are unparked afterwards), then the owned particles
-    std::array<bool, sizeof...(Externals) + 1> was_parked{};
-    {
-      std::size_t k = 0;
-      std::apply([&](auto&... e) { ((was_parked[k++] = parked_now(e)), ...); }, ext_);
-    }
-    park_external_history();
-    // Before the first rebuild every process may hold the whole bed (then
-    // process 0 writes it); once ghosts exist they follow the owned ones.
-    const std::size_t rec = p_.record_size();
-    const std::size_t owned = share_count();
-    std::vector<double> mine(owned * rec);
-    for (std::size_t i = 0; i < owned; ++i) p_.pack(i, mine.data() + i * rec);
-    std::vector<double> lost;
-    for (const lost_particle& q : lost_) pack_lost(q, lost);
-    const std::vector<double> all_particles = dec_.gather(mine), all_records = dec_.gather(records),
-                              all_lost = dec_.gather(lost);
-    // the next free id of the whole run (a process's own may be lower)
-    const auto next_id = std::int64_t(dec_.max(double(p_.next_id())));
-    if (dec_.rank() == 0) write_whole(w, all_particles, all_records, all_lost, rec, next_id);
-    // the walls go on as before: their history was only copied out
-    {
-      std::size_t k = 0;
-      std::apply([&](auto&... e) { ((was_parked[k++] ? void() : unpark_one(e)), ...); }, ext_);
-    }
-  }
-
-  void write_whole(io::binary_writer& w, const std::vector<double>& all_particles,
-                   const std::vector<double>& all_records, const std::vector<double>& all_lost, std::size_t rec,
-                   std::int64_t next_id) {
-    const std::size_t H = Law::history_size;
-
-    particles whole = p_;
-    whole.truncate(0);
-    whole.reserve_ids_below(next_id);
-    whole.reserve(all_particles.size() / rec);
-    for (std::size_t k = 0; k < all_particles.size(); k += rec) whole.append_packed(&all_particles[k]);
-    serial_type s = std::apply(
-        [&](const auto&... e) { return serial_type(std::move(whole), d_, m_, law_, integ_, o_, e...); }, ext_);
-    std::apply([&](auto&... e) { (s.rebuild_one(e), ...); }, s.ext_);  // walls from the parked history
-    // one record per pair (a pair across a boundary was kept on both sides)
-    s.pending_ = saved_from_records(all_records, {}, H);
-    s.rebuild_due_ = true;
-    s.drivers_ = drivers_;
-    s.lost_.clear();
-    for (std::size_t k = 0; k + lost_values <= all_lost.size(); k += lost_values)
-      s.lost_.push_back(unpack_lost(&all_lost[k]));
-    s.contacts_ = contacts_;
-    s.step_ = step_;
-    s.step0_ = step0_;
-    s.time0_ = time0_;
-    s.ready_ = ready_;
-    s.save_state(w);
-  }
-
-  // Reads a serial-format checkpoint of the whole bed on every process; the
-  // next rebuild cuts it into slabs again.
-  void load_distributed(io::binary_reader& r) {
-    particles none = p_;
-    none.truncate(0);
-    serial_type s = std::apply(
-        [&](const auto&... e) { return serial_type(std::move(none), d_, m_, law_, integ_, o_, e...); }, ext_);
-    s.load_state(r);
-    pending_.reset();
-    if (s.pending_) pending_ = std::move(s.pending_);
-    else if (!s.rebuild_due_ && s.list_.rows() == s.p_.size()) pending_ = s.history_.save(s.list_, s.p_, o_.threads);
-    p_ = std::move(s.p_);
-    m_ = std::move(s.m_);
-    ext_ = std::move(s.ext_);
-    integ_ = std::move(s.integ_);
-    list_ = verlet_list{};
-    history_ = pair_history(Law::history_size);
-    rebuild_due_ = true;
-    drivers_ = std::move(s.drivers_);
-    lost_ = dec_.rank() == 0 ? std::move(s.lost_) : std::vector<lost_particle>{};
-    contacts_ = s.contacts_;
-    step_ = s.step_;
-    step0_ = s.step0_;
-    time0_ = s.time0_;
-    ready_ = s.ready_;
-    dec_.restart(start_layout::replicated);
-  }
-
-  // A lost particle as doubles, exactly (ids and steps bit for bit).
-  static constexpr std::size_t lost_values = 16;
-  static void pack_lost(const lost_particle& q, std::vector<double>& out) {
-    const particle& a = q.last_state;
-    const double v[lost_values] = {std::bit_cast<double>(a.id), double(a.type), a.radius, a.mass,
-                                   a.position.x, a.position.y, a.position.z, a.velocity.x, a.velocity.y,
-                                   a.velocity.z, a.angular_velocity.x, a.angular_velocity.y, a.angular_velocity.z,
-                                   double(a.groups), std::bit_cast<double>(q.step), q.time};
-    out.insert(out.end(), v, v + lost_values);
-  }
-  static lost_particle unpack_lost(const double* v) {
-    lost_particle q;
-    q.last_state.id = std::bit_cast<std::int64_t>(v[0]);
-    q.last_state.type = int(v[1]);
-    q.last_state.radius = v[2];
-    q.last_state.mass = v[3];
-    q.last_state.position = {v[4], v[5], v[6]};
-    q.last_state.velocity = {v[7], v[8], v[9]};
-    q.last_state.angular_velocity = {v[10], v[11], v[12]};
-    q.last_state.groups = std::uint32_t(v[13]);
-    q.step = std::bit_cast<std::int64_t>(v[14]);
-    q.time = v[15];
-    return q;
-  }
-
-  template <class E>
-  static bool parked_now(const E& e) {
-    if constexpr (requires { e.parked(); }) return e.parked();
-    else return false;
-  }
-
-  template <class E>
-  static void unpark_one(E& e) {
-    if constexpr (requires { e.unpark_history(); }) e.unpark_history();
-  }
-
-  void save_materials(io::binary_writer& w) const {
-    const int n = m_.type_count();
-    w.put(std::int32_t(n));
-    for (int t = 1; t <= n; ++t) w.put(m_.type(t));
-    for (int i = 1; i <= n; ++i)
-      for (int j = 1; j <= n; ++j) w.put(m_.interaction(i, j));
-  }
-  void load_materials(io::binary_reader& r) {
-    const auto n = r.get<std::int32_t>("material type count");
-    if (n < 1 || n > 4096) r.fail(detail::concat(n, " material types is not plausible"));
-    std::vector<type_properties> types(static_cast<std::size_t>(n));
-    for (auto& t : types) t = r.get<type_properties>("material type");
-    std::vector<interaction_properties> inter(std::size_t(n) * std::size_t(n));
-    for (auto& q : inter) q = r.get<interaction_properties>("material interaction");
-    try {
-      material_table m(types, inter[0]);
-      for (int i = 1; i <= n; ++i)
-        for (int j = 1; j <= n; ++j) m.set_interaction(i, j, inter[std::size_t(i - 1) * std::size_t(n) + std::size_t(j - 1)]);
-      m_ = std::move(m);
-    } catch (const configuration_error& e) {
-      r.fail(detail::concat("the file's material table is invalid: ", e.what()));
-    }
-  }
-
-  template <class E>
-  static void save_external(io::binary_writer& w, const E& e) {
-    w.tag("external");
-    if constexpr (requires { e.save_state(w); }) e.save_state(w);
-  }
-  template <class E>
-  void load_external(io::binary_reader& r, E& e) {
-    r.expect_tag("external");
-    if constexpr (requires { e.load_state(r, p_, !rebuild_due_); }) e.load_state(r, p_, !rebuild_due_);
-  }
-
-
-  template <class E>
-  void attach_one(E& e, std::size_t& k) {
-    if constexpr (requires { e.attach(p_, k); }) e.attach(p_, k);
-    ++k;
-  }
+  const state_type& dynamic_state() const { return *this; }
+  state_type& dynamic_state() { return *this; }
 
   void setup() {
     o_.guard.check(p_, m_, o_.dt);
@@ -825,21 +597,12 @@ class basic_simulation {
   void build_lists(std::size_t owned) {
     list_.build(p_, d_, o_.skin, o_.threads, owned);
     history_.restore(list_, p_, d_, saved_, o_.threads);
-    std::apply([&](auto&... e) { (rebuild_one(e), ...); }, ext_);
+    std::apply([&](auto&... e) { (detail::rebuild_near(e, p_, m_, o_.skin), ...); }, ext_);
   }
 
   // Walls' history onto the particles, so it moves with them between processes.
   void park_external_history() {
-    std::apply([&](auto&... e) { (park_one(e), ...); }, ext_);
-  }
-  template <class E>
-  void park_one(E& e) {
-    if constexpr (requires { e.park_history(p_); }) e.park_history(p_);
-  }
-
-  template <class E>
-  void rebuild_one(E& e) {
-    if constexpr (requires { e.rebuild(p_, m_, o_.skin); }) e.rebuild(p_, m_, o_.skin);
+    std::apply([&](auto&... e) { (detail::park_history(e, p_), ...); }, ext_);
   }
 
   void check_finite() const { check_finite_state(p_, m_, o_.dt, step_, time()); }
@@ -853,27 +616,14 @@ class basic_simulation {
     p_.permute(std::vector<std::size_t>(g.begin(0), g.begin(0) + p_.size()), o_.threads);
   }
 
-  particles p_;
+  // (the dynamic state is the base, simulation_state)
   domain d_;
-  material_table m_;
   Law law_;
-  Integrator integ_;
   simulation_options o_;
-  std::tuple<Externals...> ext_;
-  verlet_list list_;
-  pair_history history_;
   pair_workspace work_;
   bool profiling_ = false;
   step_profile profile_{};
-  driver_set drivers_;
-  std::vector<lost_particle> lost_;
-  std::optional<pair_history::saved> pending_;
   pair_history::saved saved_;  // the history across a rebuild (scratch, kept for its buffers)
-  bool rebuild_due_ = false;
-  std::size_t contacts_ = 0;
-  std::int64_t step_ = 0, step0_ = 0;
-  double time0_ = 0;
-  bool ready_ = false;
   Decomposition dec_;
 };
 
@@ -886,16 +636,6 @@ auto make_simulation(particles p, domain d, material_table m, Law law, Integrato
   return simulation<Law, Integrator, Externals...>(std::move(p), std::move(d), std::move(m),
                                                    std::move(law), std::move(integ), o,
                                                    std::move(ext)...);
-}
-
-// The time step of the run a checkpoint's "simulation" section was written
-// by (reads a copy of the reader): construct with it to load the section,
-// then set_time_step to go on with another.
-inline double saved_time_step(io::binary_reader r) {
-  r.expect_tag("simulation");
-  (void)r.get<std::uint64_t>("history size");
-  (void)r.get<std::uint64_t>("external count");
-  return r.get<double>("time step");
 }
 
 // The same simulation over a decomposition (e.g. mpi_slabs).

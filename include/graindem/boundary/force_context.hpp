@@ -1,6 +1,8 @@
 #pragma once
 // What an external interaction (a wall, gravity, ...) sees when it adds its
 // forces after the particle-pair forces of a step.
+#include <cstddef>
+
 #include <graindem/material/material_table.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -41,6 +43,30 @@ void begin_ranges(E& e, force_context& ctx, int threads) {
 template <class E>
 void end_ranges(E& e) {
   if constexpr (requires { e.end_ranges(); }) e.end_ranges();
+}
+
+// The optional hooks of an external interaction that keeps state beside
+// the particles (a wall's near list and contact history):
+//   attach(particles&, k)              once, as the k-th external interaction
+//   rebuild(particles&, materials, skin)  at every neighbour rebuild
+//   park_history(particles&)           its history onto the particles, so it
+//                                      travels with them (then parked() is true)
+//   unpark_history()                   the parked history is its own again
+template <class E>
+void attach_external(E& e, particles& p, std::size_t k) {
+  if constexpr (requires { e.attach(p, k); }) e.attach(p, k);
+}
+template <class E>
+void rebuild_near(E& e, particles& p, const material_table& m, double skin) {
+  if constexpr (requires { e.rebuild(p, m, skin); }) e.rebuild(p, m, skin);
+}
+template <class E>
+void park_history(E& e, particles& p) {
+  if constexpr (requires { e.park_history(p); }) e.park_history(p);
+}
+template <class E>
+void unpark_history(E& e) {
+  if constexpr (requires { e.unpark_history(); }) e.unpark_history();
 }
 }  // namespace detail
 

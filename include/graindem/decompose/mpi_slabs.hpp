@@ -47,6 +47,7 @@
 #include <graindem/boundary/domain.hpp>
 #include <graindem/boundary/plane_wall.hpp>  // graindem::axis
 #include <graindem/core/error.hpp>
+#include <graindem/decompose/gathered_checkpoint.hpp>
 #include <graindem/decompose/mpi_communicator.hpp>
 #include <graindem/decompose/serial.hpp>
 #include <graindem/neighbor/pair_history.hpp>
@@ -67,6 +68,8 @@ struct slab_options {
 class mpi_slabs : public mpi_communicator {
  public:
   static constexpr bool distributed = true;
+  // A checkpoint is the whole bed's, gathered on process 0.
+  using checkpoint = gathered_checkpoint;
   using options = slab_options;
   using start = start_layout;
 
@@ -144,6 +147,13 @@ class mpi_slabs : public mpi_communicator {
   static constexpr bool hands_out_ids = true;
   // Particles [0, owned_of(p)) are this process's, the rest ghosts.
   std::size_t owned_of(const particles& p) const { return ghosts_ > 0 ? owned_ : p.size(); }
+  // The particles this process adds to a sum over the whole bed, [0,
+  // share_of(p)): its owned ones; while every process holds the whole bed
+  // (before the first step of a replicated start), all of them on process
+  // 0 and none on the others.
+  std::size_t share_of(const particles& p) const {
+    return holds_whole_bed() ? (rank() == 0 ? p.size() : 0) : owned_of(p);
+  }
 
   // ---- the simulation's hooks around structural changes and rebuilds ----------
   // State kept beside the particles (the walls' contact history) must travel

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <graindem/boundary/domain.hpp>
+#include <graindem/io/simulation_archive.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -30,6 +31,8 @@ enum class start_layout { replicated, partitioned };
 
 struct serial_decomposition {
   static constexpr bool distributed = false;
+  // A checkpoint is this process's whole state as it is.
+  using checkpoint = io::simulation_archive;
 
   // ---- collectives over the one process -------------------------------------
   bool any(bool local) const { return local; }
@@ -52,6 +55,8 @@ struct serial_decomposition {
   bool holds_whole_bed() const { return true; }
   std::size_t ghosts() const { return 0; }
   std::size_t owned_of(const particles& p) const { return p.size(); }
+  // The particles this process adds to a sum over the whole bed: all of them.
+  std::size_t share_of(const particles& p) const { return p.size(); }
   // Particles keep the ids they are given (-1: the next free one).
   static constexpr bool hands_out_ids = false;
 
@@ -85,6 +90,7 @@ concept decomposition_policy =
              double x, bool flag, std::vector<double>& v) {
       { D::distributed } -> std::convertible_to<bool>;
       { D::hands_out_ids } -> std::convertible_to<bool>;
+      typename D::checkpoint;                                 // saves and loads a simulation's state
       { cd.any(flag) } -> std::same_as<bool>;                 // true if any process's flag is
       { cd.max(x) } -> std::same_as<double>;                  // largest over processes
       { cd.sum(x) } -> std::same_as<double>;
@@ -96,6 +102,7 @@ concept decomposition_policy =
       { cd.holds_whole_bed() } -> std::same_as<bool>;         // every particle here (a replicated start, or serial)
       { cd.ghosts() } -> std::convertible_to<std::size_t>;
       { cd.owned_of(cp) } -> std::convertible_to<std::size_t>;  // particles [0, owned) are this process's
+      { cd.share_of(cp) } -> std::convertible_to<std::size_t>;  // particles [0, share) count in a sum over the bed
       { d.exchange_ghosts(p) };                               // ghosts take their owners' state
       { d.restart(start_layout::replicated) };                // every process holds the whole bed again
     };
