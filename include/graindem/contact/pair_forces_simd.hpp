@@ -16,6 +16,12 @@
 // The order is the same whatever the thread count, so results are
 // bit-identical for any number of threads. Against the reference loop only
 // the order of summation differs: the two agree to round-off.
+//
+// The loop's parts are in contact/detail/: the search (contact_search.hpp),
+// the evaluation and the sums (contact_evaluation.hpp), the scratch space
+// kept between calls (pair_scratch.hpp) and the threads' shares of the rows
+// (thread_shares.hpp). This header holds the workspace and the loop that
+// runs them.
 #include <array>
 #include <chrono>
 #include <cstddef>
