@@ -1,6 +1,7 @@
 // LAMMPS/LIGGGHTS dump and data files, and the progress line.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -224,4 +225,34 @@ TEST_CASE("the progress line of a resumed run estimates the time left from its o
   REQUIRE(std::sscanf(text.c_str() + at, "left %dm%ds", &minutes, &seconds) == 2);
   CHECK(60 * minutes + seconds >= 1);
   CHECK(text.back() == '\n');
+}
+
+TEST_CASE("the progress line redraws only on a terminal; into a log it writes a plain line every 5 %") {
+  gd::test::temp_dir tmp;
+  auto draw = [&](const std::string& name, gd::io::progress_style style) {
+    const std::string path = tmp.file(name);
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    REQUIRE(f);
+    {
+      gd::io::progress_bar bar("settling", f, 0, style);
+      CHECK(bar.redraws() == (style == gd::io::progress_style::redraw));
+      for (int k = 1; k <= 200; ++k) bar.update(k / 200.0, 1e-3 * k, 1e5 * k);
+      bar.finish(0.2, 2e7);
+    }
+    std::fclose(f);
+    std::ifstream in(path);
+    return std::string{std::istreambuf_iterator<char>(in), {}};
+  };
+  // a file is not a terminal: automatic gives plain lines
+  const std::string log = draw("log.txt", gd::io::progress_style::automatic);
+  CHECK(log.find('\r') == std::string::npos);
+  const auto lines = std::count(log.begin(), log.end(), '\n');
+  CHECK(lines >= 19);
+  CHECK(lines <= 22);
+  CHECK(contains(log, "  5.0%"));
+  CHECK(contains(log, "100.0%"));
+  // asked to redraw, it does so in place (one line, ended once)
+  const std::string tty = draw("tty.txt", gd::io::progress_style::redraw);
+  CHECK(tty.find('\r') != std::string::npos);
+  CHECK(std::count(tty.begin(), tty.end(), '\n') == 1);
 }

@@ -70,6 +70,38 @@ TEST_CASE("arrival rules: the t = 0 sample against a baseline over the first sam
                   graindem::configuration_error);
 }
 
+TEST_CASE("arrival rules: the front is the leading edge, the paper's pick the first maximum behind it") {
+  // a bin at rest (F = 1), then a linear rise of 4 per ms from t0 to its
+  // peak of 25 at t0 + 6 ms and a decay: the front rule finds the crossing of
+  // 10 between two samples (exact on a straight rise), the paper's the peak's
+  // sample, 3.75 ms behind it
+  std::vector<double> t, f;
+  const double t0 = 0.0203, dt = 5e-4, t_peak = t0 + 0.006;
+  for (int k = 0; k < 200; ++k) {
+    const double x = dt * k;
+    t.push_back(x);
+    f.push_back(x <= t0 ? 1.0 : x <= t_peak ? 1 + 4e3 * (x - t0) : std::max(1.0, 25 - 8e3 * (x - t_peak)));
+  }
+  const ga::arrival_params front{.rule = ga::arrival_rule::front, .factor = 10};
+  const ga::arrival_params initial{.rule = ga::arrival_rule::initial_sample, .factor = 10};
+  CHECK(ga::arrival_time(t, f, front) == doctest::Approx(t0 + 9 / 4e3).epsilon(1e-9));
+  CHECK(ga::arrival_time(t, f, initial) == doctest::Approx(0.026));
+  SUBCASE("never reaching tenfold: no arrival") {
+    for (double& v : f) v = std::min(v, 9.5);
+    CHECK(std::isnan(ga::arrival_time(t, f, front)));
+  }
+  SUBCASE("a jump within one sample: the crossing interpolated on the jump") {
+    std::vector<double> g(t.size(), 1.0);
+    for (std::size_t k = 100; k < g.size(); ++k) g[k] = 19;
+    CHECK(ga::arrival_time(t, g, front) == doctest::Approx(t[99] + dt * 0.5));
+  }
+  SUBCASE("an empty bin (F(0) = 0): no arrival") {
+    std::vector<double> g(t.size(), 0.0);
+    g[50] = 1;
+    CHECK(std::isnan(ga::arrival_time(t, g, front)));
+  }
+}
+
 TEST_CASE("fit reliability: too few points or too large an error is not a speed") {
   const ga::fit_rules rules{};
   CHECK(ga::reliable({.speed = 7, .speed_error = 0.5, .points = 12}, rules));

@@ -47,9 +47,10 @@ struct analysis_inputs {
                                  "m/s")
                  ->check(cli.positive)
                  ->group(g);
-    cli.choice("--arrival", arrival, {"initial", "baseline"},
-               "a bin's arrival: the first maximum >= 10x its t = 0 value (initial, the paper's text) or > 10x "
-               "above its mean over the first --baseline-samples (baseline, the authors' MATLAB)")
+    cli.choice("--arrival", arrival, {"initial", "baseline", "front"},
+               "a bin's arrival: the first maximum >= 10x its t = 0 value (initial, the paper's text), > 10x "
+               "above its mean over the first --baseline-samples (baseline, the authors' MATLAB), or the time it "
+               "first reaches 10x its t = 0 value, interpolated between samples (front, the leading edge)")
         ->group(g);
     cli.count("--baseline-samples", baseline_samples, "samples of the baseline rule's mean")
         ->check(CLI::Range(std::size_t(1), std::size_t(1000000)))
@@ -81,7 +82,9 @@ struct analysis_inputs {
     if (!cp_window.empty()) p.cp_window = cli_detail::pair_of(cp_window);
     if (graindem_programs::command_line::given(margin_opt)) p.margin = margin;
     if (graindem_programs::command_line::given(c0_opt)) p.c0 = c0;
-    p.arrival = arrival == "baseline" ? ga::arrival_rule::baseline : ga::arrival_rule::initial_sample;
+    p.arrival = arrival == "baseline" ? ga::arrival_rule::baseline
+                : arrival == "front"  ? ga::arrival_rule::front
+                                      : ga::arrival_rule::initial_sample;
     p.baseline_samples = baseline_samples;
     p.arrival_on_force_y = arrival_signal == "force_y";
     if (keep_floor_row) p.floor_sheet = -1;  // resolved to 0 where the floor is known

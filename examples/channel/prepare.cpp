@@ -113,6 +113,7 @@ struct options {
   std::uint64_t seed = 1;
   int threads = 0;
   bool plot = true;
+  bool progress = true;  // --quiet: none
   bool trim = false;  // with --from: cut the loaded bed down to --height first
 };
 
@@ -188,12 +189,14 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
       ->check(CLI::Range(0.0, 100.0))
       ->group(t);
   cli.number("--tolerance", o.tolerance, "the points --expect-phi allows", "%")->check(cli.non_negative)->group(t);
-  bool no_plot = false;
+  bool no_plot = false, quiet = false;
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(r);
+  cli.flag("--quiet", quiet, "no progress line (the report and the output files are written as always)")->group(r);
   channel_example::world_inputs world;
   world.add(cli);
   if (const auto done = cli.parse(argc, argv, "prepare --out DIR")) return *done;
   o.plot = !no_plot;
+  o.progress = !quiet;
   // a bed continued with --from or --resume keeps the world it was made in, but for the options given
   const std::string& continued = o.resume.empty() ? o.from : o.resume;
   const std::unique_ptr<channel_example::world> recorded =
@@ -301,6 +304,7 @@ template <class Sim>
 int prepare(Sim& sim, const options& o) {
   const whole_bed<Sim> whole{sim};
   const bool root = whole.root();
+  std::FILE* const progress_out = root && o.progress ? stderr : nullptr;
   if (root) fs::create_directories(o.out);
   const preset& pre = find_preset(o.preset);
   const double floor_area = o.length * o.width;
@@ -354,7 +358,7 @@ int prepare(Sim& sim, const options& o) {
     const double fall_time = g > 0 ? (-v0 + std::sqrt(v0 * v0 + 2 * g * z_top)) / g : z_top / v0;
     const double expected = pour.end_time() + fall_time + 0.05;
     // (a resumed pour starts part-way)
-    gd::io::progress_bar bar("pouring", root ? stderr : nullptr, std::min(1.0, sim.time() / expected));
+    gd::io::progress_bar bar("pouring", progress_out, std::min(1.0, sim.time() / expected));
     const std::int64_t check = std::llround(0.005 / o.dt);
     double t_rest = -1;
     while (true) {
@@ -436,7 +440,7 @@ int prepare(Sim& sim, const options& o) {
   double final_height = o.height;
   if (o.tap > 0) {
     const gd::sheet floor = gd::select_sheet(sim, "tap_floor", 2, 0.0, 2 * R);
-    gd::io::progress_bar bar("tapping", root ? stderr : nullptr);
+    gd::io::progress_bar bar("tapping", progress_out);
     const double t0 = sim.time();
     // the count does not change while tapping: the whole bed's work without a reduction per step
     const double n = double(sim.total_count());
@@ -466,7 +470,7 @@ int prepare(Sim& sim, const options& o) {
   }
 
   // settle: zero velocities every 25 ms until the mean force criterion
-  gd::io::progress_bar bar("settling", root ? stderr : nullptr);
+  gd::io::progress_bar bar("settling", progress_out);
   const double t_settle = sim.time();
   const double settling = double(sim.total_count());
   double sw = 0;

@@ -111,7 +111,7 @@ using channel_example::is_root;
 
 int shock_program(int argc, char** argv) {
   shock_example::shock_options o;
-  bool no_plot = false;
+  bool no_plot = false, quiet = false;
   double expect_acoustic = 0, expect_dz_above = std::nan(""), expect_dz_below = std::nan("");
   graindem_programs::command_line cli(
       program,
@@ -171,6 +171,7 @@ int shock_program(int argc, char** argv) {
   cli.flag("--vtk", o.vtk, "VTK files beside the dumps")->group(d);
   cli.list("--tracers", o.tracer_ids, "particle ids whose paths are written", "ID1,ID2,...")->group(d);
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(d);
+  cli.flag("--quiet", quiet, "no progress line (the report and the output files are written as always)")->group(d);
   cli.optional_number("--expect-acoustic", expect_acoustic,
                       "exit status 3 unless c_w is within this fraction of (sqrt(3)/2) c0(delta0)")
       ->check(cli.positive)
@@ -181,6 +182,7 @@ int shock_program(int argc, char** argv) {
   cli.optional_number("--expect-dz-below", expect_dz_below, "... or below", "mm")->group(t);
   if (const auto done = cli.parse(argc, argv, "shock --bed BED.gdck")) return *done;
   run.apply(o);
+  o.progress = !quiet;
   sampling.apply(o);
   analysis.apply(o.analysis);
   o.world_overrides = world.overrides();

@@ -679,6 +679,7 @@ inline std::string measurement_choices_table(const ga::sensor_record& rec, const
   with("t fitted against y", [](auto& p) { p.measures.fit = ga::speed_fit_axis::time_on_position; });
   with("all of graindem's first definitions", [](auto& p) { p.measures = ga::centre_binned_measures(); });
   with("arrival: baseline of the first samples", [](auto& p) { p.arrival = ga::arrival_rule::baseline; });
+  with("arrival: the front (first reaching 10x, interpolated)", [](auto& p) { p.arrival = ga::arrival_rule::front; });
   with("arrival on |mean F_y|, baseline (the authors')", [](auto& p) {
     p.arrival = ga::arrival_rule::baseline;
     p.arrival_on_force_y = true;
@@ -918,7 +919,9 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
     return std::string(b);
   };
   t << "  " << speed_text("c_w", r.cw, r.cw_depths) << "   " << speed_text("c_p", r.cp, r.cp_depths) << "   (arrivals: "
-    << (r.params.arrival == ga::arrival_rule::baseline ? "baseline over the first samples" : "10x the t = 0 value")
+    << (r.params.arrival == ga::arrival_rule::baseline ? "baseline over the first samples"
+        : r.params.arrival == ga::arrival_rule::front  ? "the front, first reaching 10x the t = 0 value"
+                                                       : "10x the t = 0 value")
     << " of " << (r.params.arrival_on_force_y ? "|mean F_y|" : "mean |F|") << ")\n";
   t << "  " << measures_text(r) << "\n";
   std::snprintf(line, sizeof line,

@@ -65,7 +65,7 @@ int sweep_program(int argc, char** argv) {
   std::string out = "out/sweep", label = "bed";
   double strong = 1.0;  // [m/s] the v_p from which impacts count as strong for the exponent fit
   std::vector<double> expect_list;
-  bool no_plot = false;
+  bool no_plot = false, quiet = false;
   graindem_programs::command_line cli(
       program,
       "A v_p sweep of single P (or S) waves over one or more prepared beds, writing the columns of the seed "
@@ -85,6 +85,7 @@ int sweep_program(int argc, char** argv) {
   cli.list("--expect-exponent", expect_list, "exit status 3 unless a lies in [LO, HI] (tests)", "LO,HI", 2)
       ->group("Tests");
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(g);
+  cli.flag("--quiet", quiet, "no progress line (the report and the output files are written as always)")->group(g);
   shock_example::run_inputs run;
   run.add(cli, base);
   shock_example::sampling_inputs sampling;
@@ -171,7 +172,7 @@ int sweep_program(int argc, char** argv) {
         }
       }
       if (root) std::fprintf(stderr, "sweep: v_p = %g m/s on %s%s\n", v, o.bed.c_str(), o.resume ? " (resumed)" : "");
-      o.progress = root;
+      o.progress = root && !quiet;
 #if defined(GRAINDEM_EXAMPLE_MPI)
       const shock_example::shock_outcome r =
           shock_example::run_shock(o, graindem::mpi_slabs(MPI_COMM_WORLD, {.grid = grid}));

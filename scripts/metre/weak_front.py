@@ -11,6 +11,11 @@ samples around it (the front) and the
 analysis's picked arrival, the first local maximum at or above it
 (arrivals.csv); y fitted against t, the mean and spread over the rows.
 
+The front reading is also the analysis's own rule: `analyze --record
+RECORD.gdsn --arrival front` (and a row of `analyze --choices`) gives c_w,
+c_p and the rest with it; this script adds the per-bin view and the bed's
+own events.
+
 usage: weak_front.py RECORD.gdsn [--z 0.0475] [--y 0.15,0.20,0.25,0.30] [--beyond 0.6] [--cp-window 0.15,0.25]
 (numbers of docs/metre.md's weak-wave discussion)
 """

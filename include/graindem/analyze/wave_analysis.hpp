@@ -31,9 +31,16 @@ inline constexpr double no_arrival = std::numeric_limits<double>::quiet_NaN();
 //                   F0 the mean of the first `baseline_samples` samples (the
 //                   authors' MATLAB, which averages the first 1 to 25): one
 //                   quiet or noisy sample at t = 0 does not decide the pick
-// Either gives NaN when no sample qualifies (the authors' code then takes
+//   front           the time F first reaches factor F(0), interpolated
+//                   linearly between the sample below and the one at or
+//                   above the level: the wave's leading edge rather than its
+//                   first peak. On a weak wave the first local maximum at or
+//                   above the level can trail the front by several
+//                   milliseconds (docs/metre.md), so c_p from the maxima lags
+//                   the speed the front runs at.
+// Each gives NaN when no sample qualifies (the authors' code then takes
 // the last peak; a bin the wave did not reach has no arrival here).
-enum class arrival_rule { initial_sample, baseline };
+enum class arrival_rule { initial_sample, baseline, front };
 
 struct arrival_params {
   arrival_rule rule = arrival_rule::initial_sample;
@@ -44,7 +51,7 @@ struct arrival_params {
 // The level a series is compared with under the rule; NaN when it has none.
 inline double arrival_baseline(const std::vector<double>& series, const arrival_params& a) {
   if (series.empty()) return std::nan("");
-  if (a.rule == arrival_rule::initial_sample) return series[0];
+  if (a.rule != arrival_rule::baseline) return series[0];
   const std::size_t n = std::min(std::max<std::size_t>(1, a.baseline_samples), series.size());
   double sum = 0;
   for (std::size_t k = 0; k < n; ++k) sum += series[k];
@@ -60,7 +67,18 @@ inline double arrival_time(const std::vector<double>& times, const std::vector<d
     throw configuration_error(graindem::detail::message("arrival_time: factor ", a.factor, " must be positive"));
   const double f0 = arrival_baseline(series, a);
   if (series.size() < 3 || !(f0 > 0)) return no_arrival;
-  const double level = a.rule == arrival_rule::initial_sample ? a.factor * f0 : (1 + a.factor) * f0;
+  const double level = a.rule == arrival_rule::baseline ? (1 + a.factor) * f0 : a.factor * f0;
+  if (a.rule == arrival_rule::front) {
+    for (std::size_t k = 1; k < series.size(); ++k)
+      if (series[k] >= level) {
+        const double below = series[k - 1];
+        if (below >= level) return times[k - 1];  // only the t = 0 sample, for a factor <= 1
+        // a sample that is not finite gives no slope to interpolate on
+        if (!std::isfinite(below)) return times[k];
+        return times[k - 1] + (times[k] - times[k - 1]) * (level - below) / (series[k] - below);
+      }
+    return no_arrival;
+  }
   for (std::size_t k = 1; k + 1 < series.size(); ++k)
     if (series[k] >= level && series[k] >= series[k - 1] && series[k] >= series[k + 1] &&
         (a.rule == arrival_rule::initial_sample || series[k] > level))
