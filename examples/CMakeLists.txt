@@ -63,6 +63,18 @@ if(GRAINDEM_BUILD_TESTS)
                    --tolerance 1e-9)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
+  # two spheres inserted 98 % of a diameter into one another: refused, the pair
+  # and its overlap named; allowed, run with the overlap reported
+  set(_pair ${PROJECT_SOURCE_DIR}/tests/programs/overlapping_pair.dump)
+  add_test(NAME example_continue_dump_start_overlap_refused
+           COMMAND continue_dump --dump ${_pair} --steps 1 --output ${CMAKE_CURRENT_BINARY_DIR}/overlap_refused.dump)
+  set_tests_properties(example_continue_dump_start_overlap_refused PROPERTIES LABELS example PASS_REGULAR_EXPRESSION
+    "start state: particles 1 and 2 overlap by 0.00245 m, 196 % of the smaller radius, beyond the 10 % allowed")
+  add_test(NAME example_continue_dump_start_overlap_allowed
+           COMMAND continue_dump --dump ${_pair} --steps 1 --allow-start-overlap
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/overlap_allowed.dump)
+  set_tests_properties(example_continue_dump_start_overlap_allowed PROPERTIES LABELS example PASS_REGULAR_EXPRESSION
+    "start state: largest overlap 0.00245 m \\(196 % of the smaller radius\\), particles 1 and 2; 1 pairs overlap \\(beyond")
 
   # The shared command line (examples/common/command_line.hpp), program by
   # program: --help, --version, an unknown option, a bad value, and for the

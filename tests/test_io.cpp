@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -255,4 +257,103 @@ TEST_CASE("the progress line redraws only on a terminal; into a log it writes a 
   const std::string tty = draw("tty.txt", gd::io::progress_style::redraw);
   CHECK(tty.find('\r') != std::string::npos);
   CHECK(std::count(tty.begin(), tty.end(), '\n') == 1);
+}
+
+namespace {
+// The appended block of a .vtp file's DataArray `name`: its declaration's
+// offset, then a UInt64 byte count and the values.
+template <class T>
+std::vector<T> vtp_array(const std::string& file, const std::string& name) {
+  const auto decl = file.find("Name=\"" + name + "\"");
+  REQUIRE(decl != std::string::npos);
+  const auto off = file.find("offset=\"", decl);
+  REQUIRE(off != std::string::npos);
+  const std::size_t offset = std::stoull(file.substr(off + 8));
+  const auto start = file.find("<AppendedData encoding=\"raw\">\n_");
+  REQUIRE(start != std::string::npos);
+  const char* block = file.data() + start + std::string("<AppendedData encoding=\"raw\">\n_").size() + offset;
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, block, sizeof bytes);
+  REQUIRE(bytes % sizeof(T) == 0);
+  std::vector<T> v(bytes / sizeof(T));
+  if (bytes) std::memcpy(v.data(), block + sizeof bytes, bytes);
+  return v;
+}
+std::string whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+}  // namespace
+
+TEST_CASE("VTK XML: particles, polygons and a series, binary and appended, read back to the bit") {
+  gd::test::temp_dir tmp;
+  gd::particles p;
+  for (int i = 0; i < 4; ++i)
+    p.add({.id = 10 + i, .type = 1 + i % 2, .radius = 1.25e-3, .mass = 1e-5,
+           .position = {0.1 / 3 * i, 0.01 * i + 1e-17, 0.002 + 0.001 * i}, .velocity = {0, 0.5 * i, -1.0 / 7}});
+  const std::vector<double> fmag{1.5, 2.5, 3.5, 4.5};
+  gd::io::write_vtp_particles(tmp.file("frame.vtp"), p, 0.125, {{"f_mag", &fmag}});
+  const std::string f = whole_file(tmp.file("frame.vtp"));
+  CHECK(f.find("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">") !=
+        std::string::npos);
+  CHECK(f.find("NumberOfPoints=\"4\" NumberOfVerts=\"4\"") != std::string::npos);
+  CHECK(vtp_array<double>(f, "TimeValue") == std::vector<double>{0.125});
+  const auto x = vtp_array<double>(f, "Points");
+  REQUIRE(x.size() == 12);
+  for (std::size_t i = 0; i < 4; ++i) {
+    CHECK(x[3 * i] == p.position(i).x);  // the doubles themselves, not a printed rounding
+    CHECK(x[3 * i + 1] == p.position(i).y);
+    CHECK(x[3 * i + 2] == p.position(i).z);
+  }
+  CHECK(vtp_array<std::int64_t>(f, "id") == std::vector<std::int64_t>{10, 11, 12, 13});
+  CHECK(vtp_array<std::int32_t>(f, "type") == std::vector<std::int32_t>{1, 2, 1, 2});
+  CHECK(vtp_array<std::int64_t>(f, "offsets") == std::vector<std::int64_t>{1, 2, 3, 4});
+  CHECK(vtp_array<double>(f, "velocity")[4] == 0.5);
+  CHECK(vtp_array<double>(f, "velocity")[5] == -1.0 / 7);
+  CHECK(vtp_array<double>(f, "f_mag") == fmag);
+  const std::vector<double> short_column{1};
+  CHECK_THROWS_WITH_AS(gd::io::write_vtp_particles(tmp.file("bad.vtp"), p, 0, {{"short", &short_column}}),
+                       doctest::Contains("'short' has 1 values for 4 particles"), gd::configuration_error);
+
+  // the channel's floor and an end wall as labelled rectangles
+  const std::vector<gd::io::vtk_polygon> walls{gd::io::axis_rectangle(2, 0.0, {0, 0, 0}, {0.02, 0.3, 0}, 0),
+                                               gd::io::axis_rectangle(1, 0.3, {0, 0, 0}, {0.02, 0, 0.1}, 1)};
+  gd::io::write_vtp_polygons(tmp.file("walls.vtp"), walls, 0.0, "wall");
+  const std::string w = whole_file(tmp.file("walls.vtp"));
+  CHECK(w.find("NumberOfPoints=\"8\"") != std::string::npos);
+  CHECK(w.find("NumberOfPolys=\"2\"") != std::string::npos);
+  CHECK(vtp_array<std::int64_t>(w, "offsets") == std::vector<std::int64_t>{4, 8});
+  CHECK(vtp_array<std::int32_t>(w, "wall") == std::vector<std::int32_t>{0, 1});
+  const auto corners = vtp_array<double>(w, "Points");
+  REQUIRE(corners.size() == 24);
+  CHECK(corners[12 + 1] == 0.3);  // the end wall at y = 0.3: every corner
+  CHECK(corners[12 + 7] == 0.3);
+  CHECK(corners[2 * 3 + 0] == 0.02);  // the floor's far corner
+  CHECK(corners[2 * 3 + 1] == 0.3);
+  CHECK_THROWS_AS(gd::io::write_vtp_polygons(tmp.file("w2.vtp"), {{{{0, 0, 0}, {1, 0, 0}}, 3}}, 0),
+                  gd::configuration_error);
+  CHECK_THROWS_AS(gd::io::axis_rectangle(3, 0, {}, {}, 0), gd::configuration_error);
+
+  // the series, written out after every entry, names with XML's characters escaped
+  gd::io::pvd_series s(tmp.file("frames.pvd"));
+  s.add(0.0, "walls.vtp", 1);
+  s.add(0.125, "frame.vtp");
+  s.add(0.25, "a&b \"frame\".vtp");
+  const std::string pvd = whole_file(tmp.file("frames.pvd"));
+  CHECK(pvd.find("<DataSet timestep=\"0.125\" group=\"\" part=\"0\" file=\"frame.vtp\"/>") != std::string::npos);
+  CHECK(pvd.find("<DataSet timestep=\"0\" group=\"\" part=\"1\" file=\"walls.vtp\"/>") != std::string::npos);
+  CHECK(pvd.find("file=\"a&amp;b &quot;frame&quot;.vtp\"") != std::string::npos);
+  CHECK(pvd.find("</Collection>\n</VTKFile>\n") != std::string::npos);
+  // a resumed run carries the series on: the earlier entries kept, in order
+  {
+    gd::io::pvd_series resumed(tmp.file("frames.pvd"), true);
+    CHECK(resumed.size() == 3);
+    CHECK(resumed.has("a&b \"frame\".vtp"));
+    resumed.add(0.5, "later.vtp");
+  }
+  const std::string carried = whole_file(tmp.file("frames.pvd"));
+  CHECK(carried.find(pvd.substr(0, pvd.find("</Collection>"))) == 0);
+  CHECK(carried.find("timestep=\"0.5\" group=\"\" part=\"0\" file=\"later.vtp\"") != std::string::npos);
+  CHECK(gd::io::pvd_series(tmp.file("new.pvd"), true).size() == 0);
+  CHECK_THROWS_AS(gd::io::write_vtp_particles(tmp.file("no/such/dir/x.vtp"), p, 0), gd::io_error);
 }

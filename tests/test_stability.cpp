@@ -2,6 +2,7 @@
 // pair and the likely cause, and leaves a checkpoint of the state it stopped in.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -106,4 +107,39 @@ TEST_CASE("stability guard: gentle contacts pass; nonsense limits are refused") 
   CHECK_FALSE(fs::exists(fs::temp_directory_path() / "graindem_never.gdck"));
   CHECK_THROWS_AS(gd::stability_guard({.max_overlap = 0}), gd::configuration_error);
   CHECK_THROWS_AS(gd::stability_guard({.max_overlap = 0.1, .every = 0}), gd::configuration_error);
+}
+
+TEST_CASE("start state: the largest overlap is measured, named and refused beyond the limit unless allowed") {
+  const gd::domain d = gd::domain::channel(0.02, 0.1);  // periodic in x
+  gd::particles p;
+  p.add({.id = 7, .radius = 1e-3, .mass = 1e-5, .position = {0.01, 0.02, 0.005}});
+  p.add({.id = 8, .radius = 1e-3, .mass = 1e-5, .position = {0.01, 0.0219, 0.005}});  // 0.1 mm: 10 % of R
+  p.add({.id = 9, .radius = 5e-4, .mass = 1e-5, .position = {0.0002, 0.05, 0.005}});
+  p.add({.id = 10, .radius = 1e-3, .mass = 1e-5, .position = {0.0196, 0.05, 0.005}});  // across x = 0: 0.6 mm apart
+  const gd::start_overlap s = gd::largest_start_overlap(p, d);
+  // the periodic pair: 1.5 mm of radii at 0.6 mm apart = 0.9 mm, 180 % of the smaller radius
+  CHECK(s.id_i == 9);
+  CHECK(s.id_j == 10);
+  CHECK(s.overlap == doctest::Approx(9e-4).epsilon(1e-9));
+  CHECK(s.fraction == doctest::Approx(1.8).epsilon(1e-9));
+  CHECK(s.overlapping_pairs == 2);
+  CHECK(gd::describe(s).find("particles 9 and 10; 2 pairs overlap") != std::string::npos);
+  CHECK_THROWS_WITH_AS(gd::check_start_overlap(p, d, 0.1, false, "use --allow"),
+                       doctest::Contains("particles 9 and 10 overlap by 0.0009 m, 180 % of the smaller radius, "
+                                         "beyond the 10 % allowed (2 pairs overlap)"),
+                       gd::configuration_error);
+  CHECK_THROWS_WITH_AS(gd::check_start_overlap(p, d, 0.1, false, "use --allow"), doctest::Contains("; use --allow"),
+                       gd::configuration_error);
+  CHECK(gd::check_start_overlap(p, d, 0.1, true).fraction == doctest::Approx(1.8));
+  CHECK(gd::check_start_overlap(p, d, 2.0, false).id_i == 9);
+  CHECK_THROWS_AS(gd::check_start_overlap(p, d, -1, true), gd::configuration_error);
+  CHECK_THROWS_AS(gd::check_start_overlap(p, d, std::nan(""), true), gd::configuration_error);
+  // apart: nothing overlaps
+  gd::particles q;
+  q.add({.id = 1, .radius = 1e-3, .mass = 1e-5, .position = {0.01, 0.02, 0.005}});
+  q.add({.id = 2, .radius = 1e-3, .mass = 1e-5, .position = {0.01, 0.0221, 0.005}});
+  const gd::start_overlap none = gd::largest_start_overlap(q, d);
+  CHECK(none.id_i == -1);
+  CHECK(none.fraction == 0);
+  CHECK(gd::describe(none) == "no two particles overlap");
 }

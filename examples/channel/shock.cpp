@@ -165,10 +165,12 @@ int shock_program(int argc, char** argv) {
   // the material and gravity of the run: the bed's unless given
   channel_example::world_inputs world(channel_example::world_use::recorded_bed);
   world.add(cli);
-  cli.list("--dump-at", o.dump_at, "times after the start for full dumps (LAMMPS text, and VTK with --vtk)",
+  cli.list("--dump-at", o.dump_at, "times after the start for full dumps (LAMMPS text, and ParaView with --vtk)",
            "T1,T2,...")
       ->group(d);
-  cli.flag("--vtk", o.vtk, "VTK files beside the dumps")->group(d);
+  cli.flag("--vtk", o.vtk, "ParaView files beside the dumps: each a .vtp frame of frames.pvd, with the walls and the "
+                           "source sheet")
+      ->group(d);
   cli.list("--tracers", o.tracer_ids, "particle ids whose paths are written", "ID1,ID2,...")->group(d);
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(d);
   cli.flag("--quiet", quiet, "no progress line (the report and the output files are written as always)")->group(d);

@@ -23,7 +23,7 @@
 #include <graindem/drive/wave_generator.hpp>
 #include <graindem/graindem.hpp>
 #include <graindem/io/progress.hpp>
-#include <graindem/io/vtk.hpp>
+#include <graindem/io/vtk_xml.hpp>
 #include <graindem/prepare/channel.hpp>
 #include <graindem/prepare/settle.hpp>
 
@@ -505,6 +505,48 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
   ga::sensor_set& sensors = *sensor_store;
   if (!resumed) sensors.take(sim, t0);  // t = 0: the settled bed before the source moves
 
+  // ParaView: each dump as a .vtp frame in frames.pvd (part 0), the floor and
+  // the end walls once (part 1, walls.vtp: label 0 the floor, 1 the end
+  // walls), and the source sheet where it is at each frame after the start
+  // (part 2: the box around its particles, its face towards the bed)
+  std::optional<gd::io::pvd_series> series;
+  auto write_vtk_frame = [&](const gd::particles& all, const dump_fields& f, double t, const std::string& name) {
+    const fs::path dir(o.out);
+    if (!series) {
+      series.emplace((dir / "frames.pvd").string(), resumed.has_value());
+      if (!series->has("walls.vtp")) {
+        const double top = 2 * bed.height;  // the open top: walls drawn to twice the fill height
+        gd::io::write_vtp_polygons(
+            (dir / "walls.vtp").string(),
+            {gd::io::axis_rectangle(2, 0, {0, 0, 0}, {bed.width, bed.length, 0}, 0),
+             gd::io::axis_rectangle(1, 0, {0, 0, 0}, {bed.width, 0, top}, 1),
+             gd::io::axis_rectangle(1, bed.length, {0, 0, 0}, {bed.width, 0, top}, 1)},
+            0, "wall");
+        series->add(0, "walls.vtp", 1);
+      }
+    }
+    gd::io::write_vtp_particles((dir / (name + ".vtp")).string(), all, t, f.columns());
+    series->add(t, name + ".vtp", 0);
+    std::vector<gd::io::vtk_polygon> sheets;
+    for (std::uint32_t mask : {out.started.source_mask, out.started.far_source_mask}) {
+      if (!mask) continue;
+      gd::vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+      for (std::size_t i = 0; i < all.size(); ++i)
+        if (all.groups()[i] & mask) {
+          const gd::vec3d x = all.position(i);
+          const double r = all.radius(i);
+          lo = {std::min(lo.x, x.x - r), std::min(lo.y, x.y - r), std::min(lo.z, x.z - r)};
+          hi = {std::max(hi.x, x.x + r), std::max(hi.y, x.y + r), std::max(hi.z, x.z + r)};
+        }
+      if (lo.x > hi.x) continue;
+      const bool near_end = mask == out.started.source_mask;
+      sheets.push_back(gd::io::axis_rectangle(1, near_end ? hi.y : lo.y, lo, hi, near_end ? 0 : 1));
+    }
+    if (!sheets.empty()) {
+      gd::io::write_vtp_polygons((dir / ("source_" + name.substr(5) + ".vtp")).string(), sheets, t, "sheet");
+      series->add(t, "source_" + name.substr(5) + ".vtp", 2);
+    }
+  };
   auto write_dump = [&](const auto& s) {
     gd::particles all;
     dump_fields f;
@@ -514,8 +556,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
     gd::io::dump_writer w((fs::path(o.out) / (std::string(name) + ".dump")).string(),
                           {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"});
     w.write(all, s.box(), s.step_count(), f.columns());
-    if (o.vtk) gd::io::write_vtk((fs::path(o.out) / (std::string(name) + ".vtk")).string(), all, s.time() - t0,
-                                 f.columns());
+    if (o.vtk) write_vtk_frame(all, f, s.time() - t0, name);
   };
 
   if (!resumed) {

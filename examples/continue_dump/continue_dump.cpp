@@ -49,6 +49,8 @@ struct options {
   std::vector<std::pair<region, gd::vec3d>> velocities;
   std::vector<region> freezes;
   bool allow_unsafe = false;
+  double max_start_overlap = 0.1;  // of the smaller radius of a pair
+  bool allow_start_overlap = false;
 };
 
 // The options, or the exit status when the program is to stop here.
@@ -122,6 +124,13 @@ std::variant<options, int> parse(int argc, char** argv) {
   cli.count("--dump-every", o.dump_every, "write a frame every K steps (0: the first and last only)")->group(r);
   cli.text("--output", o.output, "output dump file", "FILE")->group(r);
   cli.flag("--allow-unsafe-dt", o.allow_unsafe, "run even if dt exceeds 0.2 of the Rayleigh or Hertz time")->group(r);
+  cli.number("--max-start-overlap", o.max_start_overlap,
+             "refuse a start state in which two particles overlap by more than this fraction of the smaller radius")
+      ->check(cli.non_negative)
+      ->group(r);
+  cli.flag("--allow-start-overlap", o.allow_start_overlap,
+           "run a start state beyond --max-start-overlap anyway (its largest overlap is reported either way)")
+      ->group(r);
   if (const auto done = cli.parse(argc, argv, "continue_dump --dump FILE --steps N")) return *done;
 
   auto yes = [](const std::string& v) { return v == "on" || v == "yes"; };
@@ -187,6 +196,13 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
   std::size_t n_frozen = 0;
   for (const region& r : o.freezes) n_frozen += p.add_to_group(frozen, [&](std::size_t i) { return r.contains(p.position(i)); });
 
+  const gd::start_overlap start = gd::check_start_overlap(
+      p, d, o.max_start_overlap, o.allow_start_overlap,
+      "give --allow-start-overlap to run it anyway, or --max-start-overlap to change the limit");
+  // before the run, so that it is read whatever the run then does
+  std::printf("continue_dump: start state: %s%s\n", gd::describe(start).c_str(),
+              start.fraction > o.max_start_overlap ? " (beyond --max-start-overlap, run as --allow-start-overlap asked)"
+                                                   : "");
   gd::simulation_options so{.dt = o.dt, .skin = o.skin};
   so.guard.allow_unsafe = o.allow_unsafe;
   auto sim = gd::make_simulation(std::move(p), d, materials, law, gd::velocity_verlet{}, so, g,

@@ -39,6 +39,7 @@
 #include <graindem/boundary/plane_wall.hpp>
 
 #include <graindem/run/guarded_run.hpp>
+#include <graindem/run/start_state.hpp>
 #include <graindem/run/stability_guard.hpp>
 #include <graindem/integrate/velocity_verlet.hpp>
 
@@ -52,6 +53,7 @@
 #include <graindem/io/dump.hpp>
 #include <graindem/io/progress.hpp>
 #include <graindem/io/vtk.hpp>
+#include <graindem/io/vtk_xml.hpp>
 
 #include <graindem/system.hpp>
 
