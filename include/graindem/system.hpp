@@ -177,12 +177,13 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   // Drops the evaluated forces, so the next run starts with a setup evaluation
   // (needed after particles are changed from outside).
   void invalidate() { ready_ = false; }
-  // Lists the contacts of the state now, with a setup evaluation, if a
-  // rebuild is pending (particles were changed, or a distributed run loaded
-  // a checkpoint, which every process holds whole until its next rebuild),
-  // so sensors can look at them before the next step; else does nothing.
+  // While the decomposition has yet to cut the bed into this process's
+  // share (a distributed run that loaded a checkpoint holds the whole bed
+  // until its next rebuild), a setup evaluation, so each process lists the
+  // contacts of its share before sensors look at them; otherwise (a serial
+  // run keeps its checkpoint's list and forces) nothing.
   void refresh_contacts() {
-    if (!rebuild_due_) return;
+    if (!dec_.share_pending()) return;
     invalidate();
     run(0);
   }

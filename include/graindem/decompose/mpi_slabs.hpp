@@ -154,6 +154,9 @@ class mpi_slabs : public mpi_communicator {
   std::size_t share_of(const particles& p) const {
     return holds_whole_bed() ? (rank() == 0 ? p.size() : 0) : owned_of(p);
   }
+  // Whether the bed is yet to be cut into the processes' shares (before
+  // the first rebuild, or after a restart).
+  bool share_pending() const { return !started_; }
 
   // ---- the simulation's hooks around structural changes and rebuilds ----------
   // State kept beside the particles (the walls' contact history) must travel

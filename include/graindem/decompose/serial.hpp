@@ -57,6 +57,8 @@ struct serial_decomposition {
   std::size_t owned_of(const particles& p) const { return p.size(); }
   // The particles this process adds to a sum over the whole bed: all of them.
   std::size_t share_of(const particles& p) const { return p.size(); }
+  // Whether the bed is yet to be cut into this process's share: never.
+  bool share_pending() const { return false; }
   // Particles keep the ids they are given (-1: the next free one).
   static constexpr bool hands_out_ids = false;
 
