@@ -357,3 +357,69 @@ TEST_CASE("VTK XML: particles, polygons and a series, binary and appended, read 
   CHECK(gd::io::pvd_series(tmp.file("new.pvd"), true).size() == 0);
   CHECK_THROWS_AS(gd::io::write_vtp_particles(tmp.file("no/such/dir/x.vtp"), p, 0), gd::io_error);
 }
+
+TEST_CASE("dumps: gzip-compressed on write and read, LAMMPS' UNITS and TIME headers, tilted boxes refused") {
+  gd::test::temp_dir tmp;
+  gd::particles p;
+  for (int i = 0; i < 6; ++i)
+    p.add({.id = i + 1, .radius = 1.25e-3, .mass = 2e-5, .position = {0.001 * i, 0.01 / 3 * i, 0.002 + 1e-3 * i},
+           .velocity = {0, -0.1 * i, 1.0 / 3}});
+  const gd::domain d = gd::domain::channel(0.02, 0.3);
+  for (const std::string name : {"plain.dump", "packed.dump.gz"}) {
+    gd::io::dump_writer w(tmp.file(name));
+    w.write(p, d, 10);
+    w.write(p, d, 20);
+    w.close();
+  }
+  // a real gzip stream: its magic bytes
+  std::ifstream gz(tmp.file("packed.dump.gz"), std::ios::binary);
+  unsigned char magic[2] = {0, 0};
+  gz.read(reinterpret_cast<char*>(magic), 2);
+  CHECK(magic[0] == 0x1f);
+  CHECK(magic[1] == 0x8b);
+  const auto plain = gd::io::read_dump(tmp.file("plain.dump"));
+  const auto packed = gd::io::read_dump(tmp.file("packed.dump.gz"));
+  REQUIRE(packed.size() == 2);
+  REQUIRE(plain.size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CHECK(packed[k].timestep == plain[k].timestep);
+    CHECK(packed[k].columns == plain[k].columns);
+    CHECK(packed[k].values == plain[k].values);
+  }
+  CHECK(gd::io::read_last_frame(tmp.file("packed.dump.gz")).timestep == 20);
+
+  // not gzip data behind a .gz name: refused, named, not read as no frames
+  { std::ofstream(tmp.file("bad.dump.gz")) << "ITEM: TIMESTEP\n0\n"; }
+  CHECK_THROWS_WITH_AS(gd::io::read_dump(tmp.file("bad.dump.gz")), doctest::Contains("bad.dump.gz"), gd::io_error);
+  CHECK_THROWS_WITH_AS(gd::io::read_dump(tmp.file("none.dump.gz")), doctest::Contains("cannot open"), gd::io_error);
+  // a name with a quote and a space goes to gzip as an argument, not through a shell
+  {
+    gd::io::dump_writer w(tmp.file("it's a dump.gz"));
+    w.write(p, d, 30);
+    w.close();
+  }
+  CHECK(gd::io::read_last_frame(tmp.file("it's a dump.gz")).timestep == 30);
+
+  // dump_modify units yes time yes: ITEM: UNITS and ITEM: TIME before the timestep
+  {
+    std::ofstream f(tmp.file("lammps.dump"));
+    f << "ITEM: UNITS\nsi\nITEM: TIME\n0.0125\nITEM: TIMESTEP\n2500\nITEM: NUMBER OF ATOMS\n1\n"
+         "ITEM: BOX BOUNDS pp pp ff\n0 0.02\n0 0.3\n0 0.1\nITEM: ATOMS id radius mass x y z\n1 0.00125 2e-05 0.01 0.1 0.05\n"
+         "ITEM: UNITS\nsi\nITEM: TIME\n0.025\nITEM: TIMESTEP\n5000\nITEM: NUMBER OF ATOMS\n1\n"
+         "ITEM: BOX BOUNDS pp pp ff\n0 0.02\n0 0.3\n0 0.1\nITEM: ATOMS id radius mass x y z\n1 0.00125 2e-05 0.01 0.1 0.04\n";
+  }
+  const auto lammps = gd::io::read_dump(tmp.file("lammps.dump"));
+  REQUIRE(lammps.size() == 2);
+  CHECK(lammps[0].units == "si");
+  REQUIRE(lammps[1].time.has_value());
+  CHECK(*lammps[1].time == 0.025);
+  CHECK(lammps[1].timestep == 5000);
+  CHECK(lammps[1].at(0, 5) == 0.04);
+  CHECK_FALSE(plain[0].time.has_value());
+  {
+    std::ofstream f(tmp.file("tilted.dump"));
+    f << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS xy xz yz pp pp pp\n0 1 0\n0 1 0\n0 1 0\n"
+         "ITEM: ATOMS id x y z\n";
+  }
+  CHECK_THROWS_WITH_AS(gd::io::read_dump(tmp.file("tilted.dump")), doctest::Contains("triclinic box"), gd::io_error);
+}

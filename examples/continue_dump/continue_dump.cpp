@@ -62,7 +62,7 @@ std::variant<options, int> parse(int argc, char** argv) {
       "properties and model keywords, so a LIGGGHTS script translates option by option; the output is `dump "
       "custom` text that LIGGGHTS' tools, OVITO and Pizza.py read.");
   cli.text("--dump", o.dump, "LIGGGHTS/LAMMPS dump custom file (id, radius|diameter, mass|density, x y z; v, omega "
-                             "optional)", "FILE")->required()->check(CLI::ExistingFile)->group("Input");
+                             "optional; .gz read through gzip)", "FILE")->required()->check(CLI::ExistingFile)->group("Input");
   cli.text("--frame", o.frame, "which frame to continue: last, first or the timestep K", "last|first|K")
       ->check(CLI::IsMember({"last", "first"}) | cli.whole)
       ->group("Input");
@@ -122,7 +122,7 @@ std::variant<options, int> parse(int argc, char** argv) {
   cli.values("--freeze", freezes, 6, true, "freeze the particles in the region [m] (fix freeze; repeatable)",
              "XLO XHI YLO YHI ZLO ZHI")->group(r);
   cli.count("--dump-every", o.dump_every, "write a frame every K steps (0: the first and last only)")->group(r);
-  cli.text("--output", o.output, "output dump file", "FILE")->group(r);
+  cli.text("--output", o.output, "output dump file (gzip-compressed when its name ends in .gz)", "FILE")->group(r);
   cli.flag("--allow-unsafe-dt", o.allow_unsafe, "run even if dt exceeds 0.2 of the Rayleigh or Hertz time")->group(r);
   cli.number("--max-start-overlap", o.max_start_overlap,
              "refuse a start state in which two particles overlap by more than this fraction of the smaller radius")
@@ -158,14 +158,18 @@ std::variant<options, int> parse(int argc, char** argv) {
   return o;
 }
 
+// One frame at a time: a long dump's other frames are read past, not kept.
 gd::io::dump_frame select_frame(const options& o) {
-  const auto frames = gd::io::read_dump(o.dump);
-  if (frames.empty()) fail("'" + o.dump + "' holds no frame");
-  if (o.frame == "last") return frames.back();
-  if (o.frame == "first") return frames.front();
-  const long step = std::stol(o.frame);  // a whole number: checked when parsed
-  for (const auto& f : frames)
-    if (f.timestep == step) return f;
+  if (o.frame == "last") return gd::io::read_last_frame(o.dump);
+  gd::io::dump_reader r(o.dump);
+  const bool first = o.frame == "first";
+  const long step = first ? 0 : std::stol(o.frame);  // a whole number: checked when parsed
+  bool any = false;
+  while (auto f = r.next()) {
+    any = true;
+    if (first || f->timestep == step) return std::move(*f);
+  }
+  if (!any) fail("'" + o.dump + "' holds no frame");
   fail("'" + o.dump + "' has no frame at timestep " + o.frame);
 }
 
@@ -224,6 +228,7 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
     out.write(sim.state(), sim.box(), sim.step_count());
     ++frames_written;
   }
+  out.close();  // a .gz output: gzip has finished it
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& q = sim.state();
   std::printf("continue_dump: %zu particles from '%s' (timestep %lld), %zu given a velocity, %zu frozen\n",

@@ -1,7 +1,10 @@
 #pragma once
 // LAMMPS/LIGGGHTS `dump custom` text files: reading any column order (so a
 // bed can come from LIGGGHTS) and writing frames that LIGGGHTS' and LAMMPS'
-// own tools, OVITO and Pizza.py read.
+// own tools, OVITO and Pizza.py read; a name ending in ".gz" is read and
+// written gzip-compressed, as LAMMPS does. The headers LAMMPS 2022 writes
+// with `dump_modify units yes` and `time yes` (ITEM: UNITS, ITEM: TIME
+// before ITEM: TIMESTEP) are read; a triclinic box is refused by name.
 //
 // Recognised columns: id type radius|diameter mass|density x y z | xs ys zs
 // (scaled) | xu yu zu (unwrapped), vx vy vz, omegax omegay omegaz, fx fy fz,
@@ -19,12 +22,15 @@
 #include <graindem/boundary/domain.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/io/detail/text.hpp>
+#include <graindem/io/detail/text_stream.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem::io {
 
 struct dump_frame {
   std::int64_t timestep = 0;
+  std::string units;           // ITEM: UNITS (dump_modify units yes), empty when absent
+  std::optional<double> time;  // ITEM: TIME (dump_modify time yes)
   std::array<double, 3> lo{}, hi{};
   std::array<std::string, 3> boundary{"pp", "pp", "pp"};  // LAMMPS flags per axis
   std::vector<std::string> columns;
@@ -54,16 +60,23 @@ struct dump_frame {
 // Reads the frames of a dump file one after another.
 class dump_reader {
  public:
-  explicit dump_reader(std::string path) : path_(std::move(path)), in_(path_) {
-    if (!in_) throw io_error(graindem::detail::message("cannot open dump file '", path_, "'"));
-  }
+  explicit dump_reader(std::string path) : path_(std::move(path)), in_(path_, detail::text_stream::mode::read, "dump file") {}
 
   std::optional<dump_frame> next() {
     std::string line;
     while (getline(line)) {
       if (detail::trim(line).empty()) continue;
-      if (detail::trim(line) != "ITEM: TIMESTEP") fail("expected 'ITEM: TIMESTEP'", line);
       dump_frame f;
+      // LAMMPS writes these before the timestep, in this order, when asked to
+      if (detail::trim(line) == "ITEM: UNITS") {
+        f.units = std::string(detail::trim(require_line()));
+        line = require_line();
+      }
+      if (detail::trim(line) == "ITEM: TIME") {
+        f.time = detail::to_double(detail::trim(require_line()), path_, line_);
+        line = require_line();
+      }
+      if (detail::trim(line) != "ITEM: TIMESTEP") fail("expected 'ITEM: TIMESTEP'", line);
       f.timestep = detail::to_int(detail::trim(require_line()), path_, line_);
       expect_item("ITEM: NUMBER OF ATOMS");
       const std::int64_t n = detail::to_int(detail::trim(require_line()), path_, line_);
@@ -73,7 +86,7 @@ class dump_reader {
       auto flags = detail::split(std::string_view(box).substr(16));
       for (auto fl : flags)
         if (fl == "xy" || fl == "xz" || fl == "yz")
-          fail("triclinic boxes are not supported", box);
+          fail("a triclinic box (tilt factors xy xz yz) is not supported: graindem's domains are orthogonal", box);
       for (std::size_t a = 0; a < 3 && a < flags.size(); ++a) f.boundary[a] = std::string(flags[a]);
       for (std::size_t a = 0; a < 3; ++a) {
         const std::string b = require_line();
@@ -99,12 +112,13 @@ class dump_reader {
       }
       return f;
     }
+    in_.close();  // a gzip file that ended badly is an error, not the end
     return std::nullopt;
   }
 
  private:
   bool getline(std::string& line) {
-    if (!std::getline(in_, line)) return false;
+    if (!in_.getline(line)) return false;
     ++line_;
     return true;
   }
@@ -124,7 +138,7 @@ class dump_reader {
   }
 
   std::string path_;
-  std::ifstream in_;
+  detail::text_stream in_;
   std::size_t line_ = 0;
 };
 
@@ -244,16 +258,23 @@ class dump_writer {
       for (const char* k : known) ok = ok || c == k;
       if (!ok) throw configuration_error(graindem::detail::message("dump column '", c, "' is not known"));
     }
-    out_ = std::fopen(path_.c_str(), "w");
-    if (!out_) throw io_error(graindem::detail::message("cannot open '", path_, "' for writing"));
+    stream_.emplace(path_, detail::text_stream::mode::write, "dump file");
+    out_ = stream_->get();
   }
   dump_writer(const dump_writer&) = delete;
   dump_writer& operator=(const dump_writer&) = delete;
-  ~dump_writer() {
-    if (out_) std::fclose(out_);
+  // Closing in the destructor cannot report a failure: close() does.
+  ~dump_writer() = default;
+
+  // Ends the file (for a .gz file, waits for gzip), reporting a failure.
+  void close() {
+    if (stream_) stream_->close();
+    stream_.reset();
+    out_ = nullptr;
   }
 
   void write(const particles& p, const domain& d, std::int64_t step, const std::vector<extra_column>& extra = {}) {
+    if (!out_) throw io_error(graindem::detail::message("'", path_, "' is closed"));
     for (const extra_column& e : extra)
       if (!e.values || e.values->size() != p.size())
         throw configuration_error(graindem::detail::message("dump column '", e.name, "' has ",
@@ -315,6 +336,7 @@ class dump_writer {
   std::string path_;
   std::vector<std::string> columns_;
   int precision_;
+  std::optional<detail::text_stream> stream_;
   std::FILE* out_ = nullptr;
 };
 
