@@ -49,23 +49,19 @@ class text_stream {
       close();
     } catch (...) {  // a destructor does not throw; close() first to see the error
     }
+    std::free(buffer_);
   }
 
   std::FILE* get() const { return file_; }
   const std::string& path() const { return path_; }
 
   // One line without its newline; false at the end of the file.
+  // (the line buffer is kept between calls: a dump is millions of lines)
   bool getline(std::string& line) {
     if (!file_) return false;  // closed: the end was reached before
-    char* buf = nullptr;
-    std::size_t cap = 0;
-    const ssize_t n = ::getline(&buf, &cap, file_);
-    if (n < 0) {
-      std::free(buf);
-      return false;
-    }
-    line.assign(buf, std::size_t(n));
-    std::free(buf);
+    const ssize_t n = ::getline(&buffer_, &capacity_, file_);
+    if (n < 0) return false;
+    line.assign(buffer_, std::size_t(n));
     if (!line.empty() && line.back() == '\n') line.pop_back();
     return true;
   }
@@ -141,6 +137,8 @@ class text_stream {
   mode mode_;
   std::FILE* file_ = nullptr;
   pid_t child_ = -1;
+  char* buffer_ = nullptr;  // getline's, grown as needed
+  std::size_t capacity_ = 0;
 };
 
 }  // namespace graindem::io::detail
