@@ -43,12 +43,23 @@ graindem_example(minimal channel/minimal.cpp)
 foreach(_t compare_dumps continue_dump settle_channel chain1d prepare shock sweep analyze)
   graindem_program_cli(${_t})
 endforeach()
-foreach(_t prepare shock sweep analyze)
-  target_compile_definitions(${_t} PRIVATE GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# The plot scripts and the paper's tables the programs read, in the layout
+# they look for beside their own folder (examples/common/gnuplot.hpp):
+# build/share/graindem/ in the build tree, PREFIX/share/graindem/ installed.
+set(GRAINDEM_PLOT_SCRIPTS channel/plot_packing.gp channel/plot_shock.gp channel/plot_sweep.gp)
+file(GLOB GRAINDEM_PAPER_TABLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/paper/*.csv)
+foreach(_f ${GRAINDEM_PLOT_SCRIPTS})
+  get_filename_component(_name ${_f} NAME)
+  configure_file(${_f} ${PROJECT_BINARY_DIR}/share/graindem/plots/${_name} COPYONLY)
 endforeach()
-foreach(_t chain1d sweep)
-  target_compile_definitions(${_t} PRIVATE GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+foreach(_f ${GRAINDEM_PAPER_TABLES})
+  get_filename_component(_name ${_f} NAME)
+  configure_file(${_f} ${PROJECT_BINARY_DIR}/share/graindem/paper/${_name} COPYONLY)
 endforeach()
+install(TARGETS prepare shock sweep analyze chain1d continue_dump compare_dumps settle_channel
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs)
+install(FILES ${GRAINDEM_PLOT_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/graindem/plots COMPONENT programs)
+install(FILES ${GRAINDEM_PAPER_TABLES} DESTINATION ${CMAKE_INSTALL_DATADIR}/graindem/paper COMPONENT programs)
 
 if(GRAINDEM_BUILD_TESTS)
   # The LIGGGHTS packing reference continued from its first frame: graindem's
@@ -63,6 +74,32 @@ if(GRAINDEM_BUILD_TESTS)
                    --tolerance 1e-9)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
+  # LIGGGHTS' `fix nve/sphere` on a subgroup (tests/liggghts/in.unintegrated):
+  # spheres 1 and 4 left unintegrated match LIGGGHTS at every dumped step;
+  # frozen instead (fix freeze) they must not
+  set(_held_region -0.003 0.001 -0.001 0.001 -0.001 0.001)
+  set(_held_common --dump ${_ref}/unintegrated.dump --frame first --gravity 9.81 0 0 -1 --steps 60000
+                   --dump-every 250)
+  add_test(NAME example_continue_dump_unintegrated
+           COMMAND continue_dump ${_held_common} --unintegrated ${_held_region}
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/unintegrated_continued.dump)
+  set_tests_properties(example_continue_dump_unintegrated PROPERTIES LABELS example
+                       PASS_REGULAR_EXPRESSION "0 frozen, 2 left unintegrated")
+  add_test(NAME example_continue_dump_unintegrated_matches_liggghts
+           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/unintegrated_continued.dump ${_ref}/unintegrated.dump
+                   --tolerance 1e-9)
+  add_test(NAME example_continue_dump_frozen_is_not_unintegrated
+           COMMAND continue_dump ${_held_common} --freeze ${_held_region}
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/unintegrated_frozen.dump)
+  # exit status 1 (beyond the tolerance) passes; 0 (alike) or 2 (unreadable) fails
+  add_test(NAME example_continue_dump_frozen_differs_from_liggghts
+           COMMAND bash -c "\"$0\" \"$@\"; test $? -eq 1" $<TARGET_FILE:compare_dumps>
+                   ${CMAKE_CURRENT_BINARY_DIR}/unintegrated_frozen.dump ${_ref}/unintegrated.dump --tolerance 1e-3)
+  set_tests_properties(example_continue_dump_unintegrated_matches_liggghts PROPERTIES
+                       DEPENDS example_continue_dump_unintegrated LABELS example)
+  set_tests_properties(example_continue_dump_frozen_is_not_unintegrated PROPERTIES LABELS example)
+  set_tests_properties(example_continue_dump_frozen_differs_from_liggghts PROPERTIES
+                       DEPENDS example_continue_dump_frozen_is_not_unintegrated LABELS example)
   # two spheres inserted 98 % of a diameter into one another: refused, the pair
   # and its overlap named; allowed, run with the overlap reported
   set(_pair ${PROJECT_SOURCE_DIR}/tests/programs/overlapping_pair.dump)
@@ -156,6 +193,17 @@ if(GRAINDEM_BUILD_TESTS)
                    $<TARGET_FILE:analyze> ${PROJECT_SOURCE_DIR}/examples/configs ${CMAKE_CURRENT_BINARY_DIR}/world_checks)
   set_tests_properties(example_world_options PROPERTIES LABELS "example;cli"
                        PASS_REGULAR_EXPRESSION "material and world options: all checks passed")
+  add_test(NAME example_shock_gzip_dumps
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/gzip_dumps.sh $<TARGET_FILE:shock>
+                   $<TARGET_FILE:compare_dumps> $<TARGET_FILE:continue_dump> ${_smoke}/bed.gdck
+                   ${CMAKE_CURRENT_BINARY_DIR}/gzip_dumps)
+  set_tests_properties(example_shock_gzip_dumps PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  # Installed, moved, run with an output folder named with quotes and shell
+  # characters: the figures come from the moved share/graindem/plots
+  add_test(NAME example_programs_relocatable
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/relocatable.sh ${PROJECT_BINARY_DIR} ${_smoke}/bed.gdck
+                   ${CMAKE_CURRENT_BINARY_DIR}/relocatable)
+  set_tests_properties(example_programs_relocatable PROPERTIES DEPENDS example_prepare_resume LABELS "example;cli")
   # docs/options.md is the programs' --help as tables (scripts/docs/option_tables.py)
   add_test(NAME docs_options_current
            COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/docs/option_tables.py --bin ${CMAKE_CURRENT_BINARY_DIR}
@@ -240,8 +288,7 @@ if(GRAINDEM_BUILD_TESTS)
       target_link_libraries(mpi_${_p} PRIVATE ${_graindem_example_target} MPI::MPI_CXX)
       graindem_program_cli(mpi_${_p})
       target_compile_options(mpi_${_p} PRIVATE -Wall -Wextra)
-      target_compile_definitions(mpi_${_p} PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-                                                   GRAINDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+      target_compile_definitions(mpi_${_p} PRIVATE GRAINDEM_EXAMPLE_MPI)
     endforeach()
     # 1 process, 2 slabs along y, 2 boxes along z: the same c_w and c_p, the same dumps to round-off
     foreach(layout "1;0,0,0" "2;0,0,0" "2;1,1,2")
@@ -286,7 +333,7 @@ if(GRAINDEM_BUILD_TESTS)
     target_link_libraries(mpi_prepare PRIVATE ${_graindem_example_target} MPI::MPI_CXX)
     graindem_program_cli(mpi_prepare)
     target_compile_options(mpi_prepare PRIVATE -Wall -Wextra)
-    target_compile_definitions(mpi_prepare PRIVATE GRAINDEM_EXAMPLE_MPI GRAINDEM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+    target_compile_definitions(mpi_prepare PRIVATE GRAINDEM_EXAMPLE_MPI)
     set(_mpi_smoke ${CMAKE_CURRENT_BINARY_DIR}/mpi_prepare_smoke)
     set(_mpirun2 ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} 2)
     add_test(NAME example_mpi_prepare_stop

@@ -163,6 +163,67 @@ TEST_CASE("LIGGGHTS: a sphere bouncing repeatedly on a frozen sphere (history li
   }
 }
 
+TEST_CASE("LIGGGHTS: particles left out of the integration (fix nve/sphere on a subgroup)") {
+  // Spheres 1 and 4 are in no integrating fix: they keep their place and the
+  // velocity and spin they were given, feel forces, and keep their own mass
+  // in every contact. Holding them as frozen (`fix freeze`: infinitely
+  // massive, at rest) instead must give other trajectories, or the case
+  // would not tell the two apart.
+  const auto frames = gd::io::read_dump(ref + "unintegrated.dump");
+  auto make = [&](gd::force_loop loop) {
+    gd::particles p = start(frames);
+    const auto held = p.define_group("held");
+    p.add_to_group(held, [&](std::size_t i) { return p.id()[i] == 1 || p.id()[i] == 4; });
+    return std::pair{gd::make_simulation(std::move(p), bounded_box(-0.02, 0.02), gd::test::paper_materials(), law{},
+                                         gd::velocity_verlet{}, options(loop),
+                                         gd::gravity::from_direction(9.81, {0, 0, -1})),
+                     held};
+  };
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]
+", name(loop));
+    std::printf("  two spheres left unintegrated
+");
+    auto [sim, held] = make(loop);
+    CHECK(sim.leave_unintegrated(held) == 2);
+    const deviation dev = compare(sim, frames);
+    CHECK(dev.position <= tolerance);
+    CHECK(dev.velocity <= tolerance);
+    CHECK(dev.angular_velocity <= tolerance);
+    const std::size_t one = std::size_t(sim.state().index_of(1));
+    CHECK(sim.state().velocity(one).x == 0.02);  // the stale velocity is kept
+    CHECK(sim.state().position(one).x == 0.0);
+  }
+  std::printf("  the same two frozen instead (fix freeze), which must differ
+");
+  auto [frozen, held] = make(gd::force_loop::reference);
+  frozen.drive(held, gd::frozen{});
+  const deviation dev = compare(frozen, frames);
+  CHECK(dev.velocity > 1e-3);
+}
+
+TEST_CASE("LIGGGHTS: a held particle cannot be driven, nor a driven one held") {
+  const auto frames = gd::io::read_dump(ref + "unintegrated.dump");
+  gd::particles p = start(frames);
+  const auto a = p.define_group("a"), b = p.define_group("b");
+  p.add_to_group(a, [&](std::size_t i) { return p.id()[i] == 1; });
+  p.add_to_group(b, [&](std::size_t i) { return p.id()[i] == 3; });
+  auto sim = gd::make_simulation(std::move(p), bounded_box(-0.02, 0.02), gd::test::paper_materials(), law{},
+                                 gd::velocity_verlet{}, options(gd::force_loop::reference));
+  sim.leave_unintegrated(a);
+  sim.drive(b, gd::frozen{});
+  CHECK_THROWS_WITH_AS(sim.drive(a, gd::frozen{}), doctest::Contains("particle 1 is left out of the integration"),
+                       gd::configuration_error);
+  CHECK_THROWS_WITH_AS(sim.leave_unintegrated(b), doctest::Contains("particle 3 is driven by a group motion"),
+                       gd::configuration_error);
+  sim.release(a);  // releasing a group no motion drives leaves its held particles held
+  const std::size_t one = std::size_t(sim.state().index_of(1));
+  CHECK(sim.state().motion_of()[one] == gd::motion::held);
+  CHECK(sim.integrate_again(a) == 1);
+  CHECK(sim.state().motion_of()[one] == gd::motion::integrated);
+}
+
 TEST_CASE("LIGGGHTS: pair contact across the periodic x boundary") {
   for (const gd::force_loop loop : loops) {
     CAPTURE(name(loop));

@@ -24,19 +24,16 @@
 #include <graindem/validation/chain_impact.hpp>
 
 #include "../common/command_line.hpp"
+#include "../common/gnuplot.hpp"
 
 namespace gd = graindem;
 namespace gv = graindem::validation;
 namespace th = graindem::theory;
 
-#ifndef GRAINDEM_DATA_DIR
-#define GRAINDEM_DATA_DIR "data"
-#endif
-
 namespace {
 
 struct options {
-  std::string out = "out", material = "both", properties = GRAINDEM_DATA_DIR "/paper/chain1d_properties.csv";
+  std::string out = "out", material = "both", properties;  // empty: share/graindem/paper's
   double vmin = 1e-5, vmax = 10, gravity = 1.625, steel_dt = 0, soft_dt = 0, strong_from = 1.0;
   int per_decade = 2;
   bool straight = true, plot = true;
@@ -62,7 +59,10 @@ std::variant<options, int> parse(int argc, char** argv) {
       ->check(cli.non_negative);
   cli.number("--strong-from", o.strong_from, "impact speed from which the strong-impact power law is fitted", "m/s")
       ->check(cli.positive);
-  cli.text("--properties", o.properties, "the paper's chain table (materials and reference speeds)", "CSV")
+  cli.text("--properties", o.properties,
+           "the paper's chain table (materials and reference speeds; default: share/graindem/paper/"
+           "chain1d_properties.csv beside the program's folder)",
+           "CSV")
       ->check(CLI::ExistingFile);
   bool no_straight = false, no_plot = false;
   cli.flag("--no-straight", no_straight, "skip the straight chains");
@@ -74,6 +74,16 @@ std::variant<options, int> parse(int argc, char** argv) {
   }
   o.straight = !no_straight;
   o.plot = !no_plot;
+  if (o.properties.empty()) {
+    std::string searched;
+    const auto found = graindem_programs::find_shared_file("paper/chain1d_properties.csv", "", &searched);
+    if (!found) {
+      std::fprintf(stderr, "chain1d: the paper's chain1d_properties.csv was not found (looked in %s); give "
+                           "--properties CSV\n", searched.c_str());
+      return 2;
+    }
+    o.properties = found->string();
+  }
   return o;
 }
 
@@ -85,11 +95,16 @@ double implied_force(const gv::chain_material& m, double c0) {
   return th::static_force(m.youngs_modulus, m.poisson_ratio, m.radius, delta0);
 }
 
+// The script reads its folder from the gnuplot variable `dir` (handed over
+// quoted, without a shell), so any folder name works and the script can be
+// rerun by hand from inside the folder.
 void write_plot(const options& o, const std::vector<std::string>& materials, double exponent_hint) {
   const std::string gp = o.out + "/chain1d.gp";
   std::ofstream g(gp);
-  g << "set terminal pngcairo size 900,650 font \",11\"\n"
-    << "set output '" << o.out << "/chain1d.png'\n"
+  g << "# chain1d's figure: gnuplot -e \"dir='FOLDER'\" chain1d.gp (dir defaults to the current folder)\n"
+    << "if (!exists(\"dir\")) dir = '.'\n"
+    << "set terminal pngcairo size 900,650 font \",11\"\n"
+    << "set output dir.'/chain1d.png'\n"
     << "set datafile separator ','\n"
     << "set logscale xy\nset format x '10^{%L}'\nset grid\n"
     << "set xlabel 'impact velocity v_{im} [m/s]'\nset ylabel 'c_w / c_w(v_{im} = 1 m/s)'\n"
@@ -98,14 +113,14 @@ void write_plot(const options& o, const std::vector<std::string>& materials, dou
     << "plot ";
   const char* colours[] = {"#1f77b4", "#d62728"};
   for (std::size_t k = 0; k < materials.size(); ++k)
-    g << "'" << o.out << "/chain1d_sweep.csv' using 2:(stringcolumn(1) eq '" << materials[k]
+    g << "dir.'/chain1d_sweep.csv' using 2:(stringcolumn(1) eq '" << materials[k]
       << "' ? $4 : 1/0) with linespoints lw 2 pt 7 lc rgb '" << colours[k % 2] << "' title '" << materials[k]
       << "', ";
   g << "(x >= 0.1 ? x**" << exponent_hint << " : 1/0) with lines dt 2 lw 2 lc rgb 'black' title 'v_{im}^{1/5}'\n";
   g.close();
-  const std::string cmd = "gnuplot '" + gp + "'";
-  if (std::system(cmd.c_str()) != 0)
-    std::printf("  (gnuplot did not run; the plot script is %s)\n", gp.c_str());
+  const std::string why = graindem_programs::run_gnuplot({{"dir", o.out}}, gp);
+  if (!why.empty())
+    std::printf("  (no figure: %s; the plot script is %s)\n", why.c_str(), gp.c_str());
   else
     std::printf("  plot: %s/chain1d.png\n", o.out.c_str());
 }

@@ -26,6 +26,8 @@
 #include <string>
 
 #include "channel_options.hpp"
+#include "../common/gnuplot.hpp"
+#include "../common/run_log.hpp"
 #include "cli.hpp"
 #include "shock_run.hpp"
 
@@ -40,6 +42,7 @@ int main(int argc, char** argv) try {
   double length = 0, width = 0, height = 0, dt = 1e-6, phi = 0, density = 0;
   std::int64_t start_step = 0;
   bool no_plot = false, keep = false, choices = false, no_frozen_floor = false;
+  std::string plot_scripts;
   shock_example::shock_options o;
   graindem_programs::command_line cli(
       program,
@@ -79,6 +82,9 @@ int main(int argc, char** argv) try {
       ->group(in);
   cli.flag("--no-frozen-floor", no_frozen_floor, "the run had no frozen floor")->group(in);
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(in);
+  cli.text("--plot-scripts", plot_scripts,
+           "folder holding plot_shock.gp (default: share/graindem/plots beside the program's folder)", "DIR")
+      ->group(in);
   shock_example::analysis_inputs analysis;
   analysis.add(cli);
   // the theory's material: the record's unless given (dumps: the paper's,
@@ -96,6 +102,8 @@ int main(int argc, char** argv) try {
   if (record.empty() == dumps.empty()) channel_cli::usage(program, "give either --record or --dumps");
   std::filesystem::create_directories(out);
   std::ofstream(std::filesystem::path(out) / "run.toml") << o.provenance;
+  std::optional<graindem_programs::run_log> log;
+  graindem_programs::open_run_log(log, true, out, argc, argv, graindem_programs::version_text(program));
 
   shock_example::shock_outcome r;
   if (!record.empty()) {
@@ -183,12 +191,15 @@ int main(int argc, char** argv) try {
                 table.c_str());
   }
   if (plot) {
-    const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_shock.gp";
-    const std::string cmd = "gnuplot -e \"dir='" + out + "'; title='" + r.bed.source + "'; margin=" +
-                            std::to_string(r.result.params.margin) + "; length=" + std::to_string(length) + "\" '" +
-                            script + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "analyze: gnuplot failed; the CSV files are written\n");
+    const std::string why = graindem_programs::plot_with(
+        "plot_shock.gp", plot_scripts,
+        {{"dir", out}, {"title", r.bed.source}, {"margin", std::to_string(r.result.params.margin), false},
+         {"length", std::to_string(length), false}});
+    if (!why.empty()) std::fprintf(stderr, "analyze: no figure: %s; the CSV files are written\n", why.c_str());
+    log->note(why.empty() ? "figure: shock.png" : "no figure: " + why);
   }
+  log->note(std::string("results: report.txt, summary.csv") + (r.result.dz.at_rest ? ": the bed at rest" : ": the bed NOT at rest"));
+  log->finish(0);
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "%s\n", e.what());

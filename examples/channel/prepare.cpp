@@ -62,6 +62,8 @@
 #include <graindem/prepare/channel.hpp>
 
 #include "../common/command_line.hpp"
+#include "../common/gnuplot.hpp"
+#include "../common/run_log.hpp"
 #include "cli.hpp"
 #include "coulomb_choice.hpp"
 #include "program_main.hpp"
@@ -113,6 +115,7 @@ struct options {
   std::uint64_t seed = 1;
   int threads = 0;
   bool plot = true;
+  std::string plot_scripts;      // folder of plot_packing.gp; empty: share/graindem/plots
   bool progress = true;  // --quiet: none
   bool trim = false;  // with --from: cut the loaded bed down to --height first
 };
@@ -191,6 +194,9 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
   cli.number("--tolerance", o.tolerance, "the points --expect-phi allows", "%")->check(cli.non_negative)->group(t);
   bool no_plot = false, quiet = false;
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(r);
+  cli.text("--plot-scripts", o.plot_scripts,
+           "folder holding plot_packing.gp (default: share/graindem/plots beside the program's folder)", "DIR")
+      ->group(r);
   cli.flag("--quiet", quiet, "no progress line (the report and the output files are written as always)")->group(r);
   channel_example::world_inputs world;
   world.add(cli);
@@ -299,9 +305,10 @@ double analyse(const gd::particles& bed, const gd::domain& box, const options& o
 
 namespace {
 
-// The preparation; `sim` is an empty channel (serial or distributed).
+// The preparation; `sim` is an empty channel (serial or distributed); `log`
+// the run log (process 0's; none elsewhere).
 template <class Sim>
-int prepare(Sim& sim, const options& o) {
+int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
   const whole_bed<Sim> whole{sim};
   const bool root = whole.root();
   std::FILE* const progress_out = root && o.progress ? stderr : nullptr;
@@ -387,6 +394,12 @@ int prepare(Sim& sim, const options& o) {
                     bar.elapsed(), sim.time(), now, pour.inserted(), total, rate_now / 1e6, total,
                     double(total) * (pour_steps - sim.time() / o.dt) / rate_now / 3600, o.settle_limit,
                     double(total) * settle_steps / rate_now / 3600, path.c_str());
+        if (log) {
+          char line[256];
+          std::snprintf(line, sizeof line, "pouring stopped at the wall-time budget at t = %.4f s, %zu particles, "
+                        "%.2f million particle-steps/s; continue with --resume", sim.time(), now, rate_now / 1e6);
+          log->note(line);
+        }
         return 0;
       }
       if (!pour.done()) continue;
@@ -515,6 +528,10 @@ int prepare(Sim& sim, const options& o) {
   dump.write(bed, sim.box(), sim.step_count());
   const double phi = analyse(bed, sim.box(), o, pre, final_height, lost, report);
   std::ofstream(fs::path(o.out) / "report.txt") << report.str();
+  if (log) {  // the report's lines carry each stage's throughput
+    std::istringstream lines(report.str());
+    for (std::string l; std::getline(lines, l);) log->note("report: " + l);
+  }
   std::fputs(report.str().c_str(), stdout);
 
   int status = 0;
@@ -525,9 +542,8 @@ int prepare(Sim& sim, const options& o) {
     status = std::fabs(off) <= o.tolerance ? 0 : 3;
   }
   if (o.plot) {
-    const fs::path script = fs::path(GRAINDEM_EXAMPLES_DIR) / "channel" / "plot_packing.gp";
-    const std::string cmd = "gnuplot -e \"dir='" + o.out + "'\" '" + script.string() + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "prepare: gnuplot failed; the CSV files are written\n");
+    const std::string why = graindem_programs::plot_with("plot_packing.gp", o.plot_scripts, {{"dir", o.out}});
+    if (!why.empty()) std::fprintf(stderr, "prepare: no figure: %s; the CSV files are written\n", why.c_str());
   }
   return status;
 }
@@ -547,7 +563,10 @@ int main(int argc, char** argv) {
     // the pour's grains meet at up to the insertion speed plus their fall from the insertion plane
     const double g = std::max(0.0, o.world.vertical_gravity());
     o.world.check_time_step(o.dt, 2.0 + std::sqrt(2 * g * (o.height + 0.10)));
-    return channel_example::with_coulomb(o.coulomb, [&](auto limit) {
+    std::optional<graindem_programs::run_log> log;
+    graindem_programs::open_run_log(log, channel_example::is_root(), o.out, argc, argv,
+                                    graindem_programs::version_text("prepare"));
+    const int status = channel_example::with_coulomb(o.coulomb, [&](auto limit) {
       const auto laws = gd::channel::laws_for<decltype(limit)>(o.torsion_torque);
 #if defined(GRAINDEM_EXAMPLE_MPI)
       auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo, o.world.materials(true), so,
@@ -555,7 +574,9 @@ int main(int argc, char** argv) {
 #else
       auto sim = gd::channel::make(gd::particles{}, geo, o.world.materials(true), so, laws);
 #endif
-      return prepare(sim, o);
+      return prepare(sim, o, log ? &*log : nullptr);
     });
+    if (log) log->finish(status);
+    return status;
   });
 }

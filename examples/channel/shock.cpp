@@ -81,6 +81,8 @@
 #include <string>
 
 #include "channel_options.hpp"
+#include "../common/gnuplot.hpp"
+#include "../common/run_log.hpp"
 #include "cli.hpp"
 #include "program_main.hpp"
 #include "shock_run.hpp"
@@ -112,6 +114,7 @@ using channel_example::is_root;
 int shock_program(int argc, char** argv) {
   shock_example::shock_options o;
   bool no_plot = false, quiet = false;
+  std::string plot_scripts;
   double expect_acoustic = 0, expect_dz_above = std::nan(""), expect_dz_below = std::nan("");
   graindem_programs::command_line cli(
       program,
@@ -168,11 +171,17 @@ int shock_program(int argc, char** argv) {
   cli.list("--dump-at", o.dump_at, "times after the start for full dumps (LAMMPS text, and ParaView with --vtk)",
            "T1,T2,...")
       ->group(d);
+  cli.flag("--gzip-dumps", o.gzip_dumps, "write the --dump-at dumps gzip-compressed (dump_T.dump.gz; OVITO, LAMMPS' "
+                                         "tools and continue_dump read them)")
+      ->group(d);
   cli.flag("--vtk", o.vtk, "ParaView files beside the dumps: each a .vtp frame of frames.pvd, with the walls and the "
                            "source sheet")
       ->group(d);
   cli.list("--tracers", o.tracer_ids, "particle ids whose paths are written", "ID1,ID2,...")->group(d);
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(d);
+  cli.text("--plot-scripts", plot_scripts,
+           "folder holding plot_shock.gp (default: share/graindem/plots beside the program's folder)", "DIR")
+      ->group(d);
   cli.flag("--quiet", quiet, "no progress line (the report and the output files are written as always)")->group(d);
   cli.optional_number("--expect-acoustic", expect_acoustic,
                       "exit status 3 unless c_w is within this fraction of (sqrt(3)/2) c0(delta0)")
@@ -200,6 +209,8 @@ int shock_program(int argc, char** argv) {
 #if defined(GRAINDEM_EXAMPLE_MPI)
   const std::array<int, 3> grid = run.grid();
 #endif
+  std::optional<graindem_programs::run_log> log;
+  graindem_programs::open_run_log(log, is_root(), o.out, argc, argv, graindem_programs::version_text(program));
 
 #if defined(GRAINDEM_EXAMPLE_MPI)
   const shock_example::shock_outcome r =
@@ -208,10 +219,17 @@ int shock_program(int argc, char** argv) {
   const shock_example::shock_outcome r = shock_example::run_shock(o);
 #endif
   if (!is_root()) return 0;
+  char line[256];
+  std::snprintf(line, sizeof line, "stepping: %.4g particle-steps in %.1f s of wall time (every piece so far), %.2f "
+                "million particle-steps/s", r.work, r.wall, r.wall > 0 ? r.work / r.wall / 1e6 : 0.0);
+  log->note(line);
   if (r.stopped) {
     std::printf("shock: stopped after %.0f s of wall time, %.1f %% of the run, with %s; continue with the same "
                 "options and --resume\n",
                 r.wall, 100 * r.progress_fraction, r.resume_path.c_str());
+    log->note("stopped at the wall-time budget, " + std::to_string(100 * r.progress_fraction) + " % of the run; " +
+              "continue with the same options and --resume");
+    log->finish(0);
     return 0;
   }
   const std::string report = shock_example::write_results(r, o, o.out);
@@ -220,15 +238,17 @@ int shock_program(int argc, char** argv) {
               "final.gdck%s}\n",
               o.out.c_str(), plot ? ",shock.png" : "");
   if (plot) {
-    const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_shock.gp";
     char title[160];
     std::snprintf(title, sizeof title, "%c wave, v_p = %g m/s, phi0 = %.1f %%", o.wave, o.source.speed,
                   100 * r.bed.phi);
-    const std::string cmd = "gnuplot -e \"dir='" + o.out + "'; title='" + title + "'; margin=" +
-                            std::to_string(r.result.params.margin) + "; length=" + std::to_string(r.bed.length) +
-                            "\" '" + script + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "shock: gnuplot failed; the CSV files are written\n");
+    const std::string why = graindem_programs::plot_with(
+        "plot_shock.gp", plot_scripts,
+        {{"dir", o.out}, {"title", title}, {"margin", std::to_string(r.result.params.margin), false},
+         {"length", std::to_string(r.bed.length), false}});
+    if (!why.empty()) std::fprintf(stderr, "shock: no figure: %s; the CSV files are written\n", why.c_str());
+    log->note(why.empty() ? "figure: shock.png" : "no figure: " + why);
   }
+  log->note("results: report.txt, summary.csv" + std::string(r.result.dz.at_rest ? ": the bed at rest" : ": the bed NOT at rest"));
   int status = 0;
   const graindem::analyze::shock_result& res = r.result;
   if (expect_acoustic > 0) {
@@ -249,8 +269,10 @@ int shock_program(int argc, char** argv) {
   }
   if (r.lost > 0) {
     std::fprintf(stderr, "shock: %zu particles left the channel during the run (see final.gdck)\n", r.lost);
-    return 4;
+    log->note(std::to_string(r.lost) + " particles left the channel during the run (see final.gdck)");
+    status = 4;
   }
+  log->finish(status);
   return status;
 }
 

@@ -61,6 +61,7 @@ struct shock_options {
   bool scale_sampling = true;
   ga::shock_analysis_params analysis{};
   std::vector<double> dump_at;     // [s] after the start: full dumps (LAMMPS text, and VTK if vtk)
+  bool gzip_dumps = false;         // the dumps written gzip-compressed (dump_T.dump.gz, as LAMMPS' dump custom/gz)
   bool vtk = false;
   int threads = 0;
   // the run stops (writing DIR/stopped.gdck) if a contact overlaps by more
@@ -537,9 +538,10 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
     if (!gather_for_dump(s, fields_of(s, start, bed.width), all, f)) return;
     char name[64];
     std::snprintf(name, sizeof name, "dump_%.6f", s.time() - t0);
-    gd::io::dump_writer w((fs::path(o.out) / (std::string(name) + ".dump")).string(),
+    gd::io::dump_writer w((fs::path(o.out) / (std::string(name) + (o.gzip_dumps ? ".dump.gz" : ".dump"))).string(),
                           {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"});
     w.write(all, s.box(), s.step_count(), f.columns());
+    w.close();  // a .gz dump: gzip has finished it before the run goes on
     if (o.vtk) write_vtk_frame(all, f, s.time() - t0, name);
   };
 

@@ -33,6 +33,8 @@
 #include <string>
 
 #include "channel_options.hpp"
+#include "../common/gnuplot.hpp"
+#include "../common/run_log.hpp"
 #include "program_main.hpp"
 #include "shock_run.hpp"
 
@@ -66,6 +68,7 @@ int sweep_program(int argc, char** argv) {
   double strong = 1.0;  // [m/s] the v_p from which impacts count as strong for the exponent fit
   std::vector<double> expect_list;
   bool no_plot = false, quiet = false;
+  std::string plot_scripts;
   graindem_programs::command_line cli(
       program,
       "A v_p sweep of single P (or S) waves over one or more prepared beds, writing the columns of the seed "
@@ -85,6 +88,11 @@ int sweep_program(int argc, char** argv) {
   cli.list("--expect-exponent", expect_list, "exit status 3 unless a lies in [LO, HI] (tests)", "LO,HI", 2)
       ->group("Tests");
   cli.flag("--no-plot", no_plot, "no gnuplot figure")->group(g);
+  cli.text("--plot-scripts", plot_scripts,
+           "folder holding plot_sweep.gp and wave_sweep.csv (default: share/graindem/plots and share/graindem/paper "
+           "beside the program's folder)",
+           "DIR")
+      ->group(g);
   cli.flag("--quiet", quiet, "no progress line (the report and the output files are written as always)")->group(g);
   shock_example::run_inputs run;
   run.add(cli, base);
@@ -123,6 +131,15 @@ int sweep_program(int argc, char** argv) {
     runs.open(std::filesystem::path(out) / "runs.csv");
     sweep.open(std::filesystem::path(out) / "sweep.csv");
   }
+  std::optional<graindem_programs::run_log> log;
+  graindem_programs::open_run_log(log, root, out, argc, argv, graindem_programs::version_text(cli.program()));
+  auto note = [&](const std::string& s) {
+    if (log) log->note(s);
+  };
+  auto done = [&](int s) {
+    if (log) log->finish(s);
+    return s;
+  };
   runs << "bed," << shock_example::summary_header() << '\n';
   sweep << "bed,n,v_p_m_s,beds,cw_mean,cw_sigma,cp_mean,cp_sigma,vm_mm_s,vm_sigma,delta_m_um,delta_m_sigma,"
            "vm_over_cp_e3,dz_mm,dz_sigma_mm,delta0_um,c0_predicted_m_s,mach,soliton_m_s,z_loft_m,dz_reselected_mm,"
@@ -158,6 +175,7 @@ int sweep_program(int argc, char** argv) {
         // finished in an earlier piece: its summary is its row
         const shock_example::summary f = shock_example::read_summary(o.out);
         add_run(beds[b], f);
+        note(std::string(dir) + ": finished in an earlier piece");
         continue;
       }
       o.resume = resume && stopped_before;
@@ -168,7 +186,8 @@ int sweep_program(int argc, char** argv) {
             std::printf("sweep: stopped after %.0f s of wall time before v_p = %g m/s on %s; continue with the same "
                         "options and --resume\n",
                         agreed_elapsed(started), v, o.bed.c_str());
-          return 0;
+          note("stopped at the wall-time budget before " + std::string(dir) + "; continue with --resume");
+          return done(0);
         }
       }
       if (root) std::fprintf(stderr, "sweep: v_p = %g m/s on %s%s\n", v, o.bed.c_str(), o.resume ? " (resumed)" : "");
@@ -179,12 +198,17 @@ int sweep_program(int argc, char** argv) {
 #else
       const shock_example::shock_outcome r = shock_example::run_shock(o);
 #endif
+      char line[256];
+      std::snprintf(line, sizeof line, "%s%s: %.4g particle-steps in %.1f s of wall time, %.2f million "
+                    "particle-steps/s%s", dir, o.resume ? " (resumed)" : "", r.work, r.wall,
+                    r.wall > 0 ? r.work / r.wall / 1e6 : 0.0, r.stopped ? ", stopped at the budget" : "");
+      note(line);
       if (r.stopped) {
         if (root)
           std::printf("sweep: stopped after %.0f s of wall time in v_p = %g m/s on %s (%.1f %% of that run); continue "
                       "with the same options and --resume\n",
                       agreed_elapsed(started), v, o.bed.c_str(), 100 * r.progress_fraction);
-        return 0;
+        return done(0);
       }
       if (root) shock_example::write_results(r, o, o.out);
       add_run(beds[b], shock_example::summary_of(r, o.wave, v));
@@ -237,12 +261,15 @@ int sweep_program(int argc, char** argv) {
   if (!root) return status;
   std::printf("files: %s/{runs.csv,sweep.csv%s} and one folder per run\n", out.c_str(), plot ? ",sweep.png" : "");
   if (plot) {
-    const std::string script = std::string(GRAINDEM_EXAMPLES_DIR) + "/channel/plot_sweep.gp";
-    const std::string cmd = "gnuplot -e \"dir='" + out + "'; paper='" + GRAINDEM_DATA_DIR +
-                            "/paper/wave_sweep.csv'\" '" + script + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "sweep: gnuplot failed; the CSV files are written\n");
+    std::string searched;
+    const auto paper = graindem_programs::find_shared_file("paper/wave_sweep.csv", plot_scripts, &searched);
+    const std::string why =
+        paper ? graindem_programs::plot_with("plot_sweep.gp", plot_scripts, {{"dir", out}, {"paper", paper->string()}})
+              : "the paper's wave_sweep.csv was not found (looked in " + searched + ")";
+    if (!why.empty()) std::fprintf(stderr, "sweep: no figure: %s; the CSV files are written\n", why.c_str());
+    note(why.empty() ? "figure: sweep.png" : "no figure: " + why);
   }
-  return status;
+  return done(status);
 }
 
 }  // namespace

@@ -29,6 +29,18 @@ for f in sensors.gdsn final.gdck summary.csv depth.csv arrivals.csv dilation.csv
   cmp "$out/whole/$f" "$out/pieces/$f"
 done
 echo "shock: $pieces pieces, equal to the unbroken run"
+# one run.log tells every piece: each command, the refused resume as stopped
+# by an error, the others' exit status, the stops at the budget
+log="$out/pieces/run.log"
+count() { grep -c -- "$1" "$log" || true; }
+[ "$(count '^command: ')" -eq $((pieces + 1)) ] || { echo "run.log: not one command line per piece"; cat "$log"; exit 1; }
+[ "$(count '^# the same run, resumed')" -eq "$pieces" ] || { echo "run.log: the resumed pieces are not marked"; cat "$log"; exit 1; }
+[ "$(count '^ended: .*exit status 0; wall ')" -eq "$pieces" ] || { echo "run.log: not one end per piece"; cat "$log"; exit 1; }
+[ "$(count '^ended: .*stopped by an error')" -eq 1 ] || { echo "run.log: the refused resume is not logged"; cat "$log"; exit 1; }
+[ "$(count 'stopped at the wall-time budget')" -eq $((pieces - 1)) ] || { echo "run.log: the stops are not logged"; cat "$log"; exit 1; }
+grep -q -- "--speed 2 --out $out/pieces --resume\$" "$log" || { echo "run.log: the command is not as typed"; cat "$log"; exit 1; }
+grep -q "stepping: .* million particle-steps/s" "$log" || { echo "run.log: no throughput"; cat "$log"; exit 1; }
+echo "shock: run.log tells the $pieces pieces and the refused resume"
 
 sweep_run=(--beds "$bed" --speeds 0.5,2 --dt 4e-6 --duration 0.004 --threads 1 --no-plot)
 "$sweep" "${sweep_run[@]}" --out "$out/sweep_whole" > /dev/null 2>&1

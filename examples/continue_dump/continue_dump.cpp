@@ -15,6 +15,7 @@
 #include <graindem/graindem.hpp>
 
 #include "../common/command_line.hpp"
+#include "../common/run_log.hpp"
 
 namespace gd = graindem;
 
@@ -47,7 +48,7 @@ struct options {
   double dt = 1e-6, skin = 0.0005;
   long steps = 0, dump_every = 0;
   std::vector<std::pair<region, gd::vec3d>> velocities;
-  std::vector<region> freezes;
+  std::vector<region> freezes, unintegrated;
   bool allow_unsafe = false;
   double max_start_overlap = 0.1;  // of the smaller radius of a pair
   bool allow_start_overlap = false;
@@ -115,12 +116,18 @@ std::variant<options, int> parse(int argc, char** argv) {
   cli.number("--dt", o.dt, "time step", "s")->check(cli.positive)->group(r);
   cli.number("--skin", o.skin, "neighbour skin", "m")->check(cli.non_negative)->group(r);
   cli.count("--steps", o.steps, "steps to run")->required()->group(r);
-  std::vector<double> velocities, freezes;
+  std::vector<double> velocities, freezes, unintegrated;
   cli.values("--velocity", velocities, 9, true,
              "set the velocity [m/s] of the particles whose centre is in the box region [m] (repeatable, applied in "
              "order)", "XLO XHI YLO YHI ZLO ZHI VX VY VZ")->group(r);
   cli.values("--freeze", freezes, 6, true, "freeze the particles in the region [m] (fix freeze; repeatable)",
              "XLO XHI YLO YHI ZLO ZHI")->group(r);
+  cli.values("--unintegrated", unintegrated, 6, true,
+             "leave the particles in the region [m] out of the integration, as LIGGGHTS leaves those outside every "
+             "fix nve/sphere group: they keep their place, velocity and spin, feel forces and keep their own mass "
+             "in contacts (repeatable)",
+             "XLO XHI YLO YHI ZLO ZHI")
+      ->group(r);
   cli.count("--dump-every", o.dump_every, "write a frame every K steps (0: the first and last only)")->group(r);
   cli.text("--output", o.output, "output dump file (gzip-compressed when its name ends in .gz)", "FILE")->group(r);
   cli.flag("--allow-unsafe-dt", o.allow_unsafe, "run even if dt exceeds 0.2 of the Rayleigh or Hertz time")->group(r);
@@ -155,6 +162,10 @@ std::variant<options, int> parse(int argc, char** argv) {
     const double* v = &freezes[i];
     o.freezes.push_back(region{{v[0], v[2], v[4]}, {v[1], v[3], v[5]}});
   }
+  for (std::size_t i = 0; i + 6 <= unintegrated.size(); i += 6) {
+    const double* v = &unintegrated[i];
+    o.unintegrated.push_back(region{{v[0], v[2], v[4]}, {v[1], v[3], v[5]}});
+  }
   return o;
 }
 
@@ -179,7 +190,8 @@ using cohesion_choice = std::variant<gd::sjkr, gd::none>;
 using rolling_choice = std::variant<gd::epsd, gd::epsd2, gd::epsd3, gd::none>;
 
 template <class Law>
-int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::domain d, Law law) {
+int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::domain d, Law law,
+        graindem_programs::run_log& log) {
   const gd::material_table materials({{.youngs_modulus = o.Y, .poisson_ratio = o.nu}},
                                      {.restitution = o.e, .friction = o.mu, .rolling_friction = o.mu_r,
                                       .rolling_damping = o.eta_r, .cohesion_energy_density = o.k_c});
@@ -199,6 +211,8 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
   const std::uint32_t frozen = p.define_group("frozen");
   std::size_t n_frozen = 0;
   for (const region& r : o.freezes) n_frozen += p.add_to_group(frozen, [&](std::size_t i) { return r.contains(p.position(i)); });
+  const std::uint32_t held = p.define_group("unintegrated");
+  for (const region& r : o.unintegrated) p.add_to_group(held, [&](std::size_t i) { return r.contains(p.position(i)); });
 
   const gd::start_overlap start = gd::check_start_overlap(
       p, d, o.max_start_overlap, o.allow_start_overlap,
@@ -207,12 +221,14 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
   std::printf("continue_dump: start state: %s%s\n", gd::describe(start).c_str(),
               start.fraction > o.max_start_overlap ? " (beyond --max-start-overlap, run as --allow-start-overlap asked)"
                                                    : "");
+  log.note("start state: " + gd::describe(start));
   gd::simulation_options so{.dt = o.dt, .skin = o.skin};
   so.guard.allow_unsafe = o.allow_unsafe;
   auto sim = gd::make_simulation(std::move(p), d, materials, law, gd::velocity_verlet{}, so, g,
                                  gd::plane_walls<Law>(std::move(walls)));
   sim.set_clock(frame.timestep, double(frame.timestep) * o.dt);
   if (n_frozen) sim.drive(frozen, gd::frozen{});
+  const std::size_t n_held = sim.leave_unintegrated(held);
 
   gd::io::dump_writer out(o.output, {"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegax",
                                      "omegay", "omegaz", "fx", "fy", "fz"});
@@ -231,8 +247,9 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
   out.close();  // a .gz output: gzip has finished it
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& q = sim.state();
-  std::printf("continue_dump: %zu particles from '%s' (timestep %lld), %zu given a velocity, %zu frozen\n",
-              q.size(), o.dump.c_str(), static_cast<long long>(frame.timestep), set_v, n_frozen);
+  std::printf("continue_dump: %zu particles from '%s' (timestep %lld), %zu given a velocity, %zu frozen, %zu left "
+              "unintegrated\n",
+              q.size(), o.dump.c_str(), static_cast<long long>(frame.timestep), set_v, n_frozen, n_held);
   std::printf("  ran %ld steps of %g s to timestep %lld (t = %.9g s)\n", o.steps, o.dt,
               static_cast<long long>(sim.step_count()), sim.time());
   std::printf("  kinetic energy %.9g J (rotational %.9g J), %zu pair contacts, %zu neighbour builds\n",
@@ -245,6 +262,12 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
                 l.last_state.position.z);
   std::printf("  %zu frames written to '%s'; %.3g s wall clock, %.3g million particle-steps/s\n", frames_written,
               o.output.c_str(), wall, wall > 0 ? double(q.size()) * double(o.steps) / wall / 1e6 : 0.0);
+  char line[320];
+  std::snprintf(line, sizeof line, "%zu particles (%zu frozen, %zu left unintegrated), %ld steps of %g s in %.3g s of "
+                "wall time, %.3g million particle-steps/s; %zu frames written, %zu particles lost",
+                q.size(), n_frozen, n_held, o.steps, o.dt, wall,
+                wall > 0 ? double(q.size()) * double(o.steps) / wall / 1e6 : 0.0, frames_written, sim.lost().size());
+  log.note(line);
   return 0;
 }
 
@@ -255,6 +278,9 @@ int main(int argc, char** argv) {
   if (const int* status = std::get_if<int>(&parsed)) return *status;
   const options& o = std::get<options>(parsed);
   try {
+    // beside the output: OUTPUT.log
+    graindem_programs::run_log log(o.output + ".log", graindem_programs::typed_command(argc, argv),
+                                   graindem_programs::version_text("continue_dump"));
     const gd::io::dump_frame frame = select_frame(o);
     const std::optional<double> density = o.density > 0 ? std::optional<double>(o.density) : std::nullopt;
     gd::particles p = gd::io::to_particles(frame, {.density = density, .radius = std::nullopt});
@@ -293,12 +319,14 @@ int main(int argc, char** argv) {
     else fail("--rolling: expected epsd, epsd2, epsd3 or none");
     const gd::hertz normal{{.limit_force = o.limit_force, .tangential_damping = o.tangential_damping}};
 
-    return std::visit(
+    const int status = std::visit(
         [&](auto t, auto c, auto r) {
           using law = gd::contact_law<gd::hertz, decltype(t), decltype(c), decltype(r)>;
-          return run(o, frame, std::move(p), d, law{normal, t, c, r});
+          return run(o, frame, std::move(p), d, law{normal, t, c, r}, log);
         },
         tan, coh, rol);
+    log.finish(status);
+    return status;
   } catch (const gd::error& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -270,6 +270,16 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   // Returns the group(s) `mask` to the integrator.
   void release(std::uint32_t mask) { drivers_.release(p_, mask); }
 
+  // Leaves the particles now in group(s) `mask` out of the integration, as
+  // LIGGGHTS leaves those outside every `fix nve/sphere` group: they keep
+  // their position, velocity and spin, feel forces and keep their own mass
+  // in their contacts (a frozen particle, `fix freeze`, is infinitely
+  // massive instead). A driven particle is refused. Returns how many (under
+  // a distributed decomposition, of this process's).
+  std::size_t leave_unintegrated(std::uint32_t mask) { return drivers_.hold(p_, mask); }
+  // Returns the held particles of group(s) `mask` to the integrator.
+  std::size_t integrate_again(std::uint32_t mask) { return drivers_.unhold(p_, mask); }
+
   // ---- state ----------------------------------------------------------------
   // This process's particles: under a distributed decomposition the owned
   // ones, [0, owned_count()), followed by ghosts.

@@ -64,6 +64,10 @@ class driver_set {
       for (const driver& other : drivers_)
         if (p.groups()[i] & other.mask)
           throw configuration_error(detail::message("particle ", p.id()[i], " is already driven by another group motion"));
+      if (p.motion_of()[i] == motion::held)
+        throw configuration_error(detail::message("particle ", p.id()[i],
+                                                  " is left out of the integration (held); integrate it again before "
+                                                  "driving it"));
       p.set_motion(i, motion::driven);
       o[3 * i] = p[field::x][i];
       o[3 * i + 1] = p[field::y][i];
@@ -81,7 +85,7 @@ class driver_set {
     drivers_.erase(std::remove_if(drivers_.begin(), drivers_.end(), [&](const driver& d) { return d.mask == mask; }),
                    drivers_.end());
     for (std::size_t i = 0; i < p.size(); ++i)
-      if ((p.groups()[i] & mask) && !drives(p, i)) p.set_motion(i, motion::integrated);
+      if ((p.groups()[i] & mask) && p.driven(i) && !drives(p, i)) p.set_motion(i, motion::integrated);
   }
   // Takes the particles of group(s) `mask` for which pred(index) holds out
   // of the group and, unless another motion drives them, back to the
@@ -92,9 +96,37 @@ class driver_set {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!(p.groups()[i] & mask) || !pred(i)) continue;
       p.groups()[i] &= ~mask;
-      if (!drives(p, i)) p.set_motion(i, motion::integrated);
+      if (p.driven(i) && !drives(p, i)) p.set_motion(i, motion::integrated);
       ++n;
     }
+    return n;
+  }
+
+  // Leaves the particles now in group(s) `mask` out of the integration
+  // (motion::held, LIGGGHTS' particles outside every `fix nve/sphere`
+  // group); returns how many. A driven particle is refused: it is not
+  // integrated already, and a held one would keep the prescription's last
+  // velocity with its own finite mass, which no LIGGGHTS script does either.
+  std::size_t hold(particles& p, std::uint32_t mask) const {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!(p.groups()[i] & mask)) continue;
+      if (p.driven(i))
+        throw configuration_error(detail::message("particle ", p.id()[i],
+                                                  " is driven by a group motion; it cannot also be left unintegrated"));
+      p.set_motion(i, motion::held);
+      ++n;
+    }
+    return n;
+  }
+  // Returns the held particles of group(s) `mask` to the integrator; returns how many.
+  std::size_t unhold(particles& p, std::uint32_t mask) const {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if ((p.groups()[i] & mask) && p.motion_of()[i] == motion::held) {
+        p.set_motion(i, motion::integrated);
+        ++n;
+      }
     return n;
   }
 

@@ -3,7 +3,8 @@
 //   initial: v += dt/2 f/m;  x += dt v;  w += dt/2 tau/I
 //   (forces are then evaluated at x(t+dt) with the half-step velocities)
 //   final:   v += dt/2 f/m;  w += dt/2 tau/I
-// with I = 0.4 m R^2. Driven particles are skipped: their motion is prescribed.
+// with I = 0.4 m R^2. Driven particles are skipped (their motion is
+// prescribed), and so are held ones (left out of the integration).
 #include <cmath>
 
 #include <xsimd/xsimd.hpp>
@@ -40,8 +41,8 @@ namespace detail {
 
 // One half kick (and, in the first half, the drift) for the particles
 // [begin, end), a SIMD batch at a time: the same operations in the same order
-// as the scalar helpers above, so results are identical; driven particles keep
-// their values.
+// as the scalar helpers above, so results are identical; driven and held
+// particles keep their values.
 template <bool Drift>
 void verlet_batch(particles& p, std::size_t begin, std::size_t end, double dt) {
   using B = xsimd::batch<double>;
@@ -58,7 +59,7 @@ void verlet_batch(particles& p, std::size_t begin, std::size_t end, double dt) {
   const motion* mo = p.motion_of();
   alignas(storage_alignment) double keep[W];
   for (std::size_t i = begin; i < end; i += W) {
-    for (std::size_t l = 0; l < W; ++l) keep[l] = mo[i + l] == motion::driven ? 1.0 : 0.0;
+    for (std::size_t l = 0; l < W; ++l) keep[l] = mo[i + l] != motion::integrated ? 1.0 : 0.0;
     const auto driven = B::load_aligned(keep) != B(0.0);
     const B mass = B::load_aligned(m + i), rad = B::load_aligned(r + i);
     const B dtfm = B(dtf) / mass;
@@ -126,7 +127,7 @@ struct limited_velocity_verlet {
     GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static) reduction(+ : count))
     for (long q = 0; q < n; ++q) {
       const std::size_t i = std::size_t(q);
-      if (mo[i] == motion::driven) continue;
+      if (mo[i] != motion::integrated) continue;
       detail::half_kick(p, i, dtf);
       count += limit(p, i, dt);
       detail::drift(p, i, dt);
@@ -142,7 +143,7 @@ struct limited_velocity_verlet {
     GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static) reduction(+ : count))
     for (long q = 0; q < n; ++q) {
       const std::size_t i = std::size_t(q);
-      if (mo[i] == motion::driven) continue;
+      if (mo[i] != motion::integrated) continue;
       detail::half_kick(p, i, dtf);
       count += limit(p, i, dt);
       detail::half_kick_rotation(p, i, dtf);

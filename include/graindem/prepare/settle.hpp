@@ -3,7 +3,8 @@
 // every particle's velocity and spin to zero every `zero_every` seconds,
 // until the mean magnitude of the net force per particle (contacts, walls
 // and gravity, as LIGGGHTS' f) falls below `threshold`, or `time_limit`
-// has passed. The criterion is sampled at each zeroing and returned, so the
+// has passed. Driven and held particles, which cannot move, are left out of
+// the criterion; held ones are zeroed with the rest. The criterion is sampled at each zeroing and returned, so the
 // approach to rest can be inspected and plotted. Under a distributed
 // decomposition the criterion is the whole bed's, the same on every process.
 #include <cmath>
@@ -43,7 +44,7 @@ inline settle_sample force_sums(const particles& p, std::size_t count, std::uint
   settle_sample s{t, 0, 0, 0};
   n = 0;
   for (std::size_t i = 0; i < count; ++i) {
-    if (p.groups()[i] & ignore || p.driven(i)) continue;
+    if (p.groups()[i] & ignore || !p.integrated(i)) continue;
     const vec3d f = p.force(i);
     const double m = std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z);
     s.mean_force += m;

@@ -51,9 +51,10 @@ class stability_guard {
   void check_here(const Sim& sim) const {
     const particles& p = sim.state();
     sim.visit_contacts([&](std::size_t a, std::size_t b, std::size_t, const contact<double, particle_pair>& c) {
-      // two driven particles move nothing of each other: their overlap is
-      // the prescription's (a body driven through a frozen sheet), not a blow-up
-      if (p.driven(a) && p.driven(b)) return;
+      // two particles the integrator leaves alone (driven or held) move
+      // nothing of each other: their overlap is the prescription's (a body
+      // driven through a frozen sheet) or the start state's, not a blow-up
+      if (!p.integrated(a) && !p.integrated(b)) return;
       const double r = std::min(p.radius(a), p.radius(b));
       if (!(c.deltan > l_.max_overlap * r)) return;
       // named lower id first, whichever row the list keeps the pair in

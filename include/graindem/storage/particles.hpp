@@ -48,6 +48,9 @@ enum class motion : std::uint8_t {
   integrated = 0,  // Newton's equations, advanced by the integrator
   driven = 1,      // position and velocity prescribed (frozen, piston, tapping floor);
                    // behaves as infinitely massive in its contacts
+  held = 2,        // left out of the integration, as LIGGGHTS leaves a particle outside
+                   // every `fix nve/sphere` group: keeps its position, velocity and spin
+                   // (stale ones included), feels forces, keeps its own mass in contacts
 };
 
 // One particle, as passed in and out of the storage.
@@ -186,6 +189,7 @@ class particles {
   const motion* motion_of() const { return motion_.data(); }
   void set_motion(std::size_t i, motion m) { motion_[i] = m; }
   bool driven(std::size_t i) const { return motion_[i] == motion::driven; }
+  bool integrated(std::size_t i) const { return motion_[i] == motion::integrated; }
 
   vec3d position(std::size_t i) const { return get3(field::x, i); }
   vec3d velocity(std::size_t i) const { return get3(field::vx, i); }
@@ -371,7 +375,7 @@ class particles {
       if (id_[i] < 0 || id_[i] >= next_id_) r.fail(detail::concat("particle id ", id_[i], " is out of range"));
       if (!(radius(i) > 0) || !(mass(i) > 0) || type_[i] < 1)
         r.fail(detail::concat("particle ", id_[i], " has radius ", radius(i), ", mass ", mass(i), ", type ", type_[i]));
-      if (static_cast<std::uint8_t>(motion_[i]) > 1) r.fail(detail::concat("particle ", id_[i], " has an unknown motion flag"));
+      if (static_cast<std::uint8_t>(motion_[i]) > 2) r.fail(detail::concat("particle ", id_[i], " has an unknown motion flag"));
     }
     ensure_index();
     if (index_.size() != n_) r.fail("particle ids are not unique");
