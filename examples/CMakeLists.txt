@@ -266,6 +266,18 @@ if(GRAINDEM_BUILD_TESTS)
     set_tests_properties(python_package PROPERTIES DEPENDS "example_shock_checkpoint;example_sweep"
       LABELS "example;python" FAIL_REGULAR_EXPRESSION "skipped"
       ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/python;GRAINDEM_PREPARE_DIR=${_smoke};GRAINDEM_SHOCK_DIR=${CMAKE_CURRENT_BINARY_DIR}/shock_smoke;GRAINDEM_SWEEP_DIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_smoke;MPLBACKEND=Agg")
+    # ParaView's own PVD reader on the smoke run's series (where Debian's
+    # paraview is installed: its pvpython): every frame with its grains,
+    # walls and source sheet, equal to the text dumps to the bit
+    find_program(GRAINDEM_PVPYTHON pvpython)
+    if(GRAINDEM_PVPYTHON)
+      add_test(NAME paraview_reads_series
+               COMMAND ${GRAINDEM_PVPYTHON} ${PROJECT_SOURCE_DIR}/scripts/docs/paraview_series.py
+                       ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke)
+      set_tests_properties(paraview_reads_series PROPERTIES DEPENDS example_shock_checkpoint
+        LABELS "example;python" PASS_REGULAR_EXPRESSION "ParaView's reader opens the series: every check holds"
+        ENVIRONMENT "DISPLAY=")
+    endif()
     # pip installs it from the checkout (offline: Debian's setuptools)
     add_test(NAME python_package_installs
              COMMAND bash ${PROJECT_SOURCE_DIR}/python/tests/install_check.sh ${GRAINDEM_SYSTEM_PYTHON3}

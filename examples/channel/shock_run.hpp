@@ -491,9 +491,12 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
   if (!resumed) sensors.take(sim, t0);  // t = 0: the settled bed before the source moves
 
   // ParaView: each dump as a .vtp frame in frames.pvd (part 0), the floor and
-  // the end walls once (part 1, walls.vtp: label 0 the floor, 1 the end
-  // walls), and the source sheet where it is at each frame after the start
-  // (part 2: the box around its particles, its face towards the bed)
+  // the end walls (part 1, walls.vtp: label 0 the floor, 1 the end walls),
+  // and the source sheet where it is at each frame after the start (part 2:
+  // the box around its particles, its face towards the bed). The walls are
+  // one file listed at every frame's time: ParaView's PVD reader shows at a
+  // time only the entries of that time, so walls listed once at t = 0 would
+  // vanish from every later frame.
   std::optional<gd::io::pvd_series> series;
   auto write_vtk_frame = [&](const gd::particles& all, const dump_fields& f, double t, const std::string& name) {
     const fs::path dir(o.out);
@@ -507,11 +510,11 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
              gd::io::axis_rectangle(1, 0, {0, 0, 0}, {bed.width, 0, top}, 1),
              gd::io::axis_rectangle(1, bed.length, {0, 0, 0}, {bed.width, 0, top}, 1)},
             0, "wall");
-        series->add(0, "walls.vtp", 1);
       }
     }
     gd::io::write_vtp_particles((dir / (name + ".vtp")).string(), all, t, f.columns());
     series->add(t, name + ".vtp", 0);
+    series->add(t, "walls.vtp", 1);
     std::vector<gd::io::vtk_polygon> sheets;
     for (std::uint32_t mask : {out.started.source_mask, out.started.far_source_mask}) {
       if (!mask) continue;

@@ -25,7 +25,9 @@ class ParaViewFilesTest(unittest.TestCase):
             parts.setdefault(part, []).append(time)
         # (the times are the run's own, t - t0 in steps of dt)
         np.testing.assert_allclose(parts[0], [0.0, 0.002, 0.004], rtol=0, atol=1e-12)  # the particles at each dump
-        self.assertEqual(parts[1], [0.0])  # the walls, once
+        # the walls, one file listed at every frame's time (ParaView shows a
+        # time's entries only: listed once, they would vanish after t = 0)
+        np.testing.assert_allclose(parts[1], parts[0], rtol=0, atol=0)
         np.testing.assert_allclose(parts[2], [0.002, 0.004], rtol=0, atol=1e-12)  # the source after it started
 
     def test_a_frame_is_its_dump(self):

@@ -1,6 +1,6 @@
 """ParaView's own reader on a shock run's series (frames.pvd from shock --vtk).
 
-    pvpython scripts/docs/paraview_series.py RUN_DIR [--screenshot PNG]
+    pvpython scripts/docs/paraview_series.py RUN_DIR [--screenshot PNG [--speed-range VMAX]]
     (headless: xvfb-run -a pvpython ...)
 
 Opens RUN_DIR/frames.pvd with ParaView's PVD reader and checks what a user
@@ -13,7 +13,6 @@ by speed, the floor and end walls and the source sheet, and saves the
 picture. Exit status 0 when every check holds, 1 otherwise.
 """
 import glob
-import math
 import os
 import sys
 
@@ -25,6 +24,18 @@ from vtk.numpy_interface import dataset_adapter as dsa
 def fail(why):
     print("paraview_series: " + why)
     sys.exit(1)
+
+
+def leaf_blocks(data):
+    """The datasets of a (nested) multiblock, depth first."""
+    if data is None:
+        return []
+    if data.IsA("vtkMultiBlockDataSet"):
+        out = []
+        for i in range(data.GetNumberOfBlocks()):
+            out += leaf_blocks(data.GetBlock(i))
+        return out
+    return [data]
 
 
 def dump_frame(path):
@@ -61,14 +72,18 @@ def main():
     if len(times) != len(dumps):
         fail("the series has %d times, the run wrote %d dumps" % (len(times), len(dumps)))
 
+    last = {}
     for t, dump in zip(times, dumps):
         reader.UpdatePipeline(t)
-        data = sm.Fetch(reader)
-        # the PVD parts come as blocks of a multiblock dataset: 0 grains, 1 walls, 2 source sheet
-        blocks = [data.GetBlock(i) for i in range(data.GetNumberOfBlocks())]
-        if len(blocks) < 2:
-            fail("t = %g: %d parts, expected the grains and the walls at least" % (t, len(blocks)))
-        grains = dsa.WrapDataObject(blocks[0])
+        leaves = {}
+        for block in leaf_blocks(sm.Fetch(reader)):
+            a = dsa.WrapDataObject(block)
+            kind = ("grains" if "id" in a.PointData.keys() else "walls" if "wall" in a.CellData.keys()
+                    else "sheet" if "sheet" in a.CellData.keys() else "other")
+            leaves[kind] = a
+        if "grains" not in leaves or "walls" not in leaves:
+            fail("t = %g: ParaView shows %s; the grains and the walls must both be there" % (t, sorted(leaves)))
+        grains = leaves["grains"]
         ref = dump_frame(dump)
         n = grains.GetNumberOfPoints()
         if n != len(ref):
@@ -84,61 +99,75 @@ def main():
                 worst = max(worst, abs(x[i][a] - r[a]), abs(v[i][a] - r[3 + a]))
         if worst != 0.0:
             fail("t = %g: the frame and the dump differ by %g" % (t, worst))
-        walls = blocks[1]
+        if t > 0 and "sheet" not in leaves:
+            fail("t = %g: no source sheet after the start" % t)
         print("t = %g: %d grains (arrays %s), positions and velocities equal to %s; walls %d polygons%s" % (
-            t, n, ", ".join(grains.PointData.keys()), os.path.basename(dump), walls.GetNumberOfCells(),
-            "; source sheet %d polygons" % blocks[2].GetNumberOfCells() if len(blocks) > 2 and blocks[2] else ""))
+            t, n, ", ".join(grains.PointData.keys()), os.path.basename(dump), leaves["walls"].GetNumberOfCells(),
+            "; source sheet %d polygon(s)" % leaves["sheet"].GetNumberOfCells() if "sheet" in leaves else ""))
+        last = {"time": t, "dump": dump}
 
     if shot:
-        t = times[-1]
+        # the last frame's own files, drawn as ParaView draws the series
+        t = last["time"]
+        stem = os.path.basename(last["dump"])[len("dump_"):-len(".dump")]
         view = simple.GetActiveViewOrCreate("RenderView")
-        view.ViewSize = [1600, 700]
+        view.ViewSize = [1600, 600]
         view.Background = [1, 1, 1]
+        try:
+            view.UseColorPaletteForBackground = 0
+        except AttributeError:
+            pass
         view.OrientationAxesVisibility = 0
-        view.ViewTime = t
-        parts = []
-        for i, name in enumerate(("grains", "walls", "sheet")):
-            e = simple.ExtractBlock(Input=reader)
-            e.Selectors = ["/Root/Block%d" % i] if hasattr(e, "Selectors") else None
-            if not hasattr(e, "Selectors"):
-                e.BlockIndices = [i + 1]
-            parts.append(e)
-        speed = simple.Calculator(Input=parts[0])
+        frame = simple.XMLPolyDataReader(FileName=[os.path.join(run, "dump_" + stem + ".vtp")])
+        speed = simple.Calculator(Input=frame)
         speed.ResultArrayName = "speed"
         speed.Function = "mag(velocity)"
         glyph = simple.Glyph(Input=speed, GlyphType="Sphere")
         glyph.ScaleArray = ["POINTS", "radius"]
         glyph.ScaleFactor = 2.0
         glyph.GlyphMode = "All Points"
-        glyph.GlyphType.ThetaResolution = 10
+        glyph.GlyphType.ThetaResolution = 12
         glyph.GlyphType.PhiResolution = 8
-        gd = simple.Show(glyph, view)
-        simple.ColorBy(gd, ("POINTS", "speed"))
+        g = simple.Show(glyph, view)
+        simple.ColorBy(g, ("POINTS", "speed"))
         lut = simple.GetColorTransferFunction("speed")
         lut.ApplyPreset("Viridis (matplotlib)", True)
-        gd.SetScalarBarVisibility(view, True)
+        top = float(args[args.index("--speed-range") + 1]) if "--speed-range" in args else None
+        if top:  # the piston's own speed would wash out the wave's
+            lut.AutomaticRescaleRangeMode = "Never"
+            lut.RescaleTransferFunction(0.0, top)
+        g.SetScalarBarVisibility(view, True)
         bar = simple.GetScalarBar(lut, view)
         bar.Title = "speed [m/s]"
         bar.ComponentTitle = ""
-        bar.TitleColor = bar.LabelColor = [0, 0, 0]
-        w = simple.Show(parts[1], view)
-        w.Opacity = 0.25
-        w.DiffuseColor = w.AmbientColor = [0.5, 0.5, 0.5]
-        s = simple.Show(parts[2], view)
-        s.DiffuseColor = s.AmbientColor = [0.85, 0.2, 0.2]
-        s.Opacity = 0.6
-        simple.Text(Text="shock --vtk: t = %.4f s after the start (ParaView %s, frames.pvd)" % (
-            t, ".".join(str(k) for k in sm.vtkSMProxyManager.GetVersionMajor() and (
-                sm.vtkSMProxyManager.GetVersionMajor(), sm.vtkSMProxyManager.GetVersionMinor()))))
-        txt = simple.Show(simple.GetActiveSource(), view)
-        txt.Color = [0, 0, 0]
-        txt.FontSize = 14
-        view.CameraPosition = [1.0, -0.2, 0.5]
-        view.CameraFocalPoint = [0.0, 0.05, 0.02]
+        bar.TitleColor = [0, 0, 0]
+        bar.LabelColor = [0, 0, 0]
+        walls = simple.Show(simple.XMLPolyDataReader(FileName=[os.path.join(run, "walls.vtp")]), view)
+        walls.Opacity = 0.2
+        walls.AmbientColor = walls.DiffuseColor = [0.4, 0.4, 0.4]
+        sheet_file = os.path.join(run, "source_" + stem + ".vtp")
+        if os.path.isfile(sheet_file):
+            sheet = simple.Show(simple.XMLPolyDataReader(FileName=[sheet_file]), view)
+            sheet.AmbientColor = sheet.DiffuseColor = [0.85, 0.15, 0.15]
+            sheet.Opacity = 0.5
+        label = simple.Text(Text="%s, t = %.4f s after the start: grains coloured by speed, walls grey, source "
+                            "sheet red (ParaView %s)" % (os.path.basename(os.path.abspath(run)), t,
+                                                         "%d.%d" % (simple.GetParaViewVersion().major, simple.GetParaViewVersion().minor)))
+        lab = simple.Show(label, view)
+        lab.Color = [0, 0, 0]
+        lab.FontSize = 13
+        # a side view across the channel (y along the picture, z up), as the paper draws it
+        b = frame.GetDataInformation().GetBounds()
+        cx, cy, cz = (b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2
+        view.CameraFocalPoint = [cx, cy, cz]
+        view.CameraPosition = [cx + 5 * (b[3] - b[2]), cy, cz]
         view.CameraViewUp = [0, 0, 1]
-        view.ResetCamera()
+        view.CameraParallelProjection = 1
+        size = [1400, int(min(900, max(360, 1400 * 1.25 * (b[5] - b[4]) / (b[3] - b[2]) + 120)))]
+        view.ViewSize = size
+        view.ResetCamera(b[0], b[1], b[2], b[3], b[4], b[5])
         simple.Render(view)
-        simple.SaveScreenshot(shot, view, ImageResolution=[1600, 700])
+        simple.SaveScreenshot(shot, view, ImageResolution=size)
         print("screenshot: " + shot)
     print("ParaView's reader opens the series: every check holds")
 
