@@ -412,6 +412,6 @@ if(GRAINDEM_BUILD_TESTS)
                        PROPERTIES LABELS "example;slow" TIMEOUT 14400)
 
   # The paper's full sweep at its own time steps (steel 1e-10 s): a few minutes.
-  add_test(NAME example_chain1d_full_sweep COMMAND chain1d --out ${CMAKE_CURRENT_BINARY_DIR}/chain1d --no-plot)
+  add_test(NAME example_chain1d_full_sweep COMMAND chain1d --out ${CMAKE_CURRENT_BINARY_DIR}/chain1d_full_sweep --no-plot)
   set_tests_properties(example_chain1d_full_sweep PROPERTIES LABELS "example;slow")
 endif()

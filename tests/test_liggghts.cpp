@@ -181,10 +181,8 @@ TEST_CASE("LIGGGHTS: particles left out of the integration (fix nve/sphere on a 
   };
   for (const gd::force_loop loop : loops) {
     CAPTURE(name(loop));
-    std::printf("  [%s loop]
-", name(loop));
-    std::printf("  two spheres left unintegrated
-");
+    std::printf("  [%s loop]\n", name(loop));
+    std::printf("  two spheres left unintegrated\n");
     auto [sim, held] = make(loop);
     CHECK(sim.leave_unintegrated(held) == 2);
     const deviation dev = compare(sim, frames);
@@ -195,8 +193,7 @@ TEST_CASE("LIGGGHTS: particles left out of the integration (fix nve/sphere on a 
     CHECK(sim.state().velocity(one).x == 0.02);  // the stale velocity is kept
     CHECK(sim.state().position(one).x == 0.0);
   }
-  std::printf("  the same two frozen instead (fix freeze), which must differ
-");
+  std::printf("  the same two frozen instead (fix freeze), which must differ\n");
   auto [frozen, held] = make(gd::force_loop::reference);
   frozen.drive(held, gd::frozen{});
   const deviation dev = compare(frozen, frames);

@@ -263,9 +263,8 @@ int sweep_program(int argc, char** argv) {
   if (plot) {
     std::string searched;
     const auto paper = graindem_programs::find_shared_file("paper/wave_sweep.csv", plot_scripts, &searched);
-    const std::string why =
-        paper ? graindem_programs::plot_with("plot_sweep.gp", plot_scripts, {{"dir", out}, {"paper", paper->string()}})
-              : "the paper's wave_sweep.csv was not found (looked in " + searched + ")";
+    std::string why = "the paper's wave_sweep.csv was not found (looked in " + searched + ")";
+    if (paper) why = graindem_programs::plot_with("plot_sweep.gp", plot_scripts, {{"dir", out}, {"paper", paper->string()}});
     if (!why.empty()) std::fprintf(stderr, "sweep: no figure: %s; the CSV files are written\n", why.c_str());
     note(why.empty() ? "figure: sweep.png" : "no figure: " + why);
   }
