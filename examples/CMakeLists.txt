@@ -198,6 +198,10 @@ if(GRAINDEM_BUILD_TESTS)
                    $<TARGET_FILE:compare_dumps> $<TARGET_FILE:continue_dump> ${_smoke}/bed.gdck
                    ${CMAKE_CURRENT_BINARY_DIR}/gzip_dumps)
   set_tests_properties(example_shock_gzip_dumps PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  add_test(NAME example_write_errors
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/write_errors.sh $<TARGET_FILE:analyze>
+                   ${CMAKE_CURRENT_BINARY_DIR}/shock_smoke/sensors.gdsn ${CMAKE_CURRENT_BINARY_DIR}/write_errors)
+  set_tests_properties(example_write_errors PROPERTIES DEPENDS example_shock_checkpoint LABELS example)
   # Installed, moved, run with an output folder named with quotes and shell
   # characters: the figures come from the moved share/graindem/plots
   add_test(NAME example_programs_relocatable

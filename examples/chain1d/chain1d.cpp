@@ -25,6 +25,7 @@
 
 #include "../common/command_line.hpp"
 #include "../common/gnuplot.hpp"
+#include "../common/output_file.hpp"
 
 namespace gd = graindem;
 namespace gv = graindem::validation;
@@ -100,7 +101,7 @@ double implied_force(const gv::chain_material& m, double c0) {
 // rerun by hand from inside the folder.
 void write_plot(const options& o, const std::vector<std::string>& materials, double exponent_hint) {
   const std::string gp = o.out + "/chain1d.gp";
-  std::ofstream g(gp);
+  graindem_programs::output_file g(gp);
   g << "# chain1d's figure: gnuplot -e \"dir='FOLDER'\" chain1d.gp (dir defaults to the current folder)\n"
     << "if (!exists(\"dir\")) dir = '.'\n"
     << "set terminal pngcairo size 900,650 font \",11\"\n"
@@ -117,7 +118,7 @@ void write_plot(const options& o, const std::vector<std::string>& materials, dou
       << "' ? $4 : 1/0) with linespoints lw 2 pt 7 lc rgb '" << colours[k % 2] << "' title '" << materials[k]
       << "', ";
   g << "(x >= 0.1 ? x**" << exponent_hint << " : 1/0) with lines dt 2 lw 2 lc rgb 'black' title 'v_{im}^{1/5}'\n";
-  g.close();
+  g.finish();
   const std::string why = graindem_programs::run_gnuplot({{"dir", o.out}}, gp);
   if (!why.empty())
     std::printf("  (no figure: %s; the plot script is %s)\n", why.c_str(), gp.c_str());
@@ -135,9 +136,11 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(o.out);
     const auto refs = gv::read_chain_references(o.properties);
     const std::vector<double> speeds = gv::log_spaced(o.vmin, o.vmax, o.per_decade);
-    std::ofstream sweep(o.out + "/chain1d_sweep.csv");
+    graindem_programs::output_file sweep(o.out + "/chain1d_sweep.csv");
+    sweep.precision(10);
     sweep << "material,v_im_m_s,c_w_m_s,c_w_over_c_w_1,particles_fitted,c_w_error_m_s,steps\n";
-    std::ofstream straight(o.out + "/chain1d_straight.csv");
+    graindem_programs::output_file straight(o.out + "/chain1d_straight.csv");
+    straight.precision(10);
     straight << "material,case,v_im_m_s,F0_N,measured_m_s,theory_m_s,relative_difference,particle_velocity_m_s,"
                 "pulse_width_diameters\n";
     std::vector<std::string> plotted;
@@ -235,8 +238,8 @@ int main(int argc, char** argv) {
                  << ",," << '\n';
       }
     }
-    sweep.close();
-    straight.close();
+    sweep.finish();
+    straight.finish();
     std::printf("\n  wrote %s/chain1d_sweep.csv and %s/chain1d_straight.csv\n", o.out.c_str(), o.out.c_str());
     if (o.plot && !plotted.empty()) write_plot(o, plotted, 0.2);
   } catch (const gd::error& e) {

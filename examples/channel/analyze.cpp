@@ -27,6 +27,7 @@
 
 #include "channel_options.hpp"
 #include "../common/gnuplot.hpp"
+#include "../common/output_file.hpp"
 #include "../common/run_log.hpp"
 #include "cli.hpp"
 #include "shock_run.hpp"
@@ -101,7 +102,7 @@ int main(int argc, char** argv) try {
   const bool plot = !no_plot;
   if (record.empty() == dumps.empty()) channel_cli::usage(program, "give either --record or --dumps");
   std::filesystem::create_directories(out);
-  std::ofstream(std::filesystem::path(out) / "run.toml") << o.provenance;
+  graindem_programs::write_file(std::filesystem::path(out) / "run.toml", o.provenance);
   std::optional<graindem_programs::run_log> log;
   graindem_programs::open_run_log(log, true, out, argc, argv, graindem_programs::version_text(program));
 
@@ -186,7 +187,7 @@ int main(int argc, char** argv) try {
   if (choices) {
     const std::string table =
         shock_example::measurement_choices_table(r.record, ap, (std::filesystem::path(out) / "choices.csv").string());
-    std::ofstream(std::filesystem::path(out) / "choices.md") << table;
+    graindem_programs::write_file(std::filesystem::path(out) / "choices.md", table);
     std::printf("\nthe same record under each definition (%s/choices.md, choices.csv):\n%s", out.c_str(),
                 table.c_str());
   }

@@ -53,6 +53,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <variant>
@@ -63,6 +64,7 @@
 
 #include "../common/command_line.hpp"
 #include "../common/gnuplot.hpp"
+#include "../common/output_file.hpp"
 #include "../common/run_log.hpp"
 #include "cli.hpp"
 #include "coulomb_choice.hpp"
@@ -269,16 +271,20 @@ double analyse(const gd::particles& bed, const gd::domain& box, const options& o
   const ga::overlap_profile ov = ga::overlap_by_depth(bed, box, 0.0, final_height, 0.005, w.youngs_modulus,
                                                       w.poisson_ratio, w.density, inner.mean, w.vertical_gravity());
   {
-    std::ofstream csv(fs::path(o.out) / "packing.csv");
+    graindem_programs::output_file csv(fs::path(o.out) / "packing.csv");
+    csv.precision(10);
     csv << "depth_m,z_m,phi_mean,phi_sigma,phi_interior_mean,delta0_mean_m,delta0_coste_m,contacts,coordination\n";
     for (std::size_t k = all.nz; k-- > 0;)
       csv << final_height - all.z_center[k] << ',' << all.z_center[k] << ',' << all.row_mean[k] << ','
           << all.row_sigma[k] << ',' << inner.row_mean[k] << ',' << ov.mean_overlap[k] << ',' << ov.coste[k] << ','
           << ov.contacts[k] << ',' << ov.coordination[k] << '\n';
-    std::ofstream grid(fs::path(o.out) / "packing_grid.csv");
+    csv.finish();
+    graindem_programs::output_file grid(fs::path(o.out) / "packing_grid.csv");
+    grid.precision(10);
     grid << "y_m,z_m,phi\n";
     for (std::size_t k = 0; k < all.nz; ++k)
       for (std::size_t j = 0; j < all.ny; ++j) grid << (j + 0.5) * 0.005 << ',' << all.z_center[k] << ',' << all.at(j, k) << '\n';
+    grid.finish();
   }
   double dsum = 0;
   std::size_t dn = 0;
@@ -337,7 +343,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
                               : "free (LIGGGHTS' default)")
          << "\n";
   counter work;
-  if (root) std::ofstream(fs::path(o.out) / "run.toml") << o.provenance;
+  if (root) graindem_programs::write_file(fs::path(o.out) / "run.toml", o.provenance);
   // the largest grain: the tapped floor sheet is the floor's first layer
   const double R = o.world.largest_radius();
 
@@ -487,8 +493,12 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
   const double t_settle = sim.time();
   const double settling = double(sim.total_count());
   double sw = 0;
-  std::ofstream settle_csv;
-  if (root) settle_csv.open(fs::path(o.out) / "settle.csv");
+  // process 0's file; the others' stream stays empty
+  std::optional<graindem_programs::output_file> settle_file;
+  if (root) settle_file.emplace(fs::path(o.out) / "settle.csv");
+  std::ostringstream unwritten;
+  std::ostream& settle_csv = settle_file ? static_cast<std::ostream&>(*settle_file) : unwritten;
+  settle_csv.precision(17);  // the settling history compared byte for byte between machines
   settle_csv << "time_s,mean_force_N,max_force_N,kinetic_energy_J\n";
   const gd::settle_result sr = gd::settle(
       sim, {.zero_every = 0.025, .threshold = o.threshold, .time_limit = o.settle_limit},
@@ -499,7 +509,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
         return true;
       });
   bar.finish(sim.time(), sw);
-  if (root) settle_csv.close();
+  if (settle_file) settle_file->finish();
   report << "settling: " << (sr.settled ? "reached" : "did not reach") << " mean |f| < " << o.threshold << " N after "
          << sr.elapsed << " s; last mean |f| " << sr.history.back().mean_force << " N, max "
          << sr.history.back().max_force << " N\n";
@@ -527,7 +537,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
   gd::io::dump_writer dump((fs::path(o.out) / "bed.dump").string());
   dump.write(bed, sim.box(), sim.step_count());
   const double phi = analyse(bed, sim.box(), o, pre, final_height, lost, report);
-  std::ofstream(fs::path(o.out) / "report.txt") << report.str();
+  graindem_programs::write_file(fs::path(o.out) / "report.txt", report.str());
   if (log) {  // the report's lines carry each stage's throughput
     std::istringstream lines(report.str());
     for (std::string l; std::getline(lines, l);) log->note("report: " + l);

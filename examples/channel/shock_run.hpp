@@ -27,6 +27,7 @@
 #include <graindem/prepare/channel.hpp>
 #include <graindem/prepare/settle.hpp>
 
+#include "../common/output_file.hpp"
 #include "cli.hpp"
 #include "coulomb_choice.hpp"
 #include "whole_bed.hpp"
@@ -382,7 +383,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
   const bool root = whole.root();
   if (root) {
     fs::create_directories(o.out);
-    if (!o.provenance.empty()) std::ofstream(fs::path(o.out) / "run.toml") << o.provenance;
+    if (!o.provenance.empty()) graindem_programs::write_file(fs::path(o.out) / "run.toml", o.provenance);
   }
   if (ck) {
     auto s = ck->section("simulation");
@@ -742,7 +743,7 @@ inline std::string measurement_choices_table(const ga::sensor_record& rec, const
       c << ',' << exact(q);
     c << '\n';
   }
-  std::ofstream(csv) << c.str();
+  graindem_programs::write_file(csv, c.str());
   return md.str();
 }
 
@@ -789,8 +790,9 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   // the bins' particles and overlaps as the analysis measured them
   const std::size_t q_overlap = rec.quantity(r.overlap_quantity), q_count = rec.quantity(r.count_quantity);
   {
-    std::ofstream f(fs::path(dir) / "arrivals.csv");
+    graindem_programs::output_file f(fs::path(dir) / "arrivals.csv");
     f << "y_m,z_m,depth_m,count0,arrival_s,delta0_m,delta_m_m,v_m_m_s\n";
+    f.precision(10);
     for (std::size_t k = 0; k < rec.nz(); ++k)
       for (std::size_t j = 0; j < ny; ++j) {
         const std::size_t b = k * ny + j;
@@ -798,9 +800,10 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
           << rec.value(0, q_count, b) << ',' << r.arrival[b] << ',' << rec.value(0, q_overlap, b) << ','
           << r.delta_m[b] << ',' << r.v_m[b] << '\n';
       }
+    f.finish();
   }
   {
-    std::ofstream f(fs::path(dir) / "depth.csv");
+    graindem_programs::output_file f(fs::path(dir) / "depth.csv");
     f << "depth_m,z_m,count0,arrivals,cw_m_s,cw_error_m_s,cw_points,cw_rejected,cp_m_s,cp_error_m_s,cp_points,"
          "cp_rejected,delta0_m,delta_m_m,v_m_m_s,delta_m_over_delta0,cw_reliable,cp_reliable\n";
     f.precision(10);
@@ -809,12 +812,14 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
         << ',' << d.cw.points << ',' << d.cw.rejected << ',' << d.cp.speed << ',' << d.cp.speed_error << ','
         << d.cp.points << ',' << d.cp.rejected << ',' << d.delta0 << ',' << d.delta_m << ',' << d.v_m << ','
         << d.delta_m / d.delta0 << ',' << d.cw.reliable << ',' << d.cp.reliable << '\n';
+    f.finish();
   }
   {
     // along y: mean delta_m over the rows used against their mean delta0
     // (a ratio of means: a near-empty bin's tiny delta0 does not dominate)
-    std::ofstream f(fs::path(dir) / "profile.csv");
+    graindem_programs::output_file f(fs::path(dir) / "profile.csv");
     f << "y_m,delta0_m,delta_m_m,delta_m_over_delta0,v_m_m_s,dz_m\n";
+    f.precision(10);
     for (std::size_t j = 0; j < ny; ++j) {
       double d0 = 0, dm = 0, v = 0;
       std::size_t n = 0;
@@ -831,13 +836,14 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
         << (n && d0 > 0 ? dm / d0 : nan) << ',' << (n ? v / double(n) : nan) << ','
         << (j < r.dz.dz.size() ? r.dz.dz[j] : nan) << '\n';
     }
+    f.finish();
   }
   {
     // the surface over time (the paper's figure of height against time):
     // per sample, the mean and sigma over the measurement region of each
     // column's height above its t = 0 height, of the same particles and of
     // the re-selected top N_h
-    std::ofstream f(fs::path(dir) / "height_vs_time.csv");
+    graindem_programs::output_file f(fs::path(dir) / "height_vs_time.csv");
     f << "t_s,dz_mean_m,dz_sigma_m,dz_reselected_mean_m,columns\n";
     f.precision(10);
     for (std::size_t k = 0; k < rec.samples(); ++k) {
@@ -851,9 +857,10 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
       const ga::mean_sigma a = ga::mean_and_sigma(rec.has_tracked() ? same : resel), b = ga::mean_and_sigma(resel);
       f << rec.times()[k] << ',' << a.mean << ',' << a.sigma << ',' << b.mean << ',' << a.n << '\n';
     }
+    f.finish();
   }
   {
-    std::ofstream f(fs::path(dir) / "dilation.csv");
+    graindem_programs::output_file f(fs::path(dir) / "dilation.csv");
     f << "y_m,h0_m,h_end_m,dz_m,in_region,dz_reselected_m\n";
     f.precision(10);
     const std::size_t last = rec.samples() - 1;
@@ -863,10 +870,12 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
         << (r.dz_tracked ? rec.tracked_height(last, c) : rec.height(last, c)) << ',' << r.dz.dz[c] << ','
         << (y >= r.params.margin && y <= r.params.length - r.params.margin) << ',' << r.dz_reselected.dz[c] << '\n';
     }
+    f.finish();
   }
   {
-    std::ofstream f(fs::path(dir) / "summary.csv");
+    graindem_programs::output_file f(fs::path(dir) / "summary.csv");
     f << summary_header() << '\n' << summary_row(o, opt.wave, opt.source.speed) << '\n';
+    f.finish();
   }
   std::ostringstream t;
   char line[1024], phi_text[64] = "phi0 not known (give --phi)";
@@ -967,7 +976,7 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                 1e3 * r.dz_reselected.mean, 1e3 * r.dz_reselected.sigma, r.dz.density_change, r.dz.at_rest ? "at rest" : "NOT at rest, run longer", 1e3 * r.dz.drift,
                 std::min(r.params.tail, rec.times().back()), r.c0_predicted, r.mach, r.soliton, r.z_loft);
   t << line;
-  std::ofstream(fs::path(dir) / "report.txt") << t.str();
+  graindem_programs::write_file(fs::path(dir) / "report.txt", t.str());
   return t.str();
 }
 

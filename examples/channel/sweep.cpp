@@ -30,10 +30,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 
 #include "channel_options.hpp"
 #include "../common/gnuplot.hpp"
+#include "../common/output_file.hpp"
 #include "../common/run_log.hpp"
 #include "program_main.hpp"
 #include "shock_run.hpp"
@@ -123,20 +126,26 @@ int sweep_program(int argc, char** argv) {
 #endif
   if (speeds.empty())
     for (double n : exponents) speeds.push_back(std::pow(10.0, n));
-  // the files are process 0's (the streams of the other processes stay closed)
-  std::ofstream runs, sweep;
+  // the files are process 0's (the other processes write into streams kept in memory)
+  std::optional<graindem_programs::output_file> runs_file, sweep_file;
+  std::ostringstream runs_unwritten, sweep_unwritten;
   if (root) {
     std::filesystem::create_directories(out);
-    std::ofstream(std::filesystem::path(out) / "run.toml") << base.provenance;
-    runs.open(std::filesystem::path(out) / "runs.csv");
-    sweep.open(std::filesystem::path(out) / "sweep.csv");
+    graindem_programs::write_file(std::filesystem::path(out) / "run.toml", base.provenance);
+    runs_file.emplace(std::filesystem::path(out) / "runs.csv");
+    sweep_file.emplace(std::filesystem::path(out) / "sweep.csv");
   }
+  std::ostream& runs = runs_file ? static_cast<std::ostream&>(*runs_file) : runs_unwritten;
+  std::ostream& sweep = sweep_file ? static_cast<std::ostream&>(*sweep_file) : sweep_unwritten;
   std::optional<graindem_programs::run_log> log;
   graindem_programs::open_run_log(log, root, out, argc, argv, graindem_programs::version_text(cli.program()));
   auto note = [&](const std::string& s) {
     if (log) log->note(s);
   };
+  // the tables closed with their write errors checked, then the log's end
   auto done = [&](int s) {
+    for (auto* f : {&runs_file, &sweep_file})
+      if (*f && (*f)->is_open()) (*f)->finish();
     if (log) log->finish(s);
     return s;
   };
@@ -240,15 +249,17 @@ int sweep_program(int argc, char** argv) {
     }
     if (root) std::printf("%s\n", line);
   }
-  sweep.close();
+  if (sweep_file) sweep_file->finish();
   if (log_v.size() >= 2) {
     const graindem::analyze::line_fit f = graindem::analyze::fit_line(log_v, log_cw);
     if (root) std::printf("c_w ~ v_p^a over v_p >= %g m/s (%zu speeds): a = %.3f +- %.3f (Nesterenko's solitary wave: 1/5)\n",
                 strong, log_v.size(), f.slope, f.slope_error);
-    if (root)
-      std::ofstream(std::filesystem::path(out) / "exponent.txt")
-          << "v_p_min " << strong << "\nspeeds " << log_v.size() << "\nexponent " << f.slope << "\nerror "
+    if (root) {
+      std::ostringstream e;
+      e << "v_p_min " << strong << "\nspeeds " << log_v.size() << "\nexponent " << f.slope << "\nerror "
         << f.slope_error << "\n";
+      graindem_programs::write_file(std::filesystem::path(out) / "exponent.txt", e.str());
+    }
 
     if (std::isfinite(expect[0]) && !(f.slope >= expect[0] && f.slope <= expect[1])) {
       if (root) std::printf("the exponent %.3f is outside the expected [%g, %g]\n", f.slope, expect[0], expect[1]);
