@@ -199,7 +199,7 @@ int main(int argc, char** argv) try {
     if (!why.empty()) std::fprintf(stderr, "analyze: no figure: %s; the CSV files are written\n", why.c_str());
     log->note(why.empty() ? "figure: shock.png" : "no figure: " + why);
   }
-  log->note(std::string("results: report.txt, summary.csv") + (r.result.dz.at_rest ? ": the bed at rest" : ": the bed NOT at rest"));
+  log->note(shock_example::results_note(r.result));
   log->finish(0);
   return 0;
 } catch (const std::exception& e) {

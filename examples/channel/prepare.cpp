@@ -400,12 +400,9 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
                     bar.elapsed(), sim.time(), now, pour.inserted(), total, rate_now / 1e6, total,
                     double(total) * (pour_steps - sim.time() / o.dt) / rate_now / 3600, o.settle_limit,
                     double(total) * settle_steps / rate_now / 3600, path.c_str());
-        if (log) {
-          char line[256];
-          std::snprintf(line, sizeof line, "pouring stopped at the wall-time budget at t = %.4f s, %zu particles, "
-                        "%.2f million particle-steps/s; continue with --resume", sim.time(), now, rate_now / 1e6);
-          log->note(line);
-        }
+        if (log)
+          log->note("pouring stopped at the wall-time budget with " + std::to_string(now) + " particles: " +
+                    graindem_programs::throughput_text(done_work, bar.elapsed()) + "; continue with --resume");
         return 0;
       }
       if (!pour.done()) continue;

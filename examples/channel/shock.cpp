@@ -219,10 +219,7 @@ int shock_program(int argc, char** argv) {
   const shock_example::shock_outcome r = shock_example::run_shock(o);
 #endif
   if (!is_root()) return 0;
-  char line[256];
-  std::snprintf(line, sizeof line, "stepping: %.4g particle-steps in %.1f s of wall time (every piece so far), %.2f "
-                "million particle-steps/s", r.work, r.wall, r.wall > 0 ? r.work / r.wall / 1e6 : 0.0);
-  log->note(line);
+  log->note("stepping: " + graindem_programs::throughput_text(r.work, r.wall) + " (every piece so far)");
   if (r.stopped) {
     std::printf("shock: stopped after %.0f s of wall time, %.1f %% of the run, with %s; continue with the same "
                 "options and --resume\n",
@@ -248,7 +245,7 @@ int shock_program(int argc, char** argv) {
     if (!why.empty()) std::fprintf(stderr, "shock: no figure: %s; the CSV files are written\n", why.c_str());
     log->note(why.empty() ? "figure: shock.png" : "no figure: " + why);
   }
-  log->note("results: report.txt, summary.csv" + std::string(r.result.dz.at_rest ? ": the bed at rest" : ": the bed NOT at rest"));
+  log->note(shock_example::results_note(r.result));
   int status = 0;
   const graindem::analyze::shock_result& res = r.result;
   if (expect_acoustic > 0) {

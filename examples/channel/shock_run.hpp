@@ -133,6 +133,12 @@ struct resume_point {
   std::size_t ploughs_removed = 0;           // past the far wall (--floor-in-piston)
 };
 
+// The run log's line for a finished analysis: where the results are, and
+// whether the bed came to rest.
+inline std::string results_note(const ga::shock_result& r) {
+  return std::string("results: report.txt, summary.csv: the bed ") + (r.dz.at_rest ? "at rest" : "NOT at rest");
+}
+
 // The options that decide the run itself (not its analysis), as "key value" lines.
 inline std::string run_fingerprint(const shock_options& o) {
   std::ostringstream f;

@@ -207,11 +207,8 @@ int sweep_program(int argc, char** argv) {
 #else
       const shock_example::shock_outcome r = shock_example::run_shock(o);
 #endif
-      char line[256];
-      std::snprintf(line, sizeof line, "%s%s: %.4g particle-steps in %.1f s of wall time, %.2f million "
-                    "particle-steps/s%s", dir, o.resume ? " (resumed)" : "", r.work, r.wall,
-                    r.wall > 0 ? r.work / r.wall / 1e6 : 0.0, r.stopped ? ", stopped at the budget" : "");
-      note(line);
+      note(std::string(dir) + (o.resume ? " (resumed)" : "") + ": " + graindem_programs::throughput_text(r.work, r.wall) +
+           (r.stopped ? ", stopped at the budget" : ""));
       if (r.stopped) {
         if (root)
           std::printf("sweep: stopped after %.0f s of wall time in v_p = %g m/s on %s (%.1f %% of that run); continue "

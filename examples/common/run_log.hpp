@@ -33,6 +33,15 @@ inline std::string shell_quoted(const std::string& a) {
   return q + "'";
 }
 
+// "W particle-steps in T s of wall time, R million particle-steps/s": the
+// throughput line of every program's log.
+inline std::string throughput_text(double work, double wall) {
+  char b[160];
+  std::snprintf(b, sizeof b, "%.4g particle-steps in %.1f s of wall time, %.2f million particle-steps/s", work, wall,
+                wall > 0 ? work / wall / 1e6 : 0.0);
+  return b;
+}
+
 inline std::string typed_command(int argc, char** argv) {
   std::string s;
   for (int k = 0; k < argc; ++k) s += (k ? " " : "") + shell_quoted(argv[k]);
@@ -45,7 +54,7 @@ class run_log {
   // the program's version line. A log that cannot be written is said once on
   // stderr and the run goes on: the log must not cost a run its results.
   run_log(const std::filesystem::path& file, const std::string& command, const std::string& made_by)
-      : path_(file), start_(clock::now()), exceptions_(std::uncaught_exceptions()) {
+      : start_(clock::now()), exceptions_(std::uncaught_exceptions()) {
     const bool before = std::filesystem::exists(file);
     out_.open(file, std::ios::app);
     if (!out_) {
@@ -84,8 +93,6 @@ class run_log {
   }
   void finish(int status) { finish("exit status " + std::to_string(status)); }
 
-  const std::filesystem::path& path() const { return path_; }
-
  private:
   using clock = std::chrono::steady_clock;
   double elapsed() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
@@ -111,7 +118,6 @@ class run_log {
     out_.flush();
   }
 
-  std::filesystem::path path_;
   std::ofstream out_;
   clock::time_point start_;
   int exceptions_;

@@ -260,14 +260,13 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
     std::printf("    id %lld at step %lld, last position (%g, %g, %g)\n", static_cast<long long>(l.last_state.id),
                 static_cast<long long>(l.step), l.last_state.position.x, l.last_state.position.y,
                 l.last_state.position.z);
+  const double work = double(q.size()) * double(o.steps);
   std::printf("  %zu frames written to '%s'; %.3g s wall clock, %.3g million particle-steps/s\n", frames_written,
-              o.output.c_str(), wall, wall > 0 ? double(q.size()) * double(o.steps) / wall / 1e6 : 0.0);
-  char line[320];
-  std::snprintf(line, sizeof line, "%zu particles (%zu frozen, %zu left unintegrated), %ld steps of %g s in %.3g s of "
-                "wall time, %.3g million particle-steps/s; %zu frames written, %zu particles lost",
-                q.size(), n_frozen, n_held, o.steps, o.dt, wall,
-                wall > 0 ? double(q.size()) * double(o.steps) / wall / 1e6 : 0.0, frames_written, sim.lost().size());
-  log.note(line);
+              o.output.c_str(), wall, wall > 0 ? work / wall / 1e6 : 0.0);
+  log.note(std::to_string(q.size()) + " particles (" + std::to_string(n_frozen) + " frozen, " +
+           std::to_string(n_held) + " left unintegrated), " + std::to_string(o.steps) + " steps: " +
+           graindem_programs::throughput_text(work, wall) + "; " + std::to_string(frames_written) +
+           " frames written, " + std::to_string(sim.lost().size()) + " particles lost");
   return 0;
 }
 

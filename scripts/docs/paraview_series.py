@@ -20,6 +20,9 @@ from paraview import servermanager as sm
 from paraview import simple
 from vtk.numpy_interface import dataset_adapter as dsa
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+from graindem.dump import last_frame  # noqa: E402  (the checkout's package, beside this script)
+
 
 def fail(why):
     print("paraview_series: " + why)
@@ -39,19 +42,11 @@ def leaf_blocks(data):
 
 
 def dump_frame(path):
-    """id -> (x, y, z, vx, vy, vz) of a LAMMPS dump custom file's one frame."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    k = lines.index(next(l for l in lines if l.startswith("ITEM: ATOMS")))
-    cols = lines[k].split()[2:]
-    rows = {}
-    for l in lines[k + 1:]:
-        v = l.split()
-        if len(v) != len(cols):
-            continue
-        d = dict(zip(cols, v))
-        rows[int(d["id"])] = tuple(float(d[c]) for c in ("x", "y", "z", "vx", "vy", "vz"))
-    return rows
+    """id -> (x, y, z, vx, vy, vz) of the last frame of a dump, read by the
+    project's own reader (python/graindem)."""
+    f = last_frame(path)
+    cols = [f[c] for c in ("x", "y", "z", "vx", "vy", "vz")]
+    return {int(k): tuple(float(c[r]) for c in cols) for r, k in enumerate(f.ids())}
 
 
 def main():

@@ -60,22 +60,22 @@ void verlet_batch(particles& p, std::size_t begin, std::size_t end, double dt) {
   alignas(storage_alignment) double keep[W];
   for (std::size_t i = begin; i < end; i += W) {
     for (std::size_t l = 0; l < W; ++l) keep[l] = mo[i + l] != motion::integrated ? 1.0 : 0.0;
-    const auto driven = B::load_aligned(keep) != B(0.0);
+    const auto skip = B::load_aligned(keep) != B(0.0);  // driven or held
     const B mass = B::load_aligned(m + i), rad = B::load_aligned(r + i);
     const B dtfm = B(dtf) / mass;
     const B dtirotate = B(dtfrotate) / (rad * rad * mass);
     for (int a = 0; a < 3; ++a) {
       const B v0 = B::load_aligned(v[a] + i);
-      const B v1 = xsimd::select(driven, v0, v0 + dtfm * B::load_aligned(f[a] + i));
+      const B v1 = xsimd::select(skip, v0, v0 + dtfm * B::load_aligned(f[a] + i));
       v1.store_aligned(v[a] + i);
       if constexpr (Drift) {
         const B x0 = B::load_aligned(x[a] + i);
-        xsimd::select(driven, x0, x0 + B(dt) * v1).store_aligned(x[a] + i);
+        xsimd::select(skip, x0, x0 + B(dt) * v1).store_aligned(x[a] + i);
       }
     }
     for (int a = 0; a < 3; ++a) {
       const B w0 = B::load_aligned(w[a] + i);
-      xsimd::select(driven, w0, w0 + dtirotate * B::load_aligned(t[a] + i)).store_aligned(w[a] + i);
+      xsimd::select(skip, w0, w0 + dtirotate * B::load_aligned(t[a] + i)).store_aligned(w[a] + i);
     }
   }
 }

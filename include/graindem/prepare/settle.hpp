@@ -4,8 +4,9 @@
 // until the mean magnitude of the net force per particle (contacts, walls
 // and gravity, as LIGGGHTS' f) falls below `threshold`, or `time_limit`
 // has passed. Driven and held particles, which cannot move, are left out of
-// the criterion; held ones are zeroed with the rest. The criterion is sampled at each zeroing and returned, so the
-// approach to rest can be inspected and plotted. Under a distributed
+// the criterion; held ones are zeroed with the rest. The criterion is
+// sampled at each zeroing and returned, so the approach to rest can be
+// inspected and plotted. Under a distributed
 // decomposition the criterion is the whole bed's, the same on every process.
 #include <cmath>
 #include <cstdint>
