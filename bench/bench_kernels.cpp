@@ -50,10 +50,11 @@ void BM_reference(benchmark::State& state) {
   gd::pair_history h(Law::history_size);
   h.resize(b.list.pair_count());
   const Law law{};
+  const gd::law_coefficients<Law> k(law, b.m);
   std::size_t contacts = 0;
   for (auto _ : state) {
     b.p.zero_forces();
-    contacts = gd::compute_pair_forces(b.p, b.list, h, b.m, law, b.d, 1e-6, true).contacts;
+    contacts = gd::compute_pair_forces(b.p, b.list, h, k, law, b.d, 1e-6, true).contacts;
     benchmark::DoNotOptimize(b.p[gd::field::fx]);
   }
   state.counters["contacts"] = double(contacts);
@@ -67,10 +68,11 @@ void BM_vectorized(benchmark::State& state) {
   h.resize(b.list.pair_count());
   gd::pair_workspace w;
   const Law law{};
+  const gd::law_coefficients<Law> k(law, b.m);
   const int threads = int(state.range(0));
   std::size_t contacts = 0;
   for (auto _ : state) {
-    contacts = gd::compute_pair_forces_simd(b.p, b.list, h, b.m, law, b.d, 1e-6, true, w, threads).contacts;
+    contacts = gd::compute_pair_forces_simd(b.p, b.list, h, k, law, b.d, 1e-6, true, w, threads).contacts;
     benchmark::DoNotOptimize(b.p[gd::field::fx]);
   }
   state.counters["contacts"] = double(contacts);
@@ -81,7 +83,7 @@ void BM_vectorized(benchmark::State& state) {
 void BM_raw_hertz_loop(benchmark::State& state) {
   bed& b = shared_bed();
   const gd::image_shifts shifts(b.d);
-  const auto k = b.m.coefficients(1, 1);
+  const auto k = b.m.mixed(1, 1);
   const double* x = b.p[gd::field::x];
   const double* y = b.p[gd::field::y];
   const double* z = b.p[gd::field::z];

@@ -72,7 +72,7 @@ collision collide(Sim& sim, Overlap overlapping, Normal normal_speed, double v_i
 
 TEST_CASE("undamped Hertz collision time matches 2.94 (m*^2/((16/15)^2 Y*^2 R* v))^(1/5) within 0.5%") {
   const auto m = materials(1.0);
-  const double yeff = m.coefficients(1, 1).youngs_effective;
+  const double yeff = m.mixed(1, 1).youngs_effective;
   for (double v : {0.1, 1.0, 5.0}) {
     CAPTURE(v);
     const double expected_pp = hertz_contact_time(mass / 2, radius / 2, yeff, v);
@@ -133,7 +133,7 @@ double elastic_energy(const Sim& sim) {
       const double overlap = p.radius(i) + p.radius(j) - gd::norm(d);
       if (overlap <= 0) continue;
       const double reff = p.radius(i) * p.radius(j) / (p.radius(i) + p.radius(j));
-      const double yeff = sim.materials().coefficients(p.type()[i], p.type()[j]).youngs_effective;
+      const double yeff = sim.materials().mixed(p.type()[i], p.type()[j]).youngs_effective;
       u += 8.0 / 15.0 * yeff * std::sqrt(reff) * std::pow(overlap, 2.5);
     }
   return u;
@@ -242,7 +242,7 @@ template <class Limit>
 transition slide_to_roll(double v0, double mu, double g) {
   using law = gd::contact_law<gd::hertz, gd::tangential_history<Limit>>;
   const gd::material_table m = materials(0.5, mu);
-  const double yeff = m.coefficients(1, 1).youngs_effective;
+  const double yeff = m.mixed(1, 1).youngs_effective;
   const double overlap = std::pow(3 * mass * g / (4 * yeff * std::sqrt(radius)), 2.0 / 3.0);
   gd::particles p;
   p.add({.radius = radius, .mass = mass, .position = {0, 0, radius - overlap}, .velocity = {v0, 0, 0}});

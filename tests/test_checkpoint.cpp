@@ -207,3 +207,57 @@ TEST_CASE("a user-function motion cannot be stored, and says so") {
   CHECK_THROWS_WITH_AS(sim.save_state(w.section("simulation")),
                        doctest::Contains("cannot be stored in a checkpoint"), gd::configuration_error);
 }
+
+namespace {
+// The paper's Hertz slot under the same name, deriving a stiffer Y*: a law
+// whose coefficients differ from the file's for the same materials.
+struct stiffer_hertz : gd::hertz {
+  coefficients<double> derive(const gd::material_table& m, int ti, int tj) const {
+    coefficients<double> k = gd::hertz::derive(m, ti, tj);
+    k.youngs_effective *= 2;
+    return k;
+  }
+};
+
+template <class Law>
+auto small_sim() {
+  gd::particles p;
+  for (int k = 0; k < 4; ++k)
+    p.add({.radius = R, .mass = gd::sphere_mass(R, gd::paper::density), .position = {0.01, 0.01 + 1.9 * R * k, R * (1 + 0.1 * k)}});
+  return gd::make_simulation(std::move(p), gd::domain::channel(width, length), gd::paper::materials(), Law{},
+                             gd::velocity_verlet{}, {.dt = 1e-6}, gd::gravity::lunar());
+}
+}  // namespace
+
+TEST_CASE("a checkpoint holds its law's coefficients, and a law that derives others is refused") {
+  using paper = gd::paper_law<>;
+  using stiffer = gd::contact_law<stiffer_hertz, gd::tangential_history<>, gd::sjkr, gd::epsd>;
+  using other_rolling = gd::contact_law<gd::hertz, gd::tangential_history<>, gd::sjkr, gd::epsd3>;
+  const std::string path = temp("graindem_test_checkpoint_law.gdck");
+  auto sim = small_sim<paper>();
+  sim.run(100);
+  {
+    gd::io::checkpoint_writer w;
+    sim.save_state(w.section("simulation"));
+    w.write(path);
+  }
+  // the names and every pair's values, in slot order
+  const std::vector<std::string> names = gd::coefficient_names<paper>();
+  CHECK(names == std::vector<std::string>{"hertz.youngs_effective", "hertz.shear_effective", "hertz.beta",
+                                          "tangential_history.friction", "sjkr.cohesion_energy_density",
+                                          "epsd.rolling_friction", "epsd.rolling_damping"});
+  auto load_into = [&](auto s) {
+    gd::io::checkpoint_reader r(path);
+    auto section = r.section("simulation");
+    s.load_state(section);
+    return s.step_count();
+  };
+  CHECK(load_into(small_sim<paper>()) == 100);
+  const std::string derived = error_of([&] { load_into(small_sim<stiffer>()); });
+  CHECK(derived.find("its run used hertz.youngs_effective = ") != std::string::npos);
+  CHECK(derived.find("for types 1 and 1; this simulation's law derives ") != std::string::npos);
+  const std::string renamed = error_of([&] { load_into(small_sim<other_rolling>()); });
+  CHECK(renamed.find("written by a contact law with the coefficients (hertz.youngs_effective") != std::string::npos);
+  CHECK(renamed.find("epsd3.rolling_friction") != std::string::npos);
+  std::filesystem::remove(path);
+}

@@ -27,7 +27,7 @@ constexpr double pi = 3.14159265358979323846;
 // ---- energy stored at a contact ------------------------------------------------
 
 // Hertz: F = (4/3) Y* sqrt(R*) d^(3/2) integrates to U = (8/15) Y* sqrt(R*) d^(5/2).
-double hertz_energy(const gd::pair_coefficients<>& k, double reff, double overlap) {
+double hertz_energy(const gd::mixed_properties& k, double reff, double overlap) {
   return overlap > 0 ? 8.0 / 15.0 * k.youngs_effective * std::sqrt(reff) * std::pow(overlap, 2.5) : 0.0;
 }
 
@@ -38,7 +38,7 @@ struct spring_state {
   double energy() const { return 0.5 * kt * xi2; }
 };
 
-spring_state tangential_spring(const gd::pair_coefficients<>& k, double reff, double overlap, const double* xi) {
+spring_state tangential_spring(const gd::mixed_properties& k, double reff, double overlap, const double* xi) {
   if (overlap <= 0) return {};
   return {8 * k.shear_effective * std::sqrt(reff * overlap), xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]};
 }
@@ -196,7 +196,7 @@ gd::interaction_properties oblique_interaction(double e, bool rolling) {
 // dt = 1/2000 of the Hertz contact time of a head-on impact at the full speed.
 constexpr double impact_speed = 0.5;
 double oblique_dt(const gd::material_table& m, double reff, double meff) {
-  return hertz_theory(meff, reff, m.coefficients(1, 1).youngs_effective, impact_speed).duration / 2000;
+  return hertz_theory(meff, reff, m.mixed(1, 1).youngs_effective, impact_speed).duration / 2000;
 }
 
 template <class Limit, class law = gd::paper_law<Limit>>
@@ -209,7 +209,7 @@ impact_record sphere_on_wall(double e, double theta, bool rolling) {
   p.add({.radius = r, .mass = m, .position = {0, 0, r - 5 * dt * v.z}, .velocity = v});
   auto sim = gd::make_simulation(std::move(p), gd::domain{}, mat, law{}, gd::velocity_verlet{}, {.dt = dt},
                                  gd::plane_wall<law>({.normal = gd::axis::z, .position = 0.0}));
-  const auto& k = mat.coefficients(1, 1);
+  const auto& k = mat.mixed(1, 1);
   return follow_impact(
       sim, [&] { return sim.template external<0>().touching() > 0; },
       [&] {
@@ -232,7 +232,7 @@ impact_record sphere_on_sphere(double e, double theta, bool rolling) {
   p.add({.radius = r, .mass = m, .position = gd::vec3d{0, 0, 2 * r} - v * (5 * dt), .velocity = v});
   p.add({.radius = r, .mass = m, .position = {0, 0, 0}});
   auto sim = gd::make_simulation(std::move(p), gd::domain{}, mat, law{}, gd::velocity_verlet{}, {.dt = dt});
-  const auto& k = mat.coefficients(1, 1);
+  const auto& k = mat.mixed(1, 1);
   return follow_impact(
       sim, [&] { return sim.contact_count() > 0; },
       [&] {
@@ -302,7 +302,7 @@ namespace {
 // what the check above guards against, and that the check can fail.
 struct lammps_reset_tangential : gd::tangential_history<gd::coulomb::total_force> {
   template <class T, class K>
-  GRAINDEM_INLINE void apply(gd::contact<T, K>& c, const gd::pair_coefficients<T>& k, T* shear) const {
+  GRAINDEM_INLINE void apply(gd::contact<T, K>& c, const coefficients<T>& k, T* shear) const {
     const gd::vec3<T> en = c.en;
     if (c.update_history) {
       for (int q = 0; q < 3; ++q) shear[q] += (q == 0 ? c.vtr.x : q == 1 ? c.vtr.y : c.vtr.z) * c.dt;
@@ -407,7 +407,7 @@ double packing_energy(const Sim& sim, double wall_lo, double wall_hi) {
   const auto& p = sim.state();
   const auto& list = sim.neighbors();
   const gd::image_shifts shifts(sim.box());
-  const auto& k = sim.materials().coefficients(1, 1);
+  const auto& k = sim.materials().mixed(1, 1);
   double u = 0;
   for (std::size_t i = 0; i < list.rows(); ++i)
     for (std::uint32_t c = list.begin(i); c < list.end(i); ++c) {
@@ -434,7 +434,7 @@ TEST_CASE("an elastic frictionless packing between walls keeps its total energy 
   // T = 2 pi sqrt(m* / S_n), S_n = 2 Y* sqrt(R* d0).
   const double r0 = gd::test::radius, d0 = 0.01 * r0;
   const double period = 2 * pi * std::sqrt(0.5 * gd::sphere_mass(r0, gd::test::density) /
-                                            (2 * m.coefficients(1, 1).youngs_effective * std::sqrt(0.5 * r0 * d0)));
+                                            (2 * m.mixed(1, 1).youngs_effective * std::sqrt(0.5 * r0 * d0)));
   const double dt = period / 4000;
   auto sim = gd::make_simulation(std::move(k.spheres), k.box, m, law{}, gd::velocity_verlet{}, {.dt = dt},
                                  gd::plane_wall<law>({.normal = gd::axis::z, .position = k.wall_lo}),

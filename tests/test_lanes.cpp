@@ -51,9 +51,9 @@ TEST_CASE("slots on xsimd batches reproduce the scalar results lane by lane") {
   using spring = gd::paper_law<gd::coulomb::spring_only>;
   const gd::material_table m({{5e6, 0.2}}, {.restitution = 0.5, .friction = 0.3, .rolling_friction = 0.2,
                                             .rolling_damping = 0.5, .cohesion_energy_density = 800});
-  const auto k = m.coefficients(1, 1);
   auto run = [&](auto l) {
     using L = decltype(l);
+    const auto k = L{}.derive(m, 1, 1);
     std::array<gd::contact<double>, W> scalar{};
     std::array<std::array<double, 6>, W> hs;
     for (std::size_t lane = 0; lane < W; ++lane) {
@@ -89,9 +89,7 @@ TEST_CASE("slots on xsimd batches reproduce the scalar results lane by lane") {
       gd::component(c.omega_i, a) = gather([&](auto& s) { return gd::component(s.omega_i, a); });
       gd::component(c.omega_j, a) = gather([&](auto& s) { return gd::component(s.omega_j, a); });
     }
-    const gd::pair_coefficients<batch> kb{batch(k.youngs_effective), batch(k.shear_effective), batch(k.beta),
-                                          batch(k.friction), batch(k.rolling_friction), batch(k.rolling_damping),
-                                          batch(k.cohesion_energy_density)};
+    const auto kb = gd::detail::broadcast_coefficients<L, batch>(k);
     std::array<batch, 6> hb;
     for (std::size_t q = 0; q < 6; ++q) {
       std::array<double, W> v{};

@@ -143,6 +143,39 @@ TEST_CASE("LIGGGHTS: spinning cohesive sphere sliding and rolling on a plane") {
   }
 }
 
+TEST_CASE("LIGGGHTS: the linear normal model (model hooke) on a plane and between spinning spheres") {
+  // a new normal slot composed with the paper's other three, pairs and a wall
+  using hooke_law = gd::contact_law<gd::hooke, gd::tangential_history<gd::coulomb::spring_only>, gd::sjkr, gd::epsd>;
+  const gd::hooke slot{{.characteristic_velocity = 0.5}};
+  const hooke_law l{slot};
+  const gd::material_table m({{.youngs_modulus = 5e6, .poisson_ratio = 0.2}},
+                             {.restitution = 0.5, .friction = 0.6, .rolling_friction = 0.3, .rolling_damping = 0.5,
+                              .cohesion_energy_density = 1000});
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  [%s loop]\n", name(loop));
+    std::printf("  hooke: sphere on a plane, oblique spinning pair\n");
+    const auto frames = gd::io::read_dump(ref + "hooke.dump");
+    gd::domain d;
+    d.axes = {gd::axis_bounds{gd::axis_kind::bounded, -0.02, 0.02}, {gd::axis_kind::bounded, -0.02, 0.02},
+              {gd::axis_kind::bounded, -0.01, 0.03}};
+    auto sim = gd::make_simulation(start(frames), d, m, l, gd::velocity_verlet{}, options(loop),
+                                   gd::gravity::from_direction(9.81, {0, 0, -1}),
+                                   gd::plane_wall<hooke_law>({.normal = gd::axis::z, .position = 0.0, .law = l}));
+    const deviation dev = compare(sim, frames);
+    CHECK(dev.position <= tolerance);
+    CHECK(dev.velocity <= tolerance);
+    CHECK(dev.angular_velocity <= tolerance);
+  }
+  // the stiffness needs its speed
+  const auto no_speed = [&] {
+    auto sim = gd::make_simulation(gd::particles{}, bounded_box(-0.01, 0.01), m, hooke_law{}, gd::velocity_verlet{},
+                                   options(gd::force_loop::vectorized));
+  };
+  CHECK_THROWS_WITH_AS(no_speed(), doctest::Contains("hooke: characteristic velocity 0 m/s must be positive"),
+                       gd::configuration_error);
+}
+
 TEST_CASE("LIGGGHTS: a sphere bouncing repeatedly on a frozen sphere (history lifetime)") {
   for (const gd::force_loop loop : loops) {
     CAPTURE(name(loop));

@@ -22,22 +22,22 @@ using gd::test::contains;
 TEST_CASE("pair mixing follows LIGGGHTS' Y*, G* and beta") {
   gd::material_table m({{5e6, 0.2}, {2e7, 0.35}}, {.restitution = 0.5});
   m.set_interaction(1, 2, {.restitution = 0.3, .friction = 0.7});
-  const auto& k = m.coefficients(1, 2);
+  const auto& k = m.mixed(1, 2);
   CHECK(k.youngs_effective == doctest::Approx(1.0 / ((1 - 0.04) / 5e6 + (1 - 0.35 * 0.35) / 2e7)));
   CHECK(k.shear_effective == doctest::Approx(1.0 / (2 * 1.8 * 1.2 / 5e6 + 2 * 1.65 * 1.35 / 2e7)));
   const double l = std::log(0.3);
   CHECK(k.beta == doctest::Approx(l / std::sqrt(l * l + M_PI * M_PI)));
   CHECK(k.friction == 0.7);
-  CHECK(m.coefficients(2, 1).friction == 0.7);  // symmetric
-  CHECK(m.coefficients(1, 1).friction == 0.0);
-  CHECK(m.coefficients(1, 1).beta < 0);
-  CHECK(gd::material_table({{5e6, 0.2}}, {.restitution = 1.0}).coefficients(1, 1).beta == 0.0);
+  CHECK(m.mixed(2, 1).friction == 0.7);  // symmetric
+  CHECK(m.mixed(1, 1).friction == 0.0);
+  CHECK(m.mixed(1, 1).beta < 0);
+  CHECK(gd::material_table({{5e6, 0.2}}, {.restitution = 1.0}).mixed(1, 1).beta == 0.0);
 }
 
 TEST_CASE("the paper's pouring material: e = 0 by default, the authors' 0.06 on request, no rolling damping") {
-  const auto table = gd::paper::materials().coefficients(1, 1);
-  const auto pour = gd::paper::pouring_materials().coefficients(1, 1);
-  const auto authors = gd::paper::pouring_materials(0.06).coefficients(1, 1);
+  const auto table = gd::paper::materials().mixed(1, 1);
+  const auto pour = gd::paper::pouring_materials().mixed(1, 1);
+  const auto authors = gd::paper::pouring_materials(0.06).mixed(1, 1);
   CHECK(pour.beta == -1.0);  // e = 0: LIGGGHTS' limit, critical damping
   const double l = std::log(0.06);
   CHECK(authors.beta == doctest::Approx(l / std::sqrt(l * l + M_PI * M_PI)).epsilon(1e-15));
@@ -64,7 +64,7 @@ TEST_CASE("invalid materials are refused with a message naming the value") {
   CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.6}}, ok); }), "Poisson ratio 0.6 is outside [0, 0.5]"));
   CHECK(contains(error_of([&] { gd::material_table({{5e6, -0.1}}, ok); }), "Poisson ratio -0.1"));
   // e = 0 is the limit beta = -1 (the paper pours with it); below 0 is refused
-  CHECK(gd::material_table({{5e6, 0.2}}, {.restitution = 0.0}).coefficients(1, 1).beta == -1.0);
+  CHECK(gd::material_table({{5e6, 0.2}}, {.restitution = 0.0}).mixed(1, 1).beta == -1.0);
   CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.2}}, {.restitution = -0.1}); }),
                  "coefficient of restitution -0.1 is outside [0, 1]"));
   CHECK(contains(error_of([&] { gd::material_table({{5e6, 0.2}}, {.restitution = 1.2}); }),

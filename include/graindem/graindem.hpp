@@ -16,9 +16,12 @@
 #include <graindem/material/time_step.hpp>
 
 #include <graindem/contact/contact.hpp>
+#include <graindem/contact/contact_builder.hpp>
 #include <graindem/contact/contact_law.hpp>
 #include <graindem/contact/hertz.hpp>
+#include <graindem/contact/hooke.hpp>
 #include <graindem/contact/kinematics.hpp>
+#include <graindem/contact/law_coefficients.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>
 #include <graindem/contact/rolling_epsd.hpp>
@@ -34,6 +37,7 @@
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/boundary/domain_upkeep.hpp>
+#include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>
 #include <graindem/boundary/gravity.hpp>
 #include <graindem/boundary/group_force.hpp>

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <graindem/boundary/domain_upkeep.hpp>
+#include <graindem/contact/law_coefficients.hpp>
 #include <graindem/drive/driver_set.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/neighbor/pair_history.hpp>
@@ -32,6 +33,11 @@ struct simulation_state {
 
   particles p_;
   material_table m_;
+  // The pair law's coefficients derived from m_ (kept current by the
+  // simulation), and those a loaded checkpoint was written with, which the
+  // simulation holds against its own derivation.
+  law_coefficients<Law> coefficients_;
+  std::optional<saved_coefficients> file_coefficients_;
   std::tuple<Externals...> ext_;
   Integrator integ_;
   verlet_list list_;

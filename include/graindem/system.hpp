@@ -40,6 +40,7 @@
 
 #include <graindem/boundary/domain.hpp>
 #include <graindem/boundary/domain_upkeep.hpp>
+#include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>
@@ -106,7 +107,7 @@ struct simulation_options {
 template <class Decomposition, class Law, class Integrator, class... Externals>
 class basic_simulation : private simulation_state<Law, Integrator, Externals...> {
   using state_type = simulation_state<Law, Integrator, Externals...>;
-  using state_type::p_, state_type::m_, state_type::ext_, state_type::integ_, state_type::list_,
+  using state_type::p_, state_type::m_, state_type::coefficients_, state_type::file_coefficients_, state_type::ext_, state_type::integ_, state_type::list_,
       state_type::history_, state_type::pending_, state_type::rebuild_due_, state_type::drivers_, state_type::lost_,
       state_type::contacts_, state_type::step_, state_type::step0_, state_type::time0_, state_type::ready_;
 
@@ -124,6 +125,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   static_assert((external_interaction<Externals> && ...),
                 "[graindem] simulation: every external interaction needs "
                 "add_forces(graindem::force_context&) (see boundary/gravity.hpp)");
+  static_assert((detail::external_hooks_match<Externals>() && ...));
 
  public:
   using law_type = Law;
@@ -152,6 +154,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
           detail::message("near_skin_fraction ", o_.near_skin_fraction, " must be in [0, 1] (a fraction of the skin)"));
     work_.set_near_skin(o_.near_skin_fraction * o_.skin);
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
+    coefficients_.rebuild(law_, m_);
     std::size_t k = 0;
     std::apply([&](auto&... e) { (detail::attach_external(e, p_, k++), ...); }, ext_);
     dec_.prepare_carried_fields([&] { park_external_history(); },
@@ -257,6 +260,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   void set_materials(material_table m) {
     for (std::size_t i = 0; i < p_.size(); ++i) m.check_range(p_.type()[i]);
     m_ = std::move(m);
+    coefficients_.rebuild(law_, m_);
   }
 
   // Defines a named group (or returns its bit), without touching any particle.
@@ -385,7 +389,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
     if (list_.rows() != p_.size() || rebuild_due_)
       throw configuration_error(detail::message("visit_contacts at step ", step_,
                                                 ": particles changed since the last step; run a step first"));
-    return visit_pair_contacts<false>(p_, list_, history_, m_, law_, d_, o_.dt, false, std::forward<Visit>(visit));
+    return visit_pair_contacts<false>(p_, list_, history_, coefficients_, law_, d_, o_.dt, false, std::forward<Visit>(visit));
   }
 
   double translational_kinetic_energy() const {
@@ -424,6 +428,10 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   template <archive_reader R>
   void load_state(R& r) {
     Decomposition::checkpoint::load(r, dynamic_state(), o_, dec_);
+    coefficients_.rebuild(law_, m_);
+    // a file with its law's coefficients must have been written by this
+    // law (the same fields, derived to the same values)
+    if (file_coefficients_) check_same_coefficients(*file_coefficients_, coefficients_, "the checkpoint");
   }
 
  private:
@@ -533,7 +541,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
     const int nt = thread_count(o_.threads);
     std::apply([&](auto&... e) { (detail::begin_ranges(e, ctx, nt), ...); }, ext_);
     contacts_ = compute_pair_forces_simd(
-                    p_, list_, history_, m_, law_, d_, o_.dt, true, work_, o_.threads,
+                    p_, list_, history_, coefficients_, law_, d_, o_.dt, true, work_, o_.threads,
                     [&](std::size_t r0, std::size_t r1, int t, int k) {
                       const bool last = t == k - 1;
                       const std::size_t end = last ? p_.size() : r1;
@@ -565,10 +573,10 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   void compute_pair_forces_now(bool update_history) {
     if (o_.loop == force_loop::vectorized) {
       // sets the forces and torques
-      contacts_ = compute_pair_forces_simd(p_, list_, history_, m_, law_, d_, o_.dt, update_history, work_, o_.threads).contacts;
+      contacts_ = compute_pair_forces_simd(p_, list_, history_, coefficients_, law_, d_, o_.dt, update_history, work_, o_.threads).contacts;
     } else {
       p_.zero_forces();
-      contacts_ = compute_pair_forces(p_, list_, history_, m_, law_, d_, o_.dt, update_history).contacts;
+      contacts_ = compute_pair_forces(p_, list_, history_, coefficients_, law_, d_, o_.dt, update_history).contacts;
     }
   }
   void compute_external_forces(bool update_history) {

@@ -26,6 +26,7 @@ run periodic_pair in.periodic_pair 0.5 20
 run twist in.twist 0.5 20 -var wall_torsion off
 run twist_wall in.twist 0.5 20 -var wall_torsion on
 run unintegrated in.unintegrated 0.5 250
+run hooke in.hooke 0.5 250
 python3 make_packing_data.py
 cp packing.data "$here/reference/"
 liggghts -in in.packing -var name packing -var e 0.5 -var every 2000 -log packing.log -echo none -screen none

@@ -3,6 +3,7 @@
 // `fix gravity <magnitude> vector <dx> <dy> <dz>`).
 #include <cmath>
 
+#include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/parallel.hpp>
@@ -11,6 +12,7 @@
 namespace graindem {
 
 struct gravity {
+  static constexpr external_hooks hooks{.ranges = true};
   vec3d acceleration{0.0, 0.0, -9.81};  // [m/s^2]
 
   // The acceleration LIGGGHTS derives from a magnitude and a direction:

@@ -3,11 +3,13 @@
 // at the ends of a chain, an overburden). LIGGGHTS/LAMMPS `fix addforce`.
 #include <cstdint>
 
+#include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>
 
 namespace graindem {
 
 struct group_force {
+  static constexpr external_hooks hooks{.ranges = true};
   std::uint32_t group = 0;  // group mask (particles::define_group)
   vec3d force{};            // [N] on each member
 

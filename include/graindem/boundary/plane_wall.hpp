@@ -19,14 +19,16 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>
+#include <graindem/contact/contact_builder.hpp>
 #include <graindem/contact/contact_law.hpp>
 #include <graindem/contact/kinematics.hpp>
+#include <graindem/contact/law_coefficients.hpp>
 #include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/gather.hpp>
 #include <graindem/core/parallel.hpp>
-#include <graindem/material/coefficient_lanes.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -42,6 +44,8 @@ class plane_wall {
  public:
   using law_type = Law;
   static constexpr std::size_t history_size = Law::history_size;
+  static constexpr external_hooks hooks{
+      .ranges = true, .range_setup = true, .near_list = true, .carried_history = true, .checkpointed = true};
 
   struct params {
     graindem::axis normal = graindem::axis::z;  // the wall is the plane {x_normal = position}
@@ -125,7 +129,12 @@ class plane_wall {
 
   // The same a range of particles at a time (range_external): the near list
   // is in particle order, so a range of particles is a range of entries.
-  void begin_ranges(force_context&, int threads) {
+  void begin_ranges(force_context& ctx, int threads) {
+    // the wall's law with each particle type (a few derivations a step, so
+    // a changed material table or law needs no notice)
+    const int n = ctx.materials.type_count();
+    by_type_.resize(std::size_t(n));
+    for (int t = 1; t <= n; ++t) by_type_[std::size_t(t - 1)] = p_.law.derive(ctx.materials, t, p_.type);
     contacts_.resize(std::size_t(threads));
     touching_by_thread_.assign(std::size_t(threads), 0);
   }
@@ -191,6 +200,7 @@ class plane_wall {
 
  private:
   params p_{};
+  std::vector<typename Law::template coefficients<double>> by_type_;  // with particles of type t: [t - 1]
   std::vector<std::uint32_t> near_;
   std::vector<std::int64_t> near_id_;
   std::array<aligned_vector<double>, history_size> hist_;
@@ -228,9 +238,8 @@ class plane_wall {
     touching_by_thread_[std::size_t(t)] = contacts.size();
 
     const std::int64_t spare = std::int64_t(near_.size());
-    const pair_coefficients<>* coefficients = nullptr;
-    const bool one_type = ctx.materials.type_count() == 1;
-    if (one_type) coefficients = &ctx.materials.coefficients(1, p_.type);
+    const bool one_type = by_type_.size() == 1;
+    const auto one = one_type ? detail::broadcast_coefficients<Law, B>(by_type_[0]) : typename Law::template coefficients<B>{};
     for (std::size_t c0 = 0; c0 < contacts.size(); c0 += W) {
       const std::size_t used = std::min(W, contacts.size() - c0);
       alignas(storage_alignment) std::array<std::int64_t, W> ke{}, ks{}, ki{};
@@ -242,32 +251,24 @@ class plane_wall {
       }
       const I ii = I::load_aligned(ki.data()), e = I::load_aligned(ke.data()), store = I::load_aligned(ks.data());
       auto g = [&](field f) { return detail::gather<B>(p[f], ii); };
-      contact<B, particle_wall> c;
-      c.dt = ctx.dt;
-      c.update_history = ctx.update_history;
-      const B pos = g(static_cast<field>(a)), ri = g(field::radius);
+      const B pos = g(static_cast<field>(a)), ri = g(field::radius), mi = g(field::mass);
       const B wall_b(wall);
       const B gap = lanes::select(pos > wall_b, pos - wall_b - ri, wall_b - pos - ri);
-      c.deltan = -gap;
+      const B deltan = -gap;
       const B zero(0.0);
       const B along = -(wall_b - pos);
-      c.delta = {a == 0 ? along : zero, a == 1 ? along : zero, a == 2 ? along : zero};
-      c.radi = ri;
-      c.r = ri - c.deltan;
-      c.rinv = B(1.0) / c.r;
-      c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
-      c.reff = ri;
-      c.mi = g(field::mass);
-      c.meff = c.mi;
-      c.omega_i = {g(field::wx), g(field::wy), g(field::wz)};
-      contact_kinematics(c, vec3<B>{g(field::vx), g(field::vy), g(field::vz)}, vec3<B>{zero, zero, zero});
+      const vec3<B> at_rest{zero, zero, zero};
+      contact<B, particle_wall> c;
+      build_contact(c, vec3<B>{a == 0 ? along : zero, a == 1 ? along : zero, a == 2 ? along : zero}, ri - deltan,
+                    deltan,
+                    contact_body<B>{{g(field::vx), g(field::vy), g(field::vz)}, {g(field::wx), g(field::wy), g(field::wz)},
+                                    ri, mi},
+                    contact_body<B>{at_rest, at_rest, zero, zero}, mi, ctx.dt, ctx.update_history);
       std::array<B, H == 0 ? 1 : H> h{};
       for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist_[q].data(), e);
-      const pair_coefficients<B> k =
-          one_type ? detail::broadcast_coefficients<B>(*coefficients)
-                   : detail::gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
-                       return ctx.materials.coefficients(p.type()[ki[l]], p_.type);
-                     });
+      const auto k = one_type ? one : detail::gather_coefficients<Law, B>([&](std::size_t l) -> const auto& {
+        return by_type_[std::size_t(p.type()[ki[l]] - 1)];
+      });
       p_.law.apply(c, k, h.data());
       for (std::size_t q = 0; q < H; ++q) detail::scatter(h[q], hist_[q].data(), store);
       // each lane is a different particle: add the results lane by lane
@@ -314,6 +315,8 @@ class plane_wall {
 template <class Law>
 class plane_walls {
  public:
+  static constexpr external_hooks hooks = plane_wall<Law>::hooks;
+
   plane_walls() = default;
   explicit plane_walls(std::vector<plane_wall<Law>> walls) : walls_(std::move(walls)) {}
 

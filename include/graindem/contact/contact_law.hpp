@@ -11,6 +11,8 @@
 // history record, in slot order (normal, tangential, cohesion, rolling).
 #include <cstddef>
 
+#include <xsimd/xsimd.hpp>
+
 #include <graindem/core/lanes.hpp>
 #include <graindem/contact/hertz.hpp>
 #include <graindem/contact/rolling_epsd.hpp>
@@ -32,13 +34,47 @@ struct reset_on_separation {};
 template <class L>
 concept history_lifetime = std::same_as<L, keep_until_rebuild> || std::same_as<L, reset_on_separation>;
 
+namespace detail {
+// Makes the compiler instantiate every apply a force loop will call, so an
+// error in a slot's body is reported where the law is composed.
+template <class S>
+struct instantiate_apply {
+  using B = xsimd::batch<double>;
+  using K = typename S::template coefficients<double>;
+  using KB = typename S::template coefficients<B>;
+  static constexpr void (S::*pair)(contact<double, particle_pair>&, const K&, double*) const =
+      &S::template apply<double, particle_pair>;
+  static constexpr void (S::*wall)(contact<double, particle_wall>&, const K&, double*) const =
+      &S::template apply<double, particle_wall>;
+  static constexpr void (S::*batch_pair)(contact<B, particle_pair>&, const KB&, B*) const =
+      &S::template apply<B, particle_pair>;
+  static constexpr void (S::*batch_wall)(contact<B, particle_wall>&, const KB&, B*) const =
+      &S::template apply<B, particle_wall>;
+};
+
+// Refuses a slot that reads a result the normal slot does not set; the
+// compiler's "required from" line names both slots and the missing flags.
+template <contact_fields Missing, class Slot, class Normal>
+constexpr bool normal_sets_what_slot_reads() {
+  static_assert(Missing == 0,
+                "[graindem] contact_law: the slot `Slot` reads a result of the normal slot `Normal` that it does not "
+                "set (Slot::needs against Normal::provides; the missing flags `Missing`: Fn 1, kn 2, kt 4, gamman 8, "
+                "gammat 16, see contact/slot.hpp); compose it with a normal slot that sets them");
+  return true;
+}
+template <class Slot, class Normal>
+constexpr bool needs_met = normal_sets_what_slot_reads<needs_of<Slot>() & ~provides_of<Normal>(), Slot, Normal>();
+}  // namespace detail
+
 template <class Normal, class Tangential = none, class Cohesion = none, class Rolling = none,
           class Lifetime = keep_until_rebuild>
 struct contact_law {
   static_assert(contact_slot<Normal> && contact_slot<Tangential> && contact_slot<Cohesion> &&
                     contact_slot<Rolling>,
-                "[graindem] contact_law: every slot needs a slot_kind, a history_size and "
-                "apply(contact&, const pair_coefficients&, history*) (see contact/slot.hpp)");
+                "[graindem] contact_law: every slot needs a slot_kind, a name, a history_size, coefficients<T> with "
+                "each_coefficient and derive(const material_table&, int, int), and apply(contact<T, K>&, const "
+                "coefficients<T>&, T* history) for T = double and the SIMD batch, pairs and walls (see "
+                "contact/slot.hpp)");
   static_assert(slot_of_kind<Normal, slot_kind::normal>,
                 "[graindem] contact_law: the first slot must be a normal model "
                 "(graindem::hertz or graindem::none)");
@@ -54,6 +90,16 @@ struct contact_law {
   static_assert(history_lifetime<Lifetime>,
                 "[graindem] contact_law: the fifth parameter must be keep_until_rebuild "
                 "or reset_on_separation");
+  static_assert(detail::needs_met<Tangential, Normal> && detail::needs_met<Cohesion, Normal> &&
+                detail::needs_met<Rolling, Normal>);
+  static_assert(detail::instantiate_apply<Normal>::pair && detail::instantiate_apply<Tangential>::pair &&
+                detail::instantiate_apply<Cohesion>::pair && detail::instantiate_apply<Rolling>::pair &&
+                detail::instantiate_apply<Normal>::batch_pair && detail::instantiate_apply<Tangential>::batch_pair &&
+                detail::instantiate_apply<Cohesion>::batch_pair && detail::instantiate_apply<Rolling>::batch_pair &&
+                detail::instantiate_apply<Normal>::batch_wall && detail::instantiate_apply<Tangential>::batch_wall &&
+                detail::instantiate_apply<Cohesion>::batch_wall && detail::instantiate_apply<Rolling>::batch_wall &&
+                detail::instantiate_apply<Normal>::wall && detail::instantiate_apply<Tangential>::wall &&
+                detail::instantiate_apply<Cohesion>::wall && detail::instantiate_apply<Rolling>::wall);
 
   using normal_type = Normal;
   using tangential_type = Tangential;
@@ -72,21 +118,52 @@ struct contact_law {
   Cohesion cohesion{};
   Rolling rolling{};
 
+  // The coefficients of one pair of types: each slot's own.
+  template <class T>
+  struct coefficients {
+    typename Normal::template coefficients<T> normal;
+    typename Tangential::template coefficients<T> tangential;
+    typename Cohesion::template coefficients<T> cohesion;
+    typename Rolling::template coefficients<T> rolling;
+  };
+
+  coefficients<double> derive(const material_table& m, int ti, int tj) const {
+    return {normal.derive(m, ti, tj), tangential.derive(m, ti, tj), cohesion.derive(m, ti, tj),
+            rolling.derive(m, ti, tj)};
+  }
+
+  // f(slot name, field name, fields...) for every field of every slot, in
+  // slot order.
+  template <class F, class... C>
+  static void each_coefficient(F&& f, C&... c) {
+    Normal::each_coefficient([&](const char* n, auto&... v) { f(Normal::name, n, v...); }, c.normal...);
+    Tangential::each_coefficient([&](const char* n, auto&... v) { f(Tangential::name, n, v...); }, c.tangential...);
+    Cohesion::each_coefficient([&](const char* n, auto&... v) { f(Cohesion::name, n, v...); }, c.cohesion...);
+    Rolling::each_coefficient([&](const char* n, auto&... v) { f(Rolling::name, n, v...); }, c.rolling...);
+  }
+
   template <class T, class K>
-  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* history) const {
-    normal.apply(c, k, history + normal_offset);
-    cohesion.apply(c, k, history + cohesion_offset);
-    tangential.apply(c, k, history + tangential_offset);
-    rolling.apply(c, k, history + rolling_offset);
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T* history) const {
+    normal.apply(c, k.normal, history + normal_offset);
+    cohesion.apply(c, k.cohesion, history + cohesion_offset);
+    tangential.apply(c, k.tangential, history + tangential_offset);
+    rolling.apply(c, k.rolling, history + rolling_offset);
   }
 };
 
+// What the force loops need of a law: its history, its coefficients per
+// pair of types (derived from the material table, copied into SIMD lanes
+// field by field) and its apply.
 template <class L>
 concept contact_law_type = requires {
   typename L::lifetime;
   { L::history_size } -> std::convertible_to<std::size_t>;
-} && requires(const L l, contact<double, particle_pair>& c, const pair_coefficients<double>& k,
-              double* h) { l.apply(c, k, h); };
+} && requires(const L l, contact<double, particle_pair>& c, typename L::template coefficients<double>& k,
+              double* h, const material_table& m) {
+  { l.derive(m, 1, 1) } -> std::same_as<typename L::template coefficients<double>>;
+  L::each_coefficient([](const char*, const char*, auto&...) {}, k);
+  l.apply(c, k, h);
+};
 
 // The stack of the seed paper, with LIGGGHTS' Coulomb limit or the corrected one.
 template <class Limit = coulomb::spring_only>

@@ -13,7 +13,27 @@ namespace graindem {
 
 struct hertz {
   using slot_kind = graindem::slot_kind::normal;
+  static constexpr const char* name = "hertz";
   static constexpr std::size_t history_size = 0;
+  static constexpr contact_fields provides = contact_field::all;
+
+  // Y*, G* and beta of the pair's types, mixed as LIGGGHTS mixes them.
+  template <class T>
+  struct coefficients {
+    T youngs_effective;
+    T shear_effective;
+    T beta;
+  };
+  template <class F, class... C>
+  static void each_coefficient(F&& f, C&... c) {
+    f("youngs_effective", c.youngs_effective...);
+    f("shear_effective", c.shear_effective...);
+    f("beta", c.beta...);
+  }
+  coefficients<double> derive(const material_table& m, int ti, int tj) const {
+    const mixed_properties& k = m.mixed(ti, tj);
+    return {k.youngs_effective, k.shear_effective, k.beta};
+  }
 
   struct params {
     // Clip F_n at zero, removing the small attractive dashpot tail at
@@ -25,7 +45,7 @@ struct hertz {
   params p{};
 
   template <class T, class K>
-  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T*) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T*) const {
     constexpr double sqrt_five_over_six = 0.91287092917527685576161630466800355658790782499663875;
     const T sqrtval = lanes::sqrt(c.reff * c.deltan);
     const T Sn = 2. * k.youngs_effective * sqrtval;

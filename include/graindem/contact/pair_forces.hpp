@@ -7,7 +7,9 @@
 // infinitely massive in its contacts: m* becomes the other particle's mass.
 #include <array>
 
+#include <graindem/contact/contact_builder.hpp>
 #include <graindem/contact/contact_law.hpp>
+#include <graindem/contact/law_coefficients.hpp>
 #include <graindem/contact/kinematics.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
@@ -25,8 +27,8 @@ struct pair_force_stats {
 // were (sensors measuring contact forces between steps).
 template <bool StoreHistory, contact_law_type Law, class History, class Visit>
 std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, History& history,
-                                const material_table& materials, const Law& law, const domain& d, double dt,
-                                bool update_history, Visit&& visit) {
+                                const law_coefficients<Law>& coefficients, const Law& law, const domain& d,
+                                double dt, bool update_history, Visit&& visit) {
   static_assert(!StoreHistory || !std::is_const_v<History>, "storing history needs a mutable pair_history");
   constexpr std::size_t H = Law::history_size;
   const image_shifts shifts(d);
@@ -60,29 +62,19 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
         if constexpr (reset_history && StoreHistory) history.close(k);
         continue;
       }
+      const double r = std::sqrt(rsq);
+      double meff = mass[i] * mass[j] / (mass[i] + mass[j]);
+      if (mo[i] == motion::driven) meff = mass[j];
+      if (mo[j] == motion::driven) meff = mass[i];
       contact<double, particle_pair> c;
-      c.dt = dt;
-      c.update_history = update_history;
-      c.delta = {delx, dely, delz};
-      c.r = std::sqrt(rsq);
-      c.rinv = 1.0 / c.r;
-      c.en = {delx * c.rinv, dely * c.rinv, delz * c.rinv};
-      c.deltan = radsum - c.r;
-      c.radi = rad[i];
-      c.radj = rad[j];
-      c.reff = rad[i] * rad[j] / (rad[i] + rad[j]);
-      c.mi = mass[i];
-      c.mj = mass[j];
-      c.meff = mass[i] * mass[j] / (mass[i] + mass[j]);
-      if (mo[i] == motion::driven) c.meff = mass[j];
-      if (mo[j] == motion::driven) c.meff = mass[i];
-      c.omega_i = {wx[i], wy[i], wz[i]};
-      c.omega_j = {wx[j], wy[j], wz[j]};
-      contact_kinematics(c, vec3d{vx[i], vy[i], vz[i]}, vec3d{vx[j], vy[j], vz[j]});
+      build_contact(c, vec3d{delx, dely, delz}, r, radsum - r,
+                    contact_body<double>{{vx[i], vy[i], vz[i]}, {wx[i], wy[i], wz[i]}, rad[i], mass[i]},
+                    contact_body<double>{{vx[j], vy[j], vz[j]}, {wx[j], wy[j], wz[j]}, rad[j], mass[j]}, meff, dt,
+                    update_history);
 
       std::array<double, H == 0 ? 1 : H> h{};
       for (std::size_t q = 0; q < H; ++q) h[q] = history.value(k, q);
-      law.apply(c, materials.coefficients(type[i], type[j]), h.data());
+      law.apply(c, coefficients(type[i], type[j]), h.data());
       if constexpr (StoreHistory) {
         // the pair counts as touched once it has been evaluated in contact
         const std::uint32_t s = history.open(k);
@@ -97,7 +89,7 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
 
 template <contact_law_type Law>
 pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair_history& history,
-                                     const material_table& materials, const Law& law,
+                                     const law_coefficients<Law>& coefficients, const Law& law,
                                      const domain& d, double dt, bool update_history) {
   double* fx = p[field::fx];
   double* fy = p[field::fy];
@@ -107,7 +99,7 @@ pair_force_stats compute_pair_forces(particles& p, const verlet_list& list, pair
   double* tz = p[field::tz];
   pair_force_stats stats;
   stats.contacts = visit_pair_contacts<true>(
-      p, list, history, materials, law, d, dt, update_history,
+      p, list, history, coefficients, law, d, dt, update_history,
       [&](std::size_t i, std::size_t j, std::size_t, const contact<double, particle_pair>& c) {
         fx[i] += c.force_i.x;
         fy[i] += c.force_i.y;

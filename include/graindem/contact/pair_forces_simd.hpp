@@ -37,7 +37,7 @@
 #include <graindem/contact/detail/thread_shares.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/core/parallel.hpp>
-#include <graindem/material/coefficient_lanes.hpp>
+#include <graindem/contact/law_coefficients.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 
@@ -62,7 +62,7 @@ class pair_workspace;
 // the last one ends at list.rows().
 template <contact_law_type Law, class B = xsimd::batch<double>, class Tail = detail::no_tail>
 pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list, pair_history& history,
-                                          const material_table& materials, const Law& law, const domain& d,
+                                          const law_coefficients<Law>& coefficients, const Law& law, const domain& d,
                                           double dt, bool update_history, pair_workspace& work, int threads = 1,
                                           Tail tail = {});
 
@@ -91,7 +91,7 @@ class pair_workspace {
  private:
   template <contact_law_type Law, class B, class Tail>
   friend pair_force_stats compute_pair_forces_simd(particles&, const verlet_list&, pair_history&,
-                                                   const material_table&, const Law&, const domain&, double, bool,
+                                                   const law_coefficients<Law>&, const Law&, const domain&, double, bool,
                                                    pair_workspace&, int, Tail);
   detail::pair_scratch scratch_;
   detail::thread_shares shares_;
@@ -99,7 +99,7 @@ class pair_workspace {
 
 template <contact_law_type Law, class B, class Tail>
 pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list, pair_history& history,
-                                          const material_table& materials, const Law& law, const domain& d,
+                                          const law_coefficients<Law>& coefficients, const Law& law, const domain& d,
                                           double dt, bool update_history, pair_workspace& workspace, int threads,
                                           Tail tail) {
   detail::pair_scratch& work = workspace.scratch_;
@@ -135,11 +135,11 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     shift[4 * c + 2] = shifts.shift[c].z;
   }
   std::array<double*, H == 0 ? 1 : H> hist{};
-  detail::pair_loop_view<B> view{
+  detail::pair_loop_view<Law, B> view{
       p[field::vx], p[field::vy], p[field::vz], p[field::wx], p[field::wy], p[field::wz], p[field::radius],
-      p[field::mass], p.type(), p.motion_of(), hist.data(), &materials,
-      detail::broadcast_coefficients<B>(materials.coefficients(1, 1)),
-      materials.type_count() == 1,
+      p[field::mass], p.type(), p.motion_of(), hist.data(), &coefficients,
+      detail::broadcast_coefficients<Law, B>(coefficients(1, 1)),
+      coefficients.type_count() == 1,
       // Monodisperse beds (the paper's) broadcast radius and mass; beds
       // without driven particles skip the effective-mass selection.
       p.size() > 0 && work.uniform, detail::any_driven(p), dt, update_history};

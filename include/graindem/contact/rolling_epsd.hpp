@@ -24,11 +24,24 @@ struct epsd2 {};
 struct epsd3 {};
 }  // namespace rolling_stiffness
 
+// mu_r and eta_r of a pair of types, shared by the three stiffness rules.
+template <class T>
+struct rolling_coefficients {
+  T rolling_friction;
+  T rolling_damping;
+};
+
 template <class Stiffness>
 struct rolling_spring_dashpot {
   using slot_kind = graindem::slot_kind::rolling;
+  static constexpr const char* name = std::is_same_v<Stiffness, rolling_stiffness::epsd>    ? "epsd"
+                                      : std::is_same_v<Stiffness, rolling_stiffness::epsd2> ? "epsd2"
+                                                                                            : "epsd3";
   static constexpr std::size_t history_size = 3;
   static constexpr bool has_dashpot = !std::is_same_v<Stiffness, rolling_stiffness::epsd2>;
+  // epsd and epsd3 scale k_n, epsd2 k_t; all are bounded by F_n
+  static constexpr contact_fields needs =
+      contact_field::Fn | (std::is_same_v<Stiffness, rolling_stiffness::epsd2> ? contact_field::kt : contact_field::kn);
 
   struct params {
     // Resist relative twisting about the normal as well (LIGGGHTS `torsionTorque on`).
@@ -38,8 +51,20 @@ struct rolling_spring_dashpot {
   };
   params p{};
 
+  template <class T>
+  using coefficients = rolling_coefficients<T>;
+  template <class F, class... C>
+  static void each_coefficient(F&& f, C&... c) {
+    f("rolling_friction", c.rolling_friction...);
+    f("rolling_damping", c.rolling_damping...);
+  }
+  coefficients<double> derive(const material_table& m, int ti, int tj) const {
+    const mixed_properties& k = m.mixed(ti, tj);
+    return {k.rolling_friction, k.rolling_damping};
+  }
+
   template <class T, class K>
-  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* hist) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T* hist) const {
     T r_inertia;
     vec3<T> w;
     if constexpr (contact<T, K>::is_wall) {

@@ -11,7 +11,20 @@ namespace graindem {
 
 struct sjkr {
   using slot_kind = graindem::slot_kind::cohesion;
+  static constexpr const char* name = "sjkr";
   static constexpr std::size_t history_size = 0;
+
+  template <class T>
+  struct coefficients {
+    T cohesion_energy_density;
+  };
+  template <class F, class... C>
+  static void each_coefficient(F&& f, C&... c) {
+    f("cohesion_energy_density", c.cohesion_energy_density...);
+  }
+  coefficients<double> derive(const material_table& m, int ti, int tj) const {
+    return {m.mixed(ti, tj).cohesion_energy_density};
+  }
 
   struct params {
     // Let cohesion lower the normal force that bounds friction and rolling
@@ -21,7 +34,7 @@ struct sjkr {
   params p{};
 
   template <class T, class K>
-  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T*) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T*) const {
     constexpr double pi = 3.14159265358979323846;
     const T r = c.r, ri = c.radi;
     T area;

@@ -1,11 +1,42 @@
 #pragma once
-// What a contact slot is. A slot is a small aggregate with a `params` member
-// (set with designated initialisers), a compile-time history size, a kind
-// saying which position of contact_law it fills, and
-//   template <class T, class K> void apply(contact<T, K>&, const pair_coefficients<T>&, T* history) const;
-// which adds its force and torque contributions. `none` fills any position.
+// What a contact slot is: one part of a contact law (normal, tangential,
+// cohesion, rolling), composed at compile time by contact_law. A slot is a
+// small aggregate declaring
+//
+//   using slot_kind = graindem::slot_kind::normal;   // the position it fills
+//   static constexpr const char* name = "hertz";     // in messages and checkpoints
+//   static constexpr std::size_t history_size = 0;   // values kept per contact
+//   struct params { ... };  params p{};              // set with designated initialisers
+//
+//   // its coefficients for one pair of types; T is double, or a SIMD batch
+//   // holding the coefficients of several contacts
+//   template <class T> struct coefficients { T a, b; };
+//   // calls f(field name, c.field...) for every field, always in one order:
+//   // the SIMD lane copies and the checkpoint use it, so a new field is
+//   // declared here and nowhere else
+//   template <class F, class... C> static void each_coefficient(F&& f, C&... c);
+//   // the coefficients of types ti and tj, from the material table's
+//   // properties and the slot's own parameters
+//   coefficients<double> derive(const material_table&, int ti, int tj) const;
+//
+//   // what the slot reads of the other slots' results, and (a normal slot)
+//   // what it provides them (contact_field flags)
+//   static constexpr contact_fields needs = contact_field::Fn | ...;
+//   static constexpr contact_fields provides = ...;       // normal slots only
+//
+//   // adds its force and torque contributions to the contact
+//   template <class T, class K>
+//   void apply(contact<T, K>&, const coefficients<T>&, T* history) const;
+//
+// `apply` must compile for double and for the SIMD batch, for a pair and for
+// a wall contact: the concept below checks all four, so a slot that cannot
+// run on SIMD lanes is refused where the law is composed, not deep inside
+// the force loop. `none` fills any position.
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
+
+#include <xsimd/xsimd.hpp>
 
 #include <graindem/core/lanes.hpp>
 #include <graindem/contact/contact.hpp>
@@ -21,28 +52,89 @@ struct rolling {};
 struct any {};  // `none`
 }  // namespace slot_kind
 
+// The results of the normal slot that the other slots may read (see
+// contact.hpp). A normal slot says which it sets; every other slot says
+// which it reads, and contact_law refuses a composition where a slot reads a
+// field the normal slot does not set.
+using contact_fields = std::uint32_t;
+namespace contact_field {
+inline constexpr contact_fields Fn = 1;        // the normal force bounding friction and rolling
+inline constexpr contact_fields kn = 2;        // normal stiffness
+inline constexpr contact_fields kt = 4;        // tangential stiffness
+inline constexpr contact_fields gamman = 8;    // normal damping coefficient
+inline constexpr contact_fields gammat = 16;   // tangential damping coefficient
+inline constexpr contact_fields all = Fn | kn | kt | gamman | gammat;
+}  // namespace contact_field
+
+namespace detail {
+// "Fn, kt" for the flags set in `f`: for composition errors and tests.
+constexpr const char* contact_field_name(contact_fields f) {
+  return f == contact_field::Fn       ? "Fn"
+         : f == contact_field::kn     ? "kn"
+         : f == contact_field::kt     ? "kt"
+         : f == contact_field::gamman ? "gamman"
+         : f == contact_field::gammat ? "gammat"
+                                      : "?";
+}
+
 template <class S>
-concept contact_slot = requires(const S s, contact<double, particle_pair>& cp,
-                                contact<double, particle_wall>& cw,
-                                const pair_coefficients<double>& k, double* h) {
+constexpr contact_fields needs_of() {
+  if constexpr (requires { S::needs; }) return contact_fields(S::needs);
+  else return 0;
+}
+template <class S>
+constexpr contact_fields provides_of() {
+  if constexpr (requires { S::provides; }) return contact_fields(S::provides);
+  else return 0;
+}
+
+// A stand-in for a field callback, to check each_coefficient's shape.
+struct coefficient_probe {
+  template <class... V>
+  void operator()(const char*, V&...) const {}
+};
+}  // namespace detail
+
+template <class S>
+using slot_coefficients = typename S::template coefficients<double>;
+
+template <class S>
+concept contact_slot = requires(const S s, contact<double, particle_pair>& cp, contact<double, particle_wall>& cw,
+                                contact<xsimd::batch<double>, particle_pair>& bp,
+                                contact<xsimd::batch<double>, particle_wall>& bw,
+                                typename S::template coefficients<double>& k,
+                                typename S::template coefficients<xsimd::batch<double>>& kb, double* h,
+                                xsimd::batch<double>* hb, const material_table& m) {
   typename S::slot_kind;
+  { S::name } -> std::convertible_to<const char*>;
   { S::history_size } -> std::convertible_to<std::size_t>;
+  { s.derive(m, 1, 1) } -> std::same_as<typename S::template coefficients<double>>;
+  S::each_coefficient(detail::coefficient_probe{}, k);
+  S::each_coefficient(detail::coefficient_probe{}, kb, k);
   s.apply(cp, k, h);
   s.apply(cw, k, h);
+  s.apply(bp, kb, hb);
+  s.apply(bw, kb, hb);
 };
 
 template <class S, class Kind>
 concept slot_of_kind = contact_slot<S> && (std::same_as<typename S::slot_kind, Kind> ||
                                            std::same_as<typename S::slot_kind, slot_kind::any>);
 
-// The empty slot: contributes nothing, keeps no history.
+// The empty slot: contributes nothing, keeps no history, has no coefficients.
 struct none {
   using slot_kind = graindem::slot_kind::any;
+  static constexpr const char* name = "none";
   static constexpr std::size_t history_size = 0;
   struct params {};
   params p{};
+  template <class T>
+  struct coefficients {};
+  template <class F, class... C>
+  static void each_coefficient(F&&, C&...) {}
+  coefficients<double> derive(const material_table&, int, int) const { return {}; }
   template <class T, class K>
-  GRAINDEM_INLINE void apply(contact<T, K>&, const pair_coefficients<T>&, T*) const {}
+  GRAINDEM_INLINE void apply(contact<T, K>&, const coefficients<T>&, T*) const {}
 };
 
 }  // namespace graindem

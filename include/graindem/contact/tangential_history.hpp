@@ -24,6 +24,13 @@ template <class Limit>
 concept coulomb_limit = std::same_as<Limit, coulomb::spring_only> ||
                         std::same_as<Limit, coulomb::total_force>;
 
+// The sliding friction coefficient mu of a pair of types (one struct for
+// both limits, so their coefficients are interchangeable).
+template <class T>
+struct friction_coefficients {
+  T friction;
+};
+
 template <class Limit = coulomb::spring_only>
 struct tangential_history {
   static_assert(coulomb_limit<Limit>,
@@ -31,12 +38,23 @@ struct tangential_history {
                 "(LIGGGHTS 3.8.0) or coulomb::total_force (the corrected model)");
   using slot_kind = graindem::slot_kind::tangential;
   using limit = Limit;
+  static constexpr const char* name = "tangential_history";
   static constexpr std::size_t history_size = 3;
+  // the spring and dashpot are the normal slot's (as in LIGGGHTS)
+  static constexpr contact_fields needs = contact_field::Fn | contact_field::kt | contact_field::gammat;
   struct params {};
   params p{};
 
+  template <class T>
+  using coefficients = friction_coefficients<T>;
+  template <class F, class... C>
+  static void each_coefficient(F&& f, C&... c) {
+    f("friction", c.friction...);
+  }
+  coefficients<double> derive(const material_table& m, int ti, int tj) const { return {m.mixed(ti, tj).friction}; }
+
   template <class T, class K>
-  GRAINDEM_INLINE void apply(contact<T, K>& c, const pair_coefficients<T>& k, T* shear) const {
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T* shear) const {
     const vec3<T> en = c.en;
     if (c.update_history) {
       shear[0] += c.vtr.x * c.dt;

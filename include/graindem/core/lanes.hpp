@@ -37,6 +37,7 @@ template <class T> inline constexpr std::size_t width_v = traits<T>::width;
 inline double select(bool m, double a, double b) { return m ? a : b; }
 inline double sqrt(double a) { return std::sqrt(a); }
 inline double abs(double a) { return std::fabs(a); }
+inline double pow(double a, double b) { return std::pow(a, b); }
 inline bool any(bool m) { return m; }
 inline bool all(bool m) { return m; }
 
@@ -51,6 +52,17 @@ template <class A> xsimd::batch<double, A> sqrt(const xsimd::batch<double, A>& a
 }
 template <class A> xsimd::batch<double, A> abs(const xsimd::batch<double, A>& a) {
   return xsimd::abs(a);
+}
+// Lane by lane with the C library's pow: xsimd's own differs in the last
+// bits, and a slot reproducing LIGGGHTS or LAMMPS (hooke) needs the library's.
+template <class A>
+xsimd::batch<double, A> pow(const xsimd::batch<double, A>& a, const xsimd::batch<double, A>& b) {
+  constexpr std::size_t W = xsimd::batch<double, A>::size;
+  alignas(A::alignment()) double x[W], y[W];
+  a.store_aligned(x);
+  b.store_aligned(y);
+  for (std::size_t l = 0; l < W; ++l) x[l] = std::pow(x[l], y[l]);
+  return xsimd::batch<double, A>::load_aligned(x);
 }
 template <class A> bool any(const xsimd::batch_bool<double, A>& m) { return xsimd::any(m); }
 template <class A> bool all(const xsimd::batch_bool<double, A>& m) { return xsimd::all(m); }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <graindem/boundary/domain_upkeep.hpp>
+#include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>
 #include <graindem/core/archive.hpp>
 #include <graindem/decompose/serial.hpp>
@@ -89,6 +90,7 @@ struct gathered_checkpoint {
     whole.reserve(all_particles.size() / rec);
     for (std::size_t k = 0; k < all_particles.size(); k += rec) whole.append_packed(&all_particles[k]);
     State all(std::move(whole), s.m_, std::move(ext), s.integ_);
+    all.coefficients_ = s.coefficients_;
     // the walls' near lists from the history parked on the particles
     std::apply([&](auto&... e) { (detail::rebuild_near(e, all.p_, all.m_, o.skin), ...); }, all.ext_);
     // one record per pair (a pair across a boundary was kept on both sides)

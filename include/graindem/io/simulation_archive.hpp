@@ -4,7 +4,8 @@
 // (core/archive.hpp), and the options a run must share to continue exactly.
 //
 //   tag "simulation"; history values per pair, external count; dt, skin,
-//   sort interval, force loop; materials; particles; neighbour list; pair
+//   sort interval, force loop; materials (-2, then the table), the pair
+//   law's coefficient table (names, then values); particles; neighbour list; pair
 //   history; the pending history (flag, then the saved rows); the rebuild
 //   flag; prescribed motions; lost particles; the drivers' origin field;
 //   contact count; step, clock step, clock time; the ready flag; each
@@ -24,6 +25,8 @@
 #include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/io/binary_archive.hpp>
+#include <graindem/boundary/external_hooks.hpp>
+#include <graindem/contact/law_coefficients.hpp>
 #include <graindem/material/material_table.hpp>
 
 namespace graindem::io {
@@ -48,7 +51,11 @@ struct simulation_archive {
     w.put(o.skin);
     w.put(std::uint64_t(o.sort_every));
     w.put(std::int32_t(o.loop));
+    // a negative count marks materials followed by the law's coefficients
+    // (files without them are read too)
+    w.put(std::int32_t(-2));
     save_materials(w, s.m_);
+    save_coefficient_table(w, save_coefficients(s.coefficients_));
     s.p_.save_state(w);
     s.list_.save_state(w);
     s.history_.save_state(w);
@@ -87,7 +94,12 @@ struct simulation_archive {
                                       " s, skin = ", o.skin, " m, sort_every = ", o.sort_every, ", force loop ",
                                       std::int32_t(o.loop),
                                       ": construct it with the file's options to continue the run exactly"));
-    load_materials(r, s.m_);
+    s.file_coefficients_.reset();
+    auto n = r.template get<std::int32_t>("material type count");
+    const bool with_coefficients = n == -2;
+    if (with_coefficients) n = r.template get<std::int32_t>("material type count");
+    load_materials(r, n, s.m_);
+    if (with_coefficients) s.file_coefficients_ = load_coefficient_table(r);
     s.p_.load_state(r);
     for (std::size_t i = 0; i < s.p_.size(); ++i)
       if (s.p_.type()[i] > s.m_.type_count())
@@ -131,8 +143,7 @@ struct simulation_archive {
       for (int j = 1; j <= n; ++j) w.put(m.interaction(i, j));
   }
   template <archive_reader R>
-  static void load_materials(R& r, material_table& into) {
-    const auto n = r.template get<std::int32_t>("material type count");
+  static void load_materials(R& r, std::int32_t n, material_table& into) {
     if (n < 1 || n > 4096) r.fail(graindem::detail::concat(n, " material types is not plausible"));
     std::vector<type_properties> types(static_cast<std::size_t>(n));
     for (auto& t : types) t = r.template get<type_properties>("material type");
@@ -149,16 +160,39 @@ struct simulation_archive {
     }
   }
 
+  template <archive_writer W>
+  static void save_coefficient_table(W& w, const saved_coefficients& t) {
+    w.put(std::int32_t(t.type_count));
+    w.put(std::uint64_t(t.names.size()));
+    for (const auto& n : t.names) w.put_string(n);
+    w.put_array(t.values);
+  }
+  template <archive_reader R>
+  static saved_coefficients load_coefficient_table(R& r) {
+    saved_coefficients t;
+    t.type_count = r.template get<std::int32_t>("coefficient table type count");
+    const auto fields = r.template get<std::uint64_t>("coefficient count");
+    if (t.type_count < 1 || t.type_count > 4096 || fields > 4096)
+      r.fail(graindem::detail::concat("a coefficient table of ", fields, " fields for ", t.type_count,
+                                      " types is not plausible"));
+    for (std::uint64_t k = 0; k < fields; ++k) t.names.push_back(r.get_string("coefficient name"));
+    r.get_array(t.values, "coefficient values");
+    if (t.values.size() != fields * std::uint64_t(t.type_count) * std::uint64_t(t.type_count))
+      r.fail(graindem::detail::concat("the coefficient table holds ", t.values.size(), " values, not ", fields, " for each of ",
+                                      t.type_count, " x ", t.type_count, " type pairs"));
+    return t;
+  }
+
   template <archive_writer W, class E>
   static void save_external(W& w, const E& e) {
     w.tag("external");
-    if constexpr (requires { e.save_state(w); }) e.save_state(w);
+    if constexpr (hooks_of<E>().checkpointed) e.save_state(w);
   }
   template <archive_reader R, class E, class State>
   static void load_external(R& r, E& e, const State& s) {
     r.expect_tag("external");
     // a wall's near list is current only if the particle list is
-    if constexpr (requires { e.load_state(r, s.p_, !s.rebuild_due_); }) e.load_state(r, s.p_, !s.rebuild_due_);
+    if constexpr (hooks_of<E>().checkpointed) e.load_state(r, s.p_, !s.rebuild_due_);
   }
 };
 

@@ -29,16 +29,17 @@ struct interaction_properties {
   double cohesion_energy_density = 0.0;  // k_c [J/m^3]
 };
 
-// Everything a contact slot needs about one pair of types, mixed once.
-template <class T = double>
-struct pair_coefficients {
-  T youngs_effective;   // Y* = [(1-nu_i^2)/Y_i + (1-nu_j^2)/Y_j]^-1
-  T shear_effective;    // G* = [2(2-nu_i)(1+nu_i)/Y_i + 2(2-nu_j)(1+nu_j)/Y_j]^-1
-  T beta;               // ln e / sqrt(ln^2 e + pi^2), <= 0
-  T friction;
-  T rolling_friction;
-  T rolling_damping;
-  T cohesion_energy_density;
+// The properties of one pair of types mixed by LIGGGHTS' formulas, once per
+// table change. Contact slots derive their own coefficients from them
+// (contact/slot.hpp); the time-step estimate and the theory read them too.
+struct mixed_properties {
+  double youngs_effective;   // Y* = [(1-nu_i^2)/Y_i + (1-nu_j^2)/Y_j]^-1
+  double shear_effective;    // G* = [2(2-nu_i)(1+nu_i)/Y_i + 2(2-nu_j)(1+nu_j)/Y_j]^-1
+  double beta;               // ln e / sqrt(ln^2 e + pi^2), <= 0
+  double friction;
+  double rolling_friction;
+  double rolling_damping;
+  double cohesion_energy_density;
 };
 
 namespace detail {
@@ -102,8 +103,12 @@ class material_table {
     check_range(tj);
     return interactions_[slot(ti, tj)];
   }
-  // Unchecked: the force loops call this per contact.
-  const pair_coefficients<>& coefficients(int ti, int tj) const { return mixed_[slot(ti, tj)]; }
+  // The mixed properties of types ti and tj (checked).
+  const mixed_properties& mixed(int ti, int tj) const {
+    check_range(ti);
+    check_range(tj);
+    return mixed_[slot(ti, tj)];
+  }
 
   void check_range(int t) const {
     if (t < 1 || t > type_count())
@@ -126,7 +131,7 @@ class material_table {
         const double vi = types_[i].poisson_ratio, vj = types_[j].poisson_ratio;
         const interaction_properties& p = interactions_[i * n + j];
         const double log_e = std::log(p.restitution);
-        pair_coefficients<>& c = mixed_[i * n + j];
+        mixed_properties& c = mixed_[i * n + j];
         c.youngs_effective = 1. / ((1. - std::pow(vi, 2.)) / Yi + (1. - std::pow(vj, 2.)) / Yj);
         c.shear_effective = 1. / (2. * (2. - vi) * (1. + vi) / Yi + 2. * (2. - vj) * (1. + vj) / Yj);
         // e = 0 (the paper's pouring) is the limit of ln e / sqrt(ln^2 e + pi^2)
@@ -140,7 +145,7 @@ class material_table {
 
   std::vector<type_properties> types_;
   std::vector<interaction_properties> interactions_;
-  std::vector<pair_coefficients<>> mixed_;
+  std::vector<mixed_properties> mixed_;
 };
 
 }  // namespace graindem

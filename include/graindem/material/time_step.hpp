@@ -57,7 +57,7 @@ inline time_step_estimate estimate_time_step(const particles& p, const material_
   for (std::size_t i = 0; i < p.size(); ++i) {
     const int t = p.type()[i];
     e.hertz = std::min(e.hertz, hertz_time(p.mass(i), p.radius(i),
-                                           m.coefficients(t, t).youngs_effective, e.relative_speed));
+                                           m.mixed(t, t).youngs_effective, e.relative_speed));
   }
   return e;
 }

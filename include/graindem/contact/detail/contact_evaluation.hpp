@@ -12,12 +12,13 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <graindem/contact/contact_builder.hpp>
 #include <graindem/contact/contact_law.hpp>
 #include <graindem/contact/detail/pair_scratch.hpp>
+#include <graindem/contact/law_coefficients.hpp>
 #include <graindem/contact/kinematics.hpp>
 #include <graindem/core/gather.hpp>
 #include <graindem/core/lanes.hpp>
-#include <graindem/material/coefficient_lanes.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -31,14 +32,14 @@ struct loop_shape {
 };
 
 // What the evaluation of contacts reads and writes, as raw pointers.
-template <class B>
+template <class Law, class B>
 struct pair_loop_view {
   const double *vx, *vy, *vz, *wx, *wy, *wz, *rad, *mass;
   const int* type;
   const motion* mo;
   double* const* hist;
-  const material_table* materials;
-  pair_coefficients<B> broadcast;  // the coefficients when there is one type
+  const law_coefficients<Law>* coefficients;
+  typename Law::template coefficients<B> broadcast;  // the coefficients when there is one type
   bool one_type, uniform, driven;
   double dt;
   bool update_history;
@@ -52,7 +53,7 @@ struct pair_loop_view {
 // so what depends on them alone is computed once. A function of its own, so
 // the compiler has every register for this loop.
 template <bool uniform, contact_law_type Law, class B>
-[[gnu::noinline]] void evaluate_contacts(const pair_loop_view<B>& v, const Law& law,
+[[gnu::noinline]] void evaluate_contacts(const pair_loop_view<Law, B>& v, const Law& law,
                                          const found_contacts& found, std::size_t m,
                                          std::size_t r0, double* __restrict acc,
                                          std::vector<deferred_contact>& deferred,
@@ -77,12 +78,9 @@ template <bool uniform, contact_law_type Law, class B>
               jj = I::load_aligned(found.j.data() + c0);
       auto gi = [&](const double* a) { return gather<B>(a, ii); };
       auto gj = [&](const double* a) { return gather<B>(a, jj); };
-      contact<B, particle_pair> c;
-      c.dt = v.dt;
-      c.update_history = v.update_history;
-      c.delta = {B::load_aligned(found.dx.data() + c0), B::load_aligned(found.dy.data() + c0),
-                 B::load_aligned(found.dz.data() + c0)};
-      const B rsq = c.delta.x * c.delta.x + c.delta.y * c.delta.y + c.delta.z * c.delta.z;
+      const vec3<B> delta{B::load_aligned(found.dx.data() + c0), B::load_aligned(found.dy.data() + c0),
+                          B::load_aligned(found.dz.data() + c0)};
+      const B rsq = delta.x * delta.x + delta.y * delta.y + delta.z * delta.z;
       B ri = r_all, rj = r_all, mi = m_all, mj = m_all;
       if constexpr (!uniform) {
         ri = gi(v.rad);
@@ -90,33 +88,24 @@ template <bool uniform, contact_law_type Law, class B>
         mi = gi(v.mass);
         mj = gj(v.mass);
       }
-      c.r = lanes::sqrt(rsq);
-      c.rinv = B(1.0) / c.r;
-      c.en = {c.delta.x * c.rinv, c.delta.y * c.rinv, c.delta.z * c.rinv};
-      c.deltan = (ri + rj) - c.r;
-      c.radi = ri;
-      c.radj = rj;
-      c.reff = ri * rj / (ri + rj);
-      c.mi = mi;
-      c.mj = mj;
-      const B meff = uniform ? meff_all : mi * mj / (mi + mj);
+      const B r = lanes::sqrt(rsq);
+      B meff = uniform ? meff_all : mi * mj / (mi + mj);
       if (v.driven) {
         alignas(storage_alignment) std::array<double, W> di{}, dj{};
         for (std::size_t l = 0; l < W; ++l) {
           di[l] = v.mo[found.i[c0 + l]] == motion::driven ? 1.0 : 0.0;
           dj[l] = v.mo[found.j[c0 + l]] == motion::driven ? 1.0 : 0.0;
         }
-        c.meff = lanes::select(B::load_aligned(dj.data()) != B(0.0), mi,
-                               lanes::select(B::load_aligned(di.data()) != B(0.0), mj, meff));
-      } else {
-        c.meff = meff;
+        meff = lanes::select(B::load_aligned(dj.data()) != B(0.0), mi,
+                             lanes::select(B::load_aligned(di.data()) != B(0.0), mj, meff));
       }
       const std::array<const double*, 6> motion_fields{v.vx, v.vy, v.vz, v.wx, v.wy, v.wz};
       const std::array<B, 6> ui = gather_fields<B>(motion_fields, found.i.data() + c0);
       const std::array<B, 6> uj = gather_fields<B>(motion_fields, found.j.data() + c0);
-      c.omega_i = {ui[3], ui[4], ui[5]};
-      c.omega_j = {uj[3], uj[4], uj[5]};
-      contact_kinematics(c, vec3<B>{ui[0], ui[1], ui[2]}, vec3<B>{uj[0], uj[1], uj[2]});
+      contact<B, particle_pair> c;
+      build_contact(c, delta, r, (ri + rj) - r, contact_body<B>{{ui[0], ui[1], ui[2]}, {ui[3], ui[4], ui[5]}, ri, mi},
+                    contact_body<B>{{uj[0], uj[1], uj[2]}, {uj[3], uj[4], uj[5]}, rj, mj}, meff, v.dt,
+                    v.update_history);
       std::array<B, H == 0 ? 1 : H> h{};
       // A contact new since the rebuild has no slot yet: it starts from zero
       // history, reads and writes the spare slot, and its history is kept in
@@ -143,8 +132,8 @@ template <bool uniform, contact_law_type Law, class B>
       if (v.one_type) {
         law.apply(c, v.broadcast, h.data());
       } else {
-        const pair_coefficients<B> kb = gather_coefficients<B>([&](std::size_t l) -> const pair_coefficients<>& {
-          return v.materials->coefficients(v.type[found.i[c0 + l]], v.type[found.j[c0 + l]]);
+        const auto kb = gather_coefficients<Law, B>([&](std::size_t l) -> const auto& {
+          return (*v.coefficients)(v.type[found.i[c0 + l]], v.type[found.j[c0 + l]]);
         });
         law.apply(c, kb, h.data());
       }
