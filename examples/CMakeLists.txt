@@ -78,6 +78,24 @@ if(GRAINDEM_BUILD_TESTS)
                    --tolerance 1e-9)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
+  # LIGGGHTS' `model hooke` (tests/liggghts/in.hooke) continued option by
+  # option: every dumped step within 1e-11 of LIGGGHTS' (docs/model.md)
+  add_test(NAME example_continue_dump_hooke
+           COMMAND continue_dump --dump ${_ref}/hooke.dump --frame first --box -0.02 0.02 -0.02 0.02 -0.01 0.03
+                   --model hooke --characteristicVelocity 0.5 --coefficientFriction 0.6
+                   --coefficientRollingFriction 0.3 --coefficientRollingViscousDamping 0.5 --wall zplane 0
+                   --gravity 9.81 0 0 -1 --steps 50000 --dump-every 250
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/hooke_continued.dump)
+  add_test(NAME example_continue_dump_hooke_matches_liggghts
+           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/hooke_continued.dump ${_ref}/hooke.dump
+                   --tolerance 1e-11)
+  set_tests_properties(example_continue_dump_hooke_matches_liggghts PROPERTIES
+                       DEPENDS example_continue_dump_hooke LABELS example)
+  set_tests_properties(example_continue_dump_hooke PROPERTIES LABELS example)
+  add_test(NAME example_continue_dump_hooke_needs_velocity
+           COMMAND continue_dump --dump ${_ref}/hooke.dump --model hooke --steps 10)
+  set_tests_properties(example_continue_dump_hooke_needs_velocity PROPERTIES LABELS example
+                       PASS_REGULAR_EXPRESSION "--model hooke needs --characteristicVelocity")
   # LIGGGHTS' `fix nve/sphere` on a subgroup (tests/liggghts/in.unintegrated):
   # spheres 1 and 4 left unintegrated match LIGGGHTS at every dumped step;
   # frozen instead (fix freeze) they must not

@@ -261,3 +261,23 @@ TEST_CASE("a checkpoint holds its law's coefficients, and a law that derives oth
   CHECK(renamed.find("epsd3.rolling_friction") != std::string::npos);
   std::filesystem::remove(path);
 }
+
+TEST_CASE("a checkpoint from before the law's coefficients were stored loads and goes on exactly") {
+  // tests/data/README.md: written by graindem at commit 932f91c, 100 steps
+  auto loaded = small_sim<gd::paper_law<>>();
+  {
+    gd::io::checkpoint_reader r(GRAINDEM_TEST_DATA "/data/before_coefficients.gdck");
+    auto s = r.section("simulation");
+    loaded.load_state(s);
+    CHECK(s.at_end());
+  }
+  CHECK(loaded.step_count() == 100);
+  auto unbroken = small_sim<gd::paper_law<>>();
+  unbroken.run(100);
+  loaded.run(400);
+  unbroken.run(400);
+  const gd::particles &p = loaded.state(), &q = unbroken.state();
+  REQUIRE(p.size() == q.size());
+  for (std::size_t f = 0; f < gd::field_count; ++f)
+    CHECK(std::memcmp(p[gd::field(f)], q[gd::field(f)], p.size() * sizeof(double)) == 0);
+}

@@ -39,7 +39,8 @@ struct options {
   std::string dump, frame = "last", output = "continue.dump", boundary[3];
   double density = 0;  // 0: the dump has a mass or density column
   double Y = 5e6, nu = 0.2, e = 0.5, mu = 1.0, mu_r = 0.8, eta_r = 2.0, k_c = 1000.0, k_rs = 0.0;
-  std::string tangential = "history", coulomb = "liggghts", cohesion = "sjkr", rolling = "epsd";
+  std::string model = "hertz", tangential = "history", coulomb = "liggghts", cohesion = "sjkr", rolling = "epsd";
+  double characteristic_velocity = 0;  // model hooke
   bool limit_force = false, tangential_damping = true, tangential_reduce = false, torsion = false;
   std::vector<double> box;                   // empty: the dump's
   std::vector<std::pair<int, double>> walls;
@@ -82,9 +83,14 @@ std::variant<options, int> parse(int argc, char** argv) {
       ->check(cli.non_negative)->group(m);
   cli.number("--coefficientRollingStiffness", o.k_rs, "rolling stiffness factor, for rolling epsd3")
       ->check(cli.non_negative)->group(m);
+  cli.number("--characteristicVelocity", o.characteristic_velocity,
+             "the impact speed whose Hertz stiffness model hooke takes (fix property/global characteristicVelocity)",
+             "m/s")->check(cli.non_negative)->group(m);
 
   const std::string k = "Models (pair_style gran model hertz tangential ... cohesion ... rolling_friction ...; "
                         "walls (fix wall/gran) use the same)";
+  cli.choice("--model", o.model, {"hertz", "hooke"},
+             "normal model: hertz, or hooke (its stiffness from --characteristicVelocity)")->group(k);
   cli.choice("--tangential", o.tangential, {"history", "none"}, "tangential model")->group(k);
   cli.choice("--coulomb", o.coulomb, {"liggghts", "total_force"},
              "Coulomb limit: LIGGGHTS 3.8.0's (the spring only) or the corrected one capping spring + dashpot")
@@ -184,6 +190,7 @@ gd::io::dump_frame select_frame(const options& o) {
   fail("'" + o.dump + "' has no frame at timestep " + o.frame);
 }
 
+using normal_choice = std::variant<gd::hertz, gd::hooke>;
 using tangential_choice = std::variant<gd::tangential_history<gd::coulomb::spring_only>,
                                        gd::tangential_history<gd::coulomb::total_force>, gd::none>;
 using cohesion_choice = std::variant<gd::sjkr, gd::none>;
@@ -316,14 +323,22 @@ int main(int argc, char** argv) {
     else if (o.rolling == "epsd3") rol = gd::epsd3{{.torsion = o.torsion, .stiffness_factor = o.k_rs}};
     else if (o.rolling == "none") rol = gd::none{};
     else fail("--rolling: expected epsd, epsd2, epsd3 or none");
-    const gd::hertz normal{{.limit_force = o.limit_force, .tangential_damping = o.tangential_damping}};
+    normal_choice normal = gd::hertz{{.limit_force = o.limit_force, .tangential_damping = o.tangential_damping}};
+    if (o.model == "hooke") {
+      if (!(o.characteristic_velocity > 0)) fail("--model hooke needs --characteristicVelocity V (m/s, > 0)");
+      normal = gd::hooke{{.characteristic_velocity = o.characteristic_velocity, .limit_force = o.limit_force,
+                          .tangential_damping = o.tangential_damping}};
+    } else if (o.model != "hertz") {
+      fail("--model: expected hertz or hooke");
+    }
 
+    // every composition of the choices is compiled; the options pick one
     const int status = std::visit(
-        [&](auto t, auto c, auto r) {
-          using law = gd::contact_law<gd::hertz, decltype(t), decltype(c), decltype(r)>;
-          return run(o, frame, std::move(p), d, law{normal, t, c, r}, log);
+        [&](auto n, auto t, auto c, auto r) {
+          using law = gd::contact_law<decltype(n), decltype(t), decltype(c), decltype(r)>;
+          return run(o, frame, std::move(p), d, law{n, t, c, r}, log);
         },
-        tan, coh, rol);
+        normal, tan, coh, rol);
     log.finish(status);
     return status;
   } catch (const gd::error& e) {

@@ -63,8 +63,10 @@ class _Reader:
 
 class Checkpoint:
     """sections (name -> bytes), meta (dict of the "meta" section's lines, if
-    any), dt, skin, materials, particles (dict of numpy arrays of the stored
-    particles), next_id, attached (name -> values x components), groups."""
+    any), dt, skin, materials, coefficients (the contact law's, name -> types x
+    types array; None in files from before they were stored), particles (dict
+    of numpy arrays of the stored particles), next_id, attached (name ->
+    values x components), groups."""
 
     def __init__(self, path, verify=True):
         self.path = path
@@ -108,12 +110,32 @@ class Checkpoint:
         self.sort_every = r.u64()
         self.force_loop = r.get("<i")[0]
         (n,) = r.get("<i")
+        # -2 marks the material table followed by the contact law's
+        # coefficient table (files without it are read too)
+        with_coefficients = n == -2
+        if with_coefficients:
+            (n,) = r.get("<i")
         if not 1 <= n <= 4096:
             raise CheckpointError(f"{r.what}: {n} material types is not plausible")
         types = [dict(zip(("youngs_modulus", "poisson_ratio"), r.get("<2d"))) for _ in range(n)]
         names = ("restitution", "friction", "rolling_friction", "rolling_damping", "cohesion_energy_density")
         pairs = [[dict(zip(names, r.get("<5d"))) for _ in range(n)] for _ in range(n)]
         self.materials = {"types": types, "interactions": pairs}
+        # the law's coefficients by name ("hertz.youngs_effective", ...), each
+        # an n x n array over the pairs of types; None for older files
+        self.coefficients = None
+        if with_coefficients:
+            (tn,) = r.get("<i")
+            fields = r.u64()
+            if not (1 <= tn <= 4096 and fields <= 4096):
+                raise CheckpointError(f"{r.what}: a coefficient table of {fields} fields for {tn} types is not plausible")
+            keys = [r.string() for _ in range(fields)]
+            values = r.array("<f8")
+            if values.size != fields * tn * tn:
+                raise CheckpointError(f"{r.what}: the coefficient table holds {values.size} values, not "
+                                      f"{fields} for each of {tn} x {tn} type pairs")
+            table = values.reshape(tn, tn, fields) if fields else values.reshape(tn, tn, 0)
+            self.coefficients = {k: table[:, :, q].copy() for q, k in enumerate(keys)}
         r.tag("particles")
         count = r.u64()
         self.next_id = r.get("<q")[0]

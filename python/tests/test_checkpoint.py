@@ -29,6 +29,19 @@ class CheckpointTest(unittest.TestCase):
         self.assertIn("world.density", ck.meta)
         self.assertEqual(len(ck.materials["types"]), 1)
         self.assertTrue(0 <= ck.materials["interactions"][0][0]["restitution"] <= 1)
+        # the law's coefficients, derived from that table as LIGGGHTS mixes it
+        t = ck.materials["types"][0]
+        y_eff = 1.0 / ((1.0 - t["poisson_ratio"] ** 2) / t["youngs_modulus"] * 2)
+        self.assertEqual(list(ck.coefficients)[0], "hertz.youngs_effective")
+        self.assertAlmostEqual(ck.coefficients["hertz.youngs_effective"][0, 0] / y_eff, 1.0, places=14)
+        self.assertEqual(ck.coefficients["tangential_history.friction"][0, 0],
+                         ck.materials["interactions"][0][0]["friction"])
+
+    def test_a_file_from_before_the_coefficients(self):
+        old = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data", "before_coefficients.gdck")
+        ck = read_checkpoint(old)
+        self.assertIsNone(ck.coefficients)
+        self.assertEqual(len(ck), 4)
 
     def test_a_corrupted_byte_is_refused(self):
         with open(self.path, "rb") as f:
