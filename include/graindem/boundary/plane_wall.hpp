@@ -257,13 +257,12 @@ class plane_wall {
       const B deltan = -gap;
       const B zero(0.0);
       const B along = -(wall_b - pos);
-      const vec3<B> at_rest{zero, zero, zero};
+      const body_motion<B> at_rest{zero, zero, zero, zero, zero, zero};
       contact<B, particle_wall> c;
       build_contact(c, vec3<B>{a == 0 ? along : zero, a == 1 ? along : zero, a == 2 ? along : zero}, ri - deltan,
-                    deltan,
-                    contact_body<B>{{g(field::vx), g(field::vy), g(field::vz)}, {g(field::wx), g(field::wy), g(field::wz)},
-                                    ri, mi},
-                    contact_body<B>{at_rest, at_rest, zero, zero}, mi, ctx.dt, ctx.update_history);
+                    deltan, ri, zero, mi, zero, mi,
+                    body_motion<B>{g(field::vx), g(field::vy), g(field::vz), g(field::wx), g(field::wy), g(field::wz)},
+                    at_rest, ctx.dt, ctx.update_history);
       std::array<B, H == 0 ? 1 : H> h{};
       for (std::size_t q = 0; q < H; ++q) h[q] = detail::gather<B>(hist_[q].data(), e);
       const auto k = one_type ? one : detail::gather_coefficients<Law, B>([&](std::size_t l) -> const auto& {

@@ -3,29 +3,29 @@
 // pair loop, the vectorised pair loop and the walls all build theirs here,
 // so the slots see the same geometry and motion, computed in the same order
 // (LIGGGHTS', for bit-for-bit agreement), whichever loop evaluates them.
+#include <array>
+
 #include <graindem/core/lanes.hpp>
 #include <graindem/contact/contact.hpp>
 #include <graindem/contact/kinematics.hpp>
 
 namespace graindem {
 
-// What a contact reads of each body.
+// A body's motion as a contact reads it: velocity, then angular velocity.
 template <class T>
-struct contact_body {
-  vec3<T> velocity;
-  vec3<T> angular_velocity;
-  T radius;
-  T mass;
-};
+using body_motion = std::array<T, 6>;
 
 // Fills c. For a pair, delta = x_i - x_j (periodic image applied), r = |delta|
 // and deltan = R_i + R_j - r; for a wall (K = particle_wall), delta runs from
-// the wall to the centre of i, r = R_i - deltan, and j is the wall, at rest,
-// whose radius and mass are not read. meff is m*, the other mass when one
-// body is driven (infinitely massive), m_i at a wall.
+// the wall to the centre of i, r = R_i - deltan, and j is the wall, at rest
+// (radj, mj and uj are not read). meff is m*, the other mass when one body
+// is driven (infinitely massive), m_i at a wall. The motions are read where
+// they are used: vectors built from them up front would stay live across the
+// whole fill and cost the vectorised pair loop 2 % (measured).
 template <class T, class K>
 GRAINDEM_INLINE void build_contact(contact<T, K>& c, const vec3<T>& delta, const T& r, const T& deltan,
-                                   const contact_body<T>& i, const contact_body<T>& j, const T& meff, double dt,
+                                   const T& radi, const T& radj, const T& mi, const T& mj, const T& meff,
+                                   const body_motion<T>& ui, const body_motion<T>& uj, double dt,
                                    bool update_history) {
   c.dt = dt;
   c.update_history = update_history;
@@ -34,19 +34,19 @@ GRAINDEM_INLINE void build_contact(contact<T, K>& c, const vec3<T>& delta, const
   c.rinv = T(1.0) / r;
   c.en = {delta.x * c.rinv, delta.y * c.rinv, delta.z * c.rinv};
   c.deltan = deltan;
-  c.radi = i.radius;
-  c.mi = i.mass;
-  c.meff = meff;
-  c.omega_i = i.angular_velocity;
+  c.radi = radi;
   if constexpr (contact<T, K>::is_wall) {
-    c.reff = i.radius;
+    c.reff = radi;
   } else {
-    c.radj = j.radius;
-    c.reff = i.radius * j.radius / (i.radius + j.radius);
-    c.mj = j.mass;
-    c.omega_j = j.angular_velocity;
+    c.radj = radj;
+    c.reff = radi * radj / (radi + radj);
   }
-  contact_kinematics(c, i.velocity, j.velocity);
+  c.mi = mi;
+  if constexpr (!contact<T, K>::is_wall) c.mj = mj;
+  c.meff = meff;
+  c.omega_i = {ui[3], ui[4], ui[5]};
+  if constexpr (!contact<T, K>::is_wall) c.omega_j = {uj[3], uj[4], uj[5]};
+  contact_kinematics(c, vec3<T>{ui[0], ui[1], ui[2]}, vec3<T>{uj[0], uj[1], uj[2]});
 }
 
 }  // namespace graindem

@@ -67,10 +67,9 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
       if (mo[i] == motion::driven) meff = mass[j];
       if (mo[j] == motion::driven) meff = mass[i];
       contact<double, particle_pair> c;
-      build_contact(c, vec3d{delx, dely, delz}, r, radsum - r,
-                    contact_body<double>{{vx[i], vy[i], vz[i]}, {wx[i], wy[i], wz[i]}, rad[i], mass[i]},
-                    contact_body<double>{{vx[j], vy[j], vz[j]}, {wx[j], wy[j], wz[j]}, rad[j], mass[j]}, meff, dt,
-                    update_history);
+      build_contact(c, vec3d{delx, dely, delz}, r, radsum - r, rad[i], rad[j], mass[i], mass[j], meff,
+                    body_motion<double>{vx[i], vy[i], vz[i], wx[i], wy[i], wz[i]},
+                    body_motion<double>{vx[j], vy[j], vz[j], wx[j], wy[j], wz[j]}, dt, update_history);
 
       std::array<double, H == 0 ? 1 : H> h{};
       for (std::size_t q = 0; q < H; ++q) h[q] = history.value(k, q);

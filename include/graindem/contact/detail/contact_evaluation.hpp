@@ -103,9 +103,7 @@ template <bool uniform, contact_law_type Law, class B>
       const std::array<B, 6> ui = gather_fields<B>(motion_fields, found.i.data() + c0);
       const std::array<B, 6> uj = gather_fields<B>(motion_fields, found.j.data() + c0);
       contact<B, particle_pair> c;
-      build_contact(c, delta, r, (ri + rj) - r, contact_body<B>{{ui[0], ui[1], ui[2]}, {ui[3], ui[4], ui[5]}, ri, mi},
-                    contact_body<B>{{uj[0], uj[1], uj[2]}, {uj[3], uj[4], uj[5]}, rj, mj}, meff, v.dt,
-                    v.update_history);
+      build_contact(c, delta, r, (ri + rj) - r, ri, rj, mi, mj, meff, ui, uj, v.dt, v.update_history);
       std::array<B, H == 0 ? 1 : H> h{};
       // A contact new since the rebuild has no slot yet: it starts from zero
       // history, reads and writes the spare slot, and its history is kept in
