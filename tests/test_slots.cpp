@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 
 #include <graindem/graindem.hpp>
 
@@ -269,4 +270,46 @@ TEST_CASE("none contributes nothing in any slot; contact_law lays out history by
   static_assert(!gd::slot_of_kind<gd::sjkr, gd::slot_kind::rolling>);
   static_assert(gd::contact_law_type<full>);
   static_assert(!gd::contact_law_type<gd::hertz>);
+}
+
+namespace {
+// A normal slot sets every field it declares in `provides`: each starts as
+// NaN and must come out finite (for an approaching and a separating contact).
+template <class Slot>
+void check_provides(const Slot& s, const gd::material_table& m) {
+  const auto k = s.derive(m, 1, 1);
+  for (const double vn : {-0.05, 0.03}) {
+    auto c = pair_contact(2e-5);
+    c.vn = vn;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    c.Fn = c.kn = c.kt = c.gamman = c.gammat = nan;
+    s.apply(c, k, no_history);
+    const gd::contact_fields p = Slot::provides;
+    CAPTURE(Slot::name);
+    CAPTURE(vn);
+    if (p & gd::contact_field::Fn) CHECK(std::isfinite(c.Fn));
+    if (p & gd::contact_field::kn) CHECK(std::isfinite(c.kn));
+    if (p & gd::contact_field::kt) CHECK(std::isfinite(c.kt));
+    if (p & gd::contact_field::gamman) CHECK(std::isfinite(c.gamman));
+    if (p & gd::contact_field::gammat) CHECK(std::isfinite(c.gammat));
+  }
+}
+}  // namespace
+
+TEST_CASE("normal slots set every field they provide the other slots") {
+  const gd::material_table m({{5e6, 0.2}}, {.restitution = 0.5, .friction = 0.5});
+  check_provides(gd::hertz{}, m);
+  check_provides(gd::hertz{{.tangential_damping = false}}, m);
+  check_provides(gd::hooke{{.characteristic_velocity = 0.5}}, m);
+  check_provides(gd::hooke{{.characteristic_velocity = 0.5, .kt_two_sevenths = true}}, m);
+  static_assert(gd::hertz::provides == gd::contact_field::all && gd::hooke::provides == gd::contact_field::all);
+  // what the paper's other slots read, as declared
+  static_assert(gd::tangential_history<>::needs ==
+                (gd::contact_field::Fn | gd::contact_field::kt | gd::contact_field::gammat));
+  static_assert(gd::epsd::needs == (gd::contact_field::Fn | gd::contact_field::kn));
+  static_assert(gd::epsd2::needs == (gd::contact_field::Fn | gd::contact_field::kt));
+  // the hooke stiffness needs its speed, and says so naming the value
+  CHECK_THROWS_WITH_AS(gd::hooke{}.derive(m, 1, 1),
+                       doctest::Contains("hooke: characteristic velocity 0 m/s must be positive and finite"),
+                       gd::configuration_error);
 }
