@@ -134,7 +134,7 @@ class Checkpoint:
             if values.size != fields * tn * tn:
                 raise CheckpointError(f"{r.what}: the coefficient table holds {values.size} values, not "
                                       f"{fields} for each of {tn} x {tn} type pairs")
-            table = values.reshape(tn, tn, fields) if fields else values.reshape(tn, tn, 0)
+            table = values.reshape(tn, tn, fields)
             self.coefficients = {k: table[:, :, q].copy() for q, k in enumerate(keys)}
         r.tag("particles")
         count = r.u64()

@@ -6,6 +6,7 @@
 // the slots' own, visited through each_coefficient, so a slot with a new
 // coefficient needs no change here, in the force loops or in the checkpoint.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -90,8 +91,9 @@ void check_same_coefficients(const saved_coefficients& file, const law_coefficie
     throw io_error(detail::message(source, ": its coefficient table covers ", file.type_count,
                                    " material types, this simulation's ", mine.type_count));
   const std::size_t f = mine.names.size();
+  auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
   for (std::size_t k = 0; k < mine.values.size(); ++k)
-    if (!(file.values[k] == mine.values[k]) && !(file.values[k] != file.values[k] && mine.values[k] != mine.values[k]))
+    if (!same(file.values[k], mine.values[k]))
       throw io_error(detail::message(source, ": its run used ", mine.names[k % f], " = ", file.values[k],
                                      " for types ", k / f / std::size_t(file.type_count) + 1, " and ",
                                      k / f % std::size_t(file.type_count) + 1, "; this simulation's law derives ",

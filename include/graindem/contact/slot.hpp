@@ -67,16 +67,6 @@ inline constexpr contact_fields all = Fn | kn | kt | gamman | gammat;
 }  // namespace contact_field
 
 namespace detail {
-// "Fn, kt" for the flags set in `f`: for composition errors and tests.
-constexpr const char* contact_field_name(contact_fields f) {
-  return f == contact_field::Fn       ? "Fn"
-         : f == contact_field::kn     ? "kn"
-         : f == contact_field::kt     ? "kt"
-         : f == contact_field::gamman ? "gamman"
-         : f == contact_field::gammat ? "gammat"
-                                      : "?";
-}
-
 template <class S>
 constexpr contact_fields needs_of() {
   if constexpr (requires { S::needs; }) return contact_fields(S::needs);
@@ -94,9 +84,6 @@ struct coefficient_probe {
   void operator()(const char*, V&...) const {}
 };
 }  // namespace detail
-
-template <class S>
-using slot_coefficients = typename S::template coefficients<double>;
 
 template <class S>
 concept contact_slot = requires(const S s, contact<double, particle_pair>& cp, contact<double, particle_wall>& cw,
