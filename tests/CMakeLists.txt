@@ -30,6 +30,7 @@ function(graindem_test name)
 endfunction()
 
 graindem_test(test_liggghts LABELS physics)
+graindem_test(test_lammps LABELS physics)
 graindem_test(test_analytic LABELS physics)
 graindem_test(test_invariants LABELS physics)
 graindem_test(test_slots)

@@ -21,6 +21,9 @@
 #include <graindem/contact/hertz.hpp>
 #include <graindem/contact/hooke.hpp>
 #include <graindem/contact/kinematics.hpp>
+#include <graindem/contact/lammps/normal.hpp>
+#include <graindem/contact/lammps/rolling.hpp>
+#include <graindem/contact/lammps/tangential.hpp>
 #include <graindem/contact/law_coefficients.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>

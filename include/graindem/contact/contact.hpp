@@ -34,14 +34,18 @@ struct contact {
 
   // ---- kinematics ----
   T vn;             // normal relative velocity (negative while approaching)
-  vec3<T> vtr;      // tangential slip velocity at the contact point
+  vec3<T> vt;       // tangential relative velocity of the centres, v_rel - v_n n
+  vec3<T> vtr;      // tangential slip velocity at the contact point (LIGGGHTS' arms, below)
   vec3<T> wr;       // (c_i w_i + c_j w_j) / r, the rotational part of the slip
   T cri, crj;       // contact arms R - deltan/2
 
-  // ---- set by the normal slot (zero if there is none) ----
+  // ---- set by the normal slot (zero if there is none); a tangential slot
+  // may set kt and gammat for the rolling slot after it ----
   T Fn{};           // normal force magnitude used by friction and rolling limits
   T kn{}, kt{};     // normal and tangential stiffness
   T gamman{}, gammat{};
+  T contact_radius{};     // a, the radius of the contact patch (LAMMPS' normal models)
+  T damping_prefactor{};  // the normal dashpot's coefficient of v_n (LAMMPS' damping models)
 
   // ---- accumulated by the slots ----
   vec3<T> force_i{};   // force on i (j receives the opposite)

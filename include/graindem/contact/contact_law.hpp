@@ -59,11 +59,25 @@ constexpr bool normal_sets_what_slot_reads() {
   static_assert(Missing == 0,
                 "[graindem] contact_law: the slot `Slot` reads a result of the normal slot `Normal` that it does not "
                 "set (Slot::needs against Normal::provides; the missing flags `Missing`: Fn 1, kn 2, kt 4, gamman 8, "
-                "gammat 16, see contact/slot.hpp); compose it with a normal slot that sets them");
+                "gammat 16, contact_radius 32, damping_prefactor 64, see contact/slot.hpp); compose it with a normal slot that sets them");
   return true;
 }
 template <class Slot, class Normal>
 constexpr bool needs_met = normal_sets_what_slot_reads<needs_of<Slot>() & ~provides_of<Normal>(), Slot, Normal>();
+// The rolling slot runs after the tangential one and may read what it sets too.
+template <contact_fields Missing, class Slot, class Normal, class Tangential>
+constexpr bool earlier_slots_set_what_slot_reads() {
+  static_assert(Missing == 0,
+                "[graindem] contact_law: the rolling slot `Slot` reads a result that neither the normal slot `Normal` "
+                "nor the tangential slot `Tangential` sets (Slot::needs against their provides; the missing flags "
+                "`Missing`: Fn 1, kn 2, kt 4, gamman 8, gammat 16, contact_radius 32, damping_prefactor 64, see "
+                "contact/slot.hpp)");
+  return true;
+}
+template <class Slot, class Normal, class Tangential>
+constexpr bool rolling_needs_met =
+    earlier_slots_set_what_slot_reads<needs_of<Slot>() & ~(provides_of<Normal>() | provides_of<Tangential>()), Slot,
+                                      Normal, Tangential>();
 }  // namespace detail
 
 template <class Normal, class Tangential = none, class Cohesion = none, class Rolling = none,
@@ -91,7 +105,7 @@ struct contact_law {
                 "[graindem] contact_law: the fifth parameter must be keep_until_rebuild "
                 "or reset_on_separation");
   static_assert(detail::needs_met<Tangential, Normal> && detail::needs_met<Cohesion, Normal> &&
-                detail::needs_met<Rolling, Normal>);
+                detail::rolling_needs_met<Rolling, Normal, Tangential>);
   static_assert(detail::instantiate_apply<Normal>::pair && detail::instantiate_apply<Tangential>::pair &&
                 detail::instantiate_apply<Cohesion>::pair && detail::instantiate_apply<Rolling>::pair &&
                 detail::instantiate_apply<Normal>::batch_pair && detail::instantiate_apply<Tangential>::batch_pair &&

@@ -30,6 +30,7 @@ GRAINDEM_INLINE void contact_kinematics(contact<T, K>& c, const vec3<T>& vi, con
   c.vtr = {vt.x - (d.z * c.wr.y - d.y * c.wr.z), vt.y - (d.x * c.wr.z - d.z * c.wr.x),
            vt.z - (d.y * c.wr.x - d.x * c.wr.y)};
   c.vn = vn;
+  c.vt = vt;
 }
 
 }  // namespace graindem

@@ -55,7 +55,10 @@ struct any {};  // `none`
 // The results of the normal slot that the other slots may read (see
 // contact.hpp). A normal slot says which it sets; every other slot says
 // which it reads, and contact_law refuses a composition where a slot reads a
-// field the normal slot does not set.
+// field the slots before it do not set: the normal slot for the cohesion and
+// tangential slots; the normal and tangential slots for the rolling slot (a
+// tangential slot with a stiffness of its own, as LAMMPS' are, may provide kt
+// and gammat to a twisting model).
 using contact_fields = std::uint32_t;
 namespace contact_field {
 inline constexpr contact_fields Fn = 1;        // the normal force bounding friction and rolling
@@ -64,6 +67,8 @@ inline constexpr contact_fields kt = 4;        // tangential stiffness
 inline constexpr contact_fields gamman = 8;    // normal damping coefficient
 inline constexpr contact_fields gammat = 16;   // tangential damping coefficient
 inline constexpr contact_fields all = Fn | kn | kt | gamman | gammat;
+inline constexpr contact_fields contact_radius = 32;     // a, the contact patch's radius
+inline constexpr contact_fields damping_prefactor = 64;  // the normal dashpot's coefficient
 }  // namespace contact_field
 
 namespace detail {

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Regenerates the LAMMPS reference dumps in reference/ with Debian's lammps
+# 20220106 package (installed if missing). Each case is an input script in
+# this folder (in.NAME); run.in reads `name`, `every` and `steps`.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+if ! command -v lmp >/dev/null; then
+  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y lammps
+fi
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cp "$here"/*.in "$here"/in.* "$here"/make_cluster.py "$work"/
+cd "$work"
+python3 make_cluster.py
+cmp cluster_setup.in "$here/cluster_setup.in"
+run() {  # name every steps
+  lmp -in "in.$1" -var name "$1" -var every "$2" -var steps "$3" -log "$1.log" -screen none
+  cp "$1.dump" "$here/reference/"
+}
+for c in hertz_material_mindlin hooke_linear_history hertz_mindlin_rescale dmt_mindlin_force \
+         hertz_material_nohistory hertz_material_rescale_force; do
+  run "$c" 10 3000
+done
+run cluster 100 6000

@@ -1,0 +1,208 @@
+// Differential tests of the LAMMPS `pair_style granular` slots against
+// Debian's lammps 20220106. The reference dumps in lammps/reference were
+// written by `lmp` from the input scripts beside them (lammps/regenerate.sh).
+// Each case starts graindem from the reference's step-0 frame and compares
+// every particle at every dumped step, with the reference loop and the
+// vectorised one.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <graindem/graindem.hpp>
+
+namespace gd = graindem;
+namespace lm = graindem::lammps;
+
+namespace {
+
+const std::string ref = GRAINDEM_TEST_DATA "/lammps/reference/";
+
+gd::domain bounded_box(double lo, double hi) {
+  gd::domain d;
+  for (auto& a : d.axes) a = {gd::axis_kind::bounded, lo, hi};
+  return d;
+}
+
+struct deviation {
+  double position = 0, velocity = 0, angular_velocity = 0;
+  std::size_t differing = 0, values = 0;  // values not equal to the bit
+  std::int64_t first_differing_step = -1;
+  double worst_at_half = 0;  // the largest relative deviation over the first half of the run
+};
+
+// The largest relative deviation of positions, velocities and spins over
+// every dumped frame; relative errors use a floor (the smallest radius for
+// positions, 1e-3 of the largest reference speed or spin otherwise) so that
+// values passing through zero do not dominate.
+template <class Sim>
+deviation compare(Sim& sim, const std::vector<gd::io::dump_frame>& frames, double length_scale) {
+  double vmax = 0, wmax = 0;
+  for (const auto& f : frames)
+    for (std::size_t r = 0; r < f.atoms(); ++r)
+      for (int a = 0; a < 3; ++a) {
+        vmax = std::max(vmax, std::fabs(f.at(r, std::size_t(f.column("vx") + a))));
+        wmax = std::max(wmax, std::fabs(f.at(r, std::size_t(f.column("omegax") + a))));
+      }
+  deviation dev;
+  const auto update = [&](double& worst, double a, double b, double scale) {
+    worst = std::max(worst, std::fabs(a - b) / (std::fabs(b) + scale));
+    ++dev.values;
+    if (a != b) ++dev.differing;
+  };
+  const std::int64_t half = frames.back().timestep / 2;
+  for (const auto& f : frames) {
+    const std::size_t differing_before = dev.differing;
+    sim.run(f.timestep - sim.step_count());
+    const auto& p = sim.state();
+    REQUIRE(p.size() == f.atoms());
+    for (std::size_t r = 0; r < f.atoms(); ++r) {
+      const std::ptrdiff_t i = p.index_of(static_cast<std::int64_t>(f.at(r, 0)));
+      REQUIRE(i >= 0);
+      const auto x = p.position(std::size_t(i)), v = p.velocity(std::size_t(i)),
+                 w = p.angular_velocity(std::size_t(i));
+      for (int a = 0; a < 3; ++a) {
+        update(dev.position, gd::component(x, a), f.at(r, std::size_t(f.column("x") + a)), length_scale);
+        update(dev.velocity, gd::component(v, a), f.at(r, std::size_t(f.column("vx") + a)), 1e-3 * vmax);
+        update(dev.angular_velocity, gd::component(w, a), f.at(r, std::size_t(f.column("omegax") + a)),
+               1e-3 * wmax);
+      }
+    }
+    if (dev.first_differing_step < 0 && dev.differing > differing_before) dev.first_differing_step = f.timestep;
+    if (f.timestep <= half)
+      dev.worst_at_half = std::max({dev.position, dev.velocity, dev.angular_velocity});
+  }
+  std::printf("    max relative deviation: position %.3g, velocity %.3g, angular velocity %.3g; "
+              "%zu of %zu values differ from LAMMPS' bits",
+              dev.position, dev.velocity, dev.angular_velocity, dev.differing, dev.values);
+  if (dev.first_differing_step >= 0)
+    std::printf(" (first at step %lld; largest over the first %lld steps %.3g)",
+                static_cast<long long>(dev.first_differing_step), static_cast<long long>(half), dev.worst_at_half);
+  std::printf("\n");
+  return dev;
+}
+
+// The materials of a case: E and nu for both types (hertz/material and dmt
+// take them from here; hooke and hertz ignore them), mu and mu_roll.
+gd::material_table materials(double youngs, double poisson, double friction, double rolling_friction = 0.0) {
+  const gd::type_properties t{.youngs_modulus = youngs, .poisson_ratio = poisson};
+  return gd::material_table({t, t}, {.friction = friction, .rolling_friction = rolling_friction});
+}
+
+constexpr gd::force_loop loops[] = {gd::force_loop::reference, gd::force_loop::vectorized};
+const char* name(gd::force_loop l) { return l == gd::force_loop::reference ? "reference" : "vectorized"; }
+
+// Runs one case with both loops; the trajectories must agree with LAMMPS'
+// within `tolerance` relative (0: to the bit).
+// `tolerance_first_half` bounds the first half of the run alone (a many-body
+// case, where differences of summation order grow with the collisions).
+template <class Law>
+void check_case(const std::string& case_name, const Law& law, const gd::material_table& m, double tolerance,
+                double box = 5.0, double tolerance_first_half = -1) {
+  const auto frames = gd::io::read_dump(ref + case_name + ".dump");
+  REQUIRE(!frames.empty());
+  REQUIRE(frames.front().timestep == 0);
+  double rmin = 1e300;
+  for (std::size_t r = 0; r < frames.front().atoms(); ++r)
+    rmin = std::min(rmin, frames.front().at(r, std::size_t(frames.front().column("radius"))));
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(case_name);
+    CAPTURE(name(loop));
+    std::printf("  %s [%s loop]\n", case_name.c_str(), name(loop));
+    auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-box, box), m, law,
+                                   gd::velocity_verlet{}, {.dt = 1e-4, .skin = 0.2, .loop = loop});
+    const deviation d = compare(sim, frames, rmin);
+    CHECK(d.position <= tolerance);
+    CHECK(d.velocity <= tolerance);
+    CHECK(d.angular_velocity <= tolerance);
+    if (tolerance_first_half >= 0) CHECK(d.worst_at_half <= tolerance_first_half);
+  }
+}
+
+template <class N, class T, class R = gd::none>
+using lammps_law = gd::contact_law<N, T, gd::none, R, gd::reset_on_separation>;
+
+}  // namespace
+
+TEST_CASE("LAMMPS: hertz/material, viscoelastic damping, mindlin (k_t NULL), rolling sds, twisting marshall") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material>, lm::tangential<lm::tangential_model::mindlin>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>>;
+  const law l{{.p = {.damping = 0.3}}, {.p = {.damping_ratio = 1.0}}, {}, {.p = {.rolling_stiffness = 500,
+                                                                                 .rolling_damping = 200}}};
+  check_case("hertz_material_mindlin", l, materials(1e5, 0.3, 0.5, 0.3), 0.0);
+}
+
+TEST_CASE("LAMMPS: hooke, mass_velocity damping, limit_damping, linear_history") {
+  using law = lammps_law<lm::normal<lm::normal_model::hooke, lm::damping_model::mass_velocity>,
+                         lm::tangential<lm::tangential_model::linear_history>>;
+  const law l{{.p = {.stiffness = 1000, .damping = 50, .limit_damping = true}},
+              {.p = {.stiffness = 500, .damping_ratio = 1.0}}};
+  check_case("hooke_linear_history", l, materials(1e5, 0.3, 0.4), 0.0);
+}
+
+TEST_CASE("LAMMPS: hertz, velocity damping, mindlin_rescale, rolling sds, twisting sds") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz, lm::damping_model::velocity>,
+                         lm::tangential<lm::tangential_model::mindlin_rescale>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::sds>>;
+  const law l{{.p = {.stiffness = 1000, .damping = 50}},
+              {.p = {.stiffness = 800, .damping_ratio = 0.5}},
+              {},
+              {.p = {.rolling_stiffness = 50, .rolling_damping = 2, .twisting_stiffness = 10, .twisting_damping = 5,
+                     .twisting_friction = 0.2}}};
+  check_case("hertz_mindlin_rescale", l, materials(1e5, 0.3, 0.3, 0.1), 0.0);
+}
+
+TEST_CASE("LAMMPS: dmt, viscoelastic damping, mindlin/force (k_t NULL)") {
+  using law = lammps_law<lm::normal<lm::normal_model::dmt>, lm::tangential<lm::tangential_model::mindlin_force>>;
+  // what Debian's binary computes: friction bounded by |F_ne| (its unassigned pull-off reads as 0)
+  const law as_built{{.p = {.damping = 0.5, .surface_energy = 5, .critical_force_without_pulloff = true}},
+                     {.p = {.damping_ratio = 1.0}}};
+  check_case("dmt_mindlin_force", as_built, materials(1e5, 0.3, 0.3), 0.0);
+  // the documented bound |F_ne + 2 F_po| lets the pair stick where LAMMPS' slides: the runs part
+  const law documented{{.p = {.damping = 0.5, .surface_energy = 5}}, {.p = {.damping_ratio = 1.0}}};
+  const auto frames = gd::io::read_dump(ref + "dmt_mindlin_force.dump");
+  auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-5, 5), materials(1e5, 0.3, 0.3),
+                                 documented, gd::velocity_verlet{}, {.dt = 1e-4, .skin = 0.2});
+  sim.run(frames.back().timestep);
+  const std::ptrdiff_t i = sim.state().index_of(1);
+  REQUIRE(i >= 0);
+  const double wx = gd::component(sim.state().angular_velocity(std::size_t(i)), 0);
+  const double wx_lammps = frames.back().at(0, std::size_t(frames.back().column("omegax")));
+  std::printf("  dmt with the documented friction bound: sphere 1's w_x %.6g against LAMMPS' %.6g\n", wx,
+              wx_lammps);
+  CHECK(std::fabs(wx - wx_lammps) > 1e-3 * std::fabs(wx_lammps));
+}
+
+TEST_CASE("LAMMPS: hertz/material, tsuji damping, linear_nohistory") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material, lm::damping_model::tsuji>,
+                         lm::tangential<lm::tangential_model::linear_nohistory>>;
+  const law l{{.p = {.damping = 0.3}}, {.p = {.damping_ratio = 1.0}}};
+  check_case("hertz_material_nohistory", l, materials(1e5, 0.3, 0.5), 0.0);
+}
+
+TEST_CASE("LAMMPS: hertz/material, tsuji damping, mindlin_rescale/force (k_t NULL), rolling sds, twisting marshall") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material, lm::damping_model::tsuji>,
+                         lm::tangential<lm::tangential_model::mindlin_rescale_force>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>>;
+  const law l{{.p = {.damping = 0.3}}, {.p = {.damping_ratio = 1.0}}, {}, {.p = {.rolling_stiffness = 500,
+                                                                                 .rolling_damping = 200}}};
+  check_case("hertz_material_rescale_force", l, materials(1e5, 0.3, 0.5, 0.3), 0.0);
+}
+
+TEST_CASE("LAMMPS: 20 spheres thrown together (many contacts at once)") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material>,
+                         lm::tangential<lm::tangential_model::mindlin_rescale>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::sds>>;
+  const law l{{.p = {.damping = 0.5}},
+              {.p = {.damping_ratio = 1.0}},
+              {},
+              {.p = {.rolling_stiffness = 500, .rolling_damping = 50, .twisting_stiffness = 20,
+                     .twisting_damping = 2, .twisting_friction = 0.2}}};
+  // Several contacts add into one sphere's force and torque in an order of
+  // their own (LAMMPS adds each term into the sphere's total as it goes,
+  // graindem a contact's sum), so the runs part by an ulp at step 1500, and
+  // the collisions amplify it: 1.5e-13 by step 3000, 3e-12 by 6000.
+  check_case("cluster", l, materials(1e5, 0.3, 0.5, 0.3), 1e-10, 6.0, 1e-12);
+}
