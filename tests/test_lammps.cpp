@@ -206,3 +206,70 @@ TEST_CASE("LAMMPS: 20 spheres thrown together (many contacts at once)") {
   // the collisions amplify it: 1.5e-13 by step 3000, 3e-12 by 6000.
   check_case("cluster", l, materials(1e5, 0.3, 0.5, 0.3), 1e-10, 6.0, 1e-12);
 }
+
+namespace {
+// A wall case: the sphere under gravity 1 on the plane z = -5, with the
+// wall's law (its slots set `.wall`, LAMMPS' fix wall/gran conversions).
+// One sphere: the pair law (the same) never acts.
+template <class Law>
+void check_wall_case(const std::string& case_name, const Law& law, const gd::material_table& m, double tolerance) {
+  const auto frames = gd::io::read_dump(ref + case_name + ".dump");
+  REQUIRE(!frames.empty());
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(case_name);
+    CAPTURE(name(loop));
+    std::printf("  %s [%s loop]\n", case_name.c_str(), name(loop));
+    auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-5, 5), m, law,
+                                   gd::velocity_verlet{}, {.dt = 1e-4, .skin = 0.2, .loop = loop},
+                                   gd::plane_wall<Law>({.normal = gd::axis::z, .position = -5.0, .law = law}),
+                                   gd::gravity::from_direction(1.0, {0, 0, -1}));
+    const deviation d = compare(sim, frames, 0.5);
+    CHECK(d.position <= tolerance);
+    CHECK(d.velocity <= tolerance);
+    CHECK(d.angular_velocity <= tolerance);
+  }
+}
+gd::material_table one_material(double youngs, double poisson, double friction, double rolling_friction = 0.0) {
+  return gd::material_table({{.youngs_modulus = youngs, .poisson_ratio = poisson}},
+                            {.friction = friction, .rolling_friction = rolling_friction});
+}
+}  // namespace
+
+TEST_CASE("LAMMPS wall: hertz/material, tsuji damping, mindlin (k_t NULL), rolling sds, twisting marshall") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material, lm::damping_model::tsuji>,
+                         lm::tangential<lm::tangential_model::mindlin>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>>;
+  const law l{{.p = {.damping = 0.3, .wall = true}}, {.p = {.damping_ratio = 1.0, .wall = true}}, {},
+              {.p = {.rolling_stiffness = 500, .rolling_damping = 200}}};
+  check_wall_case("wall_hertz_material_mindlin", l, one_material(1e5, 0.3, 0.5, 0.3), 0.0);
+}
+
+TEST_CASE("LAMMPS wall: hooke, mass_velocity damping, limit_damping, linear_nohistory") {
+  using law = lammps_law<lm::normal<lm::normal_model::hooke, lm::damping_model::mass_velocity>,
+                         lm::tangential<lm::tangential_model::linear_nohistory>>;
+  const law l{{.p = {.stiffness = 1000, .damping = 50, .limit_damping = true, .wall = true}},
+              {.p = {.damping_ratio = 1.0, .wall = true}}};
+  check_wall_case("wall_hooke_nohistory", l, one_material(1e5, 0.3, 0.4), 0.0);
+}
+
+TEST_CASE("LAMMPS wall: hertz, viscoelastic damping, linear_history, rolling sds, twisting sds") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz>, lm::tangential<lm::tangential_model::linear_history>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::sds>>;
+  const law l{{.p = {.stiffness = 1000, .damping = 50, .wall = true}},
+              {.p = {.stiffness = 800, .damping_ratio = 0.5, .wall = true}},
+              {},
+              {.p = {.rolling_stiffness = 50, .rolling_damping = 2, .twisting_stiffness = 10, .twisting_damping = 5,
+                     .twisting_friction = 0.2}}};
+  check_wall_case("wall_hertz_linear_history", l, one_material(1e5, 0.3, 0.3, 0.1), 0.0);
+}
+
+TEST_CASE("LAMMPS wall: dmt, velocity damping, mindlin_rescale/force, a straight drop") {
+  // LAMMPS 20220106 bounds a wall DMT contact's friction with a variable it
+  // never assigns (in the Debian build the squared distance; docs/
+  // lammps_granular.md Q1): a contact without friction is what compares.
+  using law = lammps_law<lm::normal<lm::normal_model::dmt, lm::damping_model::velocity>,
+                         lm::tangential<lm::tangential_model::mindlin_rescale_force>>;
+  const law l{{.p = {.damping = 0.5, .surface_energy = 5, .wall = true}},
+              {.p = {.stiffness = 2000, .damping_ratio = 1.0, .wall = true}}};
+  check_wall_case("wall_dmt_drop", l, one_material(1e5, 0.3, 0.3), 0.0);
+}

@@ -22,3 +22,6 @@ for c in hertz_material_mindlin hooke_linear_history hertz_mindlin_rescale dmt_m
   run "$c" 10 3000
 done
 run cluster 100 6000
+for c in wall_hertz_material_mindlin wall_hooke_nohistory wall_dmt_drop wall_hertz_linear_history; do
+  run "$c" 20 6000
+done
