@@ -100,7 +100,7 @@ const char* name(gd::force_loop l) { return l == gd::force_loop::reference ? "re
 // case, where differences of summation order grow with the collisions).
 template <class Law>
 void check_case(const std::string& case_name, const Law& law, const gd::material_table& m, double tolerance,
-                double box = 5.0, double tolerance_first_half = -1) {
+                double box = 5.0, double tolerance_first_half = -1, double skin = 0.2) {
   const auto frames = gd::io::read_dump(ref + case_name + ".dump");
   REQUIRE(!frames.empty());
   REQUIRE(frames.front().timestep == 0);
@@ -112,7 +112,7 @@ void check_case(const std::string& case_name, const Law& law, const gd::material
     CAPTURE(name(loop));
     std::printf("  %s [%s loop]\n", case_name.c_str(), name(loop));
     auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-box, box), m, law,
-                                   gd::velocity_verlet{}, {.dt = 1e-4, .skin = 0.2, .loop = loop});
+                                   gd::velocity_verlet{}, {.dt = 1e-4, .skin = skin, .loop = loop});
     const deviation d = compare(sim, frames, rmin);
     CHECK(d.position <= tolerance);
     CHECK(d.velocity <= tolerance);
@@ -272,4 +272,37 @@ TEST_CASE("LAMMPS wall: dmt, velocity damping, mindlin_rescale/force, a straight
   const law l{{.p = {.damping = 0.5, .surface_energy = 5, .wall = true}},
               {.p = {.stiffness = 2000, .damping_ratio = 1.0, .wall = true}}};
   check_wall_case("wall_dmt_drop", l, one_material(1e5, 0.3, 0.3), 0.0);
+}
+
+TEST_CASE("LAMMPS: jkr, tsuji damping, mindlin_rescale/force (k_t NULL), rolling sds, twisting marshall") {
+  using law = lammps_law<lm::normal<lm::normal_model::jkr, lm::damping_model::tsuji>,
+                         lm::tangential<lm::tangential_model::mindlin_rescale_force>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>>;
+  const law l{{.p = {.damping = 0.3, .surface_energy = 10}}, {.p = {.damping_ratio = 1.0}}, {},
+              {.p = {.rolling_stiffness = 500, .rolling_damping = 200}}};
+  check_case("jkr_rescale_force", l, materials(1e5, 0.3, 0.5, 0.3), 0.0);
+}
+
+TEST_CASE("LAMMPS: jkr, viscoelastic damping, linear_history, twisting sds: a pair pulled apart past contact") {
+  using law = lammps_law<lm::normal<lm::normal_model::jkr>, lm::tangential<lm::tangential_model::linear_history>,
+                         lm::roll_twist<lm::rolling_model::none, lm::twisting_model::sds>>;
+  const law l{{.p = {.damping = 0.3, .surface_energy = 10}},
+              {.p = {.stiffness = 800, .damping_ratio = 1.0}},
+              {},
+              {.p = {.twisting_stiffness = 10, .twisting_damping = 5, .twisting_friction = 0.2}}};
+  check_case("jkr_linear_history", l, materials(1e5, 0.3, 0.5), 0.0);
+  // The pair holds on to a gap of 2.4e-3 past touching: with a skin of
+  // 5e-4 only the law's reach keeps it in the neighbour list and the search.
+  check_case("jkr_linear_history", l, materials(1e5, 0.3, 0.5), 0.0, 5.0, -1, 5e-4);
+}
+
+TEST_CASE("LAMMPS wall: jkr, viscoelastic damping, mindlin_rescale (k_t NULL), rolling sds, twisting sds") {
+  using law = lammps_law<lm::normal<lm::normal_model::jkr>, lm::tangential<lm::tangential_model::mindlin_rescale>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::sds>>;
+  const law l{{.p = {.damping = 0.3, .surface_energy = 10, .wall = true}},
+              {.p = {.damping_ratio = 1.0, .wall = true}},
+              {},
+              {.p = {.rolling_stiffness = 500, .rolling_damping = 200, .twisting_stiffness = 10,
+                     .twisting_damping = 5, .twisting_friction = 0.2}}};
+  check_wall_case("wall_jkr_rescale", l, one_material(1e5, 0.3, 0.5, 0.3), 0.0);
 }

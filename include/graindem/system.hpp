@@ -608,14 +608,29 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
         },
         step_);
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) sort_spatially();
-    dec_.add_ghosts_and_list(p_, d_, o_.skin, [&](std::size_t owned) { build_lists(owned); }, step_);
+    reach_ = law_reach();
+    work_.set_reach(reach_);
+    dec_.add_ghosts_and_list(p_, d_, o_.skin + reach_, [&](std::size_t owned) { build_lists(owned); }, step_);
+  }
+
+  // How far beyond touching the law may act in this bed (its reach at the
+  // largest radius, over every pair of types; 0 for a law acting only in
+  // contact): the list, the ghosts and the vectorised search reach as far.
+  double law_reach() const {
+    double r = 0.0;
+    if constexpr (Law::beyond_contact) {
+      const int n = coefficients_.type_count();
+      for (int ti = 1; ti <= n; ++ti)
+        for (int tj = ti; tj <= n; ++tj) r = std::max(r, law_.reach(coefficients_(ti, tj), p_.max_radius()));
+    }
+    return r;
   }
 
   // The neighbour list of particles [0, owned) and their ghosts, the pair
   // history handed back to it, the walls' near lists.
   void build_lists(std::size_t owned) {
-    list_.build(p_, d_, o_.skin, o_.threads, owned);
-    history_.restore(list_, p_, d_, saved_, o_.threads);
+    list_.build(p_, d_, o_.skin, o_.threads, owned, reach_);
+    history_.restore(list_, p_, d_, saved_, o_.threads, reach_);
     std::apply([&](auto&... e) { (detail::rebuild_near(e, p_, m_, o_.skin), ...); }, ext_);
   }
 
@@ -638,6 +653,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   // (the dynamic state is the base, simulation_state)
   domain d_;
   Law law_;
+  double reach_ = 0.0;  // law_reach() at the last rebuild
   simulation_options o_;
   pair_workspace work_;
   bool profiling_ = false;

@@ -18,10 +18,10 @@ run() {  # name every steps
   cp "$1.dump" "$here/reference/"
 }
 for c in hertz_material_mindlin hooke_linear_history hertz_mindlin_rescale dmt_mindlin_force \
-         hertz_material_nohistory hertz_material_rescale_force; do
+         hertz_material_nohistory hertz_material_rescale_force jkr_rescale_force jkr_linear_history; do
   run "$c" 10 3000
 done
 run cluster 100 6000
-for c in wall_hertz_material_mindlin wall_hooke_nohistory wall_dmt_drop wall_hertz_linear_history; do
+for c in wall_hertz_material_mindlin wall_hooke_nohistory wall_dmt_drop wall_hertz_linear_history wall_jkr_rescale; do
   run "$c" 20 6000
 done

@@ -68,6 +68,10 @@ class plane_wall {
   // before the next rebuild), and hands each its history record back by id.
   void rebuild(particles& p, const material_table& m, double skin) {
     m.check_range(p_.type);
+    reach_ = 0.0;
+    if constexpr (Law::beyond_contact)
+      for (int t = 1; t <= m.type_count(); ++t)
+        reach_ = std::max(reach_, p_.law.reach(p_.law.derive(m, t, p_.type), p.max_radius()));
     if (parked_) return rebuild_from_parked(p, skin);
     std::vector<std::pair<std::int64_t, std::size_t>> old(near_id_.size());
     for (std::size_t e = 0; e < near_id_.size(); ++e) old[e] = {near_id_[e], e};
@@ -209,6 +213,7 @@ class plane_wall {
   std::size_t touching_ = 0;
   std::size_t index_ = 0;
   bool parked_ = false;
+  double reach_ = 0.0;  // how far beyond touching the wall's law may act (its largest reach)
 
   // The particles within R + skin of the wall, with zero history (+ 1 slot:
   // the one unused lanes write to).
@@ -232,7 +237,8 @@ class plane_wall {
       const double pos = xa[i];
       // the gap exactly as LIGGGHTS' primitive wall resolves it
       const double gap = pos > wall ? pos - wall - rad[i] : wall - pos - rad[i];
-      if (gap <= 0) contacts.push_back(std::uint32_t(q));
+      // (a law acting beyond touching is evaluated within its reach and decides there)
+      if (gap <= reach_) contacts.push_back(std::uint32_t(q));
       else for (std::size_t c = 0; c < H; ++c) hist_[c][q] = 0.0;
     }
     touching_by_thread_[std::size_t(t)] = contacts.size();
@@ -288,7 +294,7 @@ class plane_wall {
     const double* xa = p[static_cast<field>(axis_index())];
     const double* rad = p[field::radius];
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (std::fabs(xa[i] - p_.position) <= rad[i] + skin) {
+      if (std::fabs(xa[i] - p_.position) <= rad[i] + reach_ + skin) {
         near_.push_back(static_cast<std::uint32_t>(i));
         near_id_.push_back(p.id()[i]);
       }

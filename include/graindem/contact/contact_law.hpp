@@ -115,6 +115,16 @@ struct contact_law {
                 detail::instantiate_apply<Normal>::wall && detail::instantiate_apply<Tangential>::wall &&
                 detail::instantiate_apply<Cohesion>::wall && detail::instantiate_apply<Rolling>::wall);
 
+  // A normal slot acting beyond touching (see contact/slot.hpp).
+  static constexpr bool beyond_contact = detail::beyond_contact_of<Normal>();
+  static_assert(!beyond_contact || reaching_slot<Normal>,
+                "[graindem] contact_law: a normal slot with beyond_contact = true needs reach(const "
+                "coefficients<double>&, double reff) and acts(const contact<T, K>&, const coefficients<T>&, const T* "
+                "history) for T = double and the SIMD batch, pairs and walls (see contact/slot.hpp)");
+  static_assert(!beyond_contact || std::is_same_v<Lifetime, reset_on_separation>,
+                "[graindem] contact_law: a normal slot acting beyond touching (beyond_contact) needs the history "
+                "lifetime reset_on_separation: a pair out of its reach must start afresh");
+
   using normal_type = Normal;
   using tangential_type = Tangential;
   using cohesion_type = Cohesion;
@@ -156,8 +166,41 @@ struct contact_law {
     Rolling::each_coefficient([&](const char* n, auto&... v) { f(Rolling::name, n, v...); }, c.rolling...);
   }
 
+  // Whether the law acts on a contact: within touching, or (beyond_contact)
+  // where its normal slot says, from the history before this step's apply.
+  template <class T, class K>
+  GRAINDEM_INLINE auto acts(const contact<T, K>& c, const coefficients<T>& k, const T* history) const {
+    if constexpr (beyond_contact) return normal.acts(c, k.normal, history + normal_offset);
+    else return c.deltan > T(0.0);
+  }
+  // The largest gap at which the law acts for an effective radius R* (0
+  // without beyond_contact).
+  double reach(const coefficients<double>& k, double reff) const {
+    if constexpr (beyond_contact) return normal.reach(k.normal, reff);
+    else return 0.0;
+  }
+
+  // Adds the slots' forces. With beyond_contact, lanes where the law does
+  // not act (out of reach) get no force and a cleared history.
   template <class T, class K>
   GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T* history) const {
+    if constexpr (beyond_contact) {
+      const auto on = acts(c, k, history);
+      apply_slots(c, k, history);
+      const T zero(0.0);
+      const auto keep = [&](T& v) { v = lanes::select(on, v, zero); };
+      keep(c.force_i.x), keep(c.force_i.y), keep(c.force_i.z);
+      keep(c.torque_i.x), keep(c.torque_i.y), keep(c.torque_i.z);
+      keep(c.torque_j.x), keep(c.torque_j.y), keep(c.torque_j.z);
+      for (std::size_t q = 0; q < history_size; ++q) keep(history[q]);
+    } else {
+      apply_slots(c, k, history);
+    }
+  }
+
+ private:
+  template <class T, class K>
+  GRAINDEM_INLINE void apply_slots(contact<T, K>& c, const coefficients<T>& k, T* history) const {
     normal.apply(c, k.normal, history + normal_offset);
     cohesion.apply(c, k.cohesion, history + cohesion_offset);
     tangential.apply(c, k.tangential, history + tangential_offset);

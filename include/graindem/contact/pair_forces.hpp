@@ -1,6 +1,7 @@
 #pragma once
 // The particle-particle force loop over a half Verlet list (scalar reference
-// path). For each listed pair that overlaps (r^2 < (R_i + R_j)^2, strictly),
+// path). For each listed pair that overlaps (r^2 < (R_i + R_j)^2, strictly;
+// for a law acting beyond touching, each pair it acts on),
 // it fills a contact, lets the law add its slots' forces, and applies the
 // result to both particles; the pair's history record is loaded before and
 // stored after. A driven particle (frozen, piston, tapping floor) is
@@ -58,7 +59,14 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
       const double delz = z[i] - (z[j] + sh.z);
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = rad[i] + rad[j];
-      if (!(rsq < radsum * radsum)) {
+      // (a law acting beyond touching is evaluated within its reach, and
+      // decides below whether it acts)
+      double reach_sq = radsum * radsum;
+      if constexpr (Law::beyond_contact) {
+        const double reach = radsum + law.reach(coefficients(type[i], type[j]), rad[i] * rad[j] / radsum);
+        reach_sq = reach * reach;
+      }
+      if (!(rsq < reach_sq)) {
         if constexpr (reset_history && StoreHistory) history.close(k);
         continue;
       }
@@ -73,6 +81,12 @@ std::size_t visit_pair_contacts(const particles& p, const verlet_list& list, His
 
       std::array<double, H == 0 ? 1 : H> h{};
       for (std::size_t q = 0; q < H; ++q) h[q] = history.value(k, q);
+      if constexpr (Law::beyond_contact) {
+        if (!law.acts(c, coefficients(type[i], type[j]), h.data())) {
+          if constexpr (StoreHistory) history.close(k);
+          continue;
+        }
+      }
       law.apply(c, coefficients(type[i], type[j]), h.data());
       if constexpr (StoreHistory) {
         // the pair counts as touched once it has been evaluated in contact

@@ -78,6 +78,10 @@ class pair_workspace {
   // pair, every step). The forces do not depend on it, only the time.
   void set_near_skin(double d) { scratch_.near_skin = d; }
   double near_skin() const { return scratch_.near_skin; }
+  // How far beyond touching the law may act (its largest reach, 0 for most):
+  // the search takes every listed pair within it.
+  void set_reach(double d) { scratch_.reach = d; }
+  double reach() const { return scratch_.reach; }
   // How often the near pairs were measured.
   std::size_t near_measurements() const { return scratch_.near_passes; }
 
@@ -187,7 +191,7 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     const clock::time_point started = clock::now();
     const auto search = [&]<bool uniform, detail::search_scope s>() {
       return detail::find_contacts<reset_history, W, uniform, s>(r0, r1, list, x, y, z, p[field::radius],
-                                                                 shift.data(), work.near_skin, work.near(t), found,
+                                                                 shift.data(), work.near_skin, work.reach, work.near(t), found,
                                                                  history.slots());
     };
     const auto search_in = [&]<detail::search_scope s>() {

@@ -28,6 +28,21 @@
 //   template <class T, class K>
 //   void apply(contact<T, K>&, const coefficients<T>&, T* history) const;
 //
+// A normal slot that acts beyond touching (JKR's pull-off) also declares
+//
+//   static constexpr bool beyond_contact = true;
+//   // the largest gap (>= 0) at which it can act, for an effective radius R*
+//   // (the pair search and the walls' near lists reach that far)
+//   double reach(const coefficients<double>&, double reff) const;
+//   // whether it acts on this contact (deltan may be negative), from its
+//   // history before this step's apply: true, or a SIMD mask
+//   template <class T, class K>
+//   auto acts(const contact<T, K>&, const coefficients<T>&, const T* history) const;
+//
+// and the law then evaluates every pair within reach, and where `acts` is
+// false drops the slots' forces and clears the pair's history. Such a law
+// must reset history on separation (a pair out of reach has to start afresh).
+//
 // `apply` must compile for double and for the SIMD batch, for a pair and for
 // a wall contact: the concept below checks all four, so a slot that cannot
 // run on SIMD lanes is refused where the law is composed, not deep inside
@@ -83,6 +98,12 @@ constexpr contact_fields provides_of() {
   else return 0;
 }
 
+template <class S>
+constexpr bool beyond_contact_of() {
+  if constexpr (requires { S::beyond_contact; }) return bool(S::beyond_contact);
+  else return false;
+}
+
 // A stand-in for a field callback, to check each_coefficient's shape.
 struct coefficient_probe {
   template <class... V>
@@ -107,6 +128,22 @@ concept contact_slot = requires(const S s, contact<double, particle_pair>& cp, c
   s.apply(cw, k, h);
   s.apply(bp, kb, hb);
   s.apply(bw, kb, hb);
+};
+
+// What a slot acting beyond touching adds to the contract.
+template <class S>
+concept reaching_slot = requires(const S s, const contact<double, particle_pair>& cp,
+                                 const contact<double, particle_wall>& cw,
+                                 const contact<xsimd::batch<double>, particle_pair>& bp,
+                                 const contact<xsimd::batch<double>, particle_wall>& bw,
+                                 const typename S::template coefficients<double>& k,
+                                 const typename S::template coefficients<xsimd::batch<double>>& kb, const double* h,
+                                 const xsimd::batch<double>* hb) {
+  { s.reach(k, 1.0) } -> std::convertible_to<double>;
+  { s.acts(cp, k, h) } -> std::convertible_to<bool>;
+  { s.acts(cw, k, h) } -> std::convertible_to<bool>;
+  { s.acts(bp, kb, hb) } -> std::convertible_to<xsimd::batch_bool<double>>;
+  { s.acts(bw, kb, hb) } -> std::convertible_to<xsimd::batch_bool<double>>;
 };
 
 template <class S, class Kind>

@@ -38,6 +38,7 @@ inline double select(bool m, double a, double b) { return m ? a : b; }
 inline double sqrt(double a) { return std::sqrt(a); }
 inline double abs(double a) { return std::fabs(a); }
 inline double pow(double a, double b) { return std::pow(a, b); }
+inline double cbrt(double a) { return std::cbrt(a); }
 inline bool any(bool m) { return m; }
 inline bool all(bool m) { return m; }
 
@@ -62,6 +63,15 @@ xsimd::batch<double, A> pow(const xsimd::batch<double, A>& a, const xsimd::batch
   a.store_aligned(x);
   b.store_aligned(y);
   for (std::size_t l = 0; l < W; ++l) x[l] = std::pow(x[l], y[l]);
+  return xsimd::batch<double, A>::load_aligned(x);
+}
+// Lane by lane with the C library's cbrt, as LAMMPS' JKR computes it.
+template <class A>
+xsimd::batch<double, A> cbrt(const xsimd::batch<double, A>& a) {
+  constexpr std::size_t W = xsimd::batch<double, A>::size;
+  alignas(A::alignment()) double x[W];
+  a.store_aligned(x);
+  for (std::size_t l = 0; l < W; ++l) x[l] = std::cbrt(x[l]);
   return xsimd::batch<double, A>::load_aligned(x);
 }
 template <class A> bool any(const xsimd::batch_bool<double, A>& m) { return xsimd::any(m); }

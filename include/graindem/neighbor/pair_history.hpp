@@ -206,10 +206,13 @@ class pair_history {
   // Gives saved records back to the pairs of a freshly built list. A pair
   // keeps its record when it touched before the rebuild and overlaps now
   // (rsq < (R_i + R_j)^2 at the rebuild positions), the rule of LIGGGHTS with
-  // contact_distance_factor 1; every other pair starts from zero.
+  // contact_distance_factor 1; every other pair starts from zero. A law
+  // acting beyond touching (`reach`, contact_law::reach) keeps the records of
+  // pairs within its reach, as LAMMPS does for JKR.
   // Threads find the records row by row; slots are then handed out in entry
   // order, so the result is the same for any thread count.
-  void restore(const verlet_list& list, const particles& p, const domain& d, const saved& s, int threads = 1) {
+  void restore(const verlet_list& list, const particles& p, const domain& d, const saved& s, int threads = 1,
+               double reach = 0.0) {
     resize(list.pair_count());
     // room for every saved record at once (slots are handed out below in entry order)
     reserve_slots(s.partner.size());
@@ -278,7 +281,7 @@ class pair_history {
         const double dy = y[i] - (y[j] + sh.y);
         const double dz = z[i] - (z[j] + sh.z);
         const double rsq = dx * dx + dy * dy + dz * dz;
-        const double radsum = rad[i] + rad[j];
+        const double radsum = rad[i] + rad[j] + reach;
         if (!(rsq < radsum * radsum)) continue;
         if (!find(i, p.id()[j], k, 0)) find(j, p.id()[i], k, 1);
       }

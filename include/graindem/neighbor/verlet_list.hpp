@@ -83,12 +83,16 @@ class verlet_list {
   //
   // With `owned` < size, the particles from `owned` on are ghosts (copies of
   // another process's particles): pairs of two ghosts are left out.
+  //
+  // `reach` (a law acting beyond touching, contact_law::reach) lists pairs
+  // up to R_i + R_j + reach + skin; the rebuild rule keeps skin/2.
   void build(const particles& p, const domain& d, double skin, int threads = 1,
-             std::size_t owned = std::size_t(-1)) {
+             std::size_t owned = std::size_t(-1), double reach = 0.0) {
     const std::size_t n = p.size();
     owned_ = std::uint32_t(std::min<std::size_t>(owned, n));
     skin_ = skin;
-    cutoff_ = 2 * p.max_radius() + skin;
+    const double list_skin = skin + reach;
+    cutoff_ = 2 * p.max_radius() + list_skin;
     for (int a = 0; a < 3; ++a)
       if (d.periodic(a) && n > 1 && d.length(a) < 2 * cutoff_)
         throw configuration_error(detail::message(
@@ -129,7 +133,7 @@ class verlet_list {
     }
     GRAINDEM_OMP(parallel for num_threads(nt) schedule(static, 1))
     for (int t = 0; t < nt; ++t)
-      find_pairs(layer[std::size_t(t)], layer[std::size_t(t) + 1], order, len, per, skin, parts_[std::size_t(t)]);
+      find_pairs(layer[std::size_t(t)], layer[std::size_t(t) + 1], order, len, per, list_skin, parts_[std::size_t(t)]);
 
     if (nt > 1) arrange_rows_in_threads(n);
     else arrange_rows(n);

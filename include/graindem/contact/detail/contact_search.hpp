@@ -41,7 +41,7 @@ enum class search_scope {
   near_pairs          // only `near`, as last measured
 };
 
-// The overlapping pairs of rows [r0, r1), in row order, into `found`, whose
+// The overlapping pairs (within `reach` of touching) of rows [r0, r1), in row order, into `found`, whose
 // buffers keep `lanes` entries past the last contact for the padded last
 // batch; a pair without a history slot keeps pair_history::no_slot. With
 // reset_history, a pair found apart loses its history (a pair left out of
@@ -52,15 +52,18 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
 [[gnu::noinline]] std::size_t find_contacts(std::size_t r0, std::size_t r1, const verlet_list& list,
                                             const double* __restrict x, const double* __restrict y,
                                             const double* __restrict z, const double* __restrict rad,
-                                            const double* __restrict shift, double near_skin,
+                                            const double* __restrict shift, double near_skin, double reach,
                                             std::vector<std::uint32_t>& near,
                                             found_contacts& found,
                                             std::uint32_t* __restrict slots) {
   if (r1 <= r0) return 0;
   constexpr bool measure = scope == search_scope::every_pair_and_near;
   // uniform: every radius is rad[0], so the contact distance is one number
-  const double contact_sq = uniform ? 4 * rad[0] * rad[0] : 0.0;
-  const double near_sq = uniform ? (2 * rad[0] + near_skin) * (2 * rad[0] + near_skin) : 0.0;
+  // (reach: how far beyond touching the law may act, 0 for most)
+  const double contact_sq = uniform ? (reach > 0 ? (2 * rad[0] + reach) * (2 * rad[0] + reach) : 4 * rad[0] * rad[0])
+                                    : 0.0;
+  const double near_sq =
+      uniform ? (2 * rad[0] + reach + near_skin) * (2 * rad[0] + reach + near_skin) : 0.0;
   const std::uint32_t* __restrict owner = list.owners();
   const std::uint32_t* __restrict partner = list.partners();
   const std::uint8_t* __restrict image = list.images();
@@ -95,7 +98,7 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
       const double dx = x[i] - (x[j] + sh[0]), dy = y[i] - (y[j] + sh[1]), dz = z[i] - (z[j] + sh[2]);
       double reach_sq = contact_sq, near_reach_sq = near_sq;
       if constexpr (!uniform) {
-        const double radsum = rad[i] + rad[j];
+        const double radsum = rad[i] + rad[j] + reach;
         reach_sq = radsum * radsum;
         near_reach_sq = (radsum + near_skin) * (radsum + near_skin);
       }

@@ -84,6 +84,9 @@ struct pair_scratch {
   // same order: the forces do not depend on near_skin, only the time does.
   // near_skin = 0 tests every listed pair every step.
   double near_skin = 0.0;
+  // How far beyond touching the law may act (contact_law::reach, its
+  // largest over the bed; 0 for a law acting only in contact).
+  double reach = 0.0;
   aligned_vector<double> near_at;  // positions at the measurement, 3 per row
   std::size_t near_passes = 0;     // measurements so far
   std::vector<std::uint32_t>& near(int t) { return near_[std::size_t(t)].entry; }

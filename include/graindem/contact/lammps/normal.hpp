@@ -8,11 +8,18 @@
 //   hertz           F_ne = k_n d a                knfac = k_n a
 //   hertz/material  as hertz, k_n = 4/3 E*        (E* mixed from the types' E and nu)
 //   dmt             as hertz/material, F_ne -= 4 pi gamma R*
+//   jkr             a from JKR's quartic (E = 3/4 k_n), knfac = k_n a,
+//                   F_ne = knfac a^2 / R* - 2 pi a^2 sqrt(4 gamma E / (pi a));
+//                   once touching it holds on past contact, to the pull-off
+//                   gap |delta_po| = 2 sqrt(pi gamma a_0 / E) - a_0^2 / R*,
+//                   a_0 = (9 pi gamma R*^2 / (4 E))^(1/3) (a pair not yet
+//                   touching feels nothing before it overlaps)
 //   damping: F_damp = -eta_n D v_n with D = 1 (velocity), m* (mass_velocity),
 //            a m* (viscoelastic, LAMMPS' default), sqrt(m* knfac) (tsuji, eta_n
 //            then the alpha of the restitution e given as the damping)
 //   F_n = F_ne + F_damp, clipped at 0 with limit_damping
-//   F_ncrit = |F_n|, or |F_ne + 2 F_po| for dmt (F_po = 4 pi gamma R*)
+//   F_ncrit = |F_n|, or |F_ne + 2 F_po| for dmt (F_po = 4 pi gamma R*) and
+//   jkr (F_po = 3 pi gamma R*)
 // The slot provides F_ncrit as Fn, knfac as kn, a and the dashpot's
 // coefficient eta_n D, which LAMMPS' tangential models scale.
 // Expressions are evaluated in LAMMPS' order (tests/test_lammps.cpp compares
@@ -22,7 +29,10 @@
 // uninitialised model flags give (§1.4, Q2); and DMT's friction bound uses
 // its pull-off force, where LAMMPS 20220106 reads an unassigned variable (Q1;
 // `critical_force_without_pulloff` gives what that binary computes).
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <string_view>
 
 #include <graindem/core/error.hpp>
 #include <graindem/core/lanes.hpp>
@@ -35,6 +45,7 @@ struct hooke {};
 struct hertz {};
 struct hertz_material {};
 struct dmt {};
+struct jkr {};
 }  // namespace normal_model
 
 namespace damping_model {
@@ -87,7 +98,8 @@ constexpr const char* normal_name() {
   if constexpr (std::is_same_v<Model, normal_model::hooke>) return "hooke";
   else if constexpr (std::is_same_v<Model, normal_model::hertz>) return "hertz";
   else if constexpr (std::is_same_v<Model, normal_model::hertz_material>) return "hertz/material";
-  else return "dmt";
+  else if constexpr (std::is_same_v<Model, normal_model::dmt>) return "dmt";
+  else return "jkr";
 }
 template <class Damping>
 constexpr const char* damping_name() {
@@ -112,7 +124,8 @@ struct normal_slot_name {
 
 template <class M>
 concept normal_model_tag = std::same_as<M, normal_model::hooke> || std::same_as<M, normal_model::hertz> ||
-                           std::same_as<M, normal_model::hertz_material> || std::same_as<M, normal_model::dmt>;
+                           std::same_as<M, normal_model::hertz_material> || std::same_as<M, normal_model::dmt> ||
+                           std::same_as<M, normal_model::jkr>;
 template <class D>
 concept damping_model_tag = std::same_as<D, damping_model::velocity> || std::same_as<D, damping_model::mass_velocity> ||
                             std::same_as<D, damping_model::viscoelastic> || std::same_as<D, damping_model::tsuji>;
@@ -121,15 +134,19 @@ template <class Model, class Damping = damping_model::viscoelastic>
 struct normal {
   static_assert(normal_model_tag<Model>,
                 "[graindem] lammps::normal<Model, Damping>: Model must be lammps::normal_model::hooke, hertz, "
-                "hertz_material or dmt");
+                "hertz_material, dmt or jkr");
   static_assert(damping_model_tag<Damping>,
                 "[graindem] lammps::normal<Model, Damping>: Damping must be lammps::damping_model::velocity, "
                 "mass_velocity, viscoelastic or tsuji");
   using slot_kind = graindem::slot_kind::normal;
-  static constexpr bool material = std::is_same_v<Model, normal_model::hertz_material> ||
-                                   std::is_same_v<Model, normal_model::dmt>;
+  static constexpr bool jkr = std::is_same_v<Model, normal_model::jkr>;
+  static constexpr bool adhesive = jkr || std::is_same_v<Model, normal_model::dmt>;
+  static constexpr bool material = adhesive || std::is_same_v<Model, normal_model::hertz_material>;
+  // JKR holds on past contact, to its pull-off gap (see contact/slot.hpp)
+  static constexpr bool beyond_contact = jkr;
   static constexpr const char* name = detail::normal_slot_name<Model, Damping>::value.data();
-  static constexpr std::size_t history_size = 0;
+  // jkr: whether the pair touched (LAMMPS' touch flag)
+  static constexpr std::size_t history_size = jkr ? 1 : 0;
   static constexpr contact_fields provides =
       contact_field::Fn | contact_field::kn | contact_field::contact_radius | contact_field::damping_prefactor;
 
@@ -140,7 +157,7 @@ struct normal {
     // eta_n, the damping argument; for tsuji the restitution e, converted to
     // LAMMPS' alpha(e).
     double damping = 0.0;
-    // gamma, the surface energy of dmt [J/m^2].
+    // gamma, the surface energy of dmt and jkr [J/m^2].
     double surface_energy = 0.0;
     // F_n clipped at zero (LAMMPS `limit_damping`).
     bool limit_damping = false;
@@ -160,7 +177,7 @@ struct normal {
   struct coefficients {
     T stiffness;       // LAMMPS' n0: k_n, or 4/3 E*
     T damping;         // n1: eta_n, or alpha(e) for tsuji
-    T surface_energy;  // n3: gamma (dmt)
+    T surface_energy;  // n3: gamma (dmt, jkr)
   };
   template <class F, class... C>
   static void each_coefficient(F&& f, C&... c) {
@@ -192,28 +209,101 @@ struct normal {
     } else {
       k.damping = p.damping;
     }
-    if constexpr (std::is_same_v<Model, normal_model::dmt>) {
-      detail::require_non_negative(name, "surface energy", p.surface_energy);
+    if constexpr (adhesive) {
+      if constexpr (jkr) detail::require_positive(name, "surface energy", p.surface_energy);
+      else detail::require_non_negative(name, "surface energy", p.surface_energy);
       k.surface_energy = p.surface_energy;
     }
     return k;
   }
 
+  // jkr: the gap beyond touching at which a touching pair lets go, for R*
+  // (the pair search and the walls reach that far). With `wall`, LAMMPS'
+  // fix wall/gran's own pull-off, which takes R in place of R^2 (Q7).
+  double reach(const coefficients<double>& k, double reff) const {
+    if constexpr (jkr) {
+      const double E = k.stiffness * 0.75, coh = k.surface_energy;
+      if (p.wall) return std::max(0.0, wall_pulloff(E, coh, reff));
+      const double a0 = std::cbrt(9.0 * detail::pi * coh * (reff * reff) / (4 * E));
+      return std::max(0.0, -(a0 * a0 / reff - 2 * std::sqrt(detail::pi * coh * a0 / E)));
+    } else {
+      return 0.0;
+    }
+  }
+
+  // jkr: whether the contact acts: a pair that touched last step holds on to
+  // its pull-off distance, one that did not only once it overlaps (LAMMPS'
+  // test, on r^2 as LAMMPS writes it; at a wall `<=`, as fix wall/gran).
   template <class T, class K>
-  GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T*) const {
+  GRAINDEM_INLINE auto acts(const contact<T, K>& c, const coefficients<T>& k, const T* h) const {
+    const vec3<T>& d = c.delta;
+    const T rsq = d.x * d.x + d.y * d.y + d.z * d.z;
+    const T E = k.stiffness * 0.75, coh = k.surface_energy;
+    const auto touched = h[0] != T(0.0);
+    if constexpr (contact<T, K>::is_wall) {
+      const T R = c.radi;
+      T reach_r;
+      if (p.wall) {
+        reach_r = R + wall_pulloff(E, coh, R);
+      } else {
+        const T R2 = R * R;
+        const T a0 = lanes::cbrt(9.0 * detail::pi * coh * R2 / (4 * E));
+        reach_r = R - (a0 * a0 / R - 2 * lanes::sqrt(detail::pi * coh * a0 / E));
+      }
+      return (touched && rsq <= reach_r * reach_r) || (!touched && rsq <= R * R);
+    } else {
+      const T radsum = c.radi + c.radj;
+      const T R2 = c.reff * c.reff;
+      const T a0 = lanes::cbrt(9.0 * detail::pi * coh * R2 / (4 * E));
+      const T dist_pulloff = radsum - (a0 * a0 / c.reff - 2 * lanes::sqrt(detail::pi * coh * a0 / E));
+      return (touched && rsq < dist_pulloff * dist_pulloff) || (!touched && rsq < radsum * radsum);
+    }
+  }
+
+  template <class T, class K>
+  GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T* h) const {
     const T delta = c.deltan;
     const T dR = delta * c.reff;
     T knfac = k.stiffness;
-    T Fne = knfac * delta;
-    const T a = lanes::sqrt(dR);
-    if constexpr (!std::is_same_v<Model, normal_model::hooke>) {
-      Fne = Fne * a;
-      knfac = knfac * a;
-    }
+    T Fne;
+    T a;
     [[maybe_unused]] T pulloff{};
-    if constexpr (std::is_same_v<Model, normal_model::dmt>) {
-      pulloff = 4 * detail::pi * k.surface_energy * c.reff;
-      Fne = Fne - pulloff;
+    if constexpr (jkr) {
+      h[0] = T(1.0);
+      constexpr double PI27SQ = 266.47931882941264802866, THREEROOT3 = 5.19615242270663202362,
+                       SIXROOT6 = 14.69693845669906728801, INVROOT6 = 0.40824829046386307274;
+      const T zero(0.0);
+      const auto max0 = [&](const T& x) { return lanes::select(zero > x, zero, x); };
+      const T E = k.stiffness * 0.75, coh = k.surface_energy;
+      const T R2 = c.reff * c.reff;
+      const T dR2 = dR * dR;
+      const T t0 = coh * coh * R2 * R2 * E;
+      const T t1 = PI27SQ * t0;
+      const T t2 = 8 * dR * dR2 * E * E * E;
+      const T t3 = 4 * dR2 * E;
+      const T s1 = max0(t0 * (t1 + 2 * t2));
+      const T t4 = lanes::cbrt(t1 + t2 + THREEROOT3 * detail::pi * lanes::sqrt(s1));
+      const T t5 = t3 / t4 + t4 / E;
+      const T t6 = lanes::sqrt(max0(2 * dR + t5));
+      const T s3 = max0(4 * dR - t5 + SIXROOT6 * coh * detail::pi * R2 / (E * t6));
+      a = INVROOT6 * (t6 + lanes::sqrt(s3));
+      const T a2 = a * a;
+      knfac = k.stiffness * a;
+      // fix wall/gran spells 2 pi as 6.28318530717959 (4 ulp above)
+      const double two_pi = contact<T, K>::is_wall && p.wall ? 6.28318530717959 : 6.28318530717958647692;
+      Fne = knfac * a2 / c.reff - two_pi * a2 * lanes::sqrt(4 * coh * E / (detail::pi * a));
+      pulloff = 3 * detail::pi * coh * c.reff;
+    } else {
+      Fne = knfac * delta;
+      a = lanes::sqrt(dR);
+      if constexpr (!std::is_same_v<Model, normal_model::hooke>) {
+        Fne = Fne * a;
+        knfac = knfac * a;
+      }
+      if constexpr (std::is_same_v<Model, normal_model::dmt>) {
+        pulloff = 4 * detail::pi * k.surface_energy * c.reff;
+        Fne = Fne - pulloff;
+      }
     }
     T damp_normal;
     if constexpr (std::is_same_v<Damping, damping_model::velocity>) damp_normal = T(1.0);
@@ -224,7 +314,9 @@ struct normal {
     const T Fdamp = -pref * c.vn;
     T Fntot = Fne + Fdamp;
     if (p.limit_damping) Fntot = lanes::select(Fntot < T(0.0), T(0.0), Fntot);
-    if constexpr (std::is_same_v<Model, normal_model::dmt>)
+    if constexpr (jkr)
+      c.Fn = lanes::abs(Fne + 2 * pulloff);
+    else if constexpr (std::is_same_v<Model, normal_model::dmt>)
       c.Fn = p.critical_force_without_pulloff ? lanes::abs(Fne) : lanes::abs(Fne + 2 * pulloff);
     else
       c.Fn = lanes::abs(Fntot);
@@ -232,6 +324,14 @@ struct normal {
     c.contact_radius = a;
     c.damping_prefactor = pref;
     c.force_i += c.en * Fntot;
+  }
+
+ private:
+  // fix wall/gran's pull-off distance (LAMMPS 20220106, R where the pair has R^2)
+  template <class T>
+  static T wall_pulloff(const T& E, const T& coh, const T& R) {
+    const T a = lanes::cbrt(9.0 * detail::pi * coh * R / (4 * E));
+    return a * a / R - 2 * lanes::sqrt(detail::pi * coh * a / E);
   }
 };
 
