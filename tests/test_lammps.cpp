@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include <graindem/graindem.hpp>
@@ -305,4 +306,77 @@ TEST_CASE("LAMMPS wall: jkr, viscoelastic damping, mindlin_rescale (k_t NULL), r
               {.p = {.rolling_stiffness = 500, .rolling_damping = 200, .twisting_stiffness = 10,
                      .twisting_damping = 5, .twisting_friction = 0.2}}};
   check_wall_case("wall_jkr_rescale", l, one_material(1e5, 0.3, 0.5, 0.3), 0.0);
+}
+
+namespace {
+// The model words of a case's input script: what follows `pair_coeff * *`
+// or `wall/gran granular`.
+std::string model_words(const std::string& case_name, const std::string& after) {
+  std::ifstream in(GRAINDEM_TEST_DATA "/lammps/in." + case_name);
+  REQUIRE(in.good());
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find(after);
+    if (at != std::string::npos && line[0] != '#') return line.substr(at + after.size());
+  }
+  FAIL("no '" << after << "' in in." << case_name);
+  return {};
+}
+}  // namespace
+
+TEST_CASE("LAMMPS model strings: each case's own pair_coeff or fix wall/gran line, read at run time") {
+  // one law holds the whole menu, chosen per slot at run time: it must
+  // give each case's trajectory to the bit, as the compiled compositions do
+  for (const char* c : {"hertz_material_mindlin", "hooke_linear_history", "hertz_mindlin_rescale",
+                        "hertz_material_nohistory", "hertz_material_rescale_force", "jkr_rescale_force",
+                        "jkr_linear_history"}) {
+    const gd::lammps::granular_model m = gd::lammps::parse_granular(model_words(c, "pair_coeff * *"));
+    std::printf("  %s: %s\n", c, m.describe().c_str());
+    check_case(c, m.law, gd::lammps::granular_materials(m, 2), 0.0);
+  }
+  for (const char* c : {"wall_hertz_material_mindlin", "wall_hooke_nohistory", "wall_hertz_linear_history",
+                        "wall_dmt_drop", "wall_jkr_rescale"}) {
+    std::vector<std::string> rest;
+    const gd::lammps::granular_model m = gd::lammps::parse_granular(model_words(c, "wall/gran granular"), true, &rest);
+    REQUIRE(rest.size() == 3);
+    CHECK(rest[0] == "zplane");
+    std::printf("  %s: %s, then '%s %s %s'\n", c, m.describe().c_str(), rest[0].c_str(), rest[1].c_str(),
+                rest[2].c_str());
+    // the sphere is type 1, the wall type 2
+    using law = gd::lammps::granular_law;
+    const auto frames = gd::io::read_dump(ref + std::string(c) + ".dump");
+    auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-5, 5),
+                                   gd::lammps::granular_materials(m, 1, &m), m.law, gd::velocity_verlet{},
+                                   {.dt = 1e-4, .skin = 0.2},
+                                   gd::plane_wall<law>({.normal = gd::axis::z, .position = -5.0, .type = 2, .law = m.law}),
+                                   gd::gravity::from_direction(1.0, {0, 0, -1}));
+    const deviation d = compare(sim, frames, 0.5);
+    CHECK(d.differing == 0);
+  }
+}
+
+TEST_CASE("LAMMPS model strings: what is refused, and why") {
+  using gd::lammps::parse_granular;
+  const auto refused = [](const char* s, const char* why, bool wall = false) {
+    CAPTURE(s);
+    CHECK_THROWS_WITH_AS(parse_granular(s, wall), doctest::Contains(why), gd::configuration_error);
+  };
+  refused("tangential mindlin NULL 1.0 0.5", "no normal model");
+  refused("hertz/material 1e5 0.3 0.3", "no tangential model");
+  refused("hertz/material 1e5 0.3", "'hertz/material' needs more values");
+  refused("hertz/material 1e5 0.3 x tangential mindlin NULL 1 0.5", "'x' after 'hertz/material' is not a number");
+  refused("hooke 1000 50 tangential mindlin NULL 1 0.5", "NULL needs a normal model with material properties");
+  refused("tangential mindlin NULL 1 0.5 hooke 1000 50", "NULL needs a normal model with material properties");
+  refused("hertz/material 1e5 0.3 0.3 tangential linear_history NULL 1 0.5", "NULL is for the mindlin models only");
+  refused("jkr 1e5 0.3 0.3 10 tangential mindlin NULL 1 0.5 limit_damping", "limit_damping cannot be used with jkr");
+  refused("hertz/material 1e5 0.3 0.3 tangential linear_nohistory 1 0.5 twisting marshall",
+          "linear_nohistory has none");
+  refused("hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1 0.5 damping stokes", "unknown damping model 'stokes'");
+  refused("hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1 0.5 rolling epsd 1 2 3", "unknown rolling model 'epsd'");
+  refused("hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1 0.5 spin 3", "unknown keyword 'spin'");
+  refused("hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1 0.5 cutoff 2", "unknown keyword 'cutoff'", true);
+  // the last of a repeated keyword wins, as in LAMMPS; cutoff is read and has no effect
+  const auto m = parse_granular("hertz 1000 50 damping tsuji damping velocity tangential linear_history 1 2 0.4 "
+                                "cutoff 2.5");
+  CHECK(m.describe() == "hertz damping velocity tangential linear_history rolling none twisting none");
+  CHECK(m.friction == 0.4);
 }

@@ -24,6 +24,8 @@
 #include <graindem/contact/lammps/normal.hpp>
 #include <graindem/contact/lammps/rolling.hpp>
 #include <graindem/contact/lammps/tangential.hpp>
+#include <graindem/contact/lammps/model_string.hpp>
+#include <graindem/contact/chosen_slot.hpp>
 #include <graindem/contact/law_coefficients.hpp>
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/contact/pair_forces_simd.hpp>

@@ -122,6 +122,15 @@ struct normal_slot_name {
 };
 }  // namespace detail
 
+// The coefficients of every normal model (one struct, so a model chosen at
+// run time among them has one layout).
+template <class T>
+struct normal_coefficients {
+  T stiffness;       // LAMMPS' n0: k_n, or 4/3 E*
+  T damping;         // n1: eta_n, or alpha(e) for tsuji
+  T surface_energy;  // n3: gamma (dmt, jkr)
+};
+
 template <class M>
 concept normal_model_tag = std::same_as<M, normal_model::hooke> || std::same_as<M, normal_model::hertz> ||
                            std::same_as<M, normal_model::hertz_material> || std::same_as<M, normal_model::dmt> ||
@@ -174,11 +183,7 @@ struct normal {
   params p{};
 
   template <class T>
-  struct coefficients {
-    T stiffness;       // LAMMPS' n0: k_n, or 4/3 E*
-    T damping;         // n1: eta_n, or alpha(e) for tsuji
-    T surface_energy;  // n3: gamma (dmt, jkr)
-  };
+  using coefficients = normal_coefficients<T>;
   template <class F, class... C>
   static void each_coefficient(F&& f, C&... c) {
     f("stiffness", c.stiffness...);

@@ -40,6 +40,13 @@ constexpr const char* roll_twist_name() {
 }
 }  // namespace detail
 
+// The coefficients of every rolling and twisting model (one layout for all).
+template <class T>
+struct roll_twist_coefficients {
+  T rolling_stiffness, rolling_damping, rolling_friction;
+  T twisting_stiffness, twisting_damping, twisting_friction;  // marshall: mu_tw's mu
+};
+
 template <class Rolling, class Twisting = twisting_model::none>
 struct roll_twist {
   static_assert(std::is_same_v<Rolling, rolling_model::none> || std::is_same_v<Rolling, rolling_model::sds>,
@@ -69,10 +76,7 @@ struct roll_twist {
   params p{};
 
   template <class T>
-  struct coefficients {
-    T rolling_stiffness, rolling_damping, rolling_friction;
-    T twisting_stiffness, twisting_damping, twisting_friction;  // marshall: mu_tw's mu
-  };
+  using coefficients = roll_twist_coefficients<T>;
   template <class F, class... C>
   static void each_coefficient(F&& f, C&... c) {
     f("rolling_stiffness", c.rolling_stiffness...);

@@ -71,6 +71,14 @@ GRAINDEM_INLINE void rotate_into_plane(T* h, const vec3<T>& n, const Test& signi
 }
 }  // namespace detail
 
+// The coefficients of every tangential model (one layout for all).
+template <class T>
+struct tangential_coefficients {
+  T stiffness;      // t0
+  T damping_ratio;  // t1
+  T friction;       // t2: mu, the material's sliding friction
+};
+
 template <class Model>
 struct tangential {
   static_assert(tangential_model_tag<Model>,
@@ -106,11 +114,7 @@ struct tangential {
   params p{};
 
   template <class T>
-  struct coefficients {
-    T stiffness;      // t0
-    T damping_ratio;  // t1
-    T friction;       // t2: mu, the material's sliding friction
-  };
+  using coefficients = tangential_coefficients<T>;
   template <class F, class... C>
   static void each_coefficient(F&& f, C&... c) {
     f("stiffness", c.stiffness...);
