@@ -92,6 +92,37 @@ if(GRAINDEM_BUILD_TESTS)
   set_tests_properties(example_continue_dump_hooke_matches_liggghts PROPERTIES
                        DEPENDS example_continue_dump_hooke LABELS example)
   set_tests_properties(example_continue_dump_hooke PROPERTIES LABELS example)
+  # LAMMPS' granular models taken as its scripts write them
+  # (tests/lammps/in.hertz_material_mindlin, in.wall_jkr_rescale): every
+  # dumped step equal to the bit to Debian's lmp
+  set(_lref ${PROJECT_SOURCE_DIR}/tests/lammps/reference)
+  add_test(NAME example_continue_dump_lammps
+           COMMAND continue_dump --dump ${_lref}/hertz_material_mindlin.dump --frame first --dt 1e-4 --skin 0.2
+                   --steps 3000 --dump-every 10
+                   --pair-granular "hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1.0 0.5 rolling sds 500 200 0.3 twisting marshall"
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/lammps_continued.dump)
+  add_test(NAME example_continue_dump_lammps_matches_lammps
+           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/lammps_continued.dump ${_lref}/hertz_material_mindlin.dump
+                   --tolerance 0)
+  add_test(NAME example_continue_dump_lammps_wall
+           COMMAND continue_dump --dump ${_lref}/wall_jkr_rescale.dump --frame first --dt 1e-4 --skin 0.2
+                   --steps 6000 --dump-every 20 --gravity 1 0 0 -1
+                   --pair-granular "hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1.0 0.5"
+                   --wall-granular "jkr 1e5 0.3 0.3 10 tangential mindlin_rescale NULL 1.0 0.5 rolling sds 500 200 0.3 twisting sds 10 5 0.2 zplane -5.0 NULL"
+                   --output ${CMAKE_CURRENT_BINARY_DIR}/lammps_wall_continued.dump)
+  add_test(NAME example_continue_dump_lammps_wall_matches_lammps
+           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/lammps_wall_continued.dump ${_lref}/wall_jkr_rescale.dump
+                   --tolerance 0)
+  add_test(NAME example_continue_dump_lammps_refuses_unknown_words
+           COMMAND continue_dump --dump ${_lref}/hertz_material_mindlin.dump --steps 10
+                   --pair-granular "hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1.0 0.5 rolling epsd 1 2 3")
+  set_tests_properties(example_continue_dump_lammps_refuses_unknown_words PROPERTIES LABELS example
+                       PASS_REGULAR_EXPRESSION "unknown rolling model 'epsd' \\(none or sds\\)")
+  set_tests_properties(example_continue_dump_lammps_matches_lammps PROPERTIES
+                       DEPENDS example_continue_dump_lammps LABELS example)
+  set_tests_properties(example_continue_dump_lammps_wall_matches_lammps PROPERTIES
+                       DEPENDS example_continue_dump_lammps_wall LABELS example)
+  set_tests_properties(example_continue_dump_lammps example_continue_dump_lammps_wall PROPERTIES LABELS example)
   add_test(NAME example_continue_dump_hooke_needs_velocity
            COMMAND continue_dump --dump ${_ref}/hooke.dump --model hooke --steps 10)
   set_tests_properties(example_continue_dump_hooke_needs_velocity PROPERTIES LABELS example

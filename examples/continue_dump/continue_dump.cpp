@@ -1,7 +1,10 @@
 // continue_dump: continues a LIGGGHTS/LAMMPS `dump custom` frame as a graindem
 // run. Options mirror the LIGGGHTS properties and model keywords, so a
-// LIGGGHTS script translates option by option; the output is `dump custom`
+// LIGGGHTS script translates option by option; a LAMMPS script's granular
+// model words (pair_coeff * * ..., fix wall/gran granular ...) are taken as
+// they are (--pair-granular, --wall-granular). The output is `dump custom`
 // text that LIGGGHTS' tools, OVITO and Pizza.py read. Run with --help.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -41,6 +44,7 @@ struct options {
   double Y = 5e6, nu = 0.2, e = 0.5, mu = 1.0, mu_r = 0.8, eta_r = 2.0, k_c = 1000.0, k_rs = 0.0;
   std::string model = "hertz", tangential = "history", coulomb = "liggghts", cohesion = "sjkr", rolling = "epsd";
   double characteristic_velocity = 0;  // model hooke
+  std::string pair_granular, wall_granular;  // LAMMPS' model words (empty: the LIGGGHTS options)
   bool limit_force = false, tangential_damping = true, tangential_reduce = false, torsion = false;
   std::vector<double> box;                   // empty: the dump's
   std::vector<std::pair<int, double>> walls;
@@ -89,6 +93,16 @@ std::variant<options, int> parse(int argc, char** argv) {
 
   const std::string k = "Models (pair_style gran model hertz tangential ... cohesion ... rolling_friction ...; "
                         "walls (fix wall/gran) use the same)";
+  const std::string lg = "LAMMPS granular models (pair_style granular; these replace the LIGGGHTS models and "
+                        "material options above, except --density)";
+  cli.text("--pair-granular", o.pair_granular,
+           "the words after `pair_coeff * *` of a LAMMPS granular script, e.g. \"hertz/material 1e5 0.3 0.3 "
+           "tangential mindlin NULL 1.0 0.5 rolling sds 500 200 0.3 twisting marshall\" (every type alike)",
+           "WORDS")->group(lg);
+  cli.text("--wall-granular", o.wall_granular,
+           "the words after `fix ID group wall/gran granular`: the wall's models, then optionally its style "
+           "(xplane|yplane|zplane LO HI, NULL for none) as in LAMMPS; --wall adds more planes with the same models",
+           "WORDS")->group(lg);
   cli.choice("--model", o.model, {"hertz", "hooke"},
              "normal model: hertz, or hooke (its stiffness from --characteristicVelocity)")->group(k);
   cli.choice("--tangential", o.tangential, {"history", "none"}, "tangential model")->group(k);
@@ -196,15 +210,15 @@ using tangential_choice = std::variant<gd::tangential_history<gd::coulomb::sprin
 using cohesion_choice = std::variant<gd::sjkr, gd::none>;
 using rolling_choice = std::variant<gd::epsd, gd::epsd2, gd::epsd3, gd::none>;
 
+// The walls: planes at o.walls (and, for LAMMPS' models, those of the
+// --wall-granular style), of material type wall_type, with wall_law.
 template <class Law>
 int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::domain d, Law law,
-        graindem_programs::run_log& log) {
-  const gd::material_table materials({{.youngs_modulus = o.Y, .poisson_ratio = o.nu}},
-                                     {.restitution = o.e, .friction = o.mu, .rolling_friction = o.mu_r,
-                                      .rolling_damping = o.eta_r, .cohesion_energy_density = o.k_c});
+        const gd::material_table& materials, const std::vector<std::pair<int, double>>& planes, const Law& wall_law,
+        int wall_type, graindem_programs::run_log& log) {
   std::vector<gd::plane_wall<Law>> walls;
-  for (const auto& [axis, pos] : o.walls)
-    walls.emplace_back(typename gd::plane_wall<Law>::params{static_cast<gd::axis>(axis), pos, 1, law});
+  for (const auto& [axis, pos] : planes)
+    walls.emplace_back(typename gd::plane_wall<Law>::params{static_cast<gd::axis>(axis), pos, wall_type, wall_law});
   const gd::gravity g = !o.gravity.empty() ? gd::gravity::from_direction(o.gravity[0], {o.gravity[1], o.gravity[2],
                                                                                       o.gravity[3]})
                                   : gd::gravity{{0, 0, 0}};
@@ -277,6 +291,47 @@ int run(const options& o, const gd::io::dump_frame& frame, gd::particles p, gd::
   return 0;
 }
 
+// LAMMPS' granular models, read from their own words: one law with the
+// whole menu (graindem::lammps::granular_law), its models chosen per slot.
+int run_lammps(const options& o, const gd::io::dump_frame& frame, gd::particles p, const gd::domain& d,
+               graindem_programs::run_log& log) {
+  namespace lm = gd::lammps;
+  if (o.pair_granular.empty()) fail("--wall-granular needs --pair-granular (the particles' own models)");
+  const lm::granular_model pair = lm::parse_granular(o.pair_granular);
+  std::optional<lm::granular_model> wall;
+  std::vector<std::pair<int, double>> planes = o.walls;
+  if (!o.wall_granular.empty()) {
+    std::vector<std::string> style;
+    wall = lm::parse_granular(o.wall_granular, true, &style);
+    if (!style.empty()) {
+      const std::string& kind = style[0];
+      const int axis = kind == "xplane" ? 0 : kind == "yplane" ? 1 : kind == "zplane" ? 2 : -1;
+      if (axis < 0 || style.size() != 3)
+        fail("--wall-granular: the wall style must be xplane|yplane|zplane LO HI (NULL for none), got '" +
+             o.wall_granular.substr(o.wall_granular.find(kind)) + "'");
+      for (int side = 1; side <= 2; ++side) {
+        if (style[std::size_t(side)] == "NULL") continue;
+        if (!graindem_programs::detail::finite_text(style[std::size_t(side)]))
+          fail("--wall-granular " + kind + ": '" + style[std::size_t(side)] + "' is not a finite number or NULL");
+        planes.emplace_back(axis, std::strtod(style[std::size_t(side)].c_str(), nullptr));
+      }
+    }
+  } else if (!planes.empty()) {
+    fail("--wall with --pair-granular needs the walls' own models: --wall-granular WORDS");
+  }
+  int types = 1;
+  for (std::size_t i = 0; i < p.size(); ++i) types = std::max(types, p.type()[i]);
+  const gd::material_table materials = lm::granular_materials(pair, types, wall ? &*wall : nullptr);
+  std::printf("continue_dump: LAMMPS pair_style granular: %s\n", pair.describe().c_str());
+  log.note("pair granular: " + pair.describe());
+  if (wall) {
+    std::printf("continue_dump: LAMMPS fix wall/gran granular: %s, %zu planes\n", wall->describe().c_str(),
+                planes.size());
+    log.note("wall granular: " + wall->describe());
+  }
+  return run(o, frame, std::move(p), d, pair.law, materials, planes, wall ? wall->law : pair.law, types + 1, log);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -307,6 +362,14 @@ int main(int argc, char** argv) {
     if (o.lost == "remove") d.on_lost = gd::lost_particle_policy::remove_and_report;
     else if (o.lost != "stop") fail("--lost: expected stop or remove, got '" + o.lost + "'");
 
+    if (!o.pair_granular.empty() || !o.wall_granular.empty()) {
+      const int status = run_lammps(o, frame, std::move(p), d, log);
+      log.finish(status);
+      return status;
+    }
+    const gd::material_table materials({{.youngs_modulus = o.Y, .poisson_ratio = o.nu}},
+                                       {.restitution = o.e, .friction = o.mu, .rolling_friction = o.mu_r,
+                                        .rolling_damping = o.eta_r, .cohesion_energy_density = o.k_c});
     tangential_choice tan;
     if (o.tangential == "none") tan = gd::none{};
     else if (o.tangential != "history") fail("--tangential: expected history or none");
@@ -336,7 +399,8 @@ int main(int argc, char** argv) {
     const int status = std::visit(
         [&](auto n, auto t, auto c, auto r) {
           using law = gd::contact_law<decltype(n), decltype(t), decltype(c), decltype(r)>;
-          return run(o, frame, std::move(p), d, law{n, t, c, r}, log);
+          const law l{n, t, c, r};
+          return run(o, frame, std::move(p), d, l, materials, o.walls, l, 1, log);
         },
         normal, tan, coh, rol);
     log.finish(status);
