@@ -246,6 +246,12 @@ if(GRAINDEM_BUILD_TESTS)
                    $<TARGET_FILE:analyze> ${PROJECT_SOURCE_DIR}/examples/configs ${CMAKE_CURRENT_BINARY_DIR}/world_checks)
   set_tests_properties(example_world_options PROPERTIES LABELS "example;cli"
                        PASS_REGULAR_EXPRESSION "material and world options: all checks passed")
+  # LAMMPS' granular models chosen at run time by prepare and shock
+  add_test(NAME example_lammps_models
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/lammps_models.sh $<TARGET_FILE:prepare> $<TARGET_FILE:shock>
+                   ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/lammps_models)
+  set_tests_properties(example_lammps_models PROPERTIES DEPENDS example_prepare_resume LABELS "example;cli"
+                       PASS_REGULAR_EXPRESSION "LAMMPS models in the channel programs: all checks passed")
   add_test(NAME example_shock_gzip_dumps
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/gzip_dumps.sh $<TARGET_FILE:shock>
                    $<TARGET_FILE:compare_dumps> $<TARGET_FILE:continue_dump> ${_smoke}/bed.gdck

@@ -154,6 +154,16 @@ struct run_inputs {
                    "or the whole tangential force (total_force, the corrected limit) (default: the bed's, else "
                    "liggghts)"))
         ->group(g);
+    cli.text("--pair-granular", o.pair_granular,
+             "LAMMPS' granular models in place of the paper's stack, the words after `pair_coeff * *` (default: "
+             "the bed's, if it was prepared with them)",
+             "WORDS")
+        ->group(g);
+    cli.text("--wall-granular", o.wall_granular,
+             "the walls' LAMMPS models, the words after `fix ID group wall/gran granular` (default: the bed's, else "
+             "the grains' material and models)",
+             "WORDS")
+        ->group(g);
     cli.flag("--floor-in-piston", o.source.floor_in_piston,
              "the frozen floor's particles inside the piston sheet get v_p too and plough on (the authors' "
              "script; docs/metre.md)")

@@ -67,7 +67,7 @@
 #include "../common/output_file.hpp"
 #include "../common/run_log.hpp"
 #include "cli.hpp"
-#include "coulomb_choice.hpp"
+#include "contact_choice.hpp"
 #include "program_main.hpp"
 #include "whole_bed.hpp"
 #include "world_options.hpp"
@@ -114,6 +114,8 @@ struct options {
   std::string provenance;        // the program, version, commit and every option, as TOML
   bool torsion_torque = false;  // LIGGGHTS' default; the authors' scripts have it on
   std::string coulomb = "liggghts";  // the Coulomb limit (coulomb_choice.hpp)
+  std::string pair_granular, wall_granular;  // LAMMPS' models instead of the paper's stack (contact_choice.hpp)
+  channel_example::contact_choice contact() const { return {coulomb, torsion_torque, pair_granular, wall_granular}; }
   std::uint64_t seed = 1;
   int threads = 0;
   bool plot = true;
@@ -174,6 +176,18 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
                  "the whole tangential force (total_force, the corrected limit); a bed from --from keeps its own unless "
                  "given; the bed records it for shock")
           ->group(b);
+  CLI::Option* pair_granular_opt =
+      cli.text("--pair-granular", o.pair_granular,
+               "LAMMPS' granular models in place of the paper's stack: the words after `pair_coeff * *`, e.g. "
+               "\"hertz/material 5e6 0.5 0.2 damping tsuji tangential mindlin NULL 1.0 1.0 rolling sds 100 1e-3 0.8 "
+               "twisting marshall\" (E, nu, mu and mu_roll come from them); the bed records them for shock",
+               "WORDS")
+          ->group(b);
+  cli.text("--wall-granular", o.wall_granular,
+           "the walls' LAMMPS models (the words after `fix ID group wall/gran granular`, converted as fix wall/gran "
+           "does; default: the grains' material and models)",
+           "WORDS")
+      ->group(b);
   cli.count("--threads", o.threads, "threads (0: all the machine's)")->group(r);
   cli.number("--dt", o.dt, "time step (a bed from --from is loaded with its own, then goes on with this one)", "s")
       ->check(cli.positive)
@@ -211,11 +225,16 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
       continued.empty() ? nullptr : channel_example::recorded_world(continued);
   std::vector<std::string> given;
   o.world = world.apply(recorded.get(), &given);
-  if (!continued.empty() && !graindem_programs::command_line::given(coulomb_opt)) {
+  if (!continued.empty()) {
     const gd::io::checkpoint_reader r(continued);
     if (r.has("meta")) {
-      const auto meta = gd::analyze::parse_meta(r.section("meta").get_string("meta"));
-      if (meta.count("coulomb")) o.coulomb = meta.at("coulomb");
+      auto c = o.contact();
+      c.take_meta(gd::analyze::parse_meta(r.section("meta").get_string("meta")),
+                  graindem_programs::command_line::given(coulomb_opt),
+                  graindem_programs::command_line::given(pair_granular_opt));
+      o.coulomb = c.coulomb;
+      o.pair_granular = c.pair_granular;
+      o.wall_granular = c.wall_granular;
     }
   }
   o.world_source = recorded ? "from " + continued
@@ -313,8 +332,9 @@ namespace {
 
 // The preparation; `sim` is an empty channel (serial or distributed); `log`
 // the run log (process 0's; none elsewhere).
-template <class Sim>
-int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
+// materials(world, pouring): the run's material table (contact_choice.hpp's with_laws).
+template <class Sim, class Materials>
+int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const Materials& materials) {
   const whole_bed<Sim> whole{sim};
   const bool root = whole.root();
   std::FILE* const progress_out = root && o.progress ? stderr : nullptr;
@@ -336,12 +356,13 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
          << " m, seed " << o.seed << "\n";
   report << "made by " << graindem_programs::version_text("prepare") << "; its options: " << o.out << "/run.toml\n";
   report << "material and world (" << o.world_source << "): " << o.world.describe() << "\n";
-  report << "Coulomb limit: " << channel_example::coulomb_text(o.coulomb) << "\n";
-  report << "twisting about the contact normal: "
-         << (o.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque on "
-                                "in the pair style, as the authors' scripts)"
-                              : "free (LIGGGHTS' default)")
-         << "\n";
+  report << "contact model: " << o.contact().text() << "\n";
+  if (!o.contact().lammps())
+    report << "twisting about the contact normal: "
+           << (o.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque "
+                                  "on in the pair style, as the authors' scripts)"
+                                : "free (LIGGGHTS' default)")
+           << "\n";
   counter work;
   if (root) graindem_programs::write_file(fs::path(o.out) / "run.toml", o.provenance);
   // the largest grain: the tapped floor sheet is the floor's first layer
@@ -386,8 +407,8 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
         gd::io::checkpoint_writer w;
         sim.save_state(w.section("simulation"));
         pour.save_state(w.section("insertion"));
-        w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\ncoulomb " + o.coulomb +
-                                 "\n" + o.world.meta());
+        w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
+                                 o.contact().meta() + o.world.meta());
         const std::string path = (fs::path(o.out) / "partial.gdck").string();
         const std::size_t now = sim.total_count();
         if (!root) return 0;
@@ -425,15 +446,15 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
     bar.finish(sim.time(), poured_work);
     report << "  poured in " << t_rest << " s of simulated time, " << bar.elapsed() << " s of wall time, "
            << poured_work / bar.elapsed() / 1e6 << " M particle-steps/s\n";
-    sim.set_materials(o.world.materials());
+    sim.set_materials(materials(o.world, false));
     const double trimmed = whole.sum(double(gd::trim_above(sim, o.height).size()));
     report << "trim to " << o.height << " m: " << trimmed << " particles removed, " << sim.total_count()
            << " remain\n";
     gd::io::checkpoint_writer w;
     sim.save_state(w.section("simulation"));
     pour.save_state(w.section("insertion"));
-    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\ncoulomb " + o.coulomb +
-                                 "\n" + o.world.meta());
+    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
+                                 o.contact().meta() + o.world.meta());
     if (root) w.write((fs::path(o.out) / "poured.gdck").string());
   } else {
     gd::io::checkpoint_reader r(o.from);
@@ -519,7 +540,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log) {
     std::ostringstream m;
     m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
       << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap
-      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\ncoulomb " << o.coulomb << "\nmade_by " << graindem_programs::version_text("prepare")
+      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\n" << o.contact().meta() << "made_by " << graindem_programs::version_text("prepare")
       << "\n" << o.world.meta();
     w.section("meta").put_string(m.str());
     if (root) w.write(bed_path);
@@ -573,15 +594,14 @@ int main(int argc, char** argv) {
     std::optional<graindem_programs::run_log> log;
     graindem_programs::open_run_log(log, channel_example::is_root(), o.out, argc, argv,
                                     graindem_programs::version_text("prepare"));
-    const int status = channel_example::with_coulomb(o.coulomb, [&](auto limit) {
-      const auto laws = gd::channel::laws_for<decltype(limit)>(o.torsion_torque);
+    const int status = channel_example::with_laws(o.contact(), [&](const auto& laws, const auto& materials) {
 #if defined(GRAINDEM_EXAMPLE_MPI)
-      auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo, o.world.materials(true), so,
-                                   laws);
+      auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo, materials(o.world, true),
+                                   so, laws);
 #else
-      auto sim = gd::channel::make(gd::particles{}, geo, o.world.materials(true), so, laws);
+      auto sim = gd::channel::make(gd::particles{}, geo, materials(o.world, true), so, laws);
 #endif
-      return prepare(sim, o, log ? &*log : nullptr);
+      return prepare(sim, o, log ? &*log : nullptr, materials);
     });
     if (log) log->finish(status);
     return status;

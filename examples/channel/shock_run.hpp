@@ -29,7 +29,7 @@
 
 #include "../common/output_file.hpp"
 #include "cli.hpp"
-#include "coulomb_choice.hpp"
+#include "contact_choice.hpp"
 #include "whole_bed.hpp"
 #include "world_options.hpp"
 
@@ -82,6 +82,11 @@ struct shock_options {
   std::map<std::string, std::string> world_overrides;
   // the Coulomb limit (coulomb_choice.hpp); empty: the bed's, else liggghts
   std::string coulomb;
+  // LAMMPS' models in place of the paper's stack (contact_choice.hpp); empty: the bed's, else none
+  std::string pair_granular, wall_granular;
+  channel_example::contact_choice contact() const {
+    return {coulomb.empty() ? "liggghts" : coulomb, torsion_torque, pair_granular, wall_granular};
+  }
   std::string provenance;  // the program, version, commit and options: DIR/run.toml
 };
 
@@ -99,6 +104,7 @@ struct bed_info {
   channel_example::world world;  // the material and gravity of the run
   std::string world_source;      // where they came from, in words
   std::string coulomb;           // the Coulomb limit of the run (empty: an analysis that does not know it)
+  std::string contact_model;     // the run's contact model in words (empty: an analysis that does not know it)
   double mean_radius = 0, largest_radius = 0;  // [m] of the bed's grains
 };
 
@@ -159,6 +165,7 @@ inline std::string run_fingerprint(const shock_options& o) {
   for (const auto& [k, v] : o.world_overrides) f << k << ' ' << v << '\n';
   // (only where it is not LIGGGHTS', so runs stopped before the choice existed still resume)
   if (!o.coulomb.empty() && o.coulomb != "liggghts") f << "coulomb " << o.coulomb << '\n';
+  if (!o.pair_granular.empty()) f << "pair_granular " << o.pair_granular << "\nwall_granular " << o.wall_granular << '\n';
   return f.str();
 }
 
@@ -319,9 +326,10 @@ bool gather_for_dump(const Sim& sim, const dump_fields& f, gd::particles& all, d
   return true;
 }
 
-// The run under one Coulomb limit (o.coulomb resolved: run_shock).
-template <class Limit, class Decomposition>
-shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
+// The run under one contact model (o's choice resolved: run_shock): laws a
+// channel::laws_of<Law>, materials(world, pouring) its material table.
+template <class Laws, class Materials, class Decomposition>
+shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const Laws& laws, const Materials& materials) {
   if (o.wave != 'P' && o.wave != 'S')
     throw gd::configuration_error(gd::detail::message("shock: wave '", o.wave, "' is not P or S"));
   if (!(o.duration > 0)) throw gd::configuration_error(gd::detail::message("shock: duration ", o.duration, " s"));
@@ -383,8 +391,9 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
   auto sim = gd::channel::make(std::move(decomposition), frame ? gd::io::to_particles(*frame) : gd::particles{},
                                {.length = bed.length, .width = bed.width, .gravity = world.gravity,
                                 .gravity_direction = world.gravity_vector_direction()},
-                               world.materials(), so, gd::channel::laws_for<Limit>(o.torsion_torque));
-  bed.coulomb = o.coulomb;
+                               materials(world, false), so, laws);
+  bed.coulomb = o.contact().lammps() ? "" : o.coulomb;
+  bed.contact_model = o.contact().text();
   const channel_example::whole_bed<decltype(sim)> whole{sim};
   const bool root = whole.root();
   if (root) {
@@ -458,7 +467,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
        << bed.particles << "\nduration " << o.duration << "\ndt " << o.dt << "\nradius_mean "
        << channel_example::exact(bed.mean_radius) << "\nradius_max "
        << channel_example::exact(bed.largest_radius) << "\nmade_by "
-       << graindem_programs::version_text("shock") << "\ncoulomb " << o.coulomb << "\n"
+       << graindem_programs::version_text("shock") << "\n" << o.contact().meta()
        << world.meta();
   ga::record_layout layout{
       .grid = {.y_lo = 0, .y_hi = bed.length, .z_lo = 0, .z_hi = std::ceil(bed.height / 0.005 - 1e-9) * 0.005,
@@ -665,22 +674,35 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition) {
 
 // The Coulomb limit a run uses: the one given, else the one its bed (or the
 // stopped run it continues) records, else LIGGGHTS'.
-inline std::string run_coulomb(const shock_options& o) {
-  if (!o.coulomb.empty()) return o.coulomb;
+// The contact model of a run: as given, else the bed's (or the stopped run's), else the paper's stack with
+// LIGGGHTS' Coulomb limit.
+inline void resolve_contact(shock_options& o) {
   const std::string path = o.resume ? (fs::path(o.out) / "resume.gdck").string() : o.bed;
   if (ends_with(path, ".gdck") && fs::exists(path)) {
     const auto meta = read_meta(gd::io::checkpoint_reader(path));
-    if (const auto it = meta.find("coulomb"); it != meta.end()) return it->second;
+    // a bed's contacts go on under the models that made them (its checkpoint holds their history)
+    const auto recorded = meta.find("pair_granular");
+    const std::string bed_words = recorded == meta.end() ? "" : recorded->second;
+    if (!o.pair_granular.empty() && o.pair_granular != bed_words)
+      throw gd::configuration_error(gd::detail::message(
+          "shock: --pair-granular \"", o.pair_granular, "\" differs from the models ", path, " was made with (",
+          bed_words.empty() ? std::string("the paper's stack") : "pair_coeff * * " + bed_words,
+          "): a checkpoint goes on under its own models; give a dump (--bed FILE.dump) to start afresh"));
+    channel_example::contact_choice c{o.coulomb, o.torsion_torque, o.pair_granular, o.wall_granular};
+    c.take_meta(meta, !o.coulomb.empty(), !o.pair_granular.empty());
+    o.coulomb = c.coulomb;
+    o.pair_granular = c.pair_granular;
+    o.wall_granular = c.wall_granular;
   }
-  return "liggghts";
+  if (o.coulomb.empty()) o.coulomb = "liggghts";
 }
 
 // One shock run (serial, or every process of a distributed one).
 template <class Decomposition = gd::serial_decomposition>
 shock_outcome run_shock(shock_options o, Decomposition decomposition = {}) {
-  o.coulomb = run_coulomb(o);
-  return channel_example::with_coulomb(o.coulomb, [&](auto limit) {
-    return run_shock_as<decltype(limit)>(o, std::move(decomposition));
+  resolve_contact(o);
+  return channel_example::with_laws(o.contact(), [&](const auto& laws, const auto& materials) {
+    return run_shock_as(o, std::move(decomposition), laws, materials);
   });
 }
 
@@ -929,7 +951,7 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                                       : "");
     t << line;
   }
-  if (!o.bed.coulomb.empty()) t << "  Coulomb limit: " << channel_example::coulomb_text(o.bed.coulomb) << "\n";
+  if (!o.bed.contact_model.empty()) t << "  contact model: " << o.bed.contact_model << "\n";
   // a run knows its law; an analysis of a record or of dumps does not
   if (o.wall > 0)
     t << "  twisting about the contact normal: "
