@@ -41,9 +41,10 @@ graindem_example(sweep channel/sweep.cpp)
 graindem_example(analyze channel/analyze.cpp)
 graindem_example(minimal channel/minimal.cpp)
 # Extending graindem (docs/extending.md): a new normal law, a new external
-# force, each against its closed form.
+# force, a cohesion law acting beyond contact, each against its closed form.
 graindem_example(extend_linear_spring extend/linear_spring.cpp)
 graindem_example(extend_drag extend/drag.cpp)
+graindem_example(extend_capillary_bridge extend/capillary_bridge.cpp)
 foreach(_t compare_dumps continue_dump settle_channel chain1d prepare shock sweep analyze)
   graindem_program_cli(${_t})
 endforeach()
@@ -354,7 +355,9 @@ if(GRAINDEM_BUILD_TESTS)
   add_test(NAME example_minimal COMMAND minimal)
   add_test(NAME example_extend_linear_spring COMMAND extend_linear_spring)
   add_test(NAME example_extend_drag COMMAND extend_drag)
-  set_tests_properties(example_extend_linear_spring example_extend_drag PROPERTIES LABELS example)
+  add_test(NAME example_extend_capillary_bridge COMMAND extend_capillary_bridge)
+  set_tests_properties(example_extend_linear_spring example_extend_drag example_extend_capillary_bridge
+                       PROPERTIES LABELS example)
 
   # The same P wave through the smoke bed on 1 and 2 MPI processes: the
   # analysed wave speeds agree.

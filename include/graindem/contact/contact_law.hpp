@@ -9,6 +9,7 @@
 //
 // Each slot's history occupies its own consecutive range of the pair's
 // history record, in slot order (normal, tangential, cohesion, rolling).
+#include <array>
 #include <cstddef>
 
 #include <xsimd/xsimd.hpp>
@@ -115,12 +116,17 @@ struct contact_law {
                 detail::instantiate_apply<Normal>::wall && detail::instantiate_apply<Tangential>::wall &&
                 detail::instantiate_apply<Cohesion>::wall && detail::instantiate_apply<Rolling>::wall);
 
-  // A normal slot acting beyond touching (see contact/slot.hpp).
-  static constexpr bool beyond_contact = detail::beyond_contact_of<Normal>();
-  static_assert(!beyond_contact || reaching_slot<Normal>,
+  // A normal slot acting beyond touching (JKR), or a cohesion slot (a liquid
+  // bridge): see contact/slot.hpp.
+  static constexpr bool normal_reaches = detail::beyond_contact_of<Normal>();
+  static constexpr bool cohesion_reaches = detail::beyond_contact_of<Cohesion>();
+  static constexpr bool beyond_contact = normal_reaches || cohesion_reaches;
+  static_assert((!normal_reaches || reaching_slot<Normal>) && (!cohesion_reaches || reaching_slot<Cohesion>),
                 "[graindem] contact_law: a normal slot with beyond_contact = true needs reach(const "
                 "coefficients<double>&, double reff) and acts(const contact<T, K>&, const coefficients<T>&, const T* "
                 "history) for T = double and the SIMD batch, pairs and walls (see contact/slot.hpp)");
+  static_assert(!(normal_reaches && cohesion_reaches),
+                "[graindem] contact_law: only one slot may act beyond touching, the normal or the cohesion slot");
   static_assert(!beyond_contact || std::is_same_v<Lifetime, reset_on_separation>,
                 "[graindem] contact_law: a normal slot acting beyond touching (beyond_contact) needs the history "
                 "lifetime reset_on_separation: a pair out of its reach must start afresh");
@@ -170,24 +176,56 @@ struct contact_law {
   // where its normal slot says, from the history before this step's apply.
   template <class T, class K>
   GRAINDEM_INLINE auto acts(const contact<T, K>& c, const coefficients<T>& k, const T* history) const {
-    if constexpr (beyond_contact) return normal.acts(c, k.normal, history + normal_offset);
+    if constexpr (normal_reaches) return normal.acts(c, k.normal, history + normal_offset);
+    else if constexpr (cohesion_reaches)
+      return (c.deltan > T(0.0)) || cohesion.acts(c, k.cohesion, history + cohesion_offset);
     else return c.deltan > T(0.0);
   }
   // The largest gap at which the law acts for an effective radius R* (0
   // without beyond_contact).
   double reach(const coefficients<double>& k, double reff) const {
-    if constexpr (beyond_contact) return normal.reach(k.normal, reff);
+    if constexpr (normal_reaches) return normal.reach(k.normal, reff);
+    else if constexpr (cohesion_reaches) return cohesion.reach(k.cohesion, reff);
     else return 0.0;
   }
 
   // Adds the slots' forces. With beyond_contact, lanes where the law does
-  // not act (out of reach) get no force and a cleared history.
+  // not act (out of reach) get no force and a cleared history. A cohesion
+  // slot acting beyond touching acts alone where the bodies do not touch:
+  // the other slots' forces are dropped there and their history cleared.
   template <class T, class K>
   GRAINDEM_INLINE void apply(contact<T, K>& c, const coefficients<T>& k, T* history) const {
     if constexpr (beyond_contact) {
       const auto on = acts(c, k, history);
-      apply_slots(c, k, history);
       const T zero(0.0);
+      if constexpr (cohesion_reaches) {
+        const auto touching = c.deltan > T(0.0);
+        if (!lanes::all(touching)) {
+          // the gap alone: a copy of the contact that only the cohesion slot sees
+          contact<T, K> gap = c;
+          gap.force_i = {};
+          gap.torque_i = {};
+          gap.torque_j = {};
+          std::array<T, history_size == 0 ? 1 : history_size> h{};
+          for (std::size_t q = 0; q < history_size; ++q) h[q] = history[q];
+          cohesion.apply(gap, k.cohesion, h.data() + cohesion_offset);
+          if (lanes::any(touching)) apply_slots(c, k, history);
+          const auto pick = [&](T& v, const T& alone) {
+            v = lanes::select(touching, v, lanes::select(on, alone, zero));
+          };
+          pick(c.force_i.x, gap.force_i.x), pick(c.force_i.y, gap.force_i.y), pick(c.force_i.z, gap.force_i.z);
+          pick(c.torque_i.x, gap.torque_i.x), pick(c.torque_i.y, gap.torque_i.y), pick(c.torque_i.z, gap.torque_i.z);
+          pick(c.torque_j.x, gap.torque_j.x), pick(c.torque_j.y, gap.torque_j.y), pick(c.torque_j.z, gap.torque_j.z);
+          for (std::size_t q = 0; q < history_size; ++q) {
+            const bool own = q >= cohesion_offset && q < cohesion_offset + Cohesion::history_size;
+            pick(history[q], own ? h[q] : zero);
+          }
+          return;
+        }
+        apply_slots(c, k, history);
+        return;
+      }
+      apply_slots(c, k, history);
       const auto keep = [&](T& v) { v = lanes::select(on, v, zero); };
       keep(c.force_i.x), keep(c.force_i.y), keep(c.force_i.z);
       keep(c.torque_i.x), keep(c.torque_i.y), keep(c.torque_i.z);

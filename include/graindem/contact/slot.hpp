@@ -28,7 +28,8 @@
 //   template <class T, class K>
 //   void apply(contact<T, K>&, const coefficients<T>&, T* history) const;
 //
-// A normal slot that acts beyond touching (JKR's pull-off) also declares
+// A normal slot that acts beyond touching (JKR's pull-off), or a cohesion
+// slot (a liquid bridge), also declares
 //
 //   static constexpr bool beyond_contact = true;
 //   // the largest gap (>= 0) at which it can act, for an effective radius R*
@@ -40,8 +41,11 @@
 //   auto acts(const contact<T, K>&, const coefficients<T>&, const T* history) const;
 //
 // and the law then evaluates every pair within reach, and where `acts` is
-// false drops the slots' forces and clears the pair's history. Such a law
-// must reset history on separation (a pair out of reach has to start afresh).
+// false drops the slots' forces and clears the pair's history. A cohesion
+// slot's gap is its own: where the bodies do not touch it acts alone (the
+// other slots' forces dropped, their history cleared). Such a law must reset
+// history on separation (a pair out of reach has to start afresh); one slot
+// at most may reach beyond touching.
 //
 // `apply` must compile for double and for the SIMD batch, for a pair and for
 // a wall contact: the concept below checks all four, so a slot that cannot
