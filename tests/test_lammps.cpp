@@ -31,7 +31,7 @@ struct deviation {
   double position = 0, velocity = 0, angular_velocity = 0;
   std::size_t differing = 0, values = 0;  // values not equal to the bit
   std::int64_t first_differing_step = -1;
-  double worst_at_half = 0;  // the largest relative deviation over the first half of the run
+  double worst_at_half = 0;  // the largest relative deviation over the first half of the run (or up to `until`)
 };
 
 // The largest relative deviation of positions, velocities and spins over
@@ -39,7 +39,8 @@ struct deviation {
 // positions, 1e-3 of the largest reference speed or spin otherwise) so that
 // values passing through zero do not dominate.
 template <class Sim>
-deviation compare(Sim& sim, const std::vector<gd::io::dump_frame>& frames, double length_scale) {
+deviation compare(Sim& sim, const std::vector<gd::io::dump_frame>& frames, double length_scale,
+                  std::int64_t until = -1) {
   double vmax = 0, wmax = 0;
   for (const auto& f : frames)
     for (std::size_t r = 0; r < f.atoms(); ++r)
@@ -53,7 +54,7 @@ deviation compare(Sim& sim, const std::vector<gd::io::dump_frame>& frames, doubl
     ++dev.values;
     if (a != b) ++dev.differing;
   };
-  const std::int64_t half = frames.back().timestep / 2;
+  const std::int64_t half = until >= 0 ? until : frames.back().timestep / 2;
   for (const auto& f : frames) {
     const std::size_t differing_before = dev.differing;
     sim.run(f.timestep - sim.step_count());
@@ -379,4 +380,64 @@ TEST_CASE("LAMMPS model strings: what is refused, and why") {
                                 "cutoff 2.5");
   CHECK(m.describe() == "hertz damping velocity tangential linear_history rolling none twisting none");
   CHECK(m.friction == 0.4);
+}
+
+TEST_CASE("LAMMPS: head-on, no spin: hertz/material, viscoelastic damping, mindlin (k_t NULL)") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material>, lm::tangential<lm::tangential_model::mindlin>>;
+  const law l{{.p = {.damping = 0.3}}, {.p = {.damping_ratio = 1.0}}};
+  check_case("headon", l, materials(1e5, 0.3, 0.5), 0.0);
+}
+
+TEST_CASE("LAMMPS: 36 spheres falling into a small packing between walls (pairs, walls, gravity)") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material>, lm::tangential<lm::tangential_model::mindlin>,
+                         lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>>;
+  const law pairs{{.p = {.damping = 0.5}}, {.p = {.damping_ratio = 1.0}}, {},
+                  {.p = {.rolling_stiffness = 500, .rolling_damping = 50}}};
+  law walls = pairs;
+  walls.normal.p.wall = true;
+  walls.tangential.p.wall = true;
+  const auto frames = gd::io::read_dump(ref + "packing.dump");
+  REQUIRE(!frames.empty());
+  for (const gd::force_loop loop : loops) {
+    CAPTURE(name(loop));
+    std::printf("  packing [%s loop]\n", name(loop));
+    gd::domain box;
+    box.axes = {gd::axis_bounds{gd::axis_kind::bounded, -2, 2}, {gd::axis_kind::bounded, -2, 2},
+                {gd::axis_kind::bounded, -1, 8}};
+    // fix wall/gran in the script's order: x, y, z; then gravity
+    using wall = gd::plane_wall<law>;
+    std::vector<wall> planes{wall({.normal = gd::axis::x, .position = -1.6, .law = walls}),
+                             wall({.normal = gd::axis::x, .position = 1.6, .law = walls}),
+                             wall({.normal = gd::axis::y, .position = -1.6, .law = walls}),
+                             wall({.normal = gd::axis::y, .position = 1.6, .law = walls}),
+                             wall({.normal = gd::axis::z, .position = 0.0, .law = walls})};
+    auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), box, materials(1e5, 0.3, 0.5, 0.3), pairs,
+                                   gd::velocity_verlet{}, {.dt = 1e-4, .skin = 0.2, .loop = loop},
+                                   gd::plane_walls<law>(std::move(planes)), gd::gravity::from_direction(1.0, {0, 0, -1}));
+    // Up to step 5690 to the bit; then the summation order of a sphere's
+    // several contacts parts the runs by an ulp, and the falling, colliding
+    // grains amplify it (1e-12 by step 9730, as in the cluster case).
+    const deviation d = compare(sim, frames, 0.4, 9000);
+    CHECK(d.worst_at_half <= 1e-12);
+    // The settled packing is the same packing: its height and its rest.
+    const auto& last = frames.back();
+    const auto& p = sim.state();
+    double z_ref = 0, z = 0, ke = 0, ke_ref = 0;
+    for (std::size_t r = 0; r < last.atoms(); ++r) {
+      z_ref += last.at(r, std::size_t(last.column("z")));
+      const double m = last.at(r, std::size_t(last.column("mass")));
+      for (int a = 0; a < 3; ++a) ke_ref += 0.5 * m * std::pow(last.at(r, std::size_t(last.column("vx") + a)), 2);
+    }
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      z += p.position(i).z;
+      ke += 0.5 * p.mass(i) * gd::dot(p.velocity(i), p.velocity(i));
+    }
+    z /= double(p.size());
+    z_ref /= double(last.atoms());
+    std::printf("    settled at step %lld: mean height %.5f (LAMMPS %.5f, %.2e relative), kinetic energy %.3g (LAMMPS "
+                "%.3g)\n",
+                static_cast<long long>(last.timestep), z, z_ref, std::fabs(z - z_ref) / z_ref, ke, ke_ref);
+    CHECK(std::fabs(z - z_ref) < 0.02 * z_ref);
+    CHECK(ke < 0.05);
+  }
 }
