@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -439,5 +440,78 @@ TEST_CASE("LAMMPS: 36 spheres falling into a small packing between walls (pairs,
                 static_cast<long long>(last.timestep), z, z_ref, std::fabs(z - z_ref) / z_ref, ke, ke_ref);
     CHECK(std::fabs(z - z_ref) < 0.02 * z_ref);
     CHECK(ke < 0.05);
+  }
+}
+
+namespace {
+// Runs `make()` to step `stop`, writes its checkpoint, loads it into a fresh
+// `make()` and runs both to `end`: the resumed run must equal the unbroken
+// one to the bit (the resumed run rebuilds its lists at its start: the
+// records of pairs held past touching must survive that rebuild).
+template <class Make>
+void check_resume(const Make& make, std::int64_t stop, std::int64_t end, const std::string& file) {
+  const std::string path = (std::filesystem::temp_directory_path() / file).string();
+  auto unbroken = make();
+  unbroken.run(stop);
+  {
+    gd::io::checkpoint_writer w;
+    unbroken.save_state(w.section("simulation"));
+    w.write(path);
+  }
+  unbroken.run(end - stop);
+  auto resumed = make();
+  {
+    gd::io::checkpoint_reader r(path);
+    auto s = r.section("simulation");
+    resumed.load_state(s);
+  }
+  resumed.run(end - stop);
+  std::filesystem::remove(path);
+  REQUIRE(resumed.state().size() == unbroken.state().size());
+  for (std::size_t i = 0; i < unbroken.state().size(); ++i) {
+    CHECK(resumed.state().position(i).x == unbroken.state().position(i).x);
+    CHECK(resumed.state().position(i).z == unbroken.state().position(i).z);
+    CHECK(resumed.state().velocity(i).z == unbroken.state().velocity(i).z);
+    CHECK(resumed.state().angular_velocity(i).y == unbroken.state().angular_velocity(i).y);
+  }
+}
+}  // namespace
+
+TEST_CASE("LAMMPS jkr: a run resumed while a pair and a wall contact hold on past touching equals the unbroken one") {
+  {
+    using law = lammps_law<lm::normal<lm::normal_model::jkr>, lm::tangential<lm::tangential_model::linear_history>,
+                           lm::roll_twist<lm::rolling_model::none, lm::twisting_model::sds>>;
+    const law l{{.p = {.damping = 0.3, .surface_energy = 10}},
+                {.p = {.stiffness = 800, .damping_ratio = 1.0}},
+                {},
+                {.p = {.twisting_stiffness = 10, .twisting_damping = 5, .twisting_friction = 0.2}}};
+    const auto frames = gd::io::read_dump(ref + "jkr_linear_history.dump");
+    // at step 600 the pair is 1.1e-3 past touching, held by JKR; the skin is smaller
+    check_resume(
+        [&] {
+          return gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-5, 5),
+                                     materials(1e5, 0.3, 0.5), l, gd::velocity_verlet{}, {.dt = 1e-4, .skin = 5e-4});
+        },
+        600, 3000, "graindem_test_lammps_jkr_pair.gdck");
+  }
+  {
+    using law = lammps_law<lm::normal<lm::normal_model::jkr>, lm::tangential<lm::tangential_model::mindlin_rescale>,
+                           lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::sds>>;
+    const law l{{.p = {.damping = 0.3, .surface_energy = 10, .wall = true}},
+                {.p = {.damping_ratio = 1.0, .wall = true}},
+                {},
+                {.p = {.rolling_stiffness = 500, .rolling_damping = 200, .twisting_stiffness = 10,
+                       .twisting_damping = 5, .twisting_friction = 0.2}}};
+    const auto frames = gd::io::read_dump(ref + "wall_jkr_rescale.dump");
+    // at step 1160 the sphere is 3.8e-4 off the plane, held by JKR
+    check_resume(
+        [&] {
+          return gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-5, 5),
+                                     one_material(1e5, 0.3, 0.5, 0.3), l, gd::velocity_verlet{},
+                                     {.dt = 1e-4, .skin = 1e-4},
+                                     gd::plane_wall<law>({.normal = gd::axis::z, .position = -5.0, .law = l}),
+                                     gd::gravity::from_direction(1.0, {0, 0, -1}));
+        },
+        1160, 6000, "graindem_test_lammps_jkr_wall.gdck");
   }
 }

@@ -429,6 +429,9 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   void load_state(R& r) {
     Decomposition::checkpoint::load(r, dynamic_state(), o_, dec_);
     coefficients_.rebuild(law_, m_);
+    // the list comes from the file (built with the law's reach); the search reaches as far
+    reach_ = law_reach();
+    work_.set_reach(reach_);
     // a file with its law's coefficients must have been written by this
     // law (the same fields, derived to the same values)
     if (file_coefficients_) check_same_coefficients(*file_coefficients_, coefficients_, "the checkpoint");
@@ -614,14 +617,21 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   }
 
   // How far beyond touching the law may act in this bed (its reach at the
-  // largest radius, over every pair of types; 0 for a law acting only in
-  // contact): the list, the ghosts and the vectorised search reach as far.
+  // smallest and the largest radius, over every pair of types; 0 for a law
+  // acting only in contact): the list, the ghosts and the vectorised search
+  // reach as far.
   double law_reach() const {
     double r = 0.0;
     if constexpr (Law::beyond_contact) {
+      double rmin = p_.size() > 0 ? p_.radius(0) : 0.0, rmax = rmin;
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        rmin = std::min(rmin, p_.radius(i));
+        rmax = std::max(rmax, p_.radius(i));
+      }
       const int n = coefficients_.type_count();
       for (int ti = 1; ti <= n; ++ti)
-        for (int tj = ti; tj <= n; ++tj) r = std::max(r, law_.reach(coefficients_(ti, tj), p_.max_radius()));
+        for (int tj = ti; tj <= n; ++tj)
+          r = std::max({r, law_.reach(coefficients_(ti, tj), rmin), law_.reach(coefficients_(ti, tj), rmax)});
     }
     return r;
   }

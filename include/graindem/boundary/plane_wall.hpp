@@ -68,10 +68,7 @@ class plane_wall {
   // before the next rebuild), and hands each its history record back by id.
   void rebuild(particles& p, const material_table& m, double skin) {
     m.check_range(p_.type);
-    reach_ = 0.0;
-    if constexpr (Law::beyond_contact)
-      for (int t = 1; t <= m.type_count(); ++t)
-        reach_ = std::max(reach_, p_.law.reach(p_.law.derive(m, t, p_.type), p.max_radius()));
+    set_reach(p, m);
     if (parked_) return rebuild_from_parked(p, skin);
     std::vector<std::pair<std::int64_t, std::size_t>> old(near_id_.size());
     for (std::size_t e = 0; e < near_id_.size(); ++e) old[e] = {near_id_[e], e};
@@ -139,6 +136,9 @@ class plane_wall {
     const int n = ctx.materials.type_count();
     by_type_.resize(std::size_t(n));
     for (int t = 1; t <= n; ++t) by_type_[std::size_t(t - 1)] = p_.law.derive(ctx.materials, t, p_.type);
+    // (near lists restored from a checkpoint: the reach they were listed with, measured once)
+    if constexpr (Law::beyond_contact)
+      if (!reach_known_) set_reach(ctx.p, ctx.materials);
     contacts_.resize(std::size_t(threads));
     touching_by_thread_.assign(std::size_t(threads), 0);
   }
@@ -214,6 +214,24 @@ class plane_wall {
   std::size_t index_ = 0;
   bool parked_ = false;
   double reach_ = 0.0;  // how far beyond touching the wall's law may act (its largest reach)
+  bool reach_known_ = false;
+
+  void set_reach(const particles& p, const material_table& m) {
+    reach_ = 0.0;
+    if constexpr (Law::beyond_contact) {
+      // at the smallest and the largest radius (a reach may grow or shrink with R)
+      double rmin = p.size() > 0 ? p.radius(0) : 0.0, rmax = rmin;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        rmin = std::min(rmin, p.radius(i));
+        rmax = std::max(rmax, p.radius(i));
+      }
+      for (int t = 1; t <= m.type_count(); ++t) {
+        const auto k = p_.law.derive(m, t, p_.type);
+        reach_ = std::max({reach_, p_.law.reach(k, rmin), p_.law.reach(k, rmax)});
+      }
+    }
+    reach_known_ = true;
+  }
 
   // The particles within R + skin of the wall, with zero history (+ 1 slot:
   // the one unused lanes write to).
