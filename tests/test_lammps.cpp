@@ -157,25 +157,14 @@ TEST_CASE("LAMMPS: hertz, velocity damping, mindlin_rescale, rolling sds, twisti
   check_case("hertz_mindlin_rescale", l, materials(1e5, 0.3, 0.3, 0.1), 0.0);
 }
 
-TEST_CASE("LAMMPS: dmt, viscoelastic damping, mindlin/force (k_t NULL)") {
+TEST_CASE("LAMMPS: dmt, viscoelastic damping, mindlin/force (k_t NULL), head-on") {
+  // LAMMPS 20220106 bounds DMT's friction with a variable its DMT branch
+  // never assigns: an oblique DMT pair's dump differs between runs of the
+  // same input (docs/lammps_models.md), so the case without friction is the
+  // one to compare.
   using law = lammps_law<lm::normal<lm::normal_model::dmt>, lm::tangential<lm::tangential_model::mindlin_force>>;
-  // what Debian's binary computes: friction bounded by |F_ne| (its unassigned pull-off reads as 0)
-  const law as_built{{.p = {.damping = 0.5, .surface_energy = 5, .critical_force_without_pulloff = true}},
-                     {.p = {.damping_ratio = 1.0}}};
-  check_case("dmt_mindlin_force", as_built, materials(1e5, 0.3, 0.3), 0.0);
-  // the documented bound |F_ne + 2 F_po| lets the pair stick where LAMMPS' slides: the runs part
-  const law documented{{.p = {.damping = 0.5, .surface_energy = 5}}, {.p = {.damping_ratio = 1.0}}};
-  const auto frames = gd::io::read_dump(ref + "dmt_mindlin_force.dump");
-  auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-5, 5), materials(1e5, 0.3, 0.3),
-                                 documented, gd::velocity_verlet{}, {.dt = 1e-4, .skin = 0.2});
-  sim.run(frames.back().timestep);
-  const std::ptrdiff_t i = sim.state().index_of(1);
-  REQUIRE(i >= 0);
-  const double wx = gd::component(sim.state().angular_velocity(std::size_t(i)), 0);
-  const double wx_lammps = frames.back().at(0, std::size_t(frames.back().column("omegax")));
-  std::printf("  dmt with the documented friction bound: sphere 1's w_x %.6g against LAMMPS' %.6g\n", wx,
-              wx_lammps);
-  CHECK(std::fabs(wx - wx_lammps) > 1e-3 * std::fabs(wx_lammps));
+  const law l{{.p = {.damping = 0.5, .surface_energy = 5}}, {.p = {.damping_ratio = 1.0}}};
+  check_case("dmt_headon", l, materials(1e5, 0.3, 0.3), 0.0);
 }
 
 TEST_CASE("LAMMPS: hertz/material, tsuji damping, linear_nohistory") {

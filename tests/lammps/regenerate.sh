@@ -19,7 +19,7 @@ run() {  # name every steps
   lmp -in "in.$1" -var name "$1" -var every "$2" -var steps "$3" -log "$1.log" -screen none
   cp "$1.dump" "$here/reference/"
 }
-for c in hertz_material_mindlin hooke_linear_history hertz_mindlin_rescale dmt_mindlin_force \
+for c in hertz_material_mindlin hooke_linear_history hertz_mindlin_rescale dmt_headon \
          hertz_material_nohistory hertz_material_rescale_force jkr_rescale_force jkr_linear_history headon; do
   run "$c" 10 3000
 done

@@ -28,7 +28,7 @@
 // mixing here (E* from both types' E and nu), not the Hooke fallback its
 // uninitialised model flags give (§1.4, Q2); and DMT's friction bound uses
 // its pull-off force, where LAMMPS 20220106 reads an unassigned variable (Q1;
-// `critical_force_without_pulloff` gives what that binary computes).
+// `critical_force_without_pulloff` gives the reading of it as 0).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -171,9 +171,9 @@ struct normal {
     // F_n clipped at zero (LAMMPS `limit_damping`).
     bool limit_damping = false;
     // dmt: bound friction, rolling and twisting by |F_ne| instead of
-    // |F_ne + 2 F_po|, as Debian's lammps 20220106 binary does (its DMT branch
-    // reads a pull-off variable it never assigns, zero unless a JKR pair came
-    // earlier in the same step; docs/lammps_granular.md Q1).
+    // |F_ne + 2 F_po|: LAMMPS 20220106's DMT branch reads a pull-off variable
+    // it never assigns, and in some runs that reads as 0 (in others not: its
+    // output varies between runs; docs/lammps_models.md, Q1).
     bool critical_force_without_pulloff = false;
     // The coefficients as LAMMPS' fix wall/gran computes them, for a law that
     // serves a wall: k_n = 4/3 E / (2 (1 - nu)) from the wall type's E and nu
