@@ -15,6 +15,8 @@
 
 #include <graindem/graindem.hpp>
 
+#include "support/trajectory_compare.hpp"
+
 namespace gd = graindem;
 namespace lm = graindem::lammps;
 
@@ -22,70 +24,9 @@ namespace {
 
 const std::string ref = GRAINDEM_TEST_DATA "/lammps/reference/";
 
-gd::domain bounded_box(double lo, double hi) {
-  gd::domain d;
-  for (auto& a : d.axes) a = {gd::axis_kind::bounded, lo, hi};
-  return d;
-}
-
-struct deviation {
-  double position = 0, velocity = 0, angular_velocity = 0;
-  std::size_t differing = 0, values = 0;  // values not equal to the bit
-  std::int64_t first_differing_step = -1;
-  double worst_at_half = 0;  // the largest relative deviation over the first half of the run (or up to `until`)
-};
-
-// The largest relative deviation of positions, velocities and spins over
-// every dumped frame; relative errors use a floor (the smallest radius for
-// positions, 1e-3 of the largest reference speed or spin otherwise) so that
-// values passing through zero do not dominate.
-template <class Sim>
-deviation compare(Sim& sim, const std::vector<gd::io::dump_frame>& frames, double length_scale,
-                  std::int64_t until = -1) {
-  double vmax = 0, wmax = 0;
-  for (const auto& f : frames)
-    for (std::size_t r = 0; r < f.atoms(); ++r)
-      for (int a = 0; a < 3; ++a) {
-        vmax = std::max(vmax, std::fabs(f.at(r, std::size_t(f.column("vx") + a))));
-        wmax = std::max(wmax, std::fabs(f.at(r, std::size_t(f.column("omegax") + a))));
-      }
-  deviation dev;
-  const auto update = [&](double& worst, double a, double b, double scale) {
-    worst = std::max(worst, std::fabs(a - b) / (std::fabs(b) + scale));
-    ++dev.values;
-    if (a != b) ++dev.differing;
-  };
-  const std::int64_t half = until >= 0 ? until : frames.back().timestep / 2;
-  for (const auto& f : frames) {
-    const std::size_t differing_before = dev.differing;
-    sim.run(f.timestep - sim.step_count());
-    const auto& p = sim.state();
-    REQUIRE(p.size() == f.atoms());
-    for (std::size_t r = 0; r < f.atoms(); ++r) {
-      const std::ptrdiff_t i = p.index_of(static_cast<std::int64_t>(f.at(r, 0)));
-      REQUIRE(i >= 0);
-      const auto x = p.position(std::size_t(i)), v = p.velocity(std::size_t(i)),
-                 w = p.angular_velocity(std::size_t(i));
-      for (int a = 0; a < 3; ++a) {
-        update(dev.position, gd::component(x, a), f.at(r, std::size_t(f.column("x") + a)), length_scale);
-        update(dev.velocity, gd::component(v, a), f.at(r, std::size_t(f.column("vx") + a)), 1e-3 * vmax);
-        update(dev.angular_velocity, gd::component(w, a), f.at(r, std::size_t(f.column("omegax") + a)),
-               1e-3 * wmax);
-      }
-    }
-    if (dev.first_differing_step < 0 && dev.differing > differing_before) dev.first_differing_step = f.timestep;
-    if (f.timestep <= half)
-      dev.worst_at_half = std::max({dev.position, dev.velocity, dev.angular_velocity});
-  }
-  std::printf("    max relative deviation: position %.3g, velocity %.3g, angular velocity %.3g; "
-              "%zu of %zu values differ from LAMMPS' bits",
-              dev.position, dev.velocity, dev.angular_velocity, dev.differing, dev.values);
-  if (dev.first_differing_step >= 0)
-    std::printf(" (first at step %lld; largest over the first %lld steps %.3g)",
-                static_cast<long long>(dev.first_differing_step), static_cast<long long>(half), dev.worst_at_half);
-  std::printf("\n");
-  return dev;
-}
+using gd::test::bounded_box;
+using gd::test::compare;
+using gd::test::deviation;
 
 // The materials of a case: E and nu for both types (hertz/material and dmt
 // take them from here; hooke and hertz ignore them), mu and mu_roll.
@@ -116,7 +57,7 @@ void check_case(const std::string& case_name, const Law& law, const gd::material
     std::printf("  %s [%s loop]\n", case_name.c_str(), name(loop));
     auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-box, box), m, law,
                                    gd::velocity_verlet{}, {.dt = 1e-4, .skin = skin, .loop = loop});
-    const deviation d = compare(sim, frames, rmin);
+    const deviation d = compare(sim, frames, rmin, -1, "LAMMPS");
     CHECK(d.position <= tolerance);
     CHECK(d.velocity <= tolerance);
     CHECK(d.angular_velocity <= tolerance);
@@ -215,7 +156,7 @@ void check_wall_case(const std::string& case_name, const Law& law, const gd::mat
                                    gd::velocity_verlet{}, {.dt = 1e-4, .skin = 0.2, .loop = loop},
                                    gd::plane_wall<Law>({.normal = gd::axis::z, .position = -5.0, .law = law}),
                                    gd::gravity::from_direction(1.0, {0, 0, -1}));
-    const deviation d = compare(sim, frames, 0.5);
+    const deviation d = compare(sim, frames, 0.5, -1, "LAMMPS");
     CHECK(d.position <= tolerance);
     CHECK(d.velocity <= tolerance);
     CHECK(d.angular_velocity <= tolerance);
@@ -317,7 +258,7 @@ std::string model_words(const std::string& case_name, const std::string& after) 
 TEST_CASE("LAMMPS model strings: each case's own pair_coeff or fix wall/gran line, read at run time") {
   // one law holds the whole menu, chosen per slot at run time: it must
   // give each case's trajectory to the bit, as the compiled compositions do
-  for (const char* c : {"hertz_material_mindlin", "hooke_linear_history", "hertz_mindlin_rescale",
+  for (const char* c : {"hertz_material_mindlin", "hooke_linear_history", "hertz_mindlin_rescale", "dmt_headon", "headon",
                         "hertz_material_nohistory", "hertz_material_rescale_force", "jkr_rescale_force",
                         "jkr_linear_history"}) {
     const gd::lammps::granular_model m = gd::lammps::parse_granular(model_words(c, "pair_coeff * *"));
@@ -340,7 +281,7 @@ TEST_CASE("LAMMPS model strings: each case's own pair_coeff or fix wall/gran lin
                                    {.dt = 1e-4, .skin = 0.2},
                                    gd::plane_wall<law>({.normal = gd::axis::z, .position = -5.0, .type = 2, .law = m.law}),
                                    gd::gravity::from_direction(1.0, {0, 0, -1}));
-    const deviation d = compare(sim, frames, 0.5);
+    const deviation d = compare(sim, frames, 0.5, -1, "LAMMPS");
     CHECK(d.differing == 0);
   }
 }
@@ -407,7 +348,7 @@ TEST_CASE("LAMMPS: 36 spheres falling into a small packing between walls (pairs,
     // Up to step 5690 to the bit; then the summation order of a sphere's
     // several contacts parts the runs by an ulp, and the falling, colliding
     // grains amplify it (1e-12 by step 9730, as in the cluster case).
-    const deviation d = compare(sim, frames, 0.4, 9000);
+    const deviation d = compare(sim, frames, 0.4, 9000, "LAMMPS");
     CHECK(d.worst_at_half <= 1e-12);
     // The settled packing is the same packing: its height and its rest.
     const auto& last = frames.back();

@@ -15,6 +15,7 @@
 #include <graindem/graindem.hpp>
 
 #include "support/paper.hpp"
+#include "support/trajectory_compare.hpp"
 
 namespace gd = graindem;
 
@@ -24,54 +25,14 @@ const std::string ref = GRAINDEM_TEST_DATA "/liggghts/reference/";
 
 using law = gd::paper_law<gd::coulomb::spring_only>;
 
-gd::domain bounded_box(double lo, double hi) {
-  gd::domain d;
-  for (auto& a : d.axes) a = {gd::axis_kind::bounded, lo, hi};
-  return d;
-}
+using gd::test::bounded_box;
+using gd::test::deviation;
 
-struct deviation {
-  double position = 0, velocity = 0, angular_velocity = 0;
-  void update(double& worst, double a, double b, double scale) {
-    worst = std::max(worst, std::fabs(a - b) / (std::fabs(b) + scale));
-  }
-};
-
-// Runs sim through the frames of a reference dump and returns the largest
-// relative deviation of positions, velocities and spins. Relative errors use
-// a floor (radius for positions, 1e-3 of the largest reference speed for
-// velocities) so that values passing through zero do not dominate.
+// Every comparison with LIGGGHTS' dump floors relative position errors at
+// the paper's radius.
 template <class Sim>
 deviation compare(Sim& sim, const std::vector<gd::io::dump_frame>& frames) {
-  double vmax = 0, wmax = 0;
-  for (const auto& f : frames)
-    for (std::size_t r = 0; r < f.atoms(); ++r)
-      for (int a = 0; a < 3; ++a) {
-        vmax = std::max(vmax, std::fabs(f.at(r, std::size_t(f.column("vx") + a))));
-        wmax = std::max(wmax, std::fabs(f.at(r, std::size_t(f.column("omegax") + a))));
-      }
-  deviation dev;
-  for (const auto& f : frames) {
-    sim.run(f.timestep - sim.step_count());
-    const auto& p = sim.state();
-    REQUIRE(p.size() == f.atoms());
-    for (std::size_t r = 0; r < f.atoms(); ++r) {
-      const auto id = static_cast<std::int64_t>(f.at(r, 0));
-      const std::ptrdiff_t i = p.index_of(id);
-      REQUIRE(i >= 0);
-      const auto x = p.position(std::size_t(i)), v = p.velocity(std::size_t(i)),
-                 w = p.angular_velocity(std::size_t(i));
-      for (int a = 0; a < 3; ++a) {
-        dev.update(dev.position, gd::component(x, a), f.at(r, std::size_t(f.column("x") + a)), gd::test::radius);
-        dev.update(dev.velocity, gd::component(v, a), f.at(r, std::size_t(f.column("vx") + a)), 1e-3 * vmax);
-        dev.update(dev.angular_velocity, gd::component(w, a), f.at(r, std::size_t(f.column("omegax") + a)),
-                   1e-3 * wmax);
-      }
-    }
-  }
-  std::printf("    max relative deviation: position %.3g, velocity %.3g, angular velocity %.3g\n",
-              dev.position, dev.velocity, dev.angular_velocity);
-  return dev;
+  return gd::test::compare(sim, frames, gd::test::radius, -1, "LIGGGHTS");
 }
 
 gd::particles start(const std::vector<gd::io::dump_frame>& frames) {
