@@ -58,10 +58,16 @@ struct contact_choice {
   // fix wall/gran's conversions apply to walls given their own words
   bool wall_conversions() const { return !wall_granular.empty(); }
 
-  // One line for a report.
+  // A report's lines (its own "Coulomb limit:" line for the paper's stack),
+  // each after `indent`.
+  std::string report_lines(const std::string& indent) const {
+    if (!lammps())
+      return indent + "contact model: " + text() + "\n" + indent + "Coulomb limit: " + coulomb_text(coulomb) + "\n";
+    return indent + "contact model: " + text() + "\n";
+  }
+  // The model in a line.
   std::string text() const {
-    if (!lammps()) return "the seed paper's stack (LIGGGHTS' hertz, tangential history, sjkr, epsd); Coulomb limit: " +
-                          coulomb_text(coulomb);
+    if (!lammps()) return "the seed paper's stack (LIGGGHTS' hertz, tangential history, sjkr, epsd)";
     return "LAMMPS pair_style granular: pair_coeff * * " + pair_granular + "; walls: " +
            (wall_conversions() ? "fix wall/gran granular " + wall_granular
                                : std::string("the grains' material and models"));

@@ -356,7 +356,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
          << " m, seed " << o.seed << "\n";
   report << "made by " << graindem_programs::version_text("prepare") << "; its options: " << o.out << "/run.toml\n";
   report << "material and world (" << o.world_source << "): " << o.world.describe() << "\n";
-  report << "contact model: " << o.contact().text() << "\n";
+  report << o.contact().report_lines("");
   if (!o.contact().lammps())
     report << "twisting about the contact normal: "
            << (o.torsion_torque ? "resisted between grains, not at the walls (--torsion-torque: LIGGGHTS torsionTorque "

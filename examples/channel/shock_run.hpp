@@ -104,7 +104,7 @@ struct bed_info {
   channel_example::world world;  // the material and gravity of the run
   std::string world_source;      // where they came from, in words
   std::string coulomb;           // the Coulomb limit of the run (empty: an analysis that does not know it)
-  std::string contact_model;     // the run's contact model in words (empty: an analysis that does not know it)
+  std::string contact_model;     // the run's contact model, as report lines (empty: an analysis that does not know it)
   double mean_radius = 0, largest_radius = 0;  // [m] of the bed's grains
 };
 
@@ -393,7 +393,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
                                 .gravity_direction = world.gravity_vector_direction()},
                                materials(world, false), so, laws);
   bed.coulomb = o.contact().lammps() ? "" : o.coulomb;
-  bed.contact_model = o.contact().text();
+  bed.contact_model = o.contact().report_lines("  ");
   const channel_example::whole_bed<decltype(sim)> whole{sim};
   const bool root = whole.root();
   if (root) {
@@ -951,7 +951,7 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                                       : "");
     t << line;
   }
-  if (!o.bed.contact_model.empty()) t << "  contact model: " << o.bed.contact_model << "\n";
+  t << o.bed.contact_model;
   // a run knows its law; an analysis of a record or of dumps does not
   if (o.wall > 0)
     t << "  twisting about the contact normal: "
