@@ -98,24 +98,24 @@ if(GRAINDEM_BUILD_TESTS)
   # dumped step equal to the bit to Debian's lmp
   set(_lref ${PROJECT_SOURCE_DIR}/tests/lammps/reference)
   add_test(NAME example_continue_dump_lammps
-           COMMAND continue_dump --dump ${_lref}/hertz_material_mindlin.dump --frame first --dt 1e-4 --skin 0.2
+           COMMAND continue_dump --dump ${_lref}/hertz_material_mindlin.dump.gz --frame first --dt 1e-4 --skin 0.2
                    --steps 3000 --dump-every 10
                    --pair-granular "hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1.0 0.5 rolling sds 500 200 0.3 twisting marshall"
                    --output ${CMAKE_CURRENT_BINARY_DIR}/lammps_continued.dump)
   add_test(NAME example_continue_dump_lammps_matches_lammps
-           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/lammps_continued.dump ${_lref}/hertz_material_mindlin.dump
+           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/lammps_continued.dump ${_lref}/hertz_material_mindlin.dump.gz
                    --tolerance 0)
   add_test(NAME example_continue_dump_lammps_wall
-           COMMAND continue_dump --dump ${_lref}/wall_jkr_rescale.dump --frame first --dt 1e-4 --skin 0.2
+           COMMAND continue_dump --dump ${_lref}/wall_jkr_rescale.dump.gz --frame first --dt 1e-4 --skin 0.2
                    --steps 6000 --dump-every 20 --gravity 1 0 0 -1
                    --pair-granular "hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1.0 0.5"
                    --wall-granular "jkr 1e5 0.3 0.3 10 tangential mindlin_rescale NULL 1.0 0.5 rolling sds 500 200 0.3 twisting sds 10 5 0.2 zplane -5.0 NULL"
                    --output ${CMAKE_CURRENT_BINARY_DIR}/lammps_wall_continued.dump)
   add_test(NAME example_continue_dump_lammps_wall_matches_lammps
-           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/lammps_wall_continued.dump ${_lref}/wall_jkr_rescale.dump
+           COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/lammps_wall_continued.dump ${_lref}/wall_jkr_rescale.dump.gz
                    --tolerance 0)
   add_test(NAME example_continue_dump_lammps_refuses_unknown_words
-           COMMAND continue_dump --dump ${_lref}/hertz_material_mindlin.dump --steps 10
+           COMMAND continue_dump --dump ${_lref}/hertz_material_mindlin.dump.gz --steps 10
                    --pair-granular "hertz/material 1e5 0.3 0.3 tangential mindlin NULL 1.0 0.5 rolling epsd 1 2 3")
   set_tests_properties(example_continue_dump_lammps_refuses_unknown_words PROPERTIES LABELS example
                        PASS_REGULAR_EXPRESSION "unknown rolling model 'epsd' \\(none or sds\\)")

@@ -45,7 +45,7 @@ const char* name(gd::force_loop l) { return l == gd::force_loop::reference ? "re
 template <class Law>
 void check_case(const std::string& case_name, const Law& law, const gd::material_table& m, double tolerance,
                 double box = 5.0, double tolerance_first_half = -1, double skin = 0.2) {
-  const auto frames = gd::io::read_dump(ref + case_name + ".dump");
+  const auto frames = gd::io::read_dump(ref + case_name + ".dump.gz");
   REQUIRE(!frames.empty());
   REQUIRE(frames.front().timestep == 0);
   double rmin = 1e300;
@@ -146,7 +146,7 @@ namespace {
 // One sphere: the pair law (the same) never acts.
 template <class Law>
 void check_wall_case(const std::string& case_name, const Law& law, const gd::material_table& m, double tolerance) {
-  const auto frames = gd::io::read_dump(ref + case_name + ".dump");
+  const auto frames = gd::io::read_dump(ref + case_name + ".dump.gz");
   REQUIRE(!frames.empty());
   for (const gd::force_loop loop : loops) {
     CAPTURE(case_name);
@@ -275,7 +275,7 @@ TEST_CASE("LAMMPS model strings: each case's own pair_coeff or fix wall/gran lin
                 rest[2].c_str());
     // the sphere is type 1, the wall type 2
     using law = gd::lammps::granular_law;
-    const auto frames = gd::io::read_dump(ref + std::string(c) + ".dump");
+    const auto frames = gd::io::read_dump(ref + std::string(c) + ".dump.gz");
     auto sim = gd::make_simulation(gd::io::to_particles(frames.front()), bounded_box(-5, 5),
                                    gd::lammps::granular_materials(m, 1, &m), m.law, gd::velocity_verlet{},
                                    {.dt = 1e-4, .skin = 0.2},
@@ -327,7 +327,7 @@ TEST_CASE("LAMMPS: 36 spheres falling into a small packing between walls (pairs,
   law walls = pairs;
   walls.normal.p.wall = true;
   walls.tangential.p.wall = true;
-  const auto frames = gd::io::read_dump(ref + "packing.dump");
+  const auto frames = gd::io::read_dump(ref + "packing.dump.gz");
   REQUIRE(!frames.empty());
   for (const gd::force_loop loop : loops) {
     CAPTURE(name(loop));
@@ -415,7 +415,7 @@ TEST_CASE("LAMMPS jkr: a run resumed while a pair and a wall contact hold on pas
                 {.p = {.stiffness = 800, .damping_ratio = 1.0}},
                 {},
                 {.p = {.twisting_stiffness = 10, .twisting_damping = 5, .twisting_friction = 0.2}}};
-    const auto frames = gd::io::read_dump(ref + "jkr_linear_history.dump");
+    const auto frames = gd::io::read_dump(ref + "jkr_linear_history.dump.gz");
     // at step 600 the pair is 1.1e-3 past touching, held by JKR; the skin is smaller
     check_resume(
         [&] {
@@ -432,7 +432,7 @@ TEST_CASE("LAMMPS jkr: a run resumed while a pair and a wall contact hold on pas
                 {},
                 {.p = {.rolling_stiffness = 500, .rolling_damping = 200, .twisting_stiffness = 10,
                        .twisting_damping = 5, .twisting_friction = 0.2}}};
-    const auto frames = gd::io::read_dump(ref + "wall_jkr_rescale.dump");
+    const auto frames = gd::io::read_dump(ref + "wall_jkr_rescale.dump.gz");
     // at step 1160 the sphere is 3.8e-4 off the plane, held by JKR
     check_resume(
         [&] {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the LAMMPS reference dumps in reference/ with Debian's lammps
 # 20220106 package (installed if missing). Each case is an input script in
-# this folder (in.NAME); run.in reads `name`, `every` and `steps`.
+# this folder (in.NAME); run.in reads `name`, `every` and `steps`. The dumps are
+# kept gzip-compressed (-n: the same bytes every time; graindem reads .gz).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if ! command -v lmp >/dev/null; then
@@ -17,7 +18,7 @@ python3 make_packing.py
 cmp packing_setup.in "$here/packing_setup.in"
 run() {  # name every steps
   lmp -in "in.$1" -var name "$1" -var every "$2" -var steps "$3" -log "$1.log" -screen none
-  cp "$1.dump" "$here/reference/"
+  gzip -9 -n -c "$1.dump" > "$here/reference/$1.dump.gz"
 }
 for c in hertz_material_mindlin hooke_linear_history hertz_mindlin_rescale dmt_headon \
          hertz_material_nohistory hertz_material_rescale_force jkr_rescale_force jkr_linear_history headon; do
