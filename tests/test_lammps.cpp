@@ -108,6 +108,15 @@ TEST_CASE("LAMMPS: dmt, viscoelastic damping, mindlin/force (k_t NULL), head-on"
   check_case("dmt_headon", l, materials(1e5, 0.3, 0.3), 0.0);
 }
 
+TEST_CASE("LAMMPS: hertz/material, viscoelastic damping, mindlin/force (k_t NULL), rolling sds") {
+  using law = lammps_law<lm::normal<lm::normal_model::hertz_material>,
+                         lm::tangential<lm::tangential_model::mindlin_force>,
+                         lm::roll_twist<lm::rolling_model::sds>>;
+  const law l{{.p = {.damping = 0.3}}, {.p = {.damping_ratio = 1.0}}, {},
+              {.p = {.rolling_stiffness = 500, .rolling_damping = 200}}};
+  check_case("hertz_material_mindlin_force", l, materials(1e5, 0.3, 0.5, 0.3), 0.0);
+}
+
 TEST_CASE("LAMMPS: hertz/material, tsuji damping, linear_nohistory") {
   using law = lammps_law<lm::normal<lm::normal_model::hertz_material, lm::damping_model::tsuji>,
                          lm::tangential<lm::tangential_model::linear_nohistory>>;
@@ -259,6 +268,7 @@ TEST_CASE("LAMMPS model strings: each case's own pair_coeff or fix wall/gran lin
   // one law holds the whole menu, chosen per slot at run time: it must
   // give each case's trajectory to the bit, as the compiled compositions do
   for (const char* c : {"hertz_material_mindlin", "hooke_linear_history", "hertz_mindlin_rescale", "dmt_headon", "headon",
+                        "hertz_material_mindlin_force",
                         "hertz_material_nohistory", "hertz_material_rescale_force", "jkr_rescale_force",
                         "jkr_linear_history"}) {
     const gd::lammps::granular_model m = gd::lammps::parse_granular(model_words(c, "pair_coeff * *"));

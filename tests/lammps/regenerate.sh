@@ -21,7 +21,8 @@ run() {  # name every steps
   gzip -9 -n -c "$1.dump" > "$here/reference/$1.dump.gz"
 }
 for c in hertz_material_mindlin hooke_linear_history hertz_mindlin_rescale dmt_headon \
-         hertz_material_nohistory hertz_material_rescale_force jkr_rescale_force jkr_linear_history headon; do
+         hertz_material_nohistory hertz_material_rescale_force jkr_rescale_force jkr_linear_history headon \
+         hertz_material_mindlin_force; do
   run "$c" 10 3000
 done
 run cluster 100 6000
