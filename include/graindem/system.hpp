@@ -623,15 +623,10 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   double law_reach() const {
     double r = 0.0;
     if constexpr (Law::beyond_contact) {
-      double rmin = p_.size() > 0 ? p_.radius(0) : 0.0, rmax = rmin;
-      for (std::size_t i = 0; i < p_.size(); ++i) {
-        rmin = std::min(rmin, p_.radius(i));
-        rmax = std::max(rmax, p_.radius(i));
-      }
+      const auto radii = p_.radius_range();
       const int n = coefficients_.type_count();
       for (int ti = 1; ti <= n; ++ti)
-        for (int tj = ti; tj <= n; ++tj)
-          r = std::max({r, law_.reach(coefficients_(ti, tj), rmin), law_.reach(coefficients_(ti, tj), rmax)});
+        for (int tj = ti; tj <= n; ++tj) r = std::max(r, law_.reach(coefficients_(ti, tj), radii));
     }
     return r;
   }

@@ -219,16 +219,9 @@ class plane_wall {
   void set_reach(const particles& p, const material_table& m) {
     reach_ = 0.0;
     if constexpr (Law::beyond_contact) {
-      // at the smallest and the largest radius (a reach may grow or shrink with R)
-      double rmin = p.size() > 0 ? p.radius(0) : 0.0, rmax = rmin;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        rmin = std::min(rmin, p.radius(i));
-        rmax = std::max(rmax, p.radius(i));
-      }
-      for (int t = 1; t <= m.type_count(); ++t) {
-        const auto k = p_.law.derive(m, t, p_.type);
-        reach_ = std::max({reach_, p_.law.reach(k, rmin), p_.law.reach(k, rmax)});
-      }
+      const auto radii = p.radius_range();
+      for (int t = 1; t <= m.type_count(); ++t)
+        reach_ = std::max(reach_, p_.law.reach(p_.law.derive(m, t, p_.type), radii));
     }
     reach_known_ = true;
   }

@@ -9,8 +9,10 @@
 //
 // Each slot's history occupies its own consecutive range of the pair's
 // history record, in slot order (normal, tangential, cohesion, rolling).
+#include <algorithm>
 #include <array>
 #include <cstddef>
+#include <utility>
 
 #include <xsimd/xsimd.hpp>
 
@@ -187,6 +189,10 @@ struct contact_law {
     if constexpr (normal_reaches) return normal.reach(k.normal, reff);
     else if constexpr (cohesion_reaches) return cohesion.reach(k.cohesion, reff);
     else return 0.0;
+  }
+  // The largest reach for radii in [lo, hi] (a reach may grow or shrink with R).
+  double reach(const coefficients<double>& k, std::pair<double, double> radii) const {
+    return std::max(reach(k, radii.first), reach(k, radii.second));
   }
 
   // Adds the slots' forces. With beyond_contact, lanes where the law does

@@ -21,6 +21,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <graindem/core/aligned_vector.hpp>
@@ -385,6 +386,15 @@ class particles {
     double r = 0;
     for (std::size_t i = 0; i < n_; ++i) r = std::max(r, radius(i));
     return r;
+  }
+  // The smallest and the largest radius ({0, 0} without particles).
+  std::pair<double, double> radius_range() const {
+    double lo = n_ > 0 ? radius(0) : 0.0, hi = lo;
+    for (std::size_t i = 0; i < n_; ++i) {
+      lo = std::min(lo, radius(i));
+      hi = std::max(hi, radius(i));
+    }
+    return {lo, hi};
   }
 
  private:

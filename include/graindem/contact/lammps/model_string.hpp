@@ -158,7 +158,6 @@ inline granular_model parse_granular(std::string_view text, bool wall = false,
   std::optional<double> kt;
   double xgt = 0;
   double roll[3] = {0, 0, 0}, twist[3] = {0, 0, 0};
-  bool kt_null_before_material = false;
   while (in.more()) {
     const std::string k = in.w[in.at];
     if (k == "hooke" || k == "hertz") {
@@ -194,11 +193,7 @@ inline granular_model parse_granular(std::string_view text, bool wall = false,
         if (in.more() && in.w[in.at] == "NULL") {
           ++in.at;
           if (m.tangential == "linear_history") in.fail("k_t NULL is for the mindlin models only, not linear_history");
-          if (m.normal == "hooke" || m.normal == "hertz")
-            in.fail("tangential " + m.tangential + " NULL needs a normal model with material properties "
-                    "(hertz/material, dmt or jkr), not " + m.normal);
           kt.reset();
-          kt_null_before_material = m.normal.empty();
         } else {
           kt = in.number(m.tangential);
         }
@@ -245,8 +240,10 @@ inline granular_model parse_granular(std::string_view text, bool wall = false,
   if (rest) rest->assign(in.w.begin() + std::ptrdiff_t(in.at), in.w.end());
   if (!normal_seen) in.fail("no normal model (hooke, hertz, hertz/material, dmt or jkr)");
   if (!tangential_seen) in.fail("no tangential model (tangential MODEL ...)");
-  if (kt_null_before_material && (m.normal == "hooke" || m.normal == "hertz"))
-    in.fail("tangential " + m.tangential + " NULL needs a normal model with material properties, not " + m.normal);
+  // (LAMMPS refuses only a NULL after hooke or hertz; before them it reads unset memory)
+  if (!kt && m.tangential != "linear_nohistory" && !m.youngs_modulus)
+    in.fail("tangential " + m.tangential + " NULL needs a normal model with material properties (hertz/material, "
+            "dmt or jkr), not " + m.normal);
   if (limit && (m.normal == "dmt" || m.normal == "jkr"))
     in.fail("limit_damping cannot be used with " + m.normal + " (as in LAMMPS)");
   if (m.twisting == "marshall" && m.tangential == "linear_nohistory")
