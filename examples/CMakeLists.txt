@@ -80,7 +80,7 @@ if(GRAINDEM_BUILD_TESTS)
   set_tests_properties(example_continue_dump_matches_liggghts PROPERTIES DEPENDS example_continue_dump)
   set_tests_properties(example_continue_dump example_continue_dump_matches_liggghts PROPERTIES LABELS example)
   # LIGGGHTS' `model hooke` (tests/liggghts/in.hooke) continued option by
-  # option: every dumped step within 1e-11 of LIGGGHTS' (docs/model.md)
+  # option: every dumped step equal to LIGGGHTS' to the bit (docs/model.md)
   add_test(NAME example_continue_dump_hooke
            COMMAND continue_dump --dump ${_ref}/hooke.dump --frame first --box -0.02 0.02 -0.02 0.02 -0.01 0.03
                    --model hooke --characteristicVelocity 0.5 --coefficientFriction 0.6
@@ -89,7 +89,7 @@ if(GRAINDEM_BUILD_TESTS)
                    --output ${CMAKE_CURRENT_BINARY_DIR}/hooke_continued.dump)
   add_test(NAME example_continue_dump_hooke_matches_liggghts
            COMMAND compare_dumps ${CMAKE_CURRENT_BINARY_DIR}/hooke_continued.dump ${_ref}/hooke.dump
-                   --tolerance 1e-11)
+                   --tolerance 0)
   set_tests_properties(example_continue_dump_hooke_matches_liggghts PROPERTIES
                        DEPENDS example_continue_dump_hooke LABELS example)
   set_tests_properties(example_continue_dump_hooke PROPERTIES LABELS example)

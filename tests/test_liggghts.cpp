@@ -124,9 +124,10 @@ TEST_CASE("LIGGGHTS: the linear normal model (model hooke) on a plane and betwee
                                    gd::gravity::from_direction(9.81, {0, 0, -1}),
                                    gd::plane_wall<hooke_law>({.normal = gd::axis::z, .position = 0.0, .law = l}));
     const deviation dev = compare(sim, frames);
-    CHECK(dev.position <= tolerance);
-    CHECK(dev.velocity <= tolerance);
-    CHECK(dev.angular_velocity <= tolerance);
+    // bit for bit: every expression in LIGGGHTS' order, gamma_n in its 3.8.0 form
+    CHECK(dev.position == 0.0);
+    CHECK(dev.velocity == 0.0);
+    CHECK(dev.angular_velocity == 0.0);
   }
   // the stiffness needs its speed
   const auto no_speed = [&] {

@@ -272,6 +272,45 @@ TEST_CASE("none contributes nothing in any slot; contact_law lays out history by
   static_assert(!gd::contact_law_type<gd::hertz>);
 }
 
+TEST_CASE("hooke: its dashpot at e = 0 (critical), e = 1 (none) and between, scalar and on SIMD lanes") {
+  using batch = xsimd::batch<double>;
+  const double vc = 0.5;
+  const gd::hooke slot{{.characteristic_velocity = vc}};
+  for (const double e : {0.0, 0.5, 1.0}) {
+    CAPTURE(e);
+    const gd::material_table m({{5e6, 0.2}}, {.restitution = e, .friction = 0.5});
+    const auto k = slot.derive(m, 1, 1);
+    auto c = pair_contact(2e-5);
+    c.vn = -0.3;
+    slot.apply(c, k, no_history);
+    const double ystar = 5e6 / (2 * (1 - 0.2 * 0.2));
+    const double kn = 16. / 15. * std::sqrt(c.reff) * ystar *
+                      std::pow(15. * c.meff * vc * vc / (16. * std::sqrt(c.reff) * ystar), 0.2);
+    CHECK(c.kn == doctest::Approx(kn).epsilon(1e-14));
+    const double critical = std::sqrt(4 * c.meff * c.kn);
+    // the older form, whose limits are plain: pi / ln 0 = -0, pi / ln 1 = inf
+    const double expected = critical * std::sqrt(1 / (1 + std::pow(pi / std::log(e), 2)));
+    CHECK(std::isfinite(c.gamman));
+    CHECK(c.gamman == doctest::Approx(expected).epsilon(1e-14));
+    CHECK(c.gammat == c.gamman);
+    CHECK(c.Fn == doctest::Approx(c.kn * 2e-5 + c.gamman * 0.3).epsilon(1e-14));
+    // the same on lanes, lane by lane to the bit
+    gd::contact<batch> b{};
+    b.reff = c.reff;
+    b.meff = c.meff;
+    b.vn = c.vn;
+    b.deltan = c.deltan;
+    for (int a = 0; a < 3; ++a) gd::component(b.en, a) = batch(a == 0 ? 1.0 : 0.0);
+    const auto kb = gd::hooke::coefficients<batch>{batch(k.youngs_effective), batch(k.log_restitution),
+                                                   batch(k.characteristic_velocity)};
+    slot.apply(b, kb, static_cast<batch*>(nullptr));
+    for (std::size_t lane = 0; lane < batch::size; ++lane) {
+      CHECK(b.gamman.get(lane) == c.gamman);
+      CHECK(b.Fn.get(lane) == c.Fn);
+    }
+  }
+}
+
 namespace {
 // A normal slot sets every field it declares in `provides`: each starts as
 // NaN and must come out finite (for an approaching and a separating contact).

@@ -4,15 +4,14 @@
 // of a Hertz contact at the impact speed v_c (LIGGGHTS' `characteristicVelocity`),
 // so a Hooke bed has about the collision time of a Hertz one at that speed:
 //   k_n = 16/15 sqrt(R*) Y* (15 m* v_c^2 / (16 sqrt(R*) Y*))^(1/5),  k_t = k_n
-//   gamma_n = sqrt(4 m* k_n / (1 + (pi / ln e)^2)),  gamma_t = gamma_n (or 0)
+//   gamma_n = sqrt(4 m* k_n (ln e)^2 / ((ln e)^2 + pi^2)),  gamma_t = gamma_n (or 0)
 //   F_n = k_n d - gamma_n v_n  (along the normal, on i)
-// e = 0 gives gamma_n = sqrt(4 m* k_n), critical damping, as the formula's
-// limit. Expressions are evaluated in LIGGGHTS' order. Against Debian's
-// liggghts 3.8.0 (tests/liggghts/in.hooke) trajectories agree to 1.1e-14
-// (positions) and 1.6e-12 (velocities) relative, not bit for bit: the first
-// one-ulp difference appears at a contact's first steps, pair and wall alike,
-// where the Hertz stack on the same geometry agrees to the bit; its source
-// (the library pow? an expression LIGGGHTS orders otherwise) is not found.
+// gamma_n is written as LIGGGHTS 3.8.0 evaluates it (its older form
+// sqrt(4 m* k_n / (1 + (pi / ln e)^2)), left commented out there, rounds
+// differently by an ulp); e = 0 gives gamma_n = sqrt(4 m* k_n), critical
+// damping, the formula's limit, where LIGGGHTS' expression would be inf/inf.
+// Expressions are evaluated in LIGGGHTS' order, and trajectories match
+// Debian's liggghts 3.8.0 bit for bit (tests/liggghts/in.hooke).
 #include <cmath>
 
 #include <graindem/core/error.hpp>
@@ -69,8 +68,10 @@ struct hooke {
                  lanes::pow(15. * c.meff * vc * vc / (16. * sqrtval * k.youngs_effective), T(0.2));
     c.kn = kn;
     c.kt = p.kt_two_sevenths ? T(kn * 0.285714286) : kn;
-    const T ratio = pi / k.log_restitution;
-    c.gamman = lanes::sqrt(4. * c.meff * kn / (1. + ratio * ratio));
+    const T log_e_squared = k.log_restitution * k.log_restitution;
+    const T critical = 4. * c.meff * kn;
+    c.gamman = lanes::sqrt(lanes::select(log_e_squared == T(HUGE_VAL), critical,
+                                         critical * log_e_squared / (log_e_squared + pi * pi)));
     c.gammat = p.tangential_damping ? c.gamman : T(0.0);
     const T Fn_damping = -c.gamman * c.vn;
     const T Fn_contact = kn * c.deltan;
