@@ -243,3 +243,74 @@ TEST_CASE("sphere_index finds exactly the overlapping spheres, across periodic b
   }
   CHECK(hits > 100);
 }
+
+namespace {
+// A cohesion slot whose reach shrinks as R* grows: a constant pull F0 from
+// the touch until the gap reaches s_c = c / R*. The neighbour list and the
+// search must reach as far as the smallest R* in the bed, R/2 for a pair of
+// equal grains, not R.
+struct shrinking_bridge {
+  using slot_kind = gd::slot_kind::cohesion;
+  static constexpr const char* name = "shrinking_bridge";
+  static constexpr std::size_t history_size = 1;  // 1 once formed
+  static constexpr bool beyond_contact = true;
+  struct params {
+    double force = 1e-4;    // F0 [N]
+    double scale = 5e-8;    // c [m^2]: s_c = c / R*
+  };
+  params p{};
+  template <class T>
+  struct coefficients {
+    T force, scale;
+  };
+  template <class F, class... C>
+  static void each_coefficient(F&& f, C&... c) {
+    f("force", c.force...);
+    f("scale", c.scale...);
+  }
+  coefficients<double> derive(const gd::material_table&, int, int) const { return {p.force, p.scale}; }
+  double reach(const coefficients<double>& k, double reff) const { return k.scale / reff; }
+  template <class T, class K>
+  GRAINDEM_INLINE auto acts(const gd::contact<T, K>& c, const coefficients<T>& k, const T* h) const {
+    return (h[0] != T(0.0) && -c.deltan < k.scale / c.reff) || c.deltan > T(0.0);
+  }
+  template <class T, class K>
+  GRAINDEM_INLINE void apply(gd::contact<T, K>& c, const coefficients<T>& k, T* h) const {
+    h[0] = T(1.0);
+    c.force_i -= c.en * k.force;
+  }
+};
+}  // namespace
+
+TEST_CASE("a law whose reach shrinks with R* is listed to its reach at the bed's smallest R*") {
+  using law = gd::contact_law<gd::hertz, gd::tangential_history<>, shrinking_bridge, gd::epsd, gd::reset_on_separation>;
+  const double R = 1e-3, m = gd::sphere_mass(R, 2500), mu = m / 2;
+  const shrinking_bridge::params bridge{};
+  const double sc = bridge.scale / (R / 2);  // 1e-4 m for the pair; 5e-5 m at R* = R
+  const double v_escape = std::sqrt(2 * bridge.force * sc / mu);
+  gd::domain box;
+  for (auto& a : box.axes) a = {gd::axis_kind::bounded, -0.01, 0.01};
+  const gd::material_table materials({{.youngs_modulus = 5e6, .poisson_ratio = 0.2}}, {.restitution = 0.5});
+  for (const gd::force_loop loop : {gd::force_loop::reference, gd::force_loop::vectorized}) {
+    CAPTURE(int(loop));
+    // parting at 0.85 of the escape speed: the gap reaches 0.72 s_c = 7.2e-5 m before the pull brings them back
+    const double v = 0.85 * v_escape;
+    gd::particles p;
+    p.add({.radius = R, .mass = m, .position = {-R + 5e-10, 0, 0}, .velocity = {-v / 2, 0, 0}});
+    p.add({.radius = R, .mass = m, .position = {R - 5e-10, 0, 0}, .velocity = {v / 2, 0, 0}});
+    auto sim = gd::make_simulation(std::move(p), box, materials, law{}, gd::velocity_verlet{},
+                                   {.dt = 1e-7, .skin = 1e-6, .loop = loop});
+    double widest = 0;
+    bool back = false;
+    for (int s = 0; s < 4000 && !back; ++s) {
+      sim.run(10);
+      const gd::particles& q = sim.state();
+      const double gap = gd::norm(q.position(1) - q.position(0)) - 2 * R;
+      widest = std::max(widest, gap);
+      back = q.velocity(1).x - q.velocity(0).x < 0;  // turned round: still held
+    }
+    CHECK(widest > 1.2 * bridge.scale / R);  // past the reach at R* = R
+    CHECK(widest < sc);
+    CHECK(back);
+  }
+}

@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -616,17 +617,24 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
     dec_.add_ghosts_and_list(p_, d_, o_.skin + reach_, [&](std::size_t owned) { build_lists(owned); }, step_);
   }
 
-  // How far beyond touching the law may act in this bed (its reach at the
-  // smallest and the largest radius, over every pair of types; 0 for a law
-  // acting only in contact): the list, the ghosts and the vectorised search
-  // reach as far.
+  // How far beyond touching the law may act in this bed (0 for a law acting
+  // only in contact): the list, the ghosts and the vectorised search reach
+  // as far. A pair of radii in [lo, hi] has R* = Ri Rj / (Ri + Rj) in
+  // [lo/2, hi/2], so the law's reach at both ends covers every pair (a reach
+  // may grow or shrink with R*, monotonically). The radii are the whole
+  // bed's, over every process: a pair across a boundary must be listed by
+  // both of its processes alike.
   double law_reach() const {
     double r = 0.0;
     if constexpr (Law::beyond_contact) {
-      const auto radii = p_.radius_range();
+      auto [lo, hi] = p_.radius_range();
+      if (p_.size() == 0) lo = std::numeric_limits<double>::infinity();
+      lo = dec_.min(lo);
+      hi = dec_.max(hi);
+      if (!(hi > 0)) return 0.0;
       const int n = coefficients_.type_count();
       for (int ti = 1; ti <= n; ++ti)
-        for (int tj = ti; tj <= n; ++tj) r = std::max(r, law_.reach(coefficients_(ti, tj), radii));
+        for (int tj = ti; tj <= n; ++tj) r = std::max(r, law_.reach(coefficients_(ti, tj), {lo / 2, hi / 2}));
     }
     return r;
   }
