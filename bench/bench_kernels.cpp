@@ -79,6 +79,47 @@ void BM_vectorized(benchmark::State& state) {
   state.counters["contacts/s"] = benchmark::Counter(double(contacts), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// A LAMMPS composition (pair_style granular), compiled, and the same words
+// chosen at run time among LAMMPS' whole menu (lammps::granular_law, one
+// dispatch per slot and contact batch): what the run-time choice costs.
+namespace lm = gd::lammps;
+const char* const lammps_words =
+    "hertz/material 5e6 0.2 0.3 tangential mindlin NULL 1.0 1.0 rolling sds 1000 0.01 0.8 twisting marshall";
+using lammps_compiled =
+    gd::contact_law<lm::normal<lm::normal_model::hertz_material>, lm::tangential<lm::tangential_model::mindlin>,
+                    gd::none, lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>,
+                    gd::reset_on_separation>;
+const lammps_compiled compiled_law{{.p = {.damping = 0.3}},
+                                   {.p = {.damping_ratio = 1.0}},
+                                   {},
+                                   {.p = {.rolling_stiffness = 1000, .rolling_damping = 0.01}}};
+
+template <class Law>
+void vectorized_run(benchmark::State& state, const Law& law, const gd::material_table& m) {
+  bed& b = shared_bed();
+  gd::pair_history h(Law::history_size);
+  h.resize(b.list.pair_count());
+  gd::pair_workspace w;
+  const gd::law_coefficients<Law> k(law, m);
+  const int threads = int(state.range(0));
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    contacts = gd::compute_pair_forces_simd(b.p, b.list, h, k, law, b.d, 1e-6, true, w, threads).contacts;
+    benchmark::DoNotOptimize(b.p[gd::field::fx]);
+  }
+  state.counters["contacts"] = double(contacts);
+  state.counters["contacts/s"] = benchmark::Counter(double(contacts), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_lammps_compiled(benchmark::State& state) {
+  const lm::granular_model words = lm::parse_granular(lammps_words);
+  vectorized_run(state, compiled_law, lm::granular_materials(words, 1));
+}
+void BM_lammps_chosen_at_run_time(benchmark::State& state) {
+  const lm::granular_model words = lm::parse_granular(lammps_words);
+  vectorized_run(state, words.law, lm::granular_materials(words, 1));
+}
+
 // The baseline: Hertz normal elasticity and damping only, as a plain loop.
 void BM_raw_hertz_loop(benchmark::State& state) {
   bed& b = shared_bed();
@@ -222,6 +263,8 @@ BENCHMARK_TEMPLATE(BM_reference, paper);
 BENCHMARK_TEMPLATE(BM_vectorized, paper)->Arg(1)->Arg(2);
 BENCHMARK_TEMPLATE(BM_reference, paper_corrected);
 BENCHMARK_TEMPLATE(BM_vectorized, paper_corrected)->Arg(1)->Arg(2);
+BENCHMARK(BM_lammps_compiled)->Arg(1);
+BENCHMARK(BM_lammps_chosen_at_run_time)->Arg(1);
 BENCHMARK(BM_neighbor_build);
 BENCHMARK(BM_neighbor_build_thrown)->Arg(0)->Arg(1);
 BENCHMARK(BM_integrate);
