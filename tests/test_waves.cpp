@@ -91,6 +91,26 @@ TEST_CASE("piston variants: thin strip, top and bottom halves, both ends, no fro
       CHECK(sim.state().velocity(i).y == -3);
     }
   }
+  SUBCASE("the frozen floor's height: below 2 mm (the authors' script) or 4 mm (two rows)") {
+    auto low = make();
+    const wave::started sl = wave::virtual_piston{{.speed = 1, .floor_height = 0.002}}.start(low, frame);
+    CHECK(sl.source_particles == 8 * 7);  // the rows lie at z = 1.3 and 3.8 mm: one below either height
+    CHECK(sl.floor_particles == 8 * 18);
+    auto high = make();
+    const wave::started sh = wave::virtual_piston{{.speed = 1, .floor_height = 0.004}}.start(high, frame);
+    CHECK(sh.source_particles == 8 * 6);
+    CHECK(sh.floor_particles == 2 * 8 * 18);
+    for (std::size_t i = 0; i < high.state().size(); ++i)
+      CHECK(high.state().driven(i) == (high.state().position(i).z < 0.004));
+    // below the radius no centre lies; without the frozen floor a height means nothing
+    auto refused = make();
+    CHECK_THROWS_WITH_AS(wave::virtual_piston({.speed = 1, .floor_height = 0.001}).start(refused, frame),
+                         doctest::Contains("frozen floor's height 0.001 m must be 0 (2R) or above the grains' radius"),
+                         gd::configuration_error);
+    CHECK_THROWS_WITH_AS(
+        wave::virtual_piston({.speed = 1, .freeze_floor = false, .floor_height = 0.002}).start(refused, frame),
+        doctest::Contains("height 0.002 m is given without the frozen floor"), gd::configuration_error);
+  }
   SUBCASE("no frozen floor: the floor row is part of the sheet and free") {
     auto sim = make();
     const wave::started s = wave::virtual_piston{{.speed = 1, .freeze_floor = false}}.start(sim, frame);

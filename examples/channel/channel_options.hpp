@@ -164,6 +164,9 @@ struct run_inputs {
              "the grains' material and models)",
              "WORDS")
         ->group(g);
+    cli.number("--frozen-floor-height", o.source.floor_height,
+               "the frozen floor sheet is z below this (0: 2R, the paper's; the authors' script: 0.002)", "m")
+        ->group(g);
     cli.flag("--floor-in-piston", o.source.floor_in_piston,
              "the frozen floor's particles inside the piston sheet get v_p too and plough on (the authors' "
              "script; docs/metre.md)")

@@ -166,6 +166,7 @@ inline std::string run_fingerprint(const shock_options& o) {
   // (only where it is not LIGGGHTS', so runs stopped before the choice existed still resume)
   if (!o.coulomb.empty() && o.coulomb != "liggghts") f << "coulomb " << o.coulomb << '\n';
   if (!o.pair_granular.empty()) f << "pair_granular " << o.pair_granular << "\nwall_granular " << o.wall_granular << '\n';
+  if (o.source.floor_height > 0) f << "floor_height " << o.source.floor_height << '\n';
   return f.str();
 }
 
@@ -920,6 +921,10 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   if (!o.bed.world_source.empty())
     t << "  material and world (" << o.bed.world_source << "): " << o.bed.world.describe() << "\n";
   if (o.wall > 0) {
+    char floor_height[80] = "";
+    if (opt.source.freeze_floor && opt.source.floor_height > 0)
+      std::snprintf(floor_height, sizeof floor_height, ", z < %.4g mm (--frozen-floor-height)",
+                    opt.source.floor_height * 1e3);
     char ploughs[240] = "";
     if (opt.source.floor_in_piston)
       std::snprintf(ploughs, sizeof ploughs,
@@ -927,10 +932,10 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
                     "left through the far wall (%zu removed 2R past it)",
                     o.started.floor_source_particles, o.ploughs_left, o.ploughs_removed);
     std::snprintf(line, sizeof line,
-                "  source: %zu particles (floor sheet of %zu frozen: %s%s); %.3g s simulated in %.0f s of wall time, %.2f "
+                "  source: %zu particles (floor sheet of %zu frozen: %s%s%s); %.3g s simulated in %.0f s of wall time, %.2f "
                 "M particle-steps/s; %zu samples; %zu particles lost\n",
                 o.started.source_particles, o.started.floor_particles, opt.source.freeze_floor ? "yes" : "no",
-                ploughs,
+                floor_height, ploughs,
                 opt.duration, o.wall, o.work / std::max(o.wall, 1e-9) / 1e6, rec.samples(), o.lost);
     t << line;
   } else {

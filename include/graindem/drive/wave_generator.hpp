@@ -8,7 +8,8 @@
 // and the paper's variants, by the sheet's extent: the whole end sheet, a thin
 // strip (x within 2R of the origin), the top half (within `half_depth` of the
 // surface) or the bottom half (within `half_depth` of the floor); with or
-// without the frozen floor sheet (0 <= z < 2R); one source or two at opposite
+// without the frozen floor sheet (0 <= z < 2R, or below `floor_height`: the
+// authors' script freezes z <= 2 mm); one source or two at opposite
 // ends (colliding waves; the far sheet L - 2R < y <= L moves in -y).
 // With `floor_in_piston` the frozen floor's particles inside the piston sheet
 // are given v_p as well and keep it, force-free, for the rest of the run:
@@ -50,6 +51,7 @@ struct source_params {
   extent sheet = extent::full;
   ends where = ends::one;
   bool freeze_floor = true;       // the paper fixes 0 <= z < 2R before the shock
+  double floor_height = 0;        // [m] the frozen floor is 0 <= z < floor_height (0: 2R)
   double half_depth = 0.10;       // [m] the paper's top/bottom halves: 10 cm
   bool floor_in_piston = false;   // the floor's piston-sheet particles move on at v_p (see the top)
 };
@@ -83,6 +85,14 @@ void check(const Sim&, const channel_frame& f, const source_params& s, const cha
   if (!std::isfinite(s.speed) || !(s.half_depth > 0))
     throw configuration_error(graindem::detail::message(who, ": speed ", s.speed, " m/s must be finite, half depth ",
                                                         s.half_depth, " m positive"));
+  if (!(s.floor_height >= 0) || !std::isfinite(s.floor_height) ||
+      (s.floor_height > 0 && !(s.floor_height > f.radius)))
+    throw configuration_error(graindem::detail::message(
+        who, ": the frozen floor's height ", s.floor_height, " m must be 0 (2R) or above the grains' radius ",
+        f.radius, " m (below it no grain's centre lies)"));
+  if (s.floor_height > 0 && !s.freeze_floor)
+    throw configuration_error(graindem::detail::message(who, ": a frozen floor's height ", s.floor_height,
+                                                        " m is given without the frozen floor"));
   if (s.floor_in_piston && !s.freeze_floor)
     throw configuration_error(graindem::detail::message(
         who, ": floor_in_piston moves the frozen floor's piston particles; it needs the frozen floor"));
@@ -95,7 +105,8 @@ started select(Sim& sim, const channel_frame& f, const source_params& s, const s
   started r;
   const particles& p = sim.state();
   const double R2 = 2 * f.radius;
-  auto on_floor = [&](std::size_t i) { return s.freeze_floor && p.position(i).z < R2; };
+  const double floor_top = s.floor_height > 0 ? s.floor_height : R2;
+  auto on_floor = [&](std::size_t i) { return s.freeze_floor && p.position(i).z < floor_top; };
   // the floor's particles of the near sheet, when they are to plough on at v_p
   auto floor_source = [&](std::size_t i) {
     return s.floor_in_piston && on_floor(i) && p.position(i).y < R2 && in_extent(p.position(i), f, s);
@@ -103,7 +114,7 @@ started select(Sim& sim, const channel_frame& f, const source_params& s, const s
   if (s.freeze_floor) {
     r.floor_mask = sim.define_group("floor");
     r.floor_particles =
-        sim.add_to_group(r.floor_mask, [&](std::size_t i) { return p.position(i).z < R2 && !floor_source(i); });
+        sim.add_to_group(r.floor_mask, [&](std::size_t i) { return p.position(i).z < floor_top && !floor_source(i); });
   }
   if (s.floor_in_piston) {
     r.floor_source_mask = sim.define_group(name + "_floor");
