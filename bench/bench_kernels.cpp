@@ -61,39 +61,7 @@ void BM_reference(benchmark::State& state) {
   state.counters["contacts/s"] = benchmark::Counter(double(contacts), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-template <class Law>
-void BM_vectorized(benchmark::State& state) {
-  bed& b = shared_bed();
-  gd::pair_history h(Law::history_size);
-  h.resize(b.list.pair_count());
-  gd::pair_workspace w;
-  const Law law{};
-  const gd::law_coefficients<Law> k(law, b.m);
-  const int threads = int(state.range(0));
-  std::size_t contacts = 0;
-  for (auto _ : state) {
-    contacts = gd::compute_pair_forces_simd(b.p, b.list, h, k, law, b.d, 1e-6, true, w, threads).contacts;
-    benchmark::DoNotOptimize(b.p[gd::field::fx]);
-  }
-  state.counters["contacts"] = double(contacts);
-  state.counters["contacts/s"] = benchmark::Counter(double(contacts), benchmark::Counter::kIsIterationInvariantRate);
-}
-
-// A LAMMPS composition (pair_style granular), compiled, and the same words
-// chosen at run time among LAMMPS' whole menu (lammps::granular_law, one
-// dispatch per slot and contact batch): what the run-time choice costs.
-namespace lm = gd::lammps;
-const char* const lammps_words =
-    "hertz/material 5e6 0.2 0.3 tangential mindlin NULL 1.0 1.0 rolling sds 1000 0.01 0.8 twisting marshall";
-using lammps_compiled =
-    gd::contact_law<lm::normal<lm::normal_model::hertz_material>, lm::tangential<lm::tangential_model::mindlin>,
-                    gd::none, lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>,
-                    gd::reset_on_separation>;
-const lammps_compiled compiled_law{{.p = {.damping = 0.3}},
-                                   {.p = {.damping_ratio = 1.0}},
-                                   {},
-                                   {.p = {.rolling_stiffness = 1000, .rolling_damping = 0.01}}};
-
+// The vectorised loop over the bed with a law instance and its materials.
 template <class Law>
 void vectorized_run(benchmark::State& state, const Law& law, const gd::material_table& m) {
   bed& b = shared_bed();
@@ -110,6 +78,26 @@ void vectorized_run(benchmark::State& state, const Law& law, const gd::material_
   state.counters["contacts"] = double(contacts);
   state.counters["contacts/s"] = benchmark::Counter(double(contacts), benchmark::Counter::kIsIterationInvariantRate);
 }
+
+template <class Law>
+void BM_vectorized(benchmark::State& state) {
+  vectorized_run(state, Law{}, shared_bed().m);
+}
+
+// A LAMMPS composition (pair_style granular), compiled, and the same words
+// chosen at run time among LAMMPS' whole menu (lammps::granular_law, one
+// dispatch per slot and contact batch): what the run-time choice costs.
+namespace lm = gd::lammps;
+const char* const lammps_words =
+    "hertz/material 5e6 0.2 0.3 tangential mindlin NULL 1.0 1.0 rolling sds 1000 0.01 0.8 twisting marshall";
+using lammps_compiled =
+    gd::contact_law<lm::normal<lm::normal_model::hertz_material>, lm::tangential<lm::tangential_model::mindlin>,
+                    gd::none, lm::roll_twist<lm::rolling_model::sds, lm::twisting_model::marshall>,
+                    gd::reset_on_separation>;
+const lammps_compiled compiled_law{{.p = {.damping = 0.3}},
+                                   {.p = {.damping_ratio = 1.0}},
+                                   {},
+                                   {.p = {.rolling_stiffness = 1000, .rolling_damping = 0.01}}};
 
 void BM_lammps_compiled(benchmark::State& state) {
   const lm::granular_model words = lm::parse_granular(lammps_words);
