@@ -301,8 +301,8 @@ TEST_CASE("hooke: its dashpot at e = 0 (critical), e = 1 (none) and between, sca
     b.vn = c.vn;
     b.deltan = c.deltan;
     for (int a = 0; a < 3; ++a) gd::component(b.en, a) = batch(a == 0 ? 1.0 : 0.0);
-    const auto kb = gd::hooke::coefficients<batch>{batch(k.youngs_effective), batch(k.log_restitution),
-                                                   batch(k.characteristic_velocity)};
+    gd::hooke::coefficients<batch> kb;
+    gd::hooke::each_coefficient([](const char*, batch& lanes, const double& v) { lanes = batch(v); }, kb, k);
     slot.apply(b, kb, static_cast<batch*>(nullptr));
     for (std::size_t lane = 0; lane < batch::size; ++lane) {
       CHECK(b.gamman.get(lane) == c.gamman);
