@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <graindem/analyze/sensor_record.hpp>
+#include <graindem/analyze/authors_rules.hpp>
 #include <graindem/analyze/shock_analysis.hpp>
 #include <graindem/drive/wave_generator.hpp>
 #include <graindem/graindem.hpp>
@@ -749,8 +750,7 @@ inline std::string measurement_choices_table(const ga::sensor_record& rec, const
      << "|---|---|---|---|---|---|---|\n";
   c << "definition,cw_mean,cw_sigma,cp_mean,cp_sigma,delta0_um,delta_m_um,delta_m_sigma_um,vm_mm_s,vm_sigma_mm_s,"
        "dz_mm,dz_sigma_mm\n";
-  for (const variant& x : v) {
-    const ga::shock_result r = ga::analyze_shock(rec, x.p);
+  auto add_row = [&](const std::string& name, const ga::shock_result& r) {
     char line[512];
     auto pm = [](double m, double s, double k) {
       char b[64];
@@ -759,19 +759,25 @@ inline std::string measurement_choices_table(const ga::sensor_record& rec, const
       return std::string(b);
     };
     std::string cell;  // a | in a name would end a markdown cell
-    for (char ch : x.name) cell += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    for (char ch : name) cell += ch == '|' ? std::string("\\|") : std::string(1, ch);
     std::snprintf(line, sizeof line, "| %s | %s | %s | %.3f | %s | %s | %s |\n", cell.c_str(),
                   pm(r.cw.mean, r.cw.sigma, 1).c_str(), pm(r.cp.mean, r.cp.sigma, 1).c_str(), 1e6 * r.delta0.mean,
                   pm(r.delta_m_mean.mean, r.delta_m_mean.sigma, 1e6).c_str(),
                   pm(r.v_m_mean.mean, r.v_m_mean.sigma, 1e3).c_str(), pm(r.dz.mean, r.dz.sigma, 1e3).c_str());
     md << line;
-    c << '"' << x.name << '"';
+    c << '"' << name << '"';
     for (double q : {r.cw.mean, r.cw.sigma, r.cp.mean, r.cp.sigma, 1e6 * r.delta0.mean, 1e6 * r.delta_m_mean.mean,
                      1e6 * r.delta_m_mean.sigma, 1e3 * r.v_m_mean.mean, 1e3 * r.v_m_mean.sigma, 1e3 * r.dz.mean,
                      1e3 * r.dz.sigma})
       c << ',' << exact(q);
     c << '\n';
-  }
+  };
+  for (const variant& x : v) add_row(x.name, ga::analyze_shock(rec, x.p));
+  // the authors' MATLAB to the letter (analyze/authors_rules.hpp), on the same windows
+  const auto meta = rec.meta();
+  if (const auto speed = meta.find("speed"); speed != meta.end() && std::strtod(speed->second.c_str(), nullptr) > 0)
+    add_row("the authors' MATLAB, rule by rule (delta_m, v_m, Delta z over columns 61-71)",
+            ga::analyze_shock_authors(rec, base, {.source_speed = std::strtod(speed->second.c_str(), nullptr)}));
   graindem_programs::write_file(csv, c.str());
   return md.str();
 }

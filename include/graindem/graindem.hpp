@@ -73,6 +73,7 @@
 #include <graindem/prepare/size_distribution.hpp>
 #include <graindem/prepare/stream_insertion.hpp>
 
+#include <graindem/analyze/authors_rules.hpp>
 #include <graindem/analyze/dump_series.hpp>
 #include <graindem/analyze/linear_fit.hpp>
 #include <graindem/analyze/packing.hpp>

@@ -10,7 +10,10 @@
 #   defaults: loose, 1 m, 0.1 m, seed 1, 1e-9 N, 1 thread
 # Stages: OUT/stage0 (poured, trimmed, 0.5 s settled), OUT/stage1, ...; the
 # last stage whose report says "reached" is the bed (OUT/bed -> that stage).
-# The programs are those of build-native (cmake -DGRAINDEM_EXAMPLES_NATIVE=ON).
+# The programs are those of build-native (cmake -DGRAINDEM_EXAMPLES_NATIVE=ON),
+# or PREPARE; PREPARE_OPTIONS adds options to every stage (e.g.
+# "--coulomb total_force"); STOP_AFTER ends the pour after that many seconds
+# of wall time with a checkpoint the next call resumes.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$1"; preset="${2:-loose}"; length="${3:-1}"; height="${4:-0.1}"; seed="${5:-1}"
@@ -18,6 +21,8 @@ threshold="${6:-1e-9}"; threads="${7:-1}"
 prepare="${PREPARE:-$root/build-native/examples/prepare}"
 common=(--length "$length" --height "$height" --preset "$preset" --seed "$seed" --dt 1e-5
         --threshold "$threshold" --threads "$threads" --no-plot)
+# shellcheck disable=SC2206
+[ -n "${PREPARE_OPTIONS:-}" ] && common+=(${PREPARE_OPTIONS})
 mkdir -p "$out"
 if [ ! -f "$out/stage0/bed.gdck" ]; then
   if [ -f "$out/stage0/partial.gdck" ]; then

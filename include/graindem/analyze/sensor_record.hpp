@@ -53,8 +53,10 @@ inline std::map<std::string, std::string> parse_meta(const std::string& text) {
 inline constexpr char sensor_magic[8] = {'G', 'D', 'S', 'E', 'N', 'S', 'O', 'R'};
 // 2: the header lists the tracked column ids and every sample their heights
 // (tracked_columns); 3: the header says whether the grid holds the authors'
-// measures (grid_spec::inside_bins). Versions 1 and 2 are still read.
-inline constexpr std::uint32_t sensor_version = 3;
+// measures (grid_spec::inside_bins); 4: every sample also holds the tracked
+// heights under the authors' cut (tracked_columns::authors_heights).
+// Versions 1 to 3 are still read.
+inline constexpr std::uint32_t sensor_version = 4;
 
 // The grid quantities a record holds, in order (units in docs/sensors.md).
 inline std::vector<std::string> grid_quantity_names(bool packing, bool inside_bins = false) {
@@ -142,12 +144,26 @@ class sensor_record {
     for (std::size_t k = 0; k < s.size(); ++k) s[k] = tracked_height(k, c);
     return s;
   }
+  // The same particles' heights under the authors' cut (no cut at t = 0,
+  // MATLAB's N - 1 sigma later): records from version 4 on.
+  bool has_tracked_authors() const { return has_tracked() && version_ >= 4; }
+  std::vector<double> tracked_authors_height_series(std::size_t c) const {
+    std::vector<double> s(samples(), std::nan(""));
+    if (has_tracked_authors())
+      for (std::size_t k = 0; k < s.size(); ++k) s[k] = double(tracked_authors_[k * nc_ + c]);
+    return s;
+  }
   const tracer_sample& tracer(std::size_t sample, std::size_t t) const {
     return tracers_[sample * layout_.tracer_ids.size() + t];
   }
 
+  // tracked_authors: the tracked heights under the authors' cut (empty: NaN).
   void append(const grid_sample& g, const std::vector<double>& heights, const std::vector<tracer_sample>& tr,
-              const std::vector<double>& tracked = {}) {
+              const std::vector<double>& tracked = {}, const std::vector<double>& tracked_authors = {}) {
+    if (!tracked_authors.empty() && tracked_authors.size() != tracked.size())
+      throw configuration_error(graindem::detail::message("sensor record: ", tracked_authors.size(),
+                                                          " tracked heights under the authors' cut for ",
+                                                          tracked.size(), " tracked heights"));
     if (g.count.size() != bins() || heights.size() != nc_ || tr.size() != layout_.tracer_ids.size() ||
         (layout_.grid.packing && g.phi.size() != bins()) || tracked.size() != (has_tracked() ? nc_ : 0) ||
         (layout_.grid.inside_bins && (g.overlap_pp.size() != bins() || g.inside.count.size() != bins())))
@@ -172,6 +188,9 @@ class sensor_record {
     }
     for (double h : heights) heights_.push_back(float(h));
     for (double h : tracked) tracked_.push_back(float(h));
+    if (has_tracked())
+      for (std::size_t c = 0; c < nc_; ++c)
+        tracked_authors_.push_back(tracked_authors.empty() ? std::nanf("") : float(tracked_authors[c]));
     tracers_.insert(tracers_.end(), tr.begin(), tr.end());
   }
 
@@ -210,6 +229,9 @@ class sensor_record {
     if (has_tracked()) {
       const auto* t = tracked_.data() + k * nc_;
       w.put_array(std::vector<float>(t, t + nc_));
+      // (NaN for a record read from an older version: this file is version 4)
+      const auto* a = tracked_authors_.data() + k * nc_;
+      w.put_array(std::vector<float>(a, a + nc_));
     }
     return w;
   }
@@ -326,6 +348,15 @@ class sensor_record {
         if (th.size() != r.nc_)
           fail(graindem::detail::concat("sample ", k, " holds ", th.size(), " tracked heights for ", r.nc_, " columns"));
         r.tracked_.insert(r.tracked_.end(), th.begin(), th.end());
+        if (version >= 4) {
+          s.get_array(th, "tracked heights under the authors' cut");
+          if (th.size() != r.nc_)
+            fail(graindem::detail::concat("sample ", k, " holds ", th.size(), " tracked heights under the authors' cut for ",
+                                          r.nc_, " columns"));
+        } else {
+          th.assign(r.nc_, std::nanf(""));
+        }
+        r.tracked_authors_.insert(r.tracked_authors_.end(), th.begin(), th.end());
       }
       ++k;
     }
@@ -345,6 +376,7 @@ class sensor_record {
     grid_.resize(n * names_.size() * bins());
     heights_.resize(n * nc_);
     tracked_.resize(has_tracked() ? n * nc_ : 0);
+    tracked_authors_.resize(has_tracked() ? n * nc_ : 0);
     tracers_.resize(n * layout_.tracer_ids.size());
   }
   // Bytes of the file up to and including sample n - 1 (every sample block
@@ -360,7 +392,7 @@ class sensor_record {
   std::size_t ny_ = 0, nz_ = 0, nc_ = 0;
   std::vector<std::string> names_;
   std::vector<double> times_;
-  std::vector<float> grid_, heights_, tracked_;
+  std::vector<float> grid_, heights_, tracked_, tracked_authors_;
   std::vector<tracer_sample> tracers_;
   std::uint32_t version_ = sensor_version;
 };
@@ -422,8 +454,14 @@ class sensor_set {
   void take(const Sim& sim, double t0) {
     grid_sample g = grid_.sample(sim);
     g.time = sim.time() - t0;
-    record_.append(g, columns_.sample_of(sim, columns_.top_count(1.0)), tracers_.sample_of(sim),
-                   record_.has_tracked() ? tracked_.sample_of(sim) : std::vector<double>{});
+    std::vector<double> tracked, tracked_authors;
+    if (record_.has_tracked()) {
+      const std::vector<double> z = tracked_.gathered_slot_heights(sim);
+      tracked = tracked_.heights(z);
+      tracked_authors = tracked_.authors_heights(z, record_.samples() == 0);
+    }
+    record_.append(g, columns_.sample_of(sim, columns_.top_count(1.0)), tracers_.sample_of(sim), tracked,
+                   tracked_authors);
     if (out_) {
       sensor_record::write_block(*out_, record_.sample_bytes(record_.samples() - 1));
       if (!out_->flush()) throw io_error(graindem::detail::message("writing sensor record '", path_, "' failed"));

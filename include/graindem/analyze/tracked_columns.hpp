@@ -8,6 +8,11 @@
 // sensor_columns re-selects the top N_h at every sample instead, which can
 // only raise a column's height when grains are thrown up and fall back
 // elsewhere; the record keeps both, so Delta z is given both ways.
+//
+// Two cuts of the same heights: graindem's (population sigma, a height more
+// than 2 sigma off left out, at every sample) and the authors' to the letter
+// (findHeights_overlaps_allother.m: MATLAB's std, with N - 1, a height at 2
+// sigma or more off left out; findHeights_overlaps_init.m: no cut at t = 0).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -91,6 +96,12 @@ class tracked_columns {
   // collective when distributed (every process gets the whole bed's).
   template <class Sim>
   std::vector<double> sample_of(const Sim& sim) const {
+    return heights(gathered_slot_heights(sim));
+  }
+  // Every tracked id's current height over the whole bed (NaN where absent);
+  // collective when distributed.
+  template <class Sim>
+  std::vector<double> gathered_slot_heights(const Sim& sim) const {
     std::vector<double> z = slot_heights(sim.state(), sim.share_count());
     // each slot is filled on the one process that owns the particle
     std::vector<double> have(z.size());
@@ -101,7 +112,7 @@ class tracked_columns {
     sim.decomposition().sum_in_place(have);
     for (std::size_t k = 0; k < z.size(); ++k)
       if (have[k] == 0) z[k] = std::nan("");
-    return heights(z);
+    return z;
   }
 
   // From the slot heights (NaN for a particle not present): per column the
@@ -133,6 +144,44 @@ class tracked_columns {
     return h;
   }
   std::vector<double> sample(const particles& p) const { return heights(slot_heights(p, p.size())); }
+
+  // The authors' cut of the same slot heights: at the first sample (t = 0)
+  // the plain mean of the column's heights; later the mean of those with
+  // |h - mean| / s < 2, s the sample standard deviation (N - 1); where s is
+  // 0 every ratio is 0/0, NaN, which MATLAB's ">= 2" does not drop, so the
+  // whole column is kept, as here.
+  std::vector<double> authors_heights(const std::vector<double>& z, bool first_sample) const {
+    std::vector<double> h(n_, std::nan(""));
+    for (std::size_t c = 0; c < n_; ++c) {
+      double s = 0;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < nh_; ++k)
+        if (const double v = z[c * nh_ + k]; !std::isnan(v)) {
+          s += v;
+          ++n;
+        }
+      if (!n) continue;
+      const double mean = s / double(n);
+      if (first_sample || n < 2) {
+        h[c] = mean;
+        continue;
+      }
+      double ss = 0;
+      for (std::size_t k = 0; k < nh_; ++k)
+        if (const double v = z[c * nh_ + k]; !std::isnan(v)) ss += (v - mean) * (v - mean);
+      const double sd = std::sqrt(ss / double(n - 1));
+      double kept = 0;
+      std::size_t m = 0;
+      for (std::size_t k = 0; k < nh_; ++k) {
+        const double v = z[c * nh_ + k];
+        if (std::isnan(v) || (sd > 0 && !(std::fabs(v - mean) < 2 * sd))) continue;
+        kept += v;
+        ++m;
+      }
+      h[c] = m ? kept / double(m) : mean;
+    }
+    return h;
+  }
 
  private:
   static bool higher(const std::pair<double, std::int64_t>& a, const std::pair<double, std::int64_t>& b) {
