@@ -150,6 +150,10 @@ int shock_program(int argc, char** argv) {
              "N")
       ->check(cli.positive)
       ->group(b);
+  cli.number("--resettle-dt", o.resettle_dt,
+             "the re-settling's time step (prepare's; 0: the shock's --dt, as before this option)", "s")
+      ->check(cli.non_negative)
+      ->group(b);
   cli.optional_number("--length", o.length, "channel length along y", "m")->check(cli.positive)->group(c);
   cli.optional_number("--width", o.width, "periodic width along x", "m")->check(cli.positive)->group(c);
   cli.optional_number("--height", o.height, "fill height", "m")->check(cli.positive)->group(c);

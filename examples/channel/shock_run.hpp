@@ -52,6 +52,10 @@ struct shock_options {
   // below resettle_threshold, for at most resettle seconds (0: one step only)
   double resettle = 1.0;             // [s]
   double resettle_threshold = 1e-11;  // [N] the paper's criterion
+  // the re-settling's time step: prepare's 1e-5 s, where the settled state
+  // does not depend on it (docs/metre.md), not the shock's, which a weak
+  // wave or a bender may need five or ten times finer (0: the shock's)
+  double resettle_dt = 1e-5;  // [s]
   // the authors' shock script: `velocity all set 0 0 0` and one step before
   // the wave (translational velocities only, as LIGGGHTS' command does)
   bool zero_velocities = false;
@@ -154,7 +158,7 @@ inline std::string run_fingerprint(const shock_options& o) {
     << "\nends " << int(o.source.where) << "\nfrozen_floor " << o.source.freeze_floor
     << (o.source.floor_in_piston ? "\nfloor_in_piston 1" : "") << "\nhalf_depth "
     << o.source.half_depth << "\nfrequency " << o.frequency << "\nduration " << o.duration << "\nresettle "
-    << o.resettle << ' ' << o.resettle_threshold << (o.zero_velocities ? "\nzero_velocities 1" : "")
+    << o.resettle << ' ' << o.resettle_threshold << ' ' << o.resettle_dt << (o.zero_velocities ? "\nzero_velocities 1" : "")
     << (o.torsion_torque ? "\ntorsion_torque 1" : "") << "\nlength " << o.length << "\nwidth " << o.width << "\nheight " << o.height << "\ndt " << o.dt
     << "\nsampling " << o.scale_sampling << ' ' << o.when.fine_every << ' ' << o.when.fine_until << ' '
     << o.when.coarse_every << "\nmax_overlap " << o.max_overlap << "\nguard_every " << o.guard_every << "\nvtk "
@@ -413,8 +417,11 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   } else if (o.resettle > 0) {
     // no contact history in a dump: the tangential springs load again while
     // the bed settles to the criterion
+    const double shock_dt = sim.dt();
+    if (o.resettle_dt > 0 && o.resettle_dt != shock_dt) sim.set_time_step(o.resettle_dt);
     const gd::settle_result sr = gd::settle(
         sim, {.zero_every = std::min(0.025, o.resettle), .threshold = o.resettle_threshold, .time_limit = o.resettle});
+    if (sim.dt() != shock_dt) sim.set_time_step(shock_dt);
     bed.resettled = sr.elapsed;
     bed.resettle_reached = sr.settled;
   } else {
@@ -951,7 +958,8 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
   {
     char resettled[160] = "";
     if (o.bed.resettled > 0)
-      std::snprintf(resettled, sizeof resettled, "; the dump was re-settled for %.3g s and %s %g N", o.bed.resettled,
+      std::snprintf(resettled, sizeof resettled, "; the dump was re-settled for %.3g s at dt = %g s and %s %g N",
+                    o.bed.resettled, opt.resettle_dt > 0 ? opt.resettle_dt : opt.dt,
                     o.bed.resettle_reached ? "reached" : "did NOT reach", opt.resettle_threshold);
     std::snprintf(line, sizeof line,
                   "  bed at the wave start: mean net force %.3g N per particle (the paper's settling criterion: 1e-11 "

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The seed paper's tables where the paper measured them: its loose
+# 2 m x 2 cm x 20 cm bed (536,180 spheres poured at 600,000 per second,
+# seed 1, settled under lunar gravity in stages of 0.5 s) and the P waves of
+# its tables on it, each run resumable, each analysed both by graindem's
+# measurement and by the authors' MATLAB rules (analyze --choices), then the
+# comparison table (scripts/paper/compare_runs.py).
+#
+# usage: scripts/paper/campaign.sh OUT [THREADS]
+# Environment:
+#   WALL_BUDGET   seconds of wall time for this call (default 10800): a run
+#                 still going then stops with its resume.gdck; call again to go on
+#   BED_LEVEL     the settling level [N] the runs start from (default 1e-11,
+#                 the paper's); the stages go on to it first
+#   BED           a bed to run on instead (e.g. an earlier stage, OUT/bed/stage3/bed.gdck)
+#   RUNS          the runs to make, by name (default: all, in the order below)
+#   DURATION      simulated time of each run [s] (default 1.5, the paper's)
+#   GRAINDEM_BIN  folder of prepare, shock and analyze (default build-native/examples)
+# The bed's stages are OUT/bed/stage*, its settled stage OUT/bed/bed; each run
+# OUT/runs/NAME with its command.txt. docs/paper_scale.md has what was run.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+out="${1:?usage: scripts/paper/campaign.sh OUT [THREADS]}"
+threads="${2:-$(nproc)}"
+bin="${GRAINDEM_BIN:-$root/build-native/examples}"
+budget="${WALL_BUDGET:-10800}"
+level="${BED_LEVEL:-1e-11}"
+duration="${DURATION:-1.5}"
+start=$(date +%s)
+left() { echo $((budget - ($(date +%s) - start))); }
+if [ ! -x "$bin/shock" ] || [ ! -x "$bin/prepare" ] || [ ! -x "$bin/analyze" ]; then
+  "$root/scripts/setup.sh"
+  cmake -S "$root" -B "$root/build-native" -DCMAKE_BUILD_TYPE=Release -DGRAINDEM_EXAMPLES_NATIVE=ON > /dev/null
+  cmake --build "$root/build-native" --target prepare shock analyze -j "$(nproc)"
+fi
+mkdir -p "$out/runs"
+
+# The bed: the Coulomb limit on the whole tangential force, the model the
+# paper's text says its authors corrected LIGGGHTS to and published.
+if [ -z "${BED:-}" ]; then
+  PREPARE="$bin/prepare" PREPARE_OPTIONS="--coulomb total_force" STOP_AFTER="$(left)" \
+    "$root/scripts/metre/prepare_bed.sh" "$out/bed" loose 2 0.2 1 "$level" "$threads"
+  [ -e "$out/bed/bed/bed.gdck" ] || { echo "the bed is not settled to $level N yet: run the same command again"; exit 0; }
+fi
+bed="${BED:-$out/bed/bed/bed.gdck}"
+
+# name | v_p | the procedure's options. ploughs: the December 2023 script
+# (SID_sensitivity piston_impacts/base/in.shock: the frozen floor z <= 2 mm,
+# its grains inside the piston sheet given v_p too); reset: the 2024 script
+# (SID_runout input_scripts/decay_velocity/in.decay: the floor z < 2R, set
+# back to rest after the sheet gets v_p). Both zero every velocity and take
+# one step first, as both scripts do.
+ploughs="--floor-in-piston --frozen-floor-height 0.002 --zero-velocities"
+reset="--zero-velocities"
+all_runs=(
+  "vp10_ploughs|10|$ploughs"
+  "vp10_reset|10|$reset"
+)
+common=(--wave P --dt 5e-6 --threads "$threads" --max-overlap 10 --coulomb total_force
+        --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --no-plot --duration "$duration")
+for entry in "${all_runs[@]}"; do
+  IFS='|' read -r name speed options <<< "$entry"
+  if [ -n "${RUNS:-}" ] && [[ " $RUNS " != *" $name "* ]]; then continue; fi
+  dir="$out/runs/$name"
+  mkdir -p "$dir"
+  if [ ! -f "$dir/summary.csv" ]; then
+    [ "$(left)" -gt 60 ] || { echo "the wall budget is spent: run the same command again"; exit 0; }
+    again=(); [ -f "$dir/resume.gdck" ] && again=(--resume)
+    # shellcheck disable=SC2086
+    cmd=("$bin/shock" --bed "$bed" --speed "$speed" $options "${common[@]}" --out "$dir" --stop-after "$(left)")
+    echo "${cmd[*]}" >> "$dir/command.txt"
+    "${cmd[@]}" "${again[@]}" > "$dir/shock.log" 2>&1 || { tail -3 "$dir/shock.log"; exit 1; }
+  fi
+  # both measurements, on the whole record or on what the run has recorded so far
+  "$bin/analyze" --record "$dir/sensors.gdsn" --keep-complete --choices --no-plot \
+      --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --out "$dir/analysis" > "$dir/analysis.log" 2>&1 ||
+    { tail -3 "$dir/analysis.log"; exit 1; }
+  [ -f "$dir/summary.csv" ] || { echo "$name stopped at the wall budget: run the same command again"; exit 0; }
+done
+echo "campaign: every run is done (OUT/runs/*/summary.csv, analysis/choices.md)"
