@@ -286,6 +286,7 @@ inline shock_result analyze_shock_authors(const sensor_record& r, shock_analysis
   }
   const mean_sigma m = nan_mean_std(region);
   d.columns = m.n;
+  d.mean = d.sigma = std::nan("");  // no summary column in a short channel
   if (m.n) {
     d.mean = m.mean;
     d.sigma = m.sigma;
