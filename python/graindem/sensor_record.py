@@ -20,7 +20,7 @@ import numpy as np
 
 MAGIC = b"GDSENSOR"
 BYTE_ORDER_MARK = 0x01020304
-VERSIONS = (1, 2, 3)
+VERSIONS = (1, 2, 3, 4)
 
 
 def fnv1a64(data):
@@ -74,6 +74,7 @@ class SensorRecord:
     y_center, z_center, column_center   bin and column centres [m]
     heights          samples x columns: mean top-layer height [m] (re-selected each sample)
     tracked          samples x columns: heights of the particles chosen at t = 0 (or None)
+    tracked_authors  the same particles' heights under the authors' cut (version 4 on; else None)
     tracers          list per sample of (id, position, velocity, force, present)
     meta             the run's "key value" lines as a dict of strings
     """
@@ -97,7 +98,7 @@ class SensorRecord:
         self._read_header(header)
         nq, nb, nc = len(self.quantities), self.ny * self.nz, len(self.column_center)
         self.times = []
-        grid_offsets, heights, tracked, self.tracers = [], [], [], []
+        grid_offsets, heights, tracked, tracked_authors, self.tracers = [], [], [], [], []
         k = 0
         while pos < len(buf):
             block, next_pos = self._block(pos, "sample", k, verify)
@@ -121,12 +122,16 @@ class SensorRecord:
             self.tracers.append(row)
             if len(self.tracked_ids):
                 tracked.append(c.array("<f4").copy())
+                if self.version >= 4:
+                    tracked_authors.append(c.array("<f4").copy())
             pos = next_pos
             k += 1
         self.times = np.array(self.times)
         self._grid_offsets = grid_offsets
         self.heights = np.array(heights, dtype=np.float32).reshape(len(self.times), nc)
         self.tracked = np.array(tracked, dtype=np.float32).reshape(len(self.times), nc) if tracked else None
+        self.tracked_authors = (np.array(tracked_authors, dtype=np.float32).reshape(len(self.times), nc)
+                                if tracked_authors else None)
 
     def close(self):
         """Releases the file (arrays from grid() are copies and stay valid)."""
@@ -232,6 +237,8 @@ def to_hdf5(record, path, compression="gzip"):
         if record.tracked is not None:
             c.create_dataset("tracked", data=record.tracked).attrs["unit"] = "m"
             c.create_dataset("tracked_ids", data=record.tracked_ids)
+        if record.tracked_authors is not None:
+            c.create_dataset("tracked_authors", data=record.tracked_authors).attrs["unit"] = "m"
         if len(record.tracer_ids):
             t = h.create_group("tracers")
             t.create_dataset("id", data=record.tracer_ids)

@@ -36,6 +36,9 @@ class SensorRecordTest(unittest.TestCase):
             self.assertEqual(float(row["count0"]), float(count[k, j]))
             self.assertAlmostEqual(float(row["delta0_m"]), float(overlap[k, j]), delta=1e-5 * abs(float(overlap[k, j])))
         self.assertEqual(r.heights.shape, (len(r.times), len(r.column_center)))
+        # version 4: the same tracked particles under the authors' cut, within a grain of graindem's
+        self.assertEqual(r.tracked_authors.shape, r.tracked.shape)
+        self.assertLess(float(np.nanmax(np.abs(r.tracked_authors - r.tracked))), 2.5e-3)
         self.assertIn("speed", r.meta)
 
     def test_a_corrupted_byte_is_refused_with_verification(self):
