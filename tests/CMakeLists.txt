@@ -160,6 +160,14 @@ add_test(NAME paper_compare_metre_runs
                  ${PROJECT_SOURCE_DIR}/docs/metre_runs/comparisons.csv)
 set_tests_properties(paper_compare_metre_runs PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "fill_height: height_cm=10, vp_m_s=10 \\| c_p \\[m/s\\] \\| 9\\.46 \\| 9\\.54 \\+- 0\\.55 \\| -0\\.1 \\|.*exit status 0")
+# The paper-geometry runs' table (docs/paper_runs/table.md) is the runs' own
+# summaries under both measurements, and reads as docs/paper_scale.md says.
+add_test(NAME paper_scale_table_current
+         COMMAND sh -c "\"$0\" \"$1\" \"$2\" --check \"$3\" 2>&1; echo \"exit status $?\""
+                 ${GRAINDEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/paper/paper_scale_table.py
+                 ${PROJECT_SOURCE_DIR}/docs/paper_runs/manifest.csv ${PROJECT_SOURCE_DIR}/docs/paper_runs/table.md)
+set_tests_properties(paper_scale_table_current PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "ploughs \\(Dec 2023 script\\), total_force \\| wave_sweep: bed=L.n=1 \\| c_p \\[m/s\\] \\| 9\\.181 \\(\\+1\\.1\\).*exit status 0")
 add_test(NAME paper_compare_refuses_wrong_rows
          COMMAND sh -c "${_check_exit}" ${GRAINDEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/paper/compare_runs.py
                  ${CMAKE_CURRENT_SOURCE_DIR}/paper/wrong_rows.csv)

@@ -13,6 +13,8 @@
 #   BED_LEVEL     the settling level [N] the runs start from (default 1e-11,
 #                 the paper's); the stages go on to it first
 #   BED           a bed to run on instead (e.g. an earlier stage, OUT/bed/stage3/bed.gdck)
+#   BED_COULOMB   the bed's Coulomb limit, total_force (default) or liggghts
+#                 (the paper's phi_0 points to the latter: docs/paper_scale.md)
 #   RUNS          the runs to make, by name (default: all, in the order below)
 #   DURATION      simulated time of each run [s] (default 1.5, the paper's)
 #   GRAINDEM_BIN  folder of prepare, shock and analyze (default build-native/examples)
@@ -38,7 +40,7 @@ mkdir -p "$out/runs"
 # The bed: the Coulomb limit on the whole tangential force, the model the
 # paper's text says its authors corrected LIGGGHTS to and published.
 if [ -z "${BED:-}" ]; then
-  PREPARE="$bin/prepare" PREPARE_OPTIONS="--coulomb total_force" STOP_AFTER="$(left)" \
+  PREPARE="$bin/prepare" PREPARE_OPTIONS="--coulomb ${BED_COULOMB:-total_force}" STOP_AFTER="$(left)" \
     "$root/scripts/metre/prepare_bed.sh" "$out/bed" loose 2 0.2 1 "$level" "$threads"
   [ -e "$out/bed/bed/bed.gdck" ] || { echo "the bed is not settled to $level N yet: run the same command again"; exit 0; }
 fi

@@ -4,12 +4,13 @@ both measurements: graindem's analysis (the run's analysis/summary.csv) and
 the authors' MATLAB rules (the "the authors' MATLAB, rule by rule" row of its
 analysis/choices.csv), with the difference in the paper's sigma.
 
-usage: paper_scale_table.py MANIFEST.csv [--paper DIR] [--csv OUT.csv] > table.md
+usage: paper_scale_table.py MANIFEST.csv [--paper DIR] [--csv OUT.csv] [--check TABLE.md] > table.md
 
 MANIFEST.csv (comment lines start with #): run, label, table, row as in
 compare_runs.py (run: a folder relative to the manifest holding analysis/);
 a run whose record ends before the bed is at rest has its Delta z marked,
-and the simulated time its record reaches is given.
+and the simulated time its record reaches is given. --check prints the
+table and exits 1 unless TABLE.md holds exactly it (the docs stay the runs').
 """
 import math
 import os
@@ -100,7 +101,13 @@ def main(argv):
             rows_csv.append(",".join(str(x) for x in [
                 entry["run"], f"\"{entry['label']}\"", entry["table"], entry["row"], label, unit, g, a, mean, sigma,
                 diff(g), diff(a), end, int(at_rest)]))
-    sys.stdout.write("\n".join(lines) + "\n")
+    text = "\n".join(lines) + "\n"
+    sys.stdout.write(text)
+    if "--check" in args:
+        with open(args[args.index("--check") + 1]) as f:
+            if f.read() != text:
+                sys.stderr.write("the table differs from the runs' summaries: make it again with this script\n")
+                return 1
     if csv_out:
         with open(csv_out, "w") as f:
             f.write("\n".join(rows_csv) + "\n")
