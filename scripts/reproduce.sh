@@ -15,7 +15,9 @@
 #           report's at-rest check says whether it sufficed), in pieces of
 #           --stop-after STOP_AFTER seconds (default 3 h): run the command again
 #           to go on
-#   paper   2 m x 2 cm x 20 cm, the paper's scale, 1.5 s runs (see docs/metre.md for the cost)
+#   paper   2 m x 2 cm x 20 cm, the paper's scale: scripts/paper/campaign.sh OUT THREADS
+#           (the bed in stages, the 10 m/s runs of both of the authors'
+#           procedures, both measurements; docs/paper_scale.md)
 # OUT defaults to out/reproduce_SCALE. Programs come from GRAINDEM_BIN, or
 # build/ (build-native/ when GRAINDEM_NATIVE=1), built when missing.
 # docs/metre.md gives the measured cost of each scale.
@@ -24,6 +26,9 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 scale="${1:?usage: scripts/reproduce.sh smoke|small|metre|paper [OUT] [THREADS]}"
 out="${2:-$root/out/reproduce_$scale}"
 threads="${3:-$(nproc)}"
+if [ "$scale" = paper ]; then
+  exec "$root/scripts/paper/campaign.sh" "$out" "$threads"
+fi
 build="$root/build"
 [ "${GRAINDEM_NATIVE:-0}" = 1 ] && build="$root/build-native"
 if [ -n "${GRAINDEM_BIN:-}" ]; then
@@ -46,11 +51,11 @@ case "$scale" in
     [ -f "$out/bed/bed.gdck" ] || "$bin/prepare" --out "$out/bed" --length 0.2 --height 0.05 --preset loose \
         --dt 1e-5 --threshold 1e-9 --settle-limit 4 --threads "$threads" --no-plot > "$out/prepare.log"
     sweep=(--beds "$out/bed/bed.gdck" --speeds "$speeds" --dt 5e-6 --duration 0.3) ;;
-  metre|paper)
-    if [ "$scale" = metre ]; then dims=(1 0.1); else dims=(2 0.2); fi
+  metre)
+    dims=(1 0.1)
     PREPARE="$bin/prepare" "$root/scripts/metre/prepare_bed.sh" "$out/bed_stages" loose "${dims[@]}" 1 1e-11 "$threads"
     [ -e "$out/bed_stages/bed/bed.gdck" ] || { echo "the bed is not settled yet: run the same command again"; exit 0; }
-    if [ "$scale" = metre ]; then duration=0.75; else duration=1.5; fi
+    duration=0.75
     sweep=(--beds "$out/bed_stages/bed/bed.gdck" --speeds 10,1,0.1,0.01,3.1623 --dt 5e-6 --duration "$duration"
            --stop-after "${STOP_AFTER:-10800}") ;;
   *) echo "reproduce: the scale is smoke, small, metre or paper, not '$scale'" >&2; exit 2 ;;
