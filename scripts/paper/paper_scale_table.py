@@ -16,6 +16,7 @@ import math
 import os
 import sys
 
+from compare_runs import select
 from paper_tables import number, read_rows
 
 # (label, unit, paper mean, paper sigma, summary column, choices column, choices sigma column, scale)
@@ -28,20 +29,6 @@ QUANTITIES = [
     ("Delta z", "cm", "mu_dz_cm", "sigma_dz_cm", "dz_mm", "dz_mm", "dz_sigma_mm", 0.1),
 ]
 AUTHORS = "the authors' MATLAB, rule by rule"
-
-
-def pick(table, spec):
-    wanted = [kv.split("=", 1) for kv in spec.split(";") if kv.strip()]
-    out = []
-    for r in table:
-        ok = True
-        for k, v in wanted:
-            a, b = number(r.get(k)), number(v)
-            ok = ok and (abs(a - b) <= 1e-9 * max(1, abs(b)) if not (math.isnan(a) or math.isnan(b))
-                         else str(r.get(k, "")).strip() == v.strip())
-        if ok:
-            out.append(r)
-    return out
 
 
 def cell(value, mean, sigma):
@@ -81,7 +68,7 @@ def main(argv):
                 if "samples over" in line:
                     end = number(line.split("samples over")[1].split()[0])
         at_rest = number(summary.get("at_rest")) == 1
-        matches = pick(read_rows(os.path.join(paper, entry["table"])), entry["row"])
+        matches = select(read_rows(os.path.join(paper, entry["table"])), entry["row"])
         if len(matches) != 1:
             sys.stderr.write(f"{entry['run']}: {len(matches)} rows of {entry['table']} match {entry['row']}\n")
             return 1
