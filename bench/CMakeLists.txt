@@ -3,6 +3,20 @@ find_package(benchmark REQUIRED)
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE graindem::native benchmark::benchmark)
 
+# One step of the benchmark run, phase by phase (Google Benchmark), on the
+# committed bed, unpacked into the build folder.
+find_program(GRAINDEM_XZ xz REQUIRED)
+set(bench_bed ${CMAKE_CURRENT_BINARY_DIR}/paper_bed_28973.dump)
+add_custom_command(OUTPUT ${bench_bed}
+  COMMAND ${GRAINDEM_XZ} -dc ${CMAKE_CURRENT_SOURCE_DIR}/beds/paper_bed_28973.dump.xz > ${bench_bed}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/beds/paper_bed_28973.dump.xz
+  COMMENT "unpacking the benchmark bed")
+add_custom_target(bench_bed DEPENDS ${bench_bed})
+add_executable(bench_phases bench_phases.cpp)
+target_link_libraries(bench_phases PRIVATE graindem::native benchmark::benchmark)
+target_compile_definitions(bench_phases PRIVATE GRAINDEM_BENCH_BED_FILE="${bench_bed}")
+add_dependencies(bench_phases bench_bed)
+
 # The benchmarks measure what graindem does on this machine: compiled for its
 # own instruction set.
 add_executable(bench_run bench_run.cpp)

@@ -225,10 +225,13 @@ int shock_program(int argc, char** argv) {
   if (!is_root()) return 0;
   log->note("stepping: " + graindem_programs::throughput_text(r.work, r.wall) + " (every piece so far)");
   if (r.stopped) {
-    std::printf("shock: stopped after %.0f s of wall time, %.1f %% of the run, with %s; continue with the same "
+    char at[64];
+    std::snprintf(at, sizeof at, "at t = %.6g s (--pause-at)", r.paused_at);
+    const std::string why = r.paused ? at : "at the wall-time budget";
+    std::printf("shock: stopped %s after %.0f s of wall time, %.1f %% of the run, with %s; continue with the same "
                 "options and --resume\n",
-                r.wall, 100 * r.progress_fraction, r.resume_path.c_str());
-    log->note("stopped at the wall-time budget, " + std::to_string(100 * r.progress_fraction) + " % of the run; " +
+                why.c_str(), r.wall, 100 * r.progress_fraction, r.resume_path.c_str());
+    log->note("stopped " + why + ", " + std::to_string(100 * r.progress_fraction) + " % of the run; " +
               "continue with the same options and --resume");
     log->finish(0);
     return 0;

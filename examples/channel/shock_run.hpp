@@ -80,6 +80,10 @@ struct shock_options {
   // long runs in pieces: stop after this much wall time (0: never) with
   // DIR/resume.gdck, which a run with the same options and `resume` continues
   double stop_after = 0;  // [s]
+  // [s] simulated time after the shock start at which to stop with
+  // resume.gdck (0: none); not part of the run's identity, so a run paused
+  // for a first analysis goes on with --resume toward its --duration
+  double pause_at = 0;
   bool resume = false;
   // the material and gravity: the bed's recorded world (the paper's for a
   // bed that records none, or a dump) with these "world.<key>" values over
@@ -123,8 +127,10 @@ struct shock_outcome {
   std::size_t ploughs_removed = 0;  // of those, removed 2R past it
   double wall = 0, work = 0;  // [s], particle-steps
   std::string record_path;
-  // stopped at the wall-time budget: nothing analysed, continue from resume_path
-  bool stopped = false;
+  // stopped at the wall-time budget or at --pause-at (paused): nothing
+  // analysed, continue from resume_path
+  bool stopped = false, paused = false;
+  double paused_at = 0;  // [s] after the shock start
   std::string resume_path;
   double progress_fraction = 0;
 };
@@ -622,7 +628,9 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     if (o.progress)
       bar.update(double(done) / double(steps), sim.time() - t0, double(bed.particles) * double(done - done_before));
     // process 0's clock decides, so every process stops at the same step
-    if (o.stop_after > 0 && done < steps && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after) {
+    // (the simulated clock is the same on every process; the wall clock is process 0's)
+    const bool pause = o.pause_at > 0 && sim.time() - t0 >= o.pause_at - 0.5 * sim.dt();
+    if (done < steps && (pause || (o.stop_after > 0 && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after))) {
       const resume_point at{.bed = bed, .started = out.started, .t0 = t0, .done = done, .next_dump = next_dump,
                             .samples = sensors.record().samples(), .wall = wall_before + whole.max(bar.elapsed()),
                             .work = work_before + whole.sum(work.work), .start = start};
@@ -636,6 +644,9 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
       w.section("meta").put_string(layout.meta);
       if (root) w.write(resume_path);
       out.stopped = true;
+      out.paused = pause;
+      out.paused_at = sim.time() - t0;
+      out.work = at.work;
       out.bed = bed;
       out.wall = at.wall;
       out.resume_path = resume_path;

@@ -17,6 +17,9 @@
 #                 (the paper's phi_0 points to the latter: docs/paper_scale.md)
 #   RUNS          the runs to make, by name (default: all, in the order below)
 #   DURATION      simulated time of each run [s] (default 1.5, the paper's)
+#   PAUSE_AT      stop each run at this simulated time [s] and analyse what it
+#                 has recorded (shock --pause-at); a larger PAUSE_AT, or none,
+#                 goes on from there
 #   GRAINDEM_BIN  folder of prepare, shock and analyze (default build-native/examples)
 # The bed's stages are OUT/bed/stage*, its settled stage OUT/bed/bed; each run
 # OUT/runs/NAME with its command.txt. docs/paper_scale.md has what was run.
@@ -46,37 +49,55 @@ if [ -z "${BED:-}" ]; then
 fi
 bed="${BED:-$out/bed/bed/bed.gdck}"
 
-# name | v_p | the procedure's options. ploughs: the December 2023 script
+# name | v_p | Coulomb limit | the procedure's options. ploughs: the December 2023 script
 # (SID_sensitivity piston_impacts/base/in.shock: the frozen floor z <= 2 mm,
 # its grains inside the piston sheet given v_p too); reset: the 2024 script
 # (SID_runout input_scripts/decay_velocity/in.decay: the floor z < 2R, set
 # back to rest after the sheet gets v_p). Both zero every velocity and take
-# one step first, as both scripts do.
+# one step first, as both scripts do. The limit: total_force, the corrected
+# one the paper's text names; the plough run again with LIGGGHTS' own. The
+# sweep's other speeds (v_p = 10^n, n = 0.5, 0, -1, -2) with the procedure
+# and limit the 10 m/s runs showed closer (docs/paper_scale.md).
 ploughs="--floor-in-piston --frozen-floor-height 0.002 --zero-velocities"
 reset="--zero-velocities"
 all_runs=(
-  "vp10_ploughs|10|$ploughs"
-  "vp10_reset|10|$reset"
+  "vp10_ploughs|10|total_force|$ploughs"
+  "vp10_reset|10|total_force|$reset"
+  "vp10_ploughs_liggghts|10|liggghts|$ploughs"
+  "vp3.16_ploughs|3.16227766016838|total_force|$ploughs"
+  "vp1_ploughs|1|total_force|$ploughs"
+  "vp0.1_ploughs|0.1|total_force|$ploughs"
+  "vp0.01_ploughs|0.01|total_force|$ploughs"
 )
-common=(--wave P --dt 5e-6 --threads "$threads" --max-overlap 10 --coulomb total_force
+common=(--wave P --dt 5e-6 --threads "$threads" --max-overlap 10
         --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --no-plot --duration "$duration")
+pause=(); [ -n "${PAUSE_AT:-}" ] && pause=(--pause-at "$PAUSE_AT")
 for entry in "${all_runs[@]}"; do
-  IFS='|' read -r name speed options <<< "$entry"
+  IFS='|' read -r name speed coulomb options <<< "$entry"
   if [ -n "${RUNS:-}" ] && [[ " $RUNS " != *" $name "* ]]; then continue; fi
   dir="$out/runs/$name"
   mkdir -p "$dir"
-  if [ ! -f "$dir/summary.csv" ]; then
+  # paused already at PAUSE_AT (or later): analysed, nothing to run
+  paused_before="$(cat "$dir/paused_at" 2>/dev/null || echo 0)"
+  if [ ! -f "$dir/summary.csv" ] && ! { [ -n "${PAUSE_AT:-}" ] && awk -v a="$paused_before" -v b="$PAUSE_AT" 'BEGIN { exit !(a >= b) }'; }; then
     [ "$(left)" -gt 60 ] || { echo "the wall budget is spent: run the same command again"; exit 0; }
     again=(); [ -f "$dir/resume.gdck" ] && again=(--resume)
     # shellcheck disable=SC2086
-    cmd=("$bin/shock" --bed "$bed" --speed "$speed" $options "${common[@]}" --out "$dir" --stop-after "$(left)")
-    echo "${cmd[*]}" >> "$dir/command.txt"
+    cmd=("$bin/shock" --bed "$bed" --speed "$speed" $options --coulomb "$coulomb" "${common[@]}" --out "$dir"
+         --stop-after "$(left)" "${pause[@]}")
+    echo "${cmd[*]} ${again[*]}" >> "$dir/command.txt"
     "${cmd[@]}" "${again[@]}" > "$dir/shock.log" 2>&1 || { tail -3 "$dir/shock.log"; exit 1; }
+    if grep -q -- "--pause-at" "$dir/shock.log"; then echo "$PAUSE_AT" > "$dir/paused_at"; fi
   fi
   # both measurements, on the whole record or on what the run has recorded so far
   "$bin/analyze" --record "$dir/sensors.gdsn" --keep-complete --choices --no-plot \
       --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --out "$dir/analysis" > "$dir/analysis.log" 2>&1 ||
     { tail -3 "$dir/analysis.log"; exit 1; }
+  if [ -f "$dir/paused_at" ] && [ ! -f "$dir/summary.csv" ] && [ -n "${PAUSE_AT:-}" ] &&
+     awk -v a="$(cat "$dir/paused_at")" -v b="$PAUSE_AT" 'BEGIN { exit !(a >= b) }'; then
+    echo "$name paused at t = $PAUSE_AT s and analysed (RUN/analysis); a larger PAUSE_AT, or none, goes on"
+    continue
+  fi
   [ -f "$dir/summary.csv" ] || { echo "$name stopped at the wall budget: run the same command again"; exit 0; }
 done
 echo "campaign: every run is done (OUT/runs/*/summary.csv, analysis/choices.md)"
