@@ -100,4 +100,8 @@ for entry in "${all_runs[@]}"; do
   fi
   [ -f "$dir/summary.csv" ] || { echo "$name stopped at the wall budget: run the same command again"; exit 0; }
 done
-echo "campaign: every run is done (OUT/runs/*/summary.csv, analysis/choices.md)"
+if [ -n "${PAUSE_AT:-}" ]; then
+  echo "campaign: every run is done or paused at t = $PAUSE_AT s (OUT/runs/*/analysis/choices.md)"
+else
+  echo "campaign: every run is done (OUT/runs/*/summary.csv, analysis/choices.md)"
+fi

@@ -8,6 +8,10 @@ usage: paper_scale_table.py MANIFEST.csv [--paper DIR] [--csv OUT.csv] [--check 
 
 MANIFEST.csv (comment lines start with #): run, label, table, row as in
 compare_runs.py (run: a folder relative to the manifest holding analysis/);
+for sound_speed.csv the runs are the acoustic ones, joined by "+": c0 is the
+mean of their c_w (the paper's rule: the c_w of the waves with v_p <= 0.1 m/s)
+and E_bulk = rho_bulk c0^2 with rho_bulk from the bed's phi_0 and the grains'
+2500 kg/m^3 (the paper's table has no sigma for either);
 a run whose record ends before the bed is at rest has its Delta z marked,
 and the simulated time its record reaches is given. --check prints the
 table and exits 1 unless TABLE.md holds exactly it (the docs stay the runs').
@@ -29,6 +33,20 @@ QUANTITIES = [
     ("Delta z", "cm", "mu_dz_cm", "sigma_dz_cm", "dz_mm", "dz_mm", "dz_sigma_mm", 0.1),
 ]
 AUTHORS = "the authors' MATLAB, rule by rule"
+GRAIN_DENSITY = 2500.0  # [kg/m^3], the paper's (bed_parameters.csv)
+
+
+def sound_speed_rows(entry, runs, paper_row):
+    """c0 and E_bulk of the acoustic runs `runs` (summary, authors' choices row)."""
+    g_cw = [number(s.get("cw_mean")) for s, _ in runs]
+    a_cw = [number(a.get("cw_mean")) for _, a in runs]
+    phi = sum(number(s.get("phi0_pct")) for s, _ in runs) / len(runs)
+    mean = lambda v: sum(v) / len(v) if v and not any(math.isnan(x) for x in v) else math.nan
+    g, a = mean(g_cw), mean(a_cw)
+    rho = GRAIN_DENSITY * phi / 100
+    out = [("c0", "m/s", g, a, number(paper_row["c0_m_s"])),
+           ("E_bulk", "kPa", rho * g * g / 1e3, rho * a * a / 1e3, number(paper_row["E_bulk_kPa"]))]
+    return out
 
 
 def cell(value, mean, sigma):
@@ -56,11 +74,28 @@ def main(argv):
              "|---|---|---|---|---|---|"]
     rows_csv = ["run,label,table,row,quantity,unit,graindem,authors_rules,paper_mean,paper_sigma,"
                 "graindem_sigmas,authors_sigmas,record_end_s,at_rest"]
-    for entry in read_rows(manifest):
-        run = os.path.join(base, entry["run"])
+    def measured(name):
+        run = os.path.join(base, name)
         summary = read_rows(os.path.join(run, "analysis", "summary.csv"))[0]
         choices = {r["definition"]: r for r in read_rows(os.path.join(run, "analysis", "choices.csv"))}
-        authors = next((r for k, r in choices.items() if k.startswith(AUTHORS)), {})
+        return run, summary, next((r for k, r in choices.items() if k.startswith(AUTHORS)), {})
+
+    for entry in read_rows(manifest):
+        if entry["table"] == "sound_speed.csv":
+            matches = select(read_rows(os.path.join(paper, entry["table"])), entry["row"])
+            if len(matches) != 1:
+                sys.stderr.write(f"{entry['run']}: {len(matches)} rows of {entry['table']} match {entry['row']}\n")
+                return 1
+            runs = [measured(name)[1:] for name in entry["run"].split("+")]
+            for label, unit, g, a, paper_value in sound_speed_rows(entry, runs, matches[0]):
+                lines.append(f"| {entry['label']} | {entry['table'].removesuffix('.csv')}: {entry['row']} | "
+                             f"{label} [{unit}] | {cell(g, math.nan, math.nan)} ({100 * (g / paper_value - 1):+.0f} %) | "
+                             f"{cell(a, math.nan, math.nan)} ({100 * (a / paper_value - 1):+.0f} %) | {paper_value:.4g} |")
+                rows_csv.append(",".join(str(x) for x in [
+                    entry["run"], f"\"{entry['label']}\"", entry["table"], entry["row"], label, unit, g, a,
+                    paper_value, math.nan, math.nan, math.nan, math.nan, 1]))
+            continue
+        run, summary, authors = measured(entry["run"])
         end = math.nan
         report = os.path.join(run, "analysis", "report.txt")
         if os.path.exists(report):
