@@ -23,6 +23,7 @@
 // and writes the table to DIR/choices.md and choices.csv.
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "channel_options.hpp"
@@ -144,6 +145,14 @@ int main(int argc, char** argv) try {
       height = ga::sensor_columns(l.columns).surface_height(
           ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import));
     l.grid.z_hi = std::ceil(height / 0.005 - 1e-9) * 0.005;
+    // the source as the in-situ record keeps it, so every measurement that
+    // needs v_p (the authors' rules: their thresholds and baselines) has it
+    if (o.source.speed > 0) {
+      std::ostringstream m;
+      m.precision(17);
+      m << "wave " << o.wave << "\nspeed " << o.source.speed << '\n';
+      l.meta += m.str();
+    }
     r.record = ga::record_from_dumps(dumps, l, {.dt = dt, .start_step = start_step, .import = import});
     o.dt = dt;
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
