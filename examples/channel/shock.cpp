@@ -224,6 +224,11 @@ int shock_program(int argc, char** argv) {
 #endif
   if (!is_root()) return 0;
   log->note("stepping: " + graindem_programs::throughput_text(r.work, r.wall) + " (every piece so far)");
+  if (r.piece_steps > 0)
+    log->note("neighbour lists: " + std::to_string(r.piece_rebuilds) + " rebuilds in this piece's " +
+              std::to_string(r.piece_steps) + " steps (one every " +
+              std::to_string(r.piece_rebuilds ? r.piece_steps / std::int64_t(r.piece_rebuilds) : r.piece_steps) +
+              " steps)");
   if (r.stopped) {
     char at[64];
     std::snprintf(at, sizeof at, "at t = %.6g s (--pause-at)", r.paused_at);

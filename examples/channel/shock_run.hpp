@@ -126,6 +126,9 @@ struct shock_outcome {
   std::size_t ploughs_left = 0;  // ploughing floor particles (--floor-in-piston) that left through the far wall
   std::size_t ploughs_removed = 0;  // of those, removed 2R past it
   double wall = 0, work = 0;  // [s], particle-steps
+  // this piece's steps and neighbour-list rebuilds (process 0's), for the log
+  std::int64_t piece_steps = 0;
+  std::size_t piece_rebuilds = 0;
   std::string record_path;
   // stopped at the wall-time budget or at --pause-at (paused): nothing
   // analysed, continue from resume_path
@@ -592,6 +595,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   }
 
   const std::int64_t steps = std::llround(o.duration / sim.dt()), done_before = done;
+  const std::size_t rebuilds_before = sim.rebuild_count();
   const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr,
                            double(done_before) / double(steps));
@@ -647,6 +651,8 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
       out.paused = pause;
       out.paused_at = sim.time() - t0;
       out.work = at.work;
+      out.piece_steps = done - done_before;
+      out.piece_rebuilds = sim.rebuild_count() - rebuilds_before;
       out.bed = bed;
       out.wall = at.wall;
       out.resume_path = resume_path;
@@ -659,6 +665,8 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   // (collective: every process sums, whether or not it shows progress)
   const double piece_work = whole.sum(work.work);
   out.work = work_before + piece_work;
+  out.piece_steps = done - done_before;
+  out.piece_rebuilds = sim.rebuild_count() - rebuilds_before;
   if (o.progress) bar.finish(sim.time() - t0, piece_work);
   out.wall = wall_before + whole.max(bar.elapsed());
   // the ploughing floor particles (--floor-in-piston) leave through the far
