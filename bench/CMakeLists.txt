@@ -39,3 +39,14 @@ if(MPI_CXX_FOUND)
   add_executable(bench_mpi_run bench_mpi_run.cpp)
   target_link_libraries(bench_mpi_run PRIVATE graindem::native MPI::MPI_CXX)
 endif()
+
+# The phase profile is complete and consistent (one short iteration; no timing is checked).
+if(GRAINDEM_BUILD_TESTS)
+  find_program(GRAINDEM_PYTHON3_BENCH python3)
+  if(GRAINDEM_PYTHON3_BENCH)
+    add_test(NAME bench_phases_profile
+             COMMAND sh -c "\"$0\" --benchmark_filter='BM_step_phases/1/' --benchmark_min_time=0.0001 --benchmark_format=json | \"$1\" \"$2\""
+                     $<TARGET_FILE:bench_phases> ${GRAINDEM_PYTHON3_BENCH} ${CMAKE_CURRENT_SOURCE_DIR}/check_phases.py)
+    set_tests_properties(bench_phases_profile PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "phase profile complete")
+  endif()
+endif()
