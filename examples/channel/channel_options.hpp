@@ -175,12 +175,6 @@ struct run_inputs {
                         "stop after this much wall time with DIR/resume.gdck (continue with --resume)", "s")
         ->check(cli.positive)
         ->group(g);
-    cli.optional_number("--pause-at", o.pause_at,
-                        "stop at this simulated time after the shock start with DIR/resume.gdck (not part of the "
-                        "run's options: --resume goes on toward --duration)",
-                        "s")
-        ->check(cli.positive)
-        ->group(g);
     cli.flag("--resume", o.resume, "continue a stopped run from its resume.gdck (the same options)")->group(g);
 #if defined(GRAINDEM_EXAMPLE_MPI)
     cli.list("--grid", grid_list, "MPI processes along x, y and z (0,0,0: slabs along y)", "PX,PY,PZ", 3)->group(g);

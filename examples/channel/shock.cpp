@@ -165,6 +165,13 @@ int shock_program(int argc, char** argv) {
       ->group(c);
   shock_example::run_inputs run;
   run.add(cli, o);
+  // (shock's own: a sweep's runs go to their --duration)
+  cli.optional_number("--pause-at", o.pause_at,
+                      "stop at this simulated time after the shock start with DIR/resume.gdck (not part of the "
+                      "run's options: --resume goes on toward --duration)",
+                      "s")
+      ->check(cli.positive)
+      ->group("Run");
   shock_example::sampling_inputs sampling;
   sampling.add(cli);
   shock_example::analysis_inputs analysis;

@@ -113,9 +113,6 @@ int sweep_program(int argc, char** argv) {
   base.world_overrides = world.overrides();
   base.provenance = cli.provenance();
   // the sweep's own budget and resume; each run gets what is left of it
-  if (base.pause_at > 0)
-    throw graindem::configuration_error("sweep --pause-at: not a sweep option (it pauses one shock run; give "
-                                        "--duration for the sweep's runs)");
   const double stop_after = base.stop_after;  // [s] of wall time for this invocation (0: no limit)
   const bool resume = base.resume, plot = !no_plot;
   base.stop_after = 0;
