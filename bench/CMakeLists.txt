@@ -41,12 +41,10 @@ if(MPI_CXX_FOUND)
 endif()
 
 # The phase profile is complete and consistent (one short iteration; no timing is checked).
+# (GRAINDEM_PYTHON3: the test suite's, tests/CMakeLists.txt)
 if(GRAINDEM_BUILD_TESTS)
-  find_program(GRAINDEM_PYTHON3_BENCH python3)
-  if(GRAINDEM_PYTHON3_BENCH)
-    add_test(NAME bench_phases_profile
-             COMMAND sh -c "\"$0\" --benchmark_filter='BM_step_phases/1/' --benchmark_min_time=0.0001 --benchmark_format=json | \"$1\" \"$2\""
-                     $<TARGET_FILE:bench_phases> ${GRAINDEM_PYTHON3_BENCH} ${CMAKE_CURRENT_SOURCE_DIR}/check_phases.py)
-    set_tests_properties(bench_phases_profile PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "phase profile complete")
-  endif()
+  add_test(NAME bench_phases_profile
+           COMMAND sh -c "\"$0\" --benchmark_filter='BM_step_phases/1/' --benchmark_min_time=0.0001 --benchmark_format=json | \"$1\" \"$2\""
+                   $<TARGET_FILE:bench_phases> ${GRAINDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_phases.py)
+  set_tests_properties(bench_phases_profile PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "phase profile complete")
 endif()

@@ -13,9 +13,8 @@
 // environment, else the copy the build unpacks beside this program.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <cstdlib>
-#include <optional>
-#include <string>
 
 #include <graindem/graindem.hpp>
 

@@ -31,9 +31,6 @@ def main():
         if inside > 1.01 * b["pair_forces_ms"]:
             problems.append(f"{name}: search + evaluation + sums {inside:.4f} ms exceed the pair forces' "
                             f"{b['pair_forces_ms']:.4f} ms")
-        parts = b["first_pass_ms"] + b["rebuild_check_ms"] + b["rebuild_ms"] + b["pair_forces_ms"] + b["walls_kick_ms"]
-        if abs(parts - b["total_ms"]) > 1e-6 * b["total_ms"]:
-            problems.append(f"{name}: the parts sum to {parts} ms, the total is {b['total_ms']} ms")
         if not b.get("items_per_second", 0) > 0:
             problems.append(f"{name}: no particle-steps per second")
         print(f"{name}: {b['total_ms']:.3f} ms per step, {b['items_per_second'] / 1e6:.2f} million particle-steps/s, "

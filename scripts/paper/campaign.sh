@@ -72,14 +72,18 @@ all_runs=(
 common=(--wave P --dt 5e-6 --threads "$threads" --max-overlap 10
         --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --no-plot --duration "$duration")
 pause=(); [ -n "${PAUSE_AT:-}" ] && pause=(--pause-at "$PAUSE_AT")
+# the run in DIR has been paused at PAUSE_AT or later (and analysed there)
+paused_there() {
+  [ -n "${PAUSE_AT:-}" ] && [ -f "$1/paused_at" ] && [ ! -f "$1/summary.csv" ] &&
+    awk -v a="$(cat "$1/paused_at")" -v b="$PAUSE_AT" 'BEGIN { exit !(a >= b) }'
+}
 for entry in "${all_runs[@]}"; do
   IFS='|' read -r name speed coulomb options <<< "$entry"
   if [ -n "${RUNS:-}" ] && [[ " $RUNS " != *" $name "* ]]; then continue; fi
   dir="$out/runs/$name"
   mkdir -p "$dir"
-  # paused already at PAUSE_AT (or later): analysed, nothing to run
-  paused_before="$(cat "$dir/paused_at" 2>/dev/null || echo 0)"
-  if [ ! -f "$dir/summary.csv" ] && ! { [ -n "${PAUSE_AT:-}" ] && awk -v a="$paused_before" -v b="$PAUSE_AT" 'BEGIN { exit !(a >= b) }'; }; then
+  # paused already at PAUSE_AT (or later): nothing to run
+  if [ ! -f "$dir/summary.csv" ] && ! paused_there "$dir"; then
     [ "$(left)" -gt 60 ] || { echo "the wall budget is spent: run the same command again"; exit 0; }
     again=(); [ -f "$dir/resume.gdck" ] && again=(--resume)
     # shellcheck disable=SC2086
@@ -93,8 +97,7 @@ for entry in "${all_runs[@]}"; do
   "$bin/analyze" --record "$dir/sensors.gdsn" --keep-complete --choices --no-plot \
       --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --out "$dir/analysis" > "$dir/analysis.log" 2>&1 ||
     { tail -3 "$dir/analysis.log"; exit 1; }
-  if [ -f "$dir/paused_at" ] && [ ! -f "$dir/summary.csv" ] && [ -n "${PAUSE_AT:-}" ] &&
-     awk -v a="$(cat "$dir/paused_at")" -v b="$PAUSE_AT" 'BEGIN { exit !(a >= b) }'; then
+  if paused_there "$dir"; then
     echo "$name paused at t = $PAUSE_AT s and analysed (RUN/analysis); a larger PAUSE_AT, or none, goes on"
     continue
   fi

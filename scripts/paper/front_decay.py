@@ -59,8 +59,10 @@ def main(argv):
             print(f"  {r.y_center[j]:.4f}  {first:10.4f}        {pk:10.4f} ({pr:8.1f})          {ratio[g]:9.1f} ({t[g]:.4f})")
     print("front speed between positions (first crossings, median over the rows):")
     for a, b in zip(ys, ys[1:]):
-        dt = np.nanmedian(np.array(crossings[b]) - np.array(crossings[a]))
-        print(f"  {a:.3f} to {b:.3f} m: {(b - a) / dt if dt > 0 else float('nan'):.2f} m/s")
+        gaps = np.array(crossings[b]) - np.array(crossings[a])
+        gaps = gaps[~np.isnan(gaps)]
+        dt = np.median(gaps) if len(gaps) else np.nan
+        print(f"  {a:.3f} to {b:.3f} m: " + (f"{(b - a) / dt:.2f} m/s" if dt > 0 else "no front crossed both"))
     return 0
 
 

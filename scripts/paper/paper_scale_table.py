@@ -36,7 +36,7 @@ AUTHORS = "the authors' MATLAB, rule by rule"
 GRAIN_DENSITY = 2500.0  # [kg/m^3], the paper's (bed_parameters.csv)
 
 
-def sound_speed_rows(entry, runs, paper_row):
+def sound_speed_rows(runs, paper_row):
     """c0 and E_bulk of the acoustic runs `runs` (summary, authors' choices row)."""
     g_cw = [number(s.get("cw_mean")) for s, _ in runs]
     a_cw = [number(a.get("cw_mean")) for _, a in runs]
@@ -44,9 +44,8 @@ def sound_speed_rows(entry, runs, paper_row):
     mean = lambda v: sum(v) / len(v) if v and not any(math.isnan(x) for x in v) else math.nan
     g, a = mean(g_cw), mean(a_cw)
     rho = GRAIN_DENSITY * phi / 100
-    out = [("c0", "m/s", g, a, number(paper_row["c0_m_s"])),
-           ("E_bulk", "kPa", rho * g * g / 1e3, rho * a * a / 1e3, number(paper_row["E_bulk_kPa"]))]
-    return out
+    return [("c0", "m/s", g, a, number(paper_row["c0_m_s"])),
+            ("E_bulk", "kPa", rho * g * g / 1e3, rho * a * a / 1e3, number(paper_row["E_bulk_kPa"]))]
 
 
 def cell(value, mean, sigma):
@@ -87,7 +86,7 @@ def main(argv):
                 sys.stderr.write(f"{entry['run']}: {len(matches)} rows of {entry['table']} match {entry['row']}\n")
                 return 1
             runs = [measured(name)[1:] for name in entry["run"].split("+")]
-            for label, unit, g, a, paper_value in sound_speed_rows(entry, runs, matches[0]):
+            for label, unit, g, a, paper_value in sound_speed_rows(runs, matches[0]):
                 lines.append(f"| {entry['label']} | {entry['table'].removesuffix('.csv')}: {entry['row']} | "
                              f"{label} [{unit}] | {cell(g, math.nan, math.nan)} ({100 * (g / paper_value - 1):+.0f} %) | "
                              f"{cell(a, math.nan, math.nan)} ({100 * (a / paper_value - 1):+.0f} %) | {paper_value:.4g} |")
