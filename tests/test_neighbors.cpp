@@ -181,7 +181,8 @@ TEST_CASE("a list restored in the other orientation is re-oriented, its history 
   w.put_array(image);
   w.put_array(hold);
   gd::verlet_list back;
-  gd::io::binary_reader r(w.bytes().data(), w.bytes().size(), "test");
+  const std::vector<unsigned char> bytes = w.contiguous();
+  gd::io::binary_reader r(bytes.data(), bytes.size(), "test");
   back.load_state(r);
   REQUIRE(back.pair_count() == pairs);
   CHECK_FALSE(back.oriented());

@@ -386,7 +386,7 @@ TEST_CASE("the sensor record of a paper-scale 1.5 s run is under 1 GB") {
   g.overlap_pp.assign(rec.bins(), 0.0);
   for (auto* v : g.inside.all()) v->assign(rec.bins(), 0.0);
   rec.append(g, std::vector<double>(rec.columns(), 0.1), {});
-  const double bytes = double(rec.header_bytes().bytes().size() + 32) + double(samples) * double(rec.sample_bytes(0).bytes().size() + 16);
+  const double bytes = double(rec.header_bytes().size() + 32) + double(samples) * double(rec.sample_bytes(0).size() + 16);
   MESSAGE("paper-scale record: ", bytes / 1e6, " MB");
   CHECK(bytes < 1e9);
   // 14 quantities over every centre, 10 of the authors' measures

@@ -251,9 +251,9 @@ class sensor_record {
     write_block(out, header_bytes());
   }
   static void write_block(std::ostream& out, const io::binary_writer& w) {
-    const std::uint64_t n = w.bytes().size(), sum = io::fnv1a64(w.bytes().data(), w.bytes().size());
+    const std::uint64_t n = w.size(), sum = io::fnv1a64_more(io::fnv1a64_begin, w);
     out.write(reinterpret_cast<const char*>(&n), 8);
-    out.write(reinterpret_cast<const char*>(w.bytes().data()), std::streamsize(n));
+    w.for_each_block([&](const unsigned char* d, std::size_t k) { out.write(reinterpret_cast<const char*>(d), std::streamsize(k)); });
     out.write(reinterpret_cast<const char*>(&sum), 8);
   }
 
@@ -382,8 +382,8 @@ class sensor_record {
   // Bytes of the file up to and including sample n - 1 (every sample block
   // has the same size: the layout fixes it).
   std::uint64_t file_size_through(std::size_t n) const {
-    std::uint64_t size = 16 + 16 + header_bytes().bytes().size();
-    if (n > 0) size += std::uint64_t(n) * (16 + sample_bytes(0).bytes().size());
+    std::uint64_t size = 16 + 16 + header_bytes().size();
+    if (n > 0) size += std::uint64_t(n) * (16 + sample_bytes(0).size());
     return size;
   }
 

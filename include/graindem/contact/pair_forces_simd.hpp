@@ -4,10 +4,10 @@
 //
 // Every listed pair is stored in the row of its higher-index particle (see
 // verlet_list), so a particle's partners all have lower indices. Each thread
-// takes a contiguous range of rows and, row by row: picks out the
-// overlapping pairs, evaluates them W at a time (W the SIMD width) with the
-// same slot code as the reference loop, and adds each contact to its two
-// particles at once. A particle's own row is complete before any row that
+// takes a contiguous range of rows and, a block of list entries at a time
+// in row order: picks out the overlapping pairs, evaluates them W at a time
+// (W the SIMD width) with the same slot code as the reference loop, and
+// adds each contact to its two particles at once. A particle's own row is complete before any row that
 // has it as partner, so its sum is formed in one order: its own row's
 // contacts, then those in which it is the partner, in row order. A partner
 // in an earlier thread's range gets the contact after all threads are done,
@@ -172,7 +172,6 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
       work.phase_seconds[phase] += std::chrono::duration<double>(now - mark).count();
       mark = now;
     };
-    // ---- phase 1a: the overlapping pairs of this thread's rows, in row order ----
     detail::found_contacts& found = work.found(t);
     const double* x = p[field::x];
     const double* y = p[field::y];
@@ -189,21 +188,53 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     }
     // this thread's busy time for its share: from here to the end of the evaluation
     const clock::time_point started = clock::now();
-    const auto search = [&]<bool uniform, detail::search_scope s>() {
-      return detail::find_contacts<reset_history, W, uniform, s>(r0, r1, list, x, y, z, p[field::radius],
-                                                                 shift.data(), work.near_skin, work.reach, work.near(t), found,
-                                                                 history.slots());
-    };
-    const auto search_in = [&]<detail::search_scope s>() {
-      return view.uniform ? search.template operator()<true, s>() : search.template operator()<false, s>();
-    };
-    std::size_t m = 0;
-    if (scope == detail::search_scope::every_pair)
-      m = search_in.template operator()<detail::search_scope::every_pair>();
-    else if (scope == detail::search_scope::near_pairs)
-      m = search_in.template operator()<detail::search_scope::near_pairs>();
-    else {
-      m = search_in.template operator()<detail::search_scope::every_pair_and_near>();
+    std::vector<detail::deferred_contact>& deferred = work.deferred(t);
+    deferred.clear();
+    detail::fresh_contacts& fresh = work.fresh(t);
+    fresh.clear();
+    std::vector<std::uint32_t>& near_list = work.near(t);
+    const std::uint32_t entries = detail::search_length(scope, r0, r1, list, near_list);
+    std::size_t m = 0, near_found = 0;
+    // ---- phases 1a and 1b, a block of entries at a time: the block's
+    // overlapping pairs, then their evaluation and sums while they are in cache ----
+    for (std::uint32_t q0 = 0; q0 < entries; q0 += detail::search_block) {
+      const std::uint32_t q1 = std::min(entries, q0 + detail::search_block);
+      const auto search = [&]<bool uniform, detail::search_scope s>() {
+        return detail::find_contacts<reset_history, W, uniform, s>(r0, q0, q1, list, x, y, z, p[field::radius],
+                                                                   shift.data(), work.near_skin, work.reach,
+                                                                   near_list, near_found, found, history.slots());
+      };
+      const auto search_in = [&]<detail::search_scope s>() {
+        return view.uniform ? search.template operator()<true, s>() : search.template operator()<false, s>();
+      };
+      std::size_t b = 0;
+      if (scope == detail::search_scope::every_pair)
+        b = search_in.template operator()<detail::search_scope::every_pair>();
+      else if (scope == detail::search_scope::near_pairs)
+        b = search_in.template operator()<detail::search_scope::near_pairs>();
+      else
+        b = search_in.template operator()<detail::search_scope::every_pair_and_near>();
+      lap(0);
+      if (b == 0) continue;
+      // pad the last batch with copies of the last contact that store to the spare slot
+      for (std::size_t l = b; l < b + W; ++l) {
+        found.slot[l] = 0;
+        found.i[l] = found.i[b - 1];
+        found.j[l] = found.j[b - 1];
+        found.dx[l] = found.dx[b - 1];
+        found.dy[l] = found.dy[b - 1];
+        found.dz[l] = found.dz[b - 1];
+      }
+      if (view.uniform)
+        detail::evaluate_contacts<true>(view, law, found, b, r0, work.sums.data(), deferred, fresh);
+      else
+        detail::evaluate_contacts<false>(view, law, found, b, r0, work.sums.data(), deferred, fresh);
+      m += b;
+      lap(1);
+    }
+    found.count = m;
+    if (scope == detail::search_scope::every_pair_and_near) {
+      near_list.resize(near_found);
       double* at = work.near_at.data();
       for (std::size_t i = r0; i < r1; ++i) {
         at[3 * i] = x[i];
@@ -213,29 +244,6 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
       work.near_rows(t) = {r0, r1};
       if (t == 0) ++work.near_passes;
     }
-    // pad the last batch with copies of the last contact that store to the spare slot
-    found.reserve(m, W);
-    if (m > 0)
-      for (std::size_t l = m; l < m + W; ++l) {
-        found.slot[l] = 0;
-        found.i[l] = found.i[m - 1];
-        found.j[l] = found.j[m - 1];
-        found.dx[l] = found.dx[m - 1];
-        found.dy[l] = found.dy[m - 1];
-        found.dz[l] = found.dz[m - 1];
-      }
-    found.count = m;
-    lap(0);
-    // ---- phase 1b: evaluate them, W at a time, and sum them ----
-    std::vector<detail::deferred_contact>& deferred = work.deferred(t);
-    deferred.clear();
-    detail::fresh_contacts& fresh = work.fresh(t);
-    fresh.clear();
-    if (view.uniform)
-      detail::evaluate_contacts<true>(view, law, found, m, r0, work.sums.data(), deferred, fresh);
-    else
-      detail::evaluate_contacts<false>(view, law, found, m, r0, work.sums.data(), deferred, fresh);
-    lap(1);
     if (nt == nthreads) shares.busy[std::size_t(t)] += std::chrono::duration<double>(clock::now() - started).count();
     GRAINDEM_OMP(barrier)
     // ---- phase 2: the contacts deferred to this thread's particles ----

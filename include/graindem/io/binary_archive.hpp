@@ -5,6 +5,7 @@
 // Every read is bounds-checked: a truncated or corrupted payload gives an
 // io_error naming what was being read, never an out-of-range access or a
 // huge allocation.
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -16,33 +17,66 @@
 
 namespace graindem::io {
 
+// The bytes are kept in blocks of at most block_size, so a writer that
+// grows to hundreds of megabytes (a paper-scale bed's checkpoint) never
+// reallocates: a single growing array would, at each doubling, hold the
+// old and the new copy at once, three times the content.
 class binary_writer {
  public:
+  static constexpr std::size_t block_size = std::size_t(4) << 20;
+
   template <class T>
     requires std::is_trivially_copyable_v<T>
   void put(const T& v) {
-    const auto* b = reinterpret_cast<const unsigned char*>(&v);
-    bytes_.insert(bytes_.end(), b, b + sizeof(T));
+    append(reinterpret_cast<const unsigned char*>(&v), sizeof(T));
   }
   template <class Vec>
     requires std::is_trivially_copyable_v<typename Vec::value_type>
   void put_array(const Vec& v) {
     put(std::uint64_t(v.size()));
-    const auto* b = reinterpret_cast<const unsigned char*>(v.data());
-    bytes_.insert(bytes_.end(), b, b + v.size() * sizeof(typename Vec::value_type));
+    append(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(typename Vec::value_type));
   }
   void put_string(std::string_view s) {
     put(std::uint64_t(s.size()));
-    bytes_.insert(bytes_.end(), s.begin(), s.end());
+    append(reinterpret_cast<const unsigned char*>(s.data()), s.size());
   }
   // A tag marks the start of a block, so a reader out of step stops at once.
   void tag(std::string_view name) { put_string(name); }
 
-  const std::vector<unsigned char>& bytes() const { return bytes_; }
-  std::vector<unsigned char>& bytes() { return bytes_; }
+  std::size_t size() const { return size_; }
+  // Calls f(data, count) for the bytes in order, a block at a time.
+  template <class F>
+  void for_each_block(F&& f) const {
+    for (const auto& b : blocks_)
+      if (!b.empty()) f(b.data(), b.size());
+  }
+  // The bytes in one array (a copy).
+  std::vector<unsigned char> contiguous() const {
+    std::vector<unsigned char> all;
+    all.reserve(size_);
+    for_each_block([&](const unsigned char* d, std::size_t n) { all.insert(all.end(), d, d + n); });
+    return all;
+  }
 
  private:
-  std::vector<unsigned char> bytes_;
+  void append(const unsigned char* b, std::size_t n) {
+    size_ += n;
+    while (n > 0) {
+      if (blocks_.empty() || blocks_.back().size() == block_size) {
+        blocks_.emplace_back();
+        // a small writer stays small; a large one fills whole blocks
+        blocks_.back().reserve(blocks_.size() == 1 ? std::min(block_size, std::max<std::size_t>(n, 256)) : block_size);
+      }
+      auto& last = blocks_.back();
+      const std::size_t take = std::min(n, block_size - last.size());
+      last.insert(last.end(), b, b + take);
+      b += take;
+      n -= take;
+    }
+  }
+
+  std::vector<std::vector<unsigned char>> blocks_;
+  std::size_t size_ = 0;
 };
 
 class binary_reader {

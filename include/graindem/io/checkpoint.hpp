@@ -33,40 +33,62 @@ inline constexpr char checkpoint_magic[8] = {'G', 'D', 'C', 'K', 'P', 'T', '\r',
 inline constexpr std::uint32_t checkpoint_version = 1;
 inline constexpr std::uint32_t checkpoint_byte_order = 0x01020304;
 
-inline std::uint64_t fnv1a64(const unsigned char* data, std::size_t n) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+// FNV-1a 64, which can be computed piece by piece: fnv1a64_more(h, ...)
+// over consecutive pieces, from fnv1a64_begin, gives the hash of the whole.
+inline constexpr std::uint64_t fnv1a64_begin = 0xcbf29ce484222325ULL;
+inline std::uint64_t fnv1a64_more(std::uint64_t h, const unsigned char* data, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     h ^= data[i];
     h *= 0x100000001b3ULL;
   }
   return h;
 }
+inline std::uint64_t fnv1a64_more(std::uint64_t h, const binary_writer& w) {
+  w.for_each_block([&](const unsigned char* d, std::size_t n) { h = fnv1a64_more(h, d, n); });
+  return h;
+}
+inline std::uint64_t fnv1a64(const unsigned char* data, std::size_t n) { return fnv1a64_more(fnv1a64_begin, data, n); }
 
 class checkpoint_writer {
  public:
   // The writer of the named section (created on first use).
   binary_writer& section(const std::string& name) { return sections_[name]; }
 
+  // The payload goes to the file piece by piece (its size and checksum
+  // computed over the pieces first), never copied whole.
   void write(const std::string& path) const {
-    binary_writer payload;
-    payload.put(std::uint64_t(sections_.size()));
+    // the payload: section count, then per section its name and its bytes (each with its size)
+    binary_writer directory;
+    directory.put(std::uint64_t(sections_.size()));
+    std::uint64_t size = directory.size(), checksum = fnv1a64_begin;
+    checksum = fnv1a64_more(checksum, directory);
+    std::map<std::string, binary_writer> names;
     for (const auto& [name, w] : sections_) {
-      payload.put_string(name);
-      payload.put_array(w.bytes());
+      binary_writer& n = names[name];
+      n.put_string(name);
+      n.put(std::uint64_t(w.size()));
+      size += n.size() + w.size();
+      checksum = fnv1a64_more(fnv1a64_more(checksum, n), w);
     }
-    const auto& b = payload.bytes();
     binary_writer head;
     for (char c : checkpoint_magic) head.put(c);
     head.put(checkpoint_version);
     head.put(checkpoint_byte_order);
-    head.put(std::uint64_t(b.size()));
-    head.put(fnv1a64(b.data(), b.size()));
+    head.put(size);
+    head.put(checksum);
     const std::string partial = path + ".partial";
     {
       std::ofstream out(partial, std::ios::binary | std::ios::trunc);
       if (!out) throw io_error(graindem::detail::message("cannot create checkpoint file ", partial));
-      out.write(reinterpret_cast<const char*>(head.bytes().data()), std::streamsize(head.bytes().size()));
-      out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+      const auto put = [&](const binary_writer& w) {
+        w.for_each_block([&](const unsigned char* d, std::size_t n) { out.write(reinterpret_cast<const char*>(d), std::streamsize(n)); });
+      };
+      put(head);
+      put(directory);
+      for (const auto& [name, w] : sections_) {
+        put(names.at(name));
+        put(w);
+      }
       out.flush();
       if (!out) throw io_error(graindem::detail::message("writing checkpoint file ", partial, " failed (disk full?)"));
     }

@@ -41,22 +41,42 @@ enum class search_scope {
   near_pairs          // only `near`, as last measured
 };
 
-// The overlapping pairs (within `reach` of touching) of rows [r0, r1), in row order, into `found`, whose
-// buffers keep `lanes` entries past the last contact for the padded last
-// batch; a pair without a history slot keeps pair_history::no_slot. With
-// reset_history, a pair found apart loses its history (a pair left out of
-// the near pairs was found apart when they were measured). The loop runs
-// over list entries, not rows, so it has no branch on the row lengths; and
-// it is a function of its own, so the compiler has every register for it.
+// Entries a search takes at a time before their contacts are evaluated:
+// the block's contacts (56 bytes each) stay in the core's cache.
+inline constexpr std::uint32_t search_block = 2048;
+
+// The list entries a search of rows [r0, r1) goes through, in order:
+// every entry of the rows, or (near_pairs) the near pairs as last measured.
+inline std::uint32_t search_length(search_scope scope, std::size_t r0, std::size_t r1, const verlet_list& list,
+                                   const std::vector<std::uint32_t>& near) {
+  if (r1 <= r0) return 0;
+  return scope == search_scope::near_pairs ? std::uint32_t(near.size()) : list.begin(r1) - list.begin(r0);
+}
+
+// The overlapping pairs (within `reach` of touching) among the entries
+// [q0, q1) of the search of rows from r0 (see search_length), in entry
+// order, into `found` from its start; returns how many. `found` keeps
+// `lanes` entries past the last contact for the padded last batch; a pair
+// without a history slot keeps pair_history::no_slot. With reset_history,
+// a pair found apart loses its history (a pair left out of the near pairs
+// was found apart when they were measured). When measuring, the near pairs
+// go on from near[n] (n counts them). The loop runs over list entries, not
+// rows, so it has no branch on the row lengths; and it is a function of
+// its own, so the compiler has every register for it.
+//
+// The caller takes the entries a block at a time and evaluates each
+// block's contacts at once, while they are in cache: at the paper's scale
+// a thread finds half a million contacts a step, 28 MB of them, which
+// written whole and read back would stream through memory twice.
 template <bool reset_history, std::size_t lanes, bool uniform, search_scope scope>
-[[gnu::noinline]] std::size_t find_contacts(std::size_t r0, std::size_t r1, const verlet_list& list,
+[[gnu::noinline]] std::size_t find_contacts(std::size_t r0, std::uint32_t q0, std::uint32_t q1, const verlet_list& list,
                                             const double* __restrict x, const double* __restrict y,
                                             const double* __restrict z, const double* __restrict rad,
                                             const double* __restrict shift, double near_skin, double reach,
-                                            std::vector<std::uint32_t>& near,
+                                            std::vector<std::uint32_t>& near, std::size_t& n,
                                             found_contacts& found,
                                             std::uint32_t* __restrict slots) {
-  if (r1 <= r0) return 0;
+  if (q1 <= q0) return 0;
   constexpr bool measure = scope == search_scope::every_pair_and_near;
   // uniform: every radius is rad[0], so the contact distance is one number
   // (reach: how far beyond touching the law may act, 0 for most)
@@ -68,61 +88,51 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
   const std::uint32_t* __restrict partner = list.partners();
   const std::uint8_t* __restrict image = list.images();
   const std::uint32_t first = list.begin(r0);
-  const std::uint32_t count =
-      scope == search_scope::near_pairs ? std::uint32_t(near.size()) : list.begin(r1) - first;
   const std::uint32_t* __restrict selected = near.data();
-  std::size_t m = 0, n = 0;
-  // Entries are taken in blocks, and the buffers grown before each block to
-  // hold it whole, so they stay near the number of contacts (a third of the
-  // listed pairs) instead of the number of listed pairs.
-  constexpr std::uint32_t block = 4096;
-  for (std::uint32_t q0 = 0; q0 < count; q0 += block) {
-    const std::uint32_t q1 = std::min(count, q0 + block);
-    found.reserve(m + (q1 - q0) + (m + (q1 - q0)) / 4, lanes);
-    // (the near pairs grow block by block too)
-    if constexpr (measure)
-      if (near.size() < n + (q1 - q0)) near.resize(n + (q1 - q0));
-    std::uint32_t* __restrict near_out = near.data();
-    std::int64_t* __restrict fe = found.entry.data();
-    std::int64_t* __restrict fs = found.slot.data();
-    std::int64_t* __restrict fi = found.i.data();
-    std::int64_t* __restrict fj = found.j.data();
-    double* __restrict fx = found.dx.data();
-    double* __restrict fy = found.dy.data();
-    double* __restrict fz = found.dz.data();
-    for (std::uint32_t q = q0; q < q1; ++q) {
-      const std::uint32_t k = scope == search_scope::near_pairs ? selected[q] : first + q;
-      const std::uint32_t i = owner[k], j = partner[k];
-      const std::uint8_t code = image[k];
-      const double* sh = shift + 4 * code;
-      const double dx = x[i] - (x[j] + sh[0]), dy = y[i] - (y[j] + sh[1]), dz = z[i] - (z[j] + sh[2]);
-      double reach_sq = contact_sq, near_reach_sq = near_sq;
-      if constexpr (!uniform) {
-        const double radsum = rad[i] + rad[j] + reach;
-        reach_sq = radsum * radsum;
-        near_reach_sq = (radsum + near_skin) * (radsum + near_skin);
-      }
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const bool hit = d2 < reach_sq;
-      // written whether or not it is a contact, so the loop has no branch
-      const std::uint32_t slot = slots[k];
-      fe[m] = k;
-      fs[m] = slot;
-      fi[m] = i;
-      fj[m] = j;
-      fx[m] = dx;
-      fy[m] = dy;
-      fz[m] = dz;
-      m += hit;
-      if constexpr (measure) {
-        near_out[n] = k;
-        n += d2 < near_reach_sq;
-      }
-      // a pair found apart loses its record (its slot is not reused before the rebuild)
-      if constexpr (reset_history) slots[k] = hit ? slot : pair_history::no_slot;
+  std::size_t m = 0;
+  found.reserve(q1 - q0, lanes);
+  // (the near pairs grow block by block too, so they stay near their number)
+  if constexpr (measure)
+    if (near.size() < n + (q1 - q0)) near.resize(n + (q1 - q0));
+  std::uint32_t* __restrict near_out = near.data();
+  std::int64_t* __restrict fe = found.entry.data();
+  std::int64_t* __restrict fs = found.slot.data();
+  std::int64_t* __restrict fi = found.i.data();
+  std::int64_t* __restrict fj = found.j.data();
+  double* __restrict fx = found.dx.data();
+  double* __restrict fy = found.dy.data();
+  double* __restrict fz = found.dz.data();
+  for (std::uint32_t q = q0; q < q1; ++q) {
+    const std::uint32_t k = scope == search_scope::near_pairs ? selected[q] : first + q;
+    const std::uint32_t i = owner[k], j = partner[k];
+    const std::uint8_t code = image[k];
+    const double* sh = shift + 4 * code;
+    const double dx = x[i] - (x[j] + sh[0]), dy = y[i] - (y[j] + sh[1]), dz = z[i] - (z[j] + sh[2]);
+    double reach_sq = contact_sq, near_reach_sq = near_sq;
+    if constexpr (!uniform) {
+      const double radsum = rad[i] + rad[j] + reach;
+      reach_sq = radsum * radsum;
+      near_reach_sq = (radsum + near_skin) * (radsum + near_skin);
     }
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const bool hit = d2 < reach_sq;
+    // written whether or not it is a contact, so the loop has no branch
+    const std::uint32_t slot = slots[k];
+    fe[m] = k;
+    fs[m] = slot;
+    fi[m] = i;
+    fj[m] = j;
+    fx[m] = dx;
+    fy[m] = dy;
+    fz[m] = dz;
+    m += hit;
+    if constexpr (measure) {
+      near_out[n] = k;
+      n += d2 < near_reach_sq;
+    }
+    // a pair found apart loses its record (its slot is not reused before the rebuild)
+    if constexpr (reset_history) slots[k] = hit ? slot : pair_history::no_slot;
   }
-  if constexpr (measure) near.resize(n);
   return m;
 }
 
