@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -280,4 +281,49 @@ TEST_CASE("a checkpoint from before the law's coefficients were stored loads and
   REQUIRE(p.size() == q.size());
   for (std::size_t f = 0; f < gd::field_count; ++f)
     CHECK(std::memcmp(p[gd::field(f)], q[gd::field(f)], p.size() * sizeof(double)) == 0);
+}
+
+TEST_CASE("a simulation section written straight into the file is the same file, and a section is made once") {
+  auto sim = channel_sim();
+  auto pour = stream();
+  sim.run(8000, [&](auto& s) { pour.step(s); });
+  REQUIRE(sim.state().size() > 50);
+  const std::string held = temp("graindem_test_held.gdck"), streamed = temp("graindem_test_streamed.gdck");
+  save(held, sim, pour);
+  {
+    gd::io::checkpoint_writer w;
+    gd::io::put_simulation(w, sim);
+    pour.save_state(w.section("insertion"));
+    w.write(streamed);
+    // the writer can write again: the section is made from the simulation each time
+    w.write(streamed);
+    CHECK_THROWS_AS(w.section("simulation"), gd::configuration_error);
+    CHECK_THROWS_AS(w.section_from("insertion", [](gd::io::stream_writer&) {}), gd::configuration_error);
+  }
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::vector<char> a = bytes(held), b = bytes(streamed);
+  CHECK(a.size() > 20000);
+  CHECK(a == b);
+  auto restored = channel_sim();
+  auto pour2 = stream();
+  load(streamed, restored, pour2);
+  CHECK(identical(sim, restored));
+  // a section whose bytes differ between the count and the write is refused, and no file is left
+  {
+    gd::io::checkpoint_writer w;
+    int calls = 0;
+    w.section_from("unstable", [&](gd::io::stream_writer& out) {
+      for (int k = 0; k <= calls; ++k) out.put(std::uint64_t(k));
+      ++calls;
+    });
+    const std::string bad = temp("graindem_test_unstable.gdck");
+    CHECK_THROWS_AS(w.write(bad), gd::io_error);
+    CHECK_FALSE(std::filesystem::exists(bad));
+    std::filesystem::remove(bad + ".partial");
+  }
+  std::filesystem::remove(held);
+  std::filesystem::remove(streamed);
 }

@@ -405,7 +405,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
       // process 0's clock decides, so every process stops at the same step
       if (o.stop_after > 0 && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after) {
         gd::io::checkpoint_writer w;
-        sim.save_state(w.section("simulation"));
+        gd::io::put_simulation(w, sim);
         pour.save_state(w.section("insertion"));
         w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
                                  o.contact().meta() + o.world.meta());
@@ -451,7 +451,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     report << "trim to " << o.height << " m: " << trimmed << " particles removed, " << sim.total_count()
            << " remain\n";
     gd::io::checkpoint_writer w;
-    sim.save_state(w.section("simulation"));
+    gd::io::put_simulation(w, sim);
     pour.save_state(w.section("insertion"));
     w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
                                  o.contact().meta() + o.world.meta());
@@ -536,7 +536,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   const std::string bed_path = (fs::path(o.out) / "bed.gdck").string();
   {
     gd::io::checkpoint_writer w;
-    sim.save_state(w.section("simulation"));
+    gd::io::put_simulation(w, sim);
     std::ostringstream m;
     m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
       << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap

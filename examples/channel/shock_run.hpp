@@ -639,7 +639,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
                             .samples = sensors.record().samples(), .wall = wall_before + whole.max(bar.elapsed()),
                             .work = work_before + whole.sum(work.work), .start = start};
       gd::io::checkpoint_writer w;
-      sim.save_state(w.section("simulation"));
+      gd::io::put_simulation(w, sim);
       write_resume_point(w.section("shock"), at, o);
       // a section of its own, so stopped runs written before it still resume
       const double removed = whole.sum(ploughs_removed);
@@ -682,7 +682,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   out.lost = std::size_t(whole.sum(double(sim.lost().size()))) - lost_ploughs;
   {
     gd::io::checkpoint_writer w;
-    sim.save_state(w.section("simulation"));
+    gd::io::put_simulation(w, sim);
     w.section("meta").put_string(layout.meta);
     if (root) w.write((fs::path(o.out) / "final.gdck").string());
   }

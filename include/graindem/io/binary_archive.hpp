@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -79,18 +81,24 @@ class binary_writer {
   std::size_t size_ = 0;
 };
 
+// Reads what a writer wrote, from memory or from a region of a file (a
+// checkpoint's section: the file is read as the values are asked for, so
+// a large section is never held whole beside what is made from it).
 class binary_reader {
  public:
   binary_reader(const unsigned char* data, std::size_t size, std::string source)
       : data_(data), size_(size), source_(std::move(source)) {}
+  // The `size` bytes of `file` from `offset` on (the file is shared by the
+  // readers of its sections, each of which seeks before it reads).
+  binary_reader(std::shared_ptr<std::ifstream> file, std::uint64_t offset, std::size_t size, std::string source)
+      : size_(size), source_(std::move(source)), file_(std::move(file)), offset_(offset) {}
 
   template <class T>
     requires std::is_trivially_copyable_v<T>
   T get(const char* what) {
     need(sizeof(T), what);
     T v;
-    std::memcpy(&v, data_ + pos_, sizeof(T));
-    pos_ += sizeof(T);
+    read(&v, sizeof(T));
     return v;
   }
   template <class Vec>
@@ -101,14 +109,13 @@ class binary_reader {
     if (n > (size_ - pos_) / sizeof(T))
       fail(graindem::detail::concat(what, ": ", n, " entries announced, but only ", size_ - pos_, " bytes remain"));
     v.resize(std::size_t(n));
-    if (n > 0) std::memcpy(v.data(), data_ + pos_, std::size_t(n) * sizeof(T));  // (an empty v may have no storage)
-    pos_ += std::size_t(n) * sizeof(T);
+    if (n > 0) read(v.data(), std::size_t(n) * sizeof(T));  // (an empty v may have no storage)
   }
   std::string get_string(const char* what) {
     const std::uint64_t n = get<std::uint64_t>(what);
     if (n > size_ - pos_) fail(graindem::detail::concat(what, ": a text of ", n, " bytes announced, ", size_ - pos_, " remain"));
-    std::string s(reinterpret_cast<const char*>(data_ + pos_), std::size_t(n));
-    pos_ += std::size_t(n);
+    std::string s(std::size_t(n), '\0');
+    if (n > 0) read(s.data(), std::size_t(n));
     return s;
   }
   void expect_tag(std::string_view name) {
@@ -130,11 +137,52 @@ class binary_reader {
   void need(std::size_t n, const char* what) const {
     if (n > size_ - pos_) fail(graindem::detail::concat("truncated while reading ", what));
   }
+  // n bytes from the position on (need() has checked they are there)
+  void read(void* to, std::size_t n) {
+    auto* d = static_cast<unsigned char*>(to);
+    if (!file_) {
+      std::memcpy(d, data_ + pos_, n);
+      pos_ += n;
+      return;
+    }
+    constexpr std::size_t window = std::size_t(1) << 16;
+    while (n > 0) {
+      if (pos_ >= window_at_ && pos_ < window_at_ + window_.size()) {
+        const std::size_t take = std::min(n, window_at_ + window_.size() - pos_);
+        std::memcpy(d, window_.data() + (pos_ - window_at_), take);
+        d += take;
+        n -= take;
+        pos_ += take;
+      } else if (n >= window) {
+        // a large array straight into its place
+        file_read(d, n);
+        return;
+      } else {
+        window_.resize(std::min(window, size_ - pos_));
+        const std::size_t at = pos_;
+        file_read(window_.data(), window_.size());
+        window_at_ = at;
+        pos_ = at;
+      }
+    }
+  }
+  void file_read(unsigned char* d, std::size_t n) {
+    file_->clear();
+    file_->seekg(std::streamoff(offset_ + pos_));
+    file_->read(reinterpret_cast<char*>(d), std::streamsize(n));
+    if (!*file_) fail("reading the file failed (changed or truncated since it was opened?)");
+    pos_ += n;
+  }
 
-  const unsigned char* data_;
+  const unsigned char* data_ = nullptr;
   std::size_t size_;
   std::size_t pos_ = 0;
   std::string source_;
+  // a file's region: its start, and the bytes [window_at_, + size) of it read last
+  std::shared_ptr<std::ifstream> file_;
+  std::uint64_t offset_ = 0;
+  std::vector<unsigned char> window_;
+  std::size_t window_at_ = 0;
 };
 
 }  // namespace graindem::io

@@ -186,7 +186,19 @@ struct simulation_archive {
   template <archive_writer W, class E>
   static void save_external(W& w, const E& e) {
     w.tag("external");
-    if constexpr (hooks_of<E>().checkpointed) e.save_state(w);
+    if constexpr (hooks_of<E>().checkpointed) {
+      if constexpr (requires { e.save_state(w); }) {
+        e.save_state(w);
+      } else {
+        // an interaction that saves to a binary_writer only (what its hooks
+        // declare), into another writer: through one, byte for byte
+        io::binary_writer own;
+        e.save_state(own);
+        own.for_each_block([&](const unsigned char* d, std::size_t n) {
+          for (std::size_t k = 0; k < n; ++k) w.put(d[k]);
+        });
+      }
+    }
   }
   template <archive_reader R, class E, class State>
   static void load_external(R& r, E& e, const State& s) {
