@@ -547,9 +547,10 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   }
   const std::size_t lost = std::size_t(whole.sum(double(sim.lost().size())));
   // the bed as written, whole on process 0
-  gd::particles bed;
-  std::vector<double> none;
-  if (!whole.gather(bed, {}, none)) return 0;
+  gd::particles gathered;
+  const gd::particles* whole_bed_particles = whole.bed(gathered);
+  if (!whole_bed_particles) return 0;
+  const gd::particles& bed = *whole_bed_particles;
 
   // packing fraction on the 0.5 cm yz grid and delta0 against depth
   gd::io::dump_writer dump((fs::path(o.out) / "bed.dump").string());

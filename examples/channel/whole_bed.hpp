@@ -15,14 +15,28 @@ struct whole_bed {
   double sum(double x) const { return sim.decomposition().sum(x); }
   double max(double x) const { return sim.decomposition().max(x); }
   bool root() const { return sim.decomposition().rank() == 0; }
+  // The whole bed on the root: a serial run's own particles, or `gathered`
+  // filled by gather(); null elsewhere.
+  const graindem::particles* bed(graindem::particles& gathered) const {
+    if (sim.decomposition().size() == 1 && sim.share_count() == sim.state().size()) return &sim.state();
+    std::vector<double> none;
+    return gather(gathered, {}, none) ? &gathered : nullptr;
+  }
 
   // The whole bed's particles on the root, in process order (a serial
-  // run's own, copied), and with them the values `extra` holds for this
+  // run's own, copied; bed() gives them without a copy), and with them the values `extra` holds for this
   // process's share (as many for each particle) into `all_extra`; true on
   // the root.
   bool gather(graindem::particles& all, const std::vector<double>& extra, std::vector<double>& all_extra) const {
     const graindem::particles& p = sim.state();
     const std::size_t n = sim.share_count(), rec = p.record_size();
+    if (sim.decomposition().size() == 1 && n == p.size()) {
+      // a serial run's bed is its particles: one copy, not the records
+      // packed, gathered and unpacked (three copies of a paper-scale bed)
+      all = p;
+      all_extra = extra;
+      return true;
+    }
     std::vector<double> mine(n * rec);
     for (std::size_t i = 0; i < n; ++i) p.pack(i, mine.data() + i * rec);
     const std::vector<double> records = sim.decomposition().gather(mine);
