@@ -264,6 +264,16 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
         for (std::size_t k = 0; k < H; ++k) history.slot_values(k)[next] = fresh.values[H * c + k];
       }
     }
+    // A bed's first step without a history makes every contact fresh
+    // (52 bytes each); later steps make a few: the buffers are not kept at
+    // the first step's size.
+    for (int q = 0; q < nthreads; ++q) {
+      detail::fresh_contacts& fresh = work.fresh(q);
+      if (fresh.entry.size() > 65536) {
+        decltype(fresh.entry)().swap(fresh.entry);
+        decltype(fresh.values)().swap(fresh.values);
+      }
+    }
   }
   std::size_t contacts = 0;
   for (int q = 0; q < nthreads; ++q) contacts += work.found(q).count;

@@ -277,10 +277,12 @@ class verlet_list {
     // Appends the pairs of particle a (in cell order) with the particles
     // [b0, b1) shifted by (sx, sy, sz); the buffer keeps its size between
     // builds (so it is not cleared again each time) and only grows, and a pair is
-    // written before it is known to qualify, so the loop has no branch.
+    // written before it is known to qualify, so the loop has no branch. It
+    // grows by a few thousand entries at a time: the vector doubles its
+    // capacity, but only the entries made are touched (and resident).
     auto pairs_with = [&](std::uint32_t a, std::uint32_t b0, std::uint32_t b1, double sx, double sy, double sz,
                           std::uint8_t code) {
-      if (found.size() < m + (b1 - b0)) found.resize(2 * (m + (b1 - b0)) + 1024);
+      if (found.size() < m + (b1 - b0)) found.resize(m + (b1 - b0) + 4096);
       const double xa = xs_[a] - sx, ya = ys_[a] - sy, za = zs_[a] - sz, ra = rs_[a] + skin;
       const std::uint32_t ia = order[a];
       found_pair* pairs = found.data();

@@ -173,7 +173,7 @@ class particles {
   void truncate(std::size_t n) {
     if (n >= n_) return;
     resize(n);
-    index_valid_ = false;
+    drop_index();
   }
 
   // Raw arrays: size() valid entries followed by padding up to padded_size().
@@ -283,7 +283,7 @@ class particles {
     permute_array(groups_, order, 1);
     permute_array(motion_, order, 1);
     for (auto& a : attached_) permute_array(a.values, order, a.components);
-    index_valid_ = false;
+    drop_index();
   }
 
   // Removes every particle for which pred(index) is true, keeping the order of
@@ -307,7 +307,7 @@ class particles {
     for (auto& a : attached_) compact_array(a.values, keep, a.components);
     n_ = n_new;
     resize(n_new);
-    index_valid_ = false;
+    drop_index();
     return removed;
   }
 
@@ -371,7 +371,7 @@ class particles {
     }
     for (auto& g : group_names_) g = r.get_string("group name");
     n_ = std::size_t(n);
-    index_valid_ = false;
+    drop_index();
     for (std::size_t i = 0; i < n_; ++i) {
       if (id_[i] < 0 || id_[i] >= next_id_) r.fail(detail::concat("particle id ", id_[i], " is out of range"));
       if (!(radius(i) > 0) || !(mass(i) > 0) || type_[i] < 1)
@@ -484,6 +484,13 @@ class particles {
       for (std::size_t c = 0; c < comps; ++c) a[k * comps + c] = a[keep[k] * comps + c];
   }
 
+  // The id index is made again when next asked for; its memory (about 35
+  // bytes a particle) is given back meanwhile, since a run that reorders
+  // its particles may never ask.
+  void drop_index() {
+    decltype(index_)().swap(index_);
+    index_valid_ = false;
+  }
   void ensure_index() const {
     if (index_valid_) return;
     index_.clear();
