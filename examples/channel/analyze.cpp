@@ -130,6 +130,8 @@ int main(int argc, char** argv) try {
     r.bed.source = record;
     r.bed.world = channel_example::resolved_world(meta, world_in.overrides(), "the record", &r.bed.world_source);
     if (meta.count("coulomb")) r.bed.coulomb = meta.at("coulomb");
+    // (a record made before shock wrote it has none: the report says so)
+    if (meta.count("rest_force_N")) r.bed.rest_force = std::stod(meta.at("rest_force_N"));
     r.bed.mean_radius = meta.count("radius_mean") ? std::stod(meta.at("radius_mean")) : r.bed.world.radius;
     r.bed.largest_radius = meta.count("radius_max") ? std::stod(meta.at("radius_max")) : r.bed.world.radius;
   } else {

@@ -484,7 +484,8 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
        << "\nwidth " << bed.width << "\nheight " << bed.height << "\nphi " << bed.phi << "\nparticles "
        << bed.particles << "\nduration " << o.duration << "\ndt " << o.dt << "\nradius_mean "
        << channel_example::exact(bed.mean_radius) << "\nradius_max "
-       << channel_example::exact(bed.largest_radius) << "\nmade_by "
+       << channel_example::exact(bed.largest_radius) << "\nrest_force_N " << channel_example::exact(bed.rest_force)
+       << "\nmade_by "
        << graindem_programs::version_text("shock") << "\n" << o.contact().meta()
        << world.meta();
   ga::record_layout layout{
@@ -980,10 +981,12 @@ inline std::string write_results(const shock_outcome& o, const shock_options& op
       std::snprintf(resettled, sizeof resettled, "; the dump was re-settled for %.3g s at dt = %g s and %s %g N",
                     o.bed.resettled, opt.resettle_dt > 0 ? opt.resettle_dt : opt.dt,
                     o.bed.resettle_reached ? "reached" : "did NOT reach", opt.resettle_threshold);
+    char rest[64] = "not in the record";
+    if (std::isfinite(o.bed.rest_force)) std::snprintf(rest, sizeof rest, "%.3g N per particle", o.bed.rest_force);
     std::snprintf(line, sizeof line,
-                  "  bed at the wave start: mean net force %.3g N per particle (the paper's settling criterion: 1e-11 "
+                  "  bed at the wave start: mean net force %s (the paper's settling criterion: 1e-11 "
                   "N)%s%s\n",
-                  o.bed.rest_force, resettled,
+                  rest, resettled,
                   opt.zero_velocities ? "; every velocity set to zero, then one step, before the wave (--zero-velocities, "
                                         "the authors' script)"
                                       : "");
