@@ -15,22 +15,24 @@ struct whole_bed {
   double sum(double x) const { return sim.decomposition().sum(x); }
   double max(double x) const { return sim.decomposition().max(x); }
   bool root() const { return sim.decomposition().rank() == 0; }
+  // A serial run: its particles are the whole bed.
+  bool holds_whole_bed() const { return sim.decomposition().size() == 1 && sim.share_count() == sim.state().size(); }
   // The whole bed on the root: a serial run's own particles, or `gathered`
   // filled by gather(); null elsewhere.
   const graindem::particles* bed(graindem::particles& gathered) const {
-    if (sim.decomposition().size() == 1 && sim.share_count() == sim.state().size()) return &sim.state();
+    if (holds_whole_bed()) return &sim.state();
     std::vector<double> none;
     return gather(gathered, {}, none) ? &gathered : nullptr;
   }
 
   // The whole bed's particles on the root, in process order (a serial
-  // run's own, copied; bed() gives them without a copy), and with them the values `extra` holds for this
-  // process's share (as many for each particle) into `all_extra`; true on
-  // the root.
+  // run's own, copied; bed() gives them without a copy), and with them the
+  // values `extra` holds for this process's share (as many for each
+  // particle) into `all_extra`; true on the root.
   bool gather(graindem::particles& all, const std::vector<double>& extra, std::vector<double>& all_extra) const {
     const graindem::particles& p = sim.state();
     const std::size_t n = sim.share_count(), rec = p.record_size();
-    if (sim.decomposition().size() == 1 && n == p.size()) {
+    if (holds_whole_bed()) {
       // a serial run's bed is its particles: one copy, not the records
       // packed, gathered and unpacked (three copies of a paper-scale bed)
       all = p;

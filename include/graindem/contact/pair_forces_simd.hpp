@@ -7,8 +7,9 @@
 // takes a contiguous range of rows and, a block of list entries at a time
 // in row order: picks out the overlapping pairs, evaluates them W at a time
 // (W the SIMD width) with the same slot code as the reference loop, and
-// adds each contact to its two particles at once. A particle's own row is complete before any row that
-// has it as partner, so its sum is formed in one order: its own row's
+// adds each contact to its two particles at once. A particle's own row is
+// complete before any row that has it as partner, so its sum is formed in
+// one order: its own row's
 // contacts, then those in which it is the partner, in row order. A partner
 // in an earlier thread's range gets the contact after all threads are done,
 // in thread order, which is again row order.
@@ -195,25 +196,26 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     std::vector<std::uint32_t>& near_list = work.near(t);
     const std::uint32_t entries = detail::search_length(scope, r0, r1, list, near_list);
     std::size_t m = 0, near_found = 0;
+    // the overlapping pairs among entries [q0, q1) of the search, into `found`
+    const auto search = [&]<bool uniform, detail::search_scope s>(std::uint32_t q0, std::uint32_t q1) {
+      return detail::find_contacts<reset_history, W, uniform, s>(r0, q0, q1, list, x, y, z, p[field::radius],
+                                                                 shift.data(), work.near_skin, work.reach, near_list,
+                                                                 near_found, found, history.slots());
+    };
+    const auto search_in = [&]<detail::search_scope s>(std::uint32_t q0, std::uint32_t q1) {
+      return view.uniform ? search.template operator()<true, s>(q0, q1) : search.template operator()<false, s>(q0, q1);
+    };
     // ---- phases 1a and 1b, a block of entries at a time: the block's
     // overlapping pairs, then their evaluation and sums while they are in cache ----
     for (std::uint32_t q0 = 0; q0 < entries; q0 += detail::search_block) {
       const std::uint32_t q1 = std::min(entries, q0 + detail::search_block);
-      const auto search = [&]<bool uniform, detail::search_scope s>() {
-        return detail::find_contacts<reset_history, W, uniform, s>(r0, q0, q1, list, x, y, z, p[field::radius],
-                                                                   shift.data(), work.near_skin, work.reach,
-                                                                   near_list, near_found, found, history.slots());
-      };
-      const auto search_in = [&]<detail::search_scope s>() {
-        return view.uniform ? search.template operator()<true, s>() : search.template operator()<false, s>();
-      };
       std::size_t b = 0;
       if (scope == detail::search_scope::every_pair)
-        b = search_in.template operator()<detail::search_scope::every_pair>();
+        b = search_in.template operator()<detail::search_scope::every_pair>(q0, q1);
       else if (scope == detail::search_scope::near_pairs)
-        b = search_in.template operator()<detail::search_scope::near_pairs>();
+        b = search_in.template operator()<detail::search_scope::near_pairs>(q0, q1);
       else
-        b = search_in.template operator()<detail::search_scope::every_pair_and_near>();
+        b = search_in.template operator()<detail::search_scope::every_pair_and_near>(q0, q1);
       lap(0);
       if (b == 0) continue;
       // pad the last batch with copies of the last contact that store to the spare slot

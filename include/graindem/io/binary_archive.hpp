@@ -19,31 +19,40 @@
 
 namespace graindem::io {
 
-// The bytes are kept in blocks of at most block_size, so a writer that
-// grows to hundreds of megabytes (a paper-scale bed's checkpoint) never
-// reallocates: a single growing array would, at each doubling, hold the
-// old and the new copy at once, three times the content.
-class binary_writer {
+// How values become bytes, for every writer: Sink::append(bytes, count)
+// takes them in order, wherever they go.
+template <class Sink>
+class byte_encoder {
  public:
-  static constexpr std::size_t block_size = std::size_t(4) << 20;
-
   template <class T>
     requires std::is_trivially_copyable_v<T>
   void put(const T& v) {
-    append(reinterpret_cast<const unsigned char*>(&v), sizeof(T));
+    sink().append(reinterpret_cast<const unsigned char*>(&v), sizeof(T));
   }
   template <class Vec>
     requires std::is_trivially_copyable_v<typename Vec::value_type>
   void put_array(const Vec& v) {
     put(std::uint64_t(v.size()));
-    append(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(typename Vec::value_type));
+    sink().append(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(typename Vec::value_type));
   }
   void put_string(std::string_view s) {
     put(std::uint64_t(s.size()));
-    append(reinterpret_cast<const unsigned char*>(s.data()), s.size());
+    sink().append(reinterpret_cast<const unsigned char*>(s.data()), s.size());
   }
   // A tag marks the start of a block, so a reader out of step stops at once.
   void tag(std::string_view name) { put_string(name); }
+
+ private:
+  Sink& sink() { return static_cast<Sink&>(*this); }
+};
+
+// The bytes are kept in blocks of at most block_size, so a writer that
+// grows to hundreds of megabytes (a paper-scale bed's checkpoint) never
+// reallocates: a single growing array would, at each doubling, hold the
+// old and the new copy at once, three times the content.
+class binary_writer : public byte_encoder<binary_writer> {
+ public:
+  static constexpr std::size_t block_size = std::size_t(4) << 20;
 
   std::size_t size() const { return size_; }
   // Calls f(data, count) for the bytes in order, a block at a time.
@@ -61,6 +70,7 @@ class binary_writer {
   }
 
  private:
+  friend class byte_encoder<binary_writer>;
   void append(const unsigned char* b, std::size_t n) {
     size_ += n;
     while (n > 0) {

@@ -56,7 +56,7 @@ inline std::uint64_t fnv1a64(const unsigned char* data, std::size_t n) { return 
 // hashing them (FNV-1a 64), or nowhere, only counting them. A checkpoint
 // section made by one is never held in memory whole (see
 // checkpoint_writer::section_from).
-class stream_writer {
+class stream_writer : public byte_encoder<stream_writer> {
  public:
   // Counts only.
   stream_writer() = default;
@@ -65,22 +65,6 @@ class stream_writer {
   stream_writer& operator=(const stream_writer&) = delete;
   ~stream_writer() { flush(); }
 
-  template <class T>
-    requires std::is_trivially_copyable_v<T>
-  void put(const T& v) {
-    append(reinterpret_cast<const unsigned char*>(&v), sizeof(T));
-  }
-  template <class Vec>
-    requires std::is_trivially_copyable_v<typename Vec::value_type>
-  void put_array(const Vec& v) {
-    put(std::uint64_t(v.size()));
-    append(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(typename Vec::value_type));
-  }
-  void put_string(std::string_view s) {
-    put(std::uint64_t(s.size()));
-    append(reinterpret_cast<const unsigned char*>(s.data()), s.size());
-  }
-  void tag(std::string_view name) { put_string(name); }
   // Raw bytes, as another writer made them.
   void put_bytes(const unsigned char* b, std::size_t n) { append(b, n); }
 
@@ -93,6 +77,7 @@ class stream_writer {
   }
 
  private:
+  friend class byte_encoder<stream_writer>;
   void append(const unsigned char* b, std::size_t n) {
     size_ += n;
     if (!out_) return;
@@ -171,12 +156,10 @@ class checkpoint_writer {
           if (const auto it = sections_.find(name); it != sections_.end()) {
             it->second.for_each_block([&](const unsigned char* d, std::size_t k) { payload.put_bytes(d, k); });
           } else {
-            stream_writer section(out, checksum);
-            payload.flush();
-            streamed_.at(name)(section);
-            section.flush();
-            if (section.size() != n)
-              throw io_error(graindem::detail::message("checkpoint section '", name, "' wrote ", section.size(),
+            const std::uint64_t before = payload.size();
+            streamed_.at(name)(payload);
+            if (payload.size() - before != n)
+              throw io_error(graindem::detail::message("checkpoint section '", name, "' wrote ", payload.size() - before,
                                                        " bytes the second time, ", n, " the first"));
           }
         }
