@@ -226,6 +226,19 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_resume.sh $<TARGET_FILE:shock> $<TARGET_FILE:sweep>
                    ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/resume_smoke)
   set_tests_properties(example_shock_sweep_resume PROPERTIES DEPENDS example_prepare_resume LABELS example)
+  # Stopped by a signal or killed at random moments, resumed: equal to the
+  # unbroken runs bit for bit (four runs of each program here; twenty with
+  # the label faults, docs/reliability.md).
+  add_test(NAME example_kill_resume
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/kill_resume.sh $<TARGET_FILE:prepare> $<TARGET_FILE:shock>
+                   ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/kill_resume 4 1)
+  set_tests_properties(example_kill_resume PROPERTIES DEPENDS example_prepare_resume LABELS example
+                       PASS_REGULAR_EXPRESSION "kill and resume: all 4 shock and 4 prepare runs equal")
+  add_test(NAME example_kill_resume_twenty
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/kill_resume.sh $<TARGET_FILE:prepare> $<TARGET_FILE:shock>
+                   ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_twenty 20 7)
+  set_tests_properties(example_kill_resume_twenty PROPERTIES DEPENDS example_prepare_resume LABELS "slow;faults"
+                       PASS_REGULAR_EXPRESSION "kill and resume: all 20 shock and 20 prepare runs equal")
   # The authors' piston: ploughs removed past the far wall, counted, and resumable.
   add_test(NAME example_shock_ploughs
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/channel/test_ploughs.sh $<TARGET_FILE:shock> ${_smoke}/bed.gdck

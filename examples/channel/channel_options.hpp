@@ -175,7 +175,20 @@ struct run_inputs {
                         "stop after this much wall time with DIR/resume.gdck (continue with --resume)", "s")
         ->check(cli.positive)
         ->group(g);
-    cli.flag("--resume", o.resume, "continue a stopped run from its resume.gdck (the same options)")->group(g);
+    cli.optional_number("--checkpoint-every", o.checkpoint_every,
+                        "write DIR/resume.gdck every this much simulated time after the start and go on (the one "
+                        "before kept as resume.previous.gdck; --resume continues from it after any stop)",
+                        "s")
+        ->check(cli.positive)
+        ->group(g);
+    cli.optional_number("--checkpoint-every-wall", o.checkpoint_every_wall,
+                        "write DIR/resume.gdck every this much wall time and go on (as --checkpoint-every)", "s")
+        ->check(cli.positive)
+        ->group(g);
+    cli.flag("--resume", o.resume,
+             "continue a stopped run from its resume.gdck, or resume.previous.gdck where that one cannot be read "
+             "(the same options)")
+        ->group(g);
 #if defined(GRAINDEM_EXAMPLE_MPI)
     cli.list("--grid", grid_list, "MPI processes along x, y and z (0,0,0: slabs along y)", "PX,PY,PZ", 3)->group(g);
 #endif

@@ -20,7 +20,8 @@
 //                [--preset loose|medium|compact | --rate N] [--particles N]
 //                [--seed S] [--tap SECONDS] [--tap-height H] [--settle-limit S]
 //                [--threshold N] [--threads T] [--dt S] [--from CHECKPOINT [--trim]]
-//                [--stop-after WALL_SECONDS] [--resume CHECKPOINT] [--pour-restitution E] [--torsion-torque]
+//                [--stop-after WALL_SECONDS] [--checkpoint-every S] [--checkpoint-every-wall S]
+//                [--resume CHECKPOINT] [--pour-restitution E] [--torsion-torque]
 //                [--expect-phi PERCENT --tolerance POINTS] [--no-plot]
 //                [the material and world: --sizes, --radius, --density, --youngs-modulus, ...; docs/options.md]
 // (--help lists every option with its unit and default; --config FILE and
@@ -28,9 +29,15 @@
 // --from starts from a poured and trimmed bed (poured.gdck) and skips the
 // pouring; --trim with --from first cuts that bed down to --height (a
 // shallower bed from a deeper one, as the paper trims its poured beds);
-// --stop-after ends the pouring after that much wall time with a checkpoint
-// (partial.gdck) that --resume continues, and prints the throughput and the
-// projected time of the whole pour; --expect-phi makes the exit status
+// --stop-after ends the pouring or the settling after that much wall time
+// with a checkpoint (partial.gdck) that --resume continues, and prints the
+// throughput (and, pouring, the projected time of the whole pour); SIGTERM,
+// SIGINT and SIGUSR1 do the same within 1 ms of simulated time (5 ms while
+// pouring) and end with status 128 + N; --checkpoint-every and
+// --checkpoint-every-wall write partial.gdck periodically and go on (the
+// one before kept as partial.previous.gdck). The resumed preparation equals
+// the unbroken one bit for bit. Tapping has no resumable point: a signal
+// there ends the program with nothing of that stage kept. --expect-phi makes the exit status
 // report whether the interior packing fraction is within --tolerance points
 // of PERCENT (for tests). --pour-restitution is e while pouring (0, the
 // paper's text, by default; its authors' script has 0.06).
@@ -47,6 +54,7 @@
 // (decompose/mpi_slabs.hpp), every process runs the same pour, the settling
 // criterion and all counts are the whole bed's, process 0 writes the files
 // and analyses the bed it wrote.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -62,10 +70,12 @@
 #include <graindem/io/progress.hpp>
 #include <graindem/prepare/channel.hpp>
 
+#include "../common/checkpoint_schedule.hpp"
 #include "../common/command_line.hpp"
 #include "../common/gnuplot.hpp"
 #include "../common/output_file.hpp"
 #include "../common/run_log.hpp"
+#include "../common/stop_signals.hpp"
 #include "cli.hpp"
 #include "contact_choice.hpp"
 #include "program_main.hpp"
@@ -109,6 +119,9 @@ struct options {
   double length = 0.2, width = 0.02, height = 0.05, rate = 0, particles = 0, margin = 0.03;
   double tap = 0, tap_height = 0, settle_limit = 1.0, threshold = 1e-11, dt = 1e-6;
   double stop_after = 0, expect_phi = 0, tolerance = 1.5;
+  // periodic checkpoints (DIR/partial.gdck, the one before kept as partial.previous.gdck) every so
+  // much simulated and wall time, the preparation going on (0: none)
+  double checkpoint_every = 0, checkpoint_every_wall = 0;  // [s]
   channel_example::world world;  // the material, the grains' sizes and gravity (the paper's by default)
   std::string world_source;      // where the world came from, for the report
   std::string provenance;        // the program, version, commit and every option, as TOML
@@ -125,6 +138,23 @@ struct options {
 };
 
 [[noreturn]] void usage(const std::string& why) { channel_cli::usage("prepare", why); }
+
+// The checkpoint to resume from: the one given, or, where it cannot be read
+// (damaged after it was written), the partial.previous.gdck beside it.
+std::string readable_resume(const std::string& given, bool root) {
+  try {
+    const gd::io::checkpoint_reader r(given);
+    return given;
+  } catch (const std::exception& e) {
+    const fs::path previous = fs::path(given).parent_path() / "partial.previous.gdck";
+    std::error_code ec;
+    if (!fs::exists(previous) || fs::equivalent(previous, given, ec)) throw;
+    if (root)
+      std::fprintf(stderr, "prepare --resume: %s cannot be read (%s); going on from the checkpoint before it, %s\n",
+                   given.c_str(), e.what(), previous.string().c_str());
+    return previous.string();
+  }
+}
 
 // The options, or the exit status when the program is to stop here.
 std::variant<options, int> parse(int argc, char** argv, bool root) {
@@ -198,11 +228,26 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
                           ->group(r);
   cli.flag("--trim", o.trim, "with --from: first cut that bed down to --height (a shallower bed from a deeper one)")
       ->group(r);
-  cli.optional_number("--stop-after", o.stop_after, "end the pouring after this much wall time with "
-                                                    "DIR/partial.gdck (continue with --resume)", "s")
+  cli.optional_number("--stop-after", o.stop_after, "end the pouring or the settling after this much wall time "
+                                                    "with DIR/partial.gdck (continue with --resume)", "s")
       ->check(cli.positive)
       ->group(r);
-  cli.text("--resume", o.resume, "continue a stopped pour", "CHECKPOINT")->check(CLI::ExistingFile)->group(r);
+  cli.optional_number("--checkpoint-every", o.checkpoint_every,
+                      "write DIR/partial.gdck every this much simulated time while pouring and settling and go on "
+                      "(the one before kept as partial.previous.gdck)",
+                      "s")
+      ->check(cli.positive)
+      ->group(r);
+  cli.optional_number("--checkpoint-every-wall", o.checkpoint_every_wall,
+                      "write DIR/partial.gdck every this much wall time and go on (as --checkpoint-every)", "s")
+      ->check(cli.positive)
+      ->group(r);
+  cli.text("--resume", o.resume,
+           "continue a stopped pour or settling (DIR/partial.gdck; where it cannot be read, its "
+           "partial.previous.gdck is taken)",
+           "CHECKPOINT")
+      ->check(CLI::ExistingFile)
+      ->group(r);
   cli.optional_number("--expect-phi", o.expect_phi, "exit status 3 unless the interior packing fraction is within "
                                                    "--tolerance points of this", "%")
       ->check(CLI::Range(0.0, 100.0))
@@ -219,6 +264,7 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
   if (const auto done = cli.parse(argc, argv, "prepare --out DIR")) return *done;
   o.plot = !no_plot;
   o.progress = !quiet;
+  if (!o.resume.empty()) o.resume = readable_resume(o.resume, root);
   // a bed continued with --from or --resume keeps the world it was made in, but for the options given
   const std::string& continued = o.resume.empty() ? o.from : o.resume;
   const std::unique_ptr<channel_example::world> recorded =
@@ -373,16 +419,59 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
        .velocity = {0, 0, -2}, .total = total, .rate = rate, .density = o.world.density, .seed = o.seed},
       o.world.size_distribution());
 
+  // the wall clock of this invocation (process 0's decides, so every process stops at the same step)
+  const auto invocation_start = std::chrono::steady_clock::now();
+  auto wall_now = [&] {
+    return whole.max(root ? std::chrono::duration<double>(std::chrono::steady_clock::now() - invocation_start).count()
+                          : 0.0);
+  };
+  // a stop signal on any process stops every one (collective)
+  auto signal_now = [&] { return int(whole.max(double(graindem_programs::stop_signal()))); };
+  graindem_programs::checkpoint_schedule schedule(o.checkpoint_every, o.checkpoint_every_wall, sim.time());
+  const std::string partial_path = (fs::path(o.out) / "partial.gdck").string();
+  const std::string previous_path = (fs::path(o.out) / "partial.previous.gdck").string();
+  // the last two kept: the one being replaced stays whole until the new one is in place
+  auto write_partial = [&](const gd::io::checkpoint_writer& w) {
+    if (!root) return;
+    graindem_programs::keep_as_previous(partial_path, previous_path);
+    w.write(partial_path);
+  };
+  auto pour_checkpoint = [&] {
+    gd::io::checkpoint_writer w;
+    gd::io::put_simulation(w, sim);
+    pour.save_state(w.section("insertion"));
+    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
+                                 o.contact().meta() + o.world.meta());
+    write_partial(w);
+  };
+
+  // a settling stopped part-way goes on from its checkpoint: no pouring or tapping
+  gd::settle_progress settling_at;
+  bool settle_resumed = false;
+  double final_height = o.height;
   if (!o.resume.empty()) {
     gd::io::checkpoint_reader r(o.resume);
     auto s = r.section("simulation");
     sim.load_state(s);
-    auto i = r.section("insertion");
-    pour.load_state(i);
-    report << "resumed pouring from " << o.resume << " at t = " << sim.time() << " s, " << pour.inserted()
-           << " particles inserted\n";
+    if (r.has("settle")) {
+      auto st = r.section("settle");
+      settling_at.load_state(st);
+      final_height = st.get<double>("final height");
+      // the report of the pieces before this one, then this one's
+      const std::string before = st.get_string("report");
+      report.str("");
+      report << before << "resumed settling from " << o.resume << " at t = " << sim.time() << " s, "
+             << sim.time() - settling_at.start_time << " s into the settling\n";
+      settle_resumed = true;
+    } else {
+      auto i = r.section("insertion");
+      pour.load_state(i);
+      report << "resumed pouring from " << o.resume << " at t = " << sim.time() << " s, " << pour.inserted()
+             << " particles inserted\n";
+    }
   }
-  if (o.from.empty()) {
+  if (settle_resumed) {
+  } else if (o.from.empty()) {
     report << "pouring: " << total << " particles at " << rate << " particles/s (preset " << pre.name
            << "), batches of " << pour.batch_size() << " every " << pour.interval() << " s, e = "
            << o.world.pour_restitution << " and eta_r = " << o.world.pour_rolling_damping << " while pouring\n";
@@ -402,19 +491,17 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
       });
       const double done_work = whole.sum(work.work);
       bar.update(std::min(1.0, sim.time() / expected), sim.time(), done_work);
-      // process 0's clock decides, so every process stops at the same step
-      if (o.stop_after > 0 && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after) {
-        gd::io::checkpoint_writer w;
-        gd::io::put_simulation(w, sim);
-        pour.save_state(w.section("insertion"));
-        w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
-                                 o.contact().meta() + o.world.meta());
-        const std::string path = (fs::path(o.out) / "partial.gdck").string();
+      const int signal = signal_now();
+      const double wall = wall_now();
+      if (signal || (o.stop_after > 0 && wall > o.stop_after)) {
+        pour_checkpoint();
+        const std::string& path = partial_path;
         const std::size_t now = sim.total_count();
-        if (!root) return 0;
-        w.write(path);
+        const int status = signal ? graindem_programs::stopped_status(signal) : 0;
+        if (!root) return status;
         const double rate_now = done_work / bar.elapsed();
         const double pour_steps = expected / o.dt, settle_steps = o.settle_limit / o.dt;
+        if (signal) std::printf("\n%s", graindem_programs::stopped_text(signal).c_str());
         std::printf("\nstopped after %.0f s of wall time at t = %.4f s with %zu particles (%zu inserted of %zu): %.2f M "
                     "particle-steps/s.\nProjected at this throughput with all %zu particles: pouring ~%.1f h, settling "
                     "%.2f s ~%.1f h. Continue with --resume %s\n",
@@ -422,10 +509,12 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
                     double(total) * (pour_steps - sim.time() / o.dt) / rate_now / 3600, o.settle_limit,
                     double(total) * settle_steps / rate_now / 3600, path.c_str());
         if (log)
-          log->note("pouring stopped at the wall-time budget with " + std::to_string(now) + " particles: " +
-                    graindem_programs::throughput_text(done_work, bar.elapsed()) + "; continue with --resume");
-        return 0;
+          log->note(std::string("pouring stopped ") + (signal ? "by the signal" : "at the wall-time budget") + " with " +
+                    std::to_string(now) + " particles: " +
+                    graindem_programs::throughput_text(done_work, bar.elapsed()) + "; continue with --resume " + path);
+        return status;
       }
+      if (schedule.due(sim.time(), wall, sim.dt())) pour_checkpoint();
       if (!pour.done()) continue;
       // landed: the last batch has had time to fall to the floor and the bed is nearly still
       const speeds v = bed_speeds(sim, whole);
@@ -455,7 +544,11 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     pour.save_state(w.section("insertion"));
     w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
                                  o.contact().meta() + o.world.meta());
-    if (root) w.write((fs::path(o.out) / "poured.gdck").string());
+    if (root) {
+      w.write((fs::path(o.out) / "poured.gdck").string());
+      // the pour's checkpoints are spent: poured.gdck (--from) goes on from here
+      for (const std::string& p : {partial_path, previous_path}) fs::remove(p);
+    }
   } else {
     gd::io::checkpoint_reader r(o.from);
     auto s = r.section("simulation");
@@ -474,17 +567,25 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     }
   }
 
-  double final_height = o.height;
-  if (o.tap > 0) {
+  if (o.tap > 0 && !settle_resumed) {
     const gd::sheet floor = gd::select_sheet(sim, "tap_floor", 2, 0.0, 2 * R);
     gd::io::progress_bar bar("tapping", progress_out);
     const double t0 = sim.time();
     // the count does not change while tapping: the whole bed's work without a reduction per step
     const double n = double(sim.total_count());
     double tw = 0;
+    // the tapping has no resumable point: a stop signal ends the program here
+    auto no_resume_point = [&](int signal) {
+      throw graindem_programs::stopped_by_signal(
+          signal, "the tapping stage has no resumable point; " +
+                      std::string(o.from.empty() ? "DIR/poured.gdck holds the poured bed (--from it to tap again)"
+                                                 : "tap again --from " + o.from));
+    };
     gd::tap(sim, floor.mask, {.amplitude = 5e-4, .frequency = 30, .duration = o.tap}, [&](const auto& s) {
       tw += n;
       bar.update((s.time() - t0) / o.tap, s.time(), tw);
+      // (this process's signal: a distributed run stops on the process that has it, which ends them all)
+      if (const int signal = graindem_programs::stop_signal()) no_resume_point(signal);
     });
     bar.finish(sim.time(), tw);
     report << "tapping: floor sheet of " << floor.members << " particles, A = 0.5 mm, f = 30 Hz, " << o.tap << " s ("
@@ -497,6 +598,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     while (v.mean >= landed_speed && sim.time() - t_tap < 1.0) {
       sim.run(std::llround(0.005 / o.dt));
       v = bed_speeds(sim, whole);
+      if (const int signal = signal_now()) no_resume_point(signal);
     }
     report << "  " << (v.mean < landed_speed ? "landed" : "still moving (trimmed anyway)") << " "
            << sim.time() - t_tap << " s after the last tap: mean speed " << v.mean << " m/s, max " << v.max
@@ -506,11 +608,25 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     report << "  trim to " << o.tap_height << " m: " << trimmed << " removed, " << sim.total_count() << " remain\n";
   }
 
+  // the prepared bed's meta: what shock and the analyses read from it
+  auto bed_meta = [&] {
+    std::ostringstream m;
+    m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
+      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap
+      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\n" << o.contact().meta() << "made_by " << graindem_programs::version_text("prepare")
+      << "\n" << o.world.meta();
+    return m.str();
+  };
+
   // settle: zero velocities every 25 ms until the mean force criterion
-  gd::io::progress_bar bar("settling", progress_out);
-  const double t_settle = sim.time();
+  if (!settle_resumed) settling_at = gd::settle_progress{};
+  const double t_settle = settle_resumed ? settling_at.start_time : sim.time();
+  gd::io::progress_bar bar("settling", progress_out,
+                           o.settle_limit > 0 ? std::min(1.0, (sim.time() - t_settle) / o.settle_limit) : 0.0);
   const double settling = double(sim.total_count());
-  double sw = 0;
+  // this invocation's particle-steps (its throughput)
+  const double t_piece = sim.time();
+  auto settle_work = [&](double t) { return settling * std::round((t - t_piece) / sim.dt()); };
   // process 0's file; the others' stream stays empty
   std::optional<graindem_programs::output_file> settle_file;
   if (root) settle_file.emplace(fs::path(o.out) / "settle.csv");
@@ -518,14 +634,57 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   std::ostream& settle_csv = settle_file ? static_cast<std::ostream&>(*settle_file) : unwritten;
   settle_csv.precision(17);  // the settling history compared byte for byte between machines
   settle_csv << "time_s,mean_force_N,max_force_N,kinetic_energy_J\n";
+  auto settle_row = [&](const gd::settle_sample& x) {
+    settle_csv << x.time << ',' << x.mean_force << ',' << x.max_force << ',' << x.kinetic_energy << '\n';
+  };
+  for (const gd::settle_sample& x : settling_at.history) settle_row(x);  // a resumed settling's rows so far
+  auto settle_checkpoint = [&] {
+    gd::io::checkpoint_writer w;
+    gd::io::put_simulation(w, sim);
+    auto& st = w.section("settle");
+    settling_at.save_state(st);
+    st.put(final_height);
+    st.put_string(report.str());
+    w.section("meta").put_string(bed_meta());
+    write_partial(w);
+  };
+  int stopped_by = 0;
+  bool out_of_time = false;
   const gd::settle_result sr = gd::settle(
-      sim, {.zero_every = 0.025, .threshold = o.threshold, .time_limit = o.settle_limit},
+      sim, {.zero_every = 0.025, .threshold = o.threshold, .time_limit = o.settle_limit}, settling_at,
       [&](const auto& s, const gd::settle_sample& x) {
-        sw += settling * 0.025 / s.dt();
-        settle_csv << x.time << ',' << x.mean_force << ',' << x.max_force << ',' << x.kinetic_energy << '\n';
-        bar.update((s.time() - t_settle) / o.settle_limit, s.time(), sw);
+        settle_row(x);
+        char v[96];
+        std::snprintf(v, sizeof v, "mean |f| %.3g N, to reach %.3g N", x.mean_force, o.threshold);
+        bar.set_detail(v);
+        bar.update((s.time() - t_settle) / o.settle_limit, s.time(), settle_work(s.time()));
         return true;
-      });
+      },
+      // between zeroings, every 1 ms of simulated time: a stop, the wall-time budget, a periodic checkpoint
+      [&](const auto& s) {
+        stopped_by = signal_now();
+        const double wall = wall_now();
+        out_of_time = o.stop_after > 0 && wall > o.stop_after;
+        const bool stop = stopped_by != 0 || out_of_time;
+        if (stop || schedule.due(s.time(), wall, s.dt())) settle_checkpoint();
+        return stop;
+      },
+      std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt())));
+  const double sw = settle_work(sim.time());
+  if (sr.stopped) {
+    bar.stop(std::min(1.0, sr.elapsed / o.settle_limit), sim.time(), sw);
+    if (settle_file) settle_file->finish();
+    const int status = stopped_by ? graindem_programs::stopped_status(stopped_by) : 0;
+    if (!root) return status;
+    const std::string why = stopped_by ? graindem_programs::stopped_text(stopped_by) : "at the wall-time budget";
+    std::printf("\nsettling stopped %s at t = %.4f s, %.4f s into it: %s. Continue with --resume %s\n", why.c_str(),
+                sim.time(), sr.elapsed, graindem_programs::throughput_text(sw, bar.elapsed()).c_str(),
+                partial_path.c_str());
+    if (log)
+      log->note("settling stopped " + why + " " + std::to_string(sr.elapsed) + " s into it: " +
+                graindem_programs::throughput_text(sw, bar.elapsed()) + "; continue with --resume " + partial_path);
+    return status;
+  }
   bar.finish(sim.time(), sw);
   if (settle_file) settle_file->finish();
   report << "settling: " << (sr.settled ? "reached" : "did not reach") << " mean |f| < " << o.threshold << " N after "
@@ -537,14 +696,12 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   {
     gd::io::checkpoint_writer w;
     gd::io::put_simulation(w, sim);
-    std::ostringstream m;
-    m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
-      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap
-      << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\n" << o.contact().meta() << "made_by " << graindem_programs::version_text("prepare")
-      << "\n" << o.world.meta();
-    w.section("meta").put_string(m.str());
+    w.section("meta").put_string(bed_meta());
     if (root) w.write(bed_path);
   }
+  // done: the checkpoints of its pieces are spent
+  if (root)
+    for (const std::string& p : {partial_path, previous_path}) fs::remove(p);
   const std::size_t lost = std::size_t(whole.sum(double(sim.lost().size())));
   // the bed as written, whole on process 0
   gd::particles gathered;
@@ -595,6 +752,10 @@ int main(int argc, char** argv) {
     std::optional<graindem_programs::run_log> log;
     graindem_programs::open_run_log(log, channel_example::is_root(), o.out, argc, argv,
                                     graindem_programs::version_text("prepare"));
+    if (const std::string n = graindem_programs::threads_note(o.threads); !n.empty() && log) {
+      std::fprintf(stderr, "prepare: %s\n", n.c_str());
+      log->note(n);
+    }
     const int status = channel_example::with_laws(o.contact(), [&](const auto& laws, const auto& materials) {
 #if defined(GRAINDEM_EXAMPLE_MPI)
       auto sim = gd::channel::make(gd::mpi_slabs(MPI_COMM_WORLD, {}), gd::particles{}, geo, materials(o.world, true),
@@ -604,7 +765,13 @@ int main(int argc, char** argv) {
 #endif
       return prepare(sim, o, log ? &*log : nullptr, materials);
     });
-    if (log) log->finish(status);
+    if (log) {
+      const int sig = graindem_programs::stop_signal();
+      if (sig && status == graindem_programs::stopped_status(sig))
+        log->finish(graindem_programs::stopped_text(sig), status);
+      else
+        log->finish(status);
+    }
     return status;
   });
 }

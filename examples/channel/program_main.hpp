@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <exception>
 
+#include "../common/stop_signals.hpp"
+
 namespace channel_example {
 
 // Whether this process writes the files and prints (process 0; a serial program always).
@@ -26,14 +28,21 @@ inline bool is_root() {
 
 // Runs program(argc, argv) -> exit status; an exception is printed and
 // gives status 1 (under MPI it stops every process: a failure on one only,
-// a file it cannot write, must not leave the others waiting).
+// a file it cannot write, must not leave the others waiting). SIGTERM,
+// SIGINT and SIGUSR1 are caught (stop_signals.hpp): the program stops at
+// its next resumable point; one thrown out of a stage without such a point
+// (stopped_by_signal) ends it with 128 + N.
 template <class Program>
 int run_main(int argc, char** argv, Program&& program) {
 #if defined(GRAINDEM_EXAMPLE_MPI)
   MPI_Init(&argc, &argv);
+  graindem_programs::catch_stop_signals();
   int status = 1;
   try {
     status = program(argc, argv);
+  } catch (const graindem_programs::stopped_by_signal& e) {
+    if (is_root()) std::fprintf(stderr, "%s\n", e.what());
+    status = graindem_programs::stopped_status(e.signal);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);
@@ -43,8 +52,12 @@ int run_main(int argc, char** argv, Program&& program) {
   MPI_Finalize();
   return worst;
 #else
+  graindem_programs::catch_stop_signals();
   try {
     return program(argc, argv);
+  } catch (const graindem_programs::stopped_by_signal& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return graindem_programs::stopped_status(e.signal);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;

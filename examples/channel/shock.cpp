@@ -20,7 +20,7 @@
 //              [--fit position|time]
 //              [--dump-at T1,T2,...] [--vtk] [--tracers ID1,ID2,...] [--no-plot]
 //              [--expect-acoustic TOL] [--expect-dz-above MM] [--expect-dz-below MM]
-//              [--stop-after WALL_SECONDS] [--resume]
+//              [--stop-after WALL_SECONDS] [--checkpoint-every S] [--checkpoint-every-wall S] [--resume]
 // (--help lists every option with its unit and default; --config FILE and
 // --write-config FILE read and write them as TOML, examples/common/command_line.hpp)
 // --dt is the shock's step (the paper's 1e-6 s by default); a checkpoint
@@ -28,7 +28,14 @@
 // one. --stop-after ends the run after that much wall time with
 // DIR/resume.gdck; the same command with --resume continues it (the sensor
 // record is cut back to the checkpoint and appended to), and the finished
-// run equals an unbroken one bit for bit. The run stops, leaving DIR/stopped.gdck, if a contact overlaps by more than
+// run equals an unbroken one bit for bit. SIGTERM, SIGINT and SIGUSR1 (a
+// scheduler's stop) do the same within 1 ms of simulated time and end with
+// status 128 + N (a second signal ends it at once); a signal while a dump is
+// re-settled ends the run with nothing kept (that stage has no resumable
+// point). --checkpoint-every S (simulated, after the start) and
+// --checkpoint-every-wall S write resume.gdck and go on, the one before kept
+// as resume.previous.gdck, which --resume takes where resume.gdck cannot be
+// read. The run stops, leaving DIR/stopped.gdck, if a contact overlaps by more than
 // --max-overlap (0.3) of the radius, checked every --guard-every (1000) steps. A dump (no contact history) is settled first as prepare
 // settles (velocities zeroed every 25 ms) until the mean net force per
 // particle is below --resettle-threshold (1e-11 N) or for at most --resettle
@@ -141,8 +148,10 @@ int shock_program(int argc, char** argv) {
   bool both_ends = false, no_frozen_floor = false;
   cli.flag("--both-ends", both_ends, "a source at each end wall")->group(b);
   cli.flag("--no-frozen-floor", no_frozen_floor, "leave the floor sheet free")->group(b);
-  cli.number("--half-depth", o.source.half_depth, "the top and bottom halves' depth", "m")->check(cli.positive)->group(b);
-  cli.number("--frequency", o.frequency, "the bender's frequency", "Hz")->check(cli.positive)->group(b);
+  cli.number("--half-depth", o.source.half_depth, "the top and bottom halves' depth (--variant top|bottom)", "m")
+          ->check(cli.positive)
+          ->group(b);
+  cli.number("--frequency", o.frequency, "the bender's frequency (S waves)", "Hz")->check(cli.positive)->group(b);
   cli.number("--resettle", o.resettle, "a dump (no contact history) settles for at most this long", "s")
       ->check(cli.non_negative)
       ->group(b);
@@ -215,6 +224,29 @@ int shock_program(int argc, char** argv) {
                    : variant == "bottom" ? w::extent::bottom_half
                                          : w::extent::full;
   if (both_ends) o.source.where = w::ends::both;
+  // an option that cannot act in this run is refused, not left unused
+  auto text = [](double v) {
+    std::ostringstream t;
+    t << v;
+    return t.str();
+  };
+  for (const double at : o.dump_at)
+    if (at > o.duration)
+      channel_cli::usage(program, "--dump-at " + text(at) + " s is past the run's end (--duration " + text(o.duration) +
+                                      " s): that dump would never be written");
+  // (another value than the default: a file from --write-config holds every default)
+  const shock_example::shock_options defaults;
+  if (o.wave == 'P' && o.frequency != defaults.frequency)
+    channel_cli::usage(program, "--frequency sets the bender's period (an S wave); the piston of a P wave has none");
+  if (o.source.half_depth != defaults.source.half_depth && variant != "top" && variant != "bottom")
+    channel_cli::usage(program, "--half-depth sets the depth of the top and bottom halves (--variant top or bottom); "
+                                "--variant " + variant + " has none");
+  if (o.pause_at > 0 && o.pause_at >= o.duration)
+    channel_cli::usage(program, "--pause-at " + text(o.pause_at) + " s is not before the run's end (--duration " +
+                                    text(o.duration) + " s): it would never pause");
+  if (o.checkpoint_every > 0 && o.checkpoint_every >= o.duration)
+    channel_cli::usage(program, "--checkpoint-every " + text(o.checkpoint_every) + " s is not shorter than the run (--duration " +
+                                    text(o.duration) + " s): no checkpoint would be written");
   o.source.freeze_floor = !no_frozen_floor;
   const bool plot = !no_plot;
 #if defined(GRAINDEM_EXAMPLE_MPI)
@@ -222,6 +254,10 @@ int shock_program(int argc, char** argv) {
 #endif
   std::optional<graindem_programs::run_log> log;
   graindem_programs::open_run_log(log, is_root(), o.out, argc, argv, graindem_programs::version_text(program));
+  if (const std::string n = graindem_programs::threads_note(o.threads); !n.empty() && is_root()) {
+    std::fprintf(stderr, "shock: %s\n", n.c_str());
+    log->note(n);
+  }
 
 #if defined(GRAINDEM_EXAMPLE_MPI)
   const shock_example::shock_outcome r =
@@ -237,17 +273,26 @@ int shock_program(int argc, char** argv) {
               std::to_string(r.piece_rebuilds ? r.piece_steps / std::int64_t(r.piece_rebuilds) : r.piece_steps) +
               " steps)");
   if (r.stopped) {
-    char at[64];
+    char at[96];
     std::snprintf(at, sizeof at, "at t = %.6g s (--pause-at)", r.paused_at);
-    const std::string why = r.paused ? at : "at the wall-time budget";
+    if (r.signal) std::snprintf(at, sizeof at, "by signal %d (%s) at t = %.6g s", r.signal,
+                                graindem_programs::signal_name(r.signal).c_str(), r.paused_at);
+    const std::string why = r.paused || r.signal ? at : "at the wall-time budget";
     std::printf("shock: stopped %s after %.0f s of wall time, %.1f %% of the run, with %s; continue with the same "
                 "options and --resume\n",
                 why.c_str(), r.wall, 100 * r.progress_fraction, r.resume_path.c_str());
     log->note("stopped " + why + ", " + std::to_string(100 * r.progress_fraction) + " % of the run; " +
               "continue with the same options and --resume");
+    if (r.signal) {
+      const int status = graindem_programs::stopped_status(r.signal);
+      log->finish(graindem_programs::stopped_text(r.signal), status);
+      return status;
+    }
     log->finish(0);
     return 0;
   }
+  if (r.checkpoints_written)
+    log->note(std::to_string(r.checkpoints_written) + " periodic checkpoints written in this piece (removed at the end)");
   const std::string report = shock_example::write_results(r, o, o.out);
   std::fputs(report.c_str(), stdout);
   std::printf("  files: %s/{sensors.gdsn,arrivals.csv,depth.csv,profile.csv,dilation.csv,height_vs_time.csv,summary.csv,report.txt,"

@@ -28,9 +28,12 @@
 #include <graindem/prepare/channel.hpp>
 #include <graindem/prepare/settle.hpp>
 
+#include "../common/checkpoint_schedule.hpp"
 #include "../common/output_file.hpp"
+#include "../common/stop_signals.hpp"
 #include "cli.hpp"
 #include "contact_choice.hpp"
+#include "program_main.hpp"
 #include "whole_bed.hpp"
 #include "world_options.hpp"
 
@@ -84,6 +87,11 @@ struct shock_options {
   // resume.gdck (0: none); not part of the run's identity, so a run paused
   // for a first analysis goes on with --resume toward its --duration
   double pause_at = 0;
+  // a resumable checkpoint (DIR/resume.gdck, the one before it kept as
+  // DIR/resume.previous.gdck) every so much simulated time after the start
+  // and every so much wall time (0: none), the run going on; like pause_at,
+  // not part of the run's identity
+  double checkpoint_every = 0, checkpoint_every_wall = 0;  // [s]
   bool resume = false;
   // the material and gravity: the bed's recorded world (the paper's for a
   // bed that records none, or a dump) with these "world.<key>" values over
@@ -133,6 +141,8 @@ struct shock_outcome {
   // stopped at the wall-time budget or at --pause-at (paused): nothing
   // analysed, continue from resume_path
   bool stopped = false, paused = false;
+  int signal = 0;        // the signal that stopped it (stop_signals.hpp), 0: none
+  std::size_t checkpoints_written = 0;  // periodic checkpoints in this piece (--checkpoint-every)
   double paused_at = 0;  // [s] after the shock start
   std::string resume_path;
   double progress_fraction = 0;
@@ -362,11 +372,22 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   std::optional<gd::io::checkpoint_reader> ck;
   std::optional<gd::io::dump_frame> frame;
   std::optional<resume_point> resumed;
+  const std::string previous_path = (fs::path(o.out) / "resume.previous.gdck").string();
   if (o.resume) {
-    if (!fs::exists(resume_path))
+    if (!fs::exists(resume_path) && !fs::exists(previous_path))
       throw gd::configuration_error(gd::detail::message("shock --resume: ", resume_path,
                                                         " does not exist (the run was not stopped, or finished)"));
-    ck.emplace(resume_path);
+    // the newest intact checkpoint: resume.gdck, or where it cannot be read
+    // (damaged after it was written) the one before it
+    try {
+      ck.emplace(resume_path);
+    } catch (const std::exception& e) {
+      if (!fs::exists(previous_path)) throw;
+      if (channel_example::is_root())
+        std::fprintf(stderr, "shock --resume: %s cannot be read (%s); going on from the checkpoint before it, %s\n",
+                     resume_path.c_str(), e.what(), previous_path.c_str());
+      ck.emplace(previous_path);
+    }
     resumed = read_resume_point(*ck, o);
     bed = resumed->bed;
     so.dt = gd::saved_time_step(ck->section("simulation"));
@@ -428,8 +449,32 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     // the bed settles to the criterion
     const double shock_dt = sim.dt();
     if (o.resettle_dt > 0 && o.resettle_dt != shock_dt) sim.set_time_step(o.resettle_dt);
+    // its progress shown (it can take longer than the wave), and a stop
+    // signal honoured within 1 ms of simulated time, though with nothing
+    // kept: this stage has no resumable point
+    gd::io::progress_bar bar("re-settling the dump", root && o.progress ? stderr : nullptr);
+    const double t_start = sim.time(), n = whole.sum(double(sim.share_count()));
+    gd::settle_progress at;
     const gd::settle_result sr = gd::settle(
-        sim, {.zero_every = std::min(0.025, o.resettle), .threshold = o.resettle_threshold, .time_limit = o.resettle});
+        sim, {.zero_every = std::min(0.025, o.resettle), .threshold = o.resettle_threshold, .time_limit = o.resettle},
+        at,
+        [&](const auto& s, const gd::settle_sample& x) {
+          char v[96];
+          std::snprintf(v, sizeof v, "mean |f| %.3g N, to reach %.3g N", x.mean_force, o.resettle_threshold);
+          bar.set_detail(v);
+          bar.update((s.time() - t_start) / o.resettle, s.time(), n * std::round((s.time() - t_start) / s.dt()));
+          return true;
+        },
+        [&](const auto& s) {
+          bar.update((s.time() - t_start) / o.resettle, s.time(), n * std::round((s.time() - t_start) / s.dt()));
+          if (const int signal = int(whole.max(double(graindem_programs::stop_signal()))))
+            throw graindem_programs::stopped_by_signal(
+                signal, "the re-settling of a dump has no resumable point; nothing of this run is kept (start it "
+                        "again, or give shock a settled checkpoint, prepare --from the dump's bed)");
+          return false;
+        },
+        std::max<std::int64_t>(1, std::llround(1e-3 / sim.dt())));
+    bar.finish(sim.time(), n * std::round((sim.time() - t_start) / sim.dt()));
     if (sim.dt() != shock_dt) sim.set_time_step(shock_dt);
     bed.resettled = sr.elapsed;
     bed.resettle_reached = sr.settled;
@@ -604,6 +649,9 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   channel_example::counter work;
   // ploughs past the far wall removed so far, on this process (a resumed run's on process 0)
   double ploughs_removed = resumed && root ? double(resumed->ploughs_removed) : 0;
+  // the periodic checkpoints (--checkpoint-every, --checkpoint-every-wall), at multiples of the period after the start
+  graindem_programs::checkpoint_schedule schedule(o.checkpoint_every, o.checkpoint_every_wall, sim.time() - t0);
+  std::size_t checkpoints_written = 0;
   while (done < steps) {
     const std::int64_t n = std::min(chunk, steps - done);
     gd::run_guarded(sim, n, guard, (fs::path(o.out) / "stopped.gdck").string(), [&](auto& s) {
@@ -635,7 +683,13 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     // process 0's clock decides, so every process stops at the same step
     // (the simulated clock is the same on every process; the wall clock is process 0's)
     const bool pause = o.pause_at > 0 && sim.time() - t0 >= o.pause_at - 0.5 * sim.dt();
-    if (done < steps && (pause || (o.stop_after > 0 && whole.max(root ? bar.elapsed() : 0.0) > o.stop_after))) {
+    // a stop signal on any process stops every one at this step
+    const int signal = int(whole.max(double(graindem_programs::stop_signal())));
+    const double wall_now = whole.max(root ? bar.elapsed() : 0.0);
+    const bool out_of_time = o.stop_after > 0 && wall_now > o.stop_after;
+    const bool stop = done < steps && (pause || out_of_time || signal != 0);
+    const bool periodic = done < steps && schedule.due(sim.time() - t0, wall_now, sim.dt());
+    if (stop || periodic) {
       const resume_point at{.bed = bed, .started = out.started, .t0 = t0, .done = done, .next_dump = next_dump,
                             .samples = sensors.record().samples(), .wall = wall_before + whole.max(bar.elapsed()),
                             .work = work_before + whole.sum(work.work), .start = start};
@@ -647,9 +701,16 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
       if (o.source.floor_in_piston) w.section("ploughs").put(std::uint64_t(removed));
       if (bed.torsion_torque >= 0) w.section("bed contact").put(std::int32_t(bed.torsion_torque));
       w.section("meta").put_string(layout.meta);
-      if (root) w.write(resume_path);
+      if (root) {
+        // the last two kept: the one being replaced stays whole until the new one is in place
+        graindem_programs::keep_as_previous(resume_path, previous_path);
+        w.write(resume_path);
+      }
+      ++checkpoints_written;
+      if (!stop) continue;
       out.stopped = true;
-      out.paused = pause;
+      out.paused = pause && signal == 0;
+      out.signal = signal;
       out.paused_at = sim.time() - t0;
       out.work = at.work;
       out.piece_steps = done - done_before;
@@ -687,7 +748,11 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     w.section("meta").put_string(layout.meta);
     if (root) w.write((fs::path(o.out) / "final.gdck").string());
   }
-  if (root && resumed) fs::remove(resume_path);
+  // finished: the checkpoints of its pieces are spent
+  if (root)
+    for (const std::string& p : {resume_path, previous_path})
+      if (resumed || checkpoints_written) fs::remove(p);
+  out.checkpoints_written = checkpoints_written;
 
   out.record = sensors.record();
   ga::shock_analysis_params ap = o.analysis;

@@ -143,10 +143,13 @@ int sweep_program(int argc, char** argv) {
     if (log) log->note(s);
   };
   // the tables closed with their write errors checked, then the log's end
-  auto done = [&](int s) {
+  auto done = [&](int s, int signal = 0) {
     for (auto* f : {&runs_file, &sweep_file})
       if (*f && (*f)->is_open()) (*f)->finish();
-    if (log) log->finish(s);
+    if (log) {
+      if (signal) log->finish(graindem_programs::stopped_text(signal), s);
+      else log->finish(s);
+    }
     return s;
   };
   runs << "bed," << shock_example::summary_header() << '\n';
@@ -208,13 +211,14 @@ int sweep_program(int argc, char** argv) {
       const shock_example::shock_outcome r = shock_example::run_shock(o);
 #endif
       note(std::string(dir) + (o.resume ? " (resumed)" : "") + ": " + graindem_programs::throughput_text(r.work, r.wall) +
-           (r.stopped ? ", stopped at the budget" : ""));
+           (r.signal ? ", " + graindem_programs::stopped_text(r.signal) : r.stopped ? ", stopped at the budget" : ""));
       if (r.stopped) {
         if (root)
-          std::printf("sweep: stopped after %.0f s of wall time in v_p = %g m/s on %s (%.1f %% of that run); continue "
-                      "with the same options and --resume\n",
+          std::printf("sweep: stopped %s after %.0f s of wall time in v_p = %g m/s on %s (%.1f %% of that run); "
+                      "continue with the same options and --resume\n",
+                      r.signal ? graindem_programs::stopped_text(r.signal).c_str() : "at the budget",
                       agreed_elapsed(started), v, o.bed.c_str(), 100 * r.progress_fraction);
-        return done(0);
+        return r.signal ? done(graindem_programs::stopped_status(r.signal), r.signal) : done(0);
       }
       if (root) shock_example::write_results(r, o, o.out);
       add_run(beds[b], shock_example::summary_of(r, o.wave, v));

@@ -7,16 +7,24 @@
 // run used (--write-config FILE, read back by --config), and refuses an
 // unknown option, a malformed or non-finite number, a negative or fractional
 // count and a choice outside its list, naming the option, with exit status 2.
+// A --config file is checked line by line before it is read: a key this
+// program does not have (with the nearest one it has), a key given twice, a
+// value of the wrong kind (text for a number, a word for a flag) and a
+// syntax error (an unterminated string or list, a line without `=`) are
+// refused naming the file, the line and the key, so a misspelt option can
+// never run on silently with its default.
 //
 //   graindem_programs::command_line cli("settle_channel", "The quick-start run ...");
 //   cli.number("--length", length, "channel length along y", "m")->check(cli.positive);
 //   cli.count("--seed", seed, "random seed");
 //   if (const auto done = cli.parse(argc, argv)) return *done;
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -80,13 +88,14 @@ class command_line {
   template <class T>
   CLI::Option* number(const std::string& flags, T& value, const std::string& what, const std::string& unit = "") {
     static_assert(std::is_floating_point_v<T>);
-    return app_.add_option(flags, value, what)->check(finite)->type_name(unit.empty() ? "X" : "[" + unit + "]");
+    return kind(app_.add_option(flags, value, what)->check(finite)->type_name(unit.empty() ? "X" : "[" + unit + "]"),
+                value_kind::number);
   }
   // A whole number >= 0, written in decimal (no sign, no fraction, no hexadecimal).
   template <class T>
   CLI::Option* count(const std::string& flags, T& value, const std::string& what) {
     static_assert(std::is_integral_v<T>);
-    return app_.add_option(flags, value, what)->check(whole)->type_name("N");
+    return kind(app_.add_option(flags, value, what)->check(whole)->type_name("N"), value_kind::count);
   }
   // One of a list of words.
   CLI::Option* choice(const std::string& flags, std::string& value, const std::vector<std::string>& words,
@@ -126,6 +135,7 @@ class command_line {
     else o->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     if constexpr (std::is_floating_point_v<T>) o->check(finite);
     if constexpr (std::is_integral_v<T>) o->check(whole);
+    if constexpr (std::is_arithmetic_v<T>) kind(o, value_kind::numbers);
     return without_default(o);
   }
 
@@ -141,7 +151,7 @@ class command_line {
     return without_default(o);
   }
   CLI::Option* flag(const std::string& flags, bool& value, const std::string& what) {
-    return app_.add_flag(flags, value, what);
+    return kind(app_.add_flag(flags, value, what), value_kind::flag);
   }
 
   // Parses the command line. Returns the exit status when the program is to
@@ -155,6 +165,17 @@ class command_line {
       std::cout << app_.help() << "\n" << name_ << " with no arguments shows this; to run with every default: "
                 << bare_hint << "\n";
       return 0;
+    }
+    for (int k = 1; k < argc; ++k) {
+      const std::string a = argv[k];
+      std::string file;
+      if (a == "--config" && k + 1 < argc) file = argv[k + 1];
+      else if (a.rfind("--config=", 0) == 0) file = a.substr(9);
+      if (file.empty()) continue;
+      const std::string why = config_problem(file);
+      if (why.empty()) continue;
+      if (root_) std::cerr << name_ << ": " << why << "\n(" << name_ << " --help lists the options)\n";
+      return 2;
     }
     try {
       app_.parse(argc, argv);
@@ -211,10 +232,153 @@ class command_line {
                                     "", "non-negative"};
 
  private:
+  // What a --config value must be, for the options made by the helpers above.
+  enum class value_kind { number, count, numbers, flag };
+  CLI::Option* kind(CLI::Option* o, value_kind k) {
+    for (const std::string& n : o->get_lnames()) kinds_[n] = k;
+    return o;
+  }
+
+  static std::string trimmed(const std::string& t) {
+    const auto a = t.find_first_not_of(" \t\r"), b = t.find_last_not_of(" \t\r");
+    return a == std::string::npos ? std::string{} : t.substr(a, b - a + 1);
+  }
+  // The number of single-character edits between two names.
+  static std::size_t edits(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
+  }
+
+  // The first problem of the --config file `path`, as "FILE:LINE: ...", or
+  // empty. The values CLI11 reads: `key = value`, a value a number, a word,
+  // a "string" or a [list, of, them], `#` starting a comment.
+  std::string config_problem(const std::string& path) const {
+    std::ifstream in(path);
+    if (!in) return "--config: cannot read '" + path + "'";
+    std::map<std::string, const CLI::Option*> known;
+    for (const CLI::Option* o : app_.get_options()) {
+      if (!o->get_configurable()) continue;
+      for (const std::string& n : o->get_lnames()) known[n] = o;
+      if (o->get_lnames().empty() && !o->get_single_name().empty()) known[o->get_single_name()] = o;  // a positional
+    }
+    std::map<std::string, std::size_t> seen;
+    std::string raw;
+    for (std::size_t line = 1; std::getline(in, raw); ++line) {
+      const std::string at = path + ":" + std::to_string(line) + ": ";
+      const std::string l = trimmed(raw);
+      if (l.empty() || l[0] == '#' || l[0] == ';') continue;
+      if (l[0] == '[') return at + "'" + l + "': sections are not options of " + name_ + " (its options are all at the top level)";
+      const auto eq = l.find('=');
+      if (eq == std::string::npos) return at + "'" + l + "' is not `key = value`";
+      const std::string key = trimmed(l.substr(0, eq));
+      std::string value = trimmed(l.substr(eq + 1));
+      if (key.empty()) return at + "a value without a key";
+      // the value's text, its comment cut off; strings and lists closed
+      std::vector<std::string> items;
+      bool quoted = false;
+      auto read_item = [&](std::size_t& i, const std::string& enders) -> std::string {
+        while (i < value.size() && (value[i] == ' ' || value[i] == '\t')) ++i;
+        if (i < value.size() && (value[i] == '"' || value[i] == '\'')) {
+          const char q = value[i];
+          std::string t;
+          for (++i; i < value.size() && value[i] != q; ++i) {
+            if (value[i] == '\\' && i + 1 < value.size()) ++i;
+            t += value[i];
+          }
+          if (i >= value.size()) throw std::string("the string of '" + key + "' is not closed (a " + std::string(1, q) + " is missing)");
+          ++i;
+          quoted = true;
+          return t;
+        }
+        const std::size_t start = i;
+        while (i < value.size() && enders.find(value[i]) == std::string::npos && value[i] != '#') ++i;
+        return trimmed(value.substr(start, i - start));
+      };
+      try {
+        std::size_t i = 0;
+        if (!value.empty() && value[0] == '[') {
+          ++i;
+          while (true) {
+            while (i < value.size() && (value[i] == ' ' || value[i] == '\t')) ++i;
+            if (i < value.size() && value[i] == ']') break;
+            items.push_back(read_item(i, ",]"));
+            while (i < value.size() && (value[i] == ' ' || value[i] == '\t')) ++i;
+            if (i < value.size() && value[i] == ',') {
+              ++i;
+              continue;
+            }
+            if (i < value.size() && value[i] == ']') break;
+            throw std::string("the list of '" + key + "' is not closed (a ] is missing)");
+          }
+          ++i;
+        } else {
+          items.push_back(read_item(i, ""));
+        }
+        const std::string rest = trimmed(value.substr(std::min(i, value.size())));
+        if (!rest.empty() && rest[0] != '#')
+          throw std::string("'" + rest + "' after the value of '" + key + "' (one value per line; a comment starts with #)");
+      } catch (const std::string& why) {
+        return at + why;
+      }
+      const auto found = known.find(key);
+      if (found == known.end()) {
+        std::string nearest;
+        std::size_t best = 4;  // at most three edits away counts as a misspelling
+        for (const auto& [n, o] : known)
+          if (const std::size_t d = edits(key, n); d < best) {
+            best = d;
+            nearest = n;
+          }
+        return at + "'" + key + "' is not an option of " + name_ +
+               (nearest.empty() ? std::string(" (") + name_ + " --help lists them)" : "; did you mean '" + nearest + "'?");
+      }
+      const std::string& name =
+          found->second->get_lnames().empty() ? found->second->get_single_name() : found->second->get_lnames().front();
+      if (const auto first = seen.find(name); first != seen.end())
+        return at + "'" + key + "' is given twice (first on line " + std::to_string(first->second) + ")";
+      seen[name] = line;
+      const auto k = kinds_.find(name);
+      if (k == kinds_.end()) continue;
+      auto wrong = [&](const std::string& what) {
+        return at + "'" + key + "' takes " + what + ", not '" + value + "'";
+      };
+      if (k->second == value_kind::flag) {
+        if (items.size() != 1 || quoted || !(items[0] == "true" || items[0] == "false" || items[0] == "1" || items[0] == "0"))
+          return wrong("true or false");
+        continue;
+      }
+      if (quoted) return wrong(k->second == value_kind::numbers ? "numbers (a [list] of them)" : "a number, unquoted");
+      if (k->second != value_kind::numbers && items.size() != 1) return wrong("one number");
+      for (const std::string& item : items) {
+        // a list option may also be written "0.1,0.2" as on the command line
+        std::stringstream parts(item);
+        for (std::string part; std::getline(parts, part, k->second == value_kind::numbers ? ',' : '\0');) {
+          part = trimmed(part);
+          const bool ok = k->second == value_kind::count
+                              ? !part.empty() && part.find_first_not_of("0123456789") == std::string::npos
+                              : detail::finite_text(part);
+          if (!ok) return wrong(k->second == value_kind::count ? "a whole number >= 0" : "a finite number");
+        }
+      }
+    }
+    return {};
+  }
+
   CLI::App app_;
   std::string name_;
   std::string write_config_;
   bool root_ = true;
+  std::map<std::string, value_kind> kinds_;
 };
 
 }  // namespace graindem_programs

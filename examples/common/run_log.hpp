@@ -20,6 +20,8 @@
 #include <string>
 #include <thread>
 
+#include "stop_signals.hpp"
+
 namespace graindem_programs {
 
 // One argument as a POSIX shell reads it back: unchanged when it holds only
@@ -40,6 +42,15 @@ inline std::string throughput_text(double work, double wall) {
   std::snprintf(b, sizeof b, "%.4g particle-steps in %.1f s of wall time, %.2f million particle-steps/s", work, wall,
                 wall > 0 ? work / wall / 1e6 : 0.0);
   return b;
+}
+
+// A line for the log and the error output when more threads are asked for
+// than the machine has (they would share its cores), else empty.
+inline std::string threads_note(int threads) {
+  const unsigned have = std::thread::hardware_concurrency();
+  if (threads <= 0 || have == 0 || unsigned(threads) <= have) return {};
+  return "--threads " + std::to_string(threads) + " on a machine with " + std::to_string(have) +
+         " hardware threads: the threads share its cores, and the run is no faster for the extra ones";
 }
 
 inline std::string typed_command(int argc, char** argv) {
@@ -79,8 +90,9 @@ class run_log {
   ~run_log() {
     // left without finish(): an error is on its way out (run_main prints it)
     if (!finished_)
-      finish(std::uncaught_exceptions() > exceptions_ ? "stopped by an error (the program's error output says which)"
-                                                      : "ended without an exit status");
+      finish(std::uncaught_exceptions() <= exceptions_ ? "ended without an exit status"
+             : stop_signal() ? stopped_text(stop_signal()) + " in a stage without a resumable point (the program's error output says what was kept)"
+                             : "stopped by an error (the program's error output says which)");
   }
 
   // A line, stamped with the wall time since the start.
@@ -92,6 +104,8 @@ class run_log {
     out_.flush();
   }
   void finish(int status) { finish("exit status " + std::to_string(status)); }
+  // Ended with `how` said first ("stopped by signal 15 (SIGTERM)"), then the status.
+  void finish(const std::string& how, int status) { finish(how + ", exit status " + std::to_string(status)); }
 
  private:
   using clock = std::chrono::steady_clock;

@@ -12,8 +12,12 @@
 # last stage whose report says "reached" is the bed (OUT/bed -> that stage).
 # The programs are those of build-native (cmake -DGRAINDEM_EXAMPLES_NATIVE=ON),
 # or PREPARE; PREPARE_OPTIONS adds options to every stage (e.g.
-# "--coulomb total_force"); STOP_AFTER ends the pour after that many seconds
-# of wall time with a checkpoint the next call resumes.
+# "--coulomb total_force"); STOP_AFTER ends a stage after that many seconds
+# of wall time with a checkpoint (STAGE/partial.gdck) the next call resumes;
+# each stage also writes that checkpoint every CHECKPOINT_EVERY_WALL seconds
+# of wall time (900 by default; 0: none), so a stage killed outright loses at
+# most that much, and SIGTERM, SIGINT or SIGUSR1 stop it with its checkpoint
+# (the script then ends with the stage's status, 128 + N).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$1"; preset="${2:-loose}"; length="${3:-1}"; height="${4:-0.1}"; seed="${5:-1}"
@@ -24,23 +28,31 @@ common=(--length "$length" --height "$height" --preset "$preset" --seed "$seed" 
 # shellcheck disable=SC2206
 [ -n "${PREPARE_OPTIONS:-}" ] && common+=(${PREPARE_OPTIONS})
 mkdir -p "$out"
-if [ ! -f "$out/stage0/bed.gdck" ]; then
-  if [ -f "$out/stage0/partial.gdck" ]; then
-    "$prepare" --out "$out/stage0" "${common[@]}" --settle-limit 0.5 --resume "$out/stage0/partial.gdck" \
-        --stop-after "${STOP_AFTER:-1e9}"
-  elif [ -f "$out/stage0/poured.gdck" ]; then
-    "$prepare" --out "$out/stage0" "${common[@]}" --settle-limit 0.5 --from "$out/stage0/poured.gdck"
+budget=(); [ -n "${STOP_AFTER:-}" ] && budget=(--stop-after "$STOP_AFTER")
+every="${CHECKPOINT_EVERY_WALL:-900}"
+periodic=(); [ "$every" != 0 ] && periodic=(--checkpoint-every-wall "$every")
+# One stage into DIR: continued from its checkpoint where it has one, else
+# started with the given options; ends the script where the stage stopped.
+stage() {
+  local dir="$1"; shift
+  if [ -f "$dir/partial.gdck" ]; then
+    "$prepare" --out "$dir" "${common[@]}" --settle-limit 0.5 --resume "$dir/partial.gdck" "${budget[@]}" "${periodic[@]}"
   else
-    "$prepare" --out "$out/stage0" "${common[@]}" --settle-limit 0.5 --stop-after "${STOP_AFTER:-1e9}"
+    "$prepare" --out "$dir" "${common[@]}" --settle-limit 0.5 "$@" "${budget[@]}" "${periodic[@]}"
   fi
-  [ -f "$out/stage0/bed.gdck" ] || { echo "pouring stopped: run the same command again to go on"; exit 0; }
+  [ -f "$dir/bed.gdck" ] || { echo "$dir stopped at its budget: run the same command again to go on"; exit 0; }
+}
+if [ ! -f "$out/stage0/bed.gdck" ]; then
+  if [ -f "$out/stage0/poured.gdck" ] && [ ! -f "$out/stage0/partial.gdck" ]; then
+    stage "$out/stage0" --from "$out/stage0/poured.gdck"
+  else
+    stage "$out/stage0"
+  fi
 fi
 k=0
 while ! grep -q "^settling: reached" "$out/stage$k/report.txt"; do
   next=$((k + 1))
-  if [ ! -f "$out/stage$next/bed.gdck" ]; then
-    "$prepare" --out "$out/stage$next" "${common[@]}" --settle-limit 0.5 --from "$out/stage$k/bed.gdck"
-  fi
+  [ -f "$out/stage$next/bed.gdck" ] || stage "$out/stage$next" --from "$out/stage$k/bed.gdck"
   k=$next
 done
 ln -sfn "stage$k" "$out/bed"

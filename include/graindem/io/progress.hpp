@@ -37,6 +37,9 @@ class progress_bar {
         last_fraction_(start_fraction_) {}
 
   bool redraws() const { return redraw_; }
+  // A few words drawn after the numbers from the next line on: a stage's
+  // criterion and where it stands ("mean |f| 3.2e-10 N, to reach 1e-11 N").
+  void set_detail(std::string detail) { detail_ = std::move(detail); }
 
   // fraction in [0, 1]; work = particle-steps done so far in this stage.
   void update(double fraction, double sim_time, double work, bool force = false) {
@@ -56,10 +59,10 @@ class progress_bar {
     bar.append(std::size_t(width - filled), '.');
     const bool known = piece > 1e-6;
     const double eta = known ? wall * (1 - f) / piece : 0;
-    std::fprintf(out_, "%s%-10s [%s] %5.1f%%  t = %.4f s  %6.2f M particle-steps/s  elapsed %s  left %s%s",
+    std::fprintf(out_, "%s%-10s [%s] %5.1f%%  t = %.4f s  %6.2f M particle-steps/s  elapsed %s  left %s%s%s%s",
                  redraw_ ? "\r" : "", stage_.c_str(), bar.c_str(), 100 * f, sim_time,
                  wall > 0 ? work / wall / 1e6 : 0.0, hms(wall).c_str(), known || f >= 1 ? hms(eta).c_str() : "?",
-                 redraw_ ? "   " : "\n");
+                 detail_.empty() ? "" : "  ", detail_.c_str(), redraw_ ? "   " : "\n");
     std::fflush(out_);
   }
   void finish(double sim_time, double work) { stop(1, sim_time, work); }
@@ -82,7 +85,7 @@ class progress_bar {
  private:
   using clock = std::chrono::steady_clock;
   static double clamp(double f) { return f < 0 ? 0 : (f > 1 ? 1 : f); }
-  std::string stage_;
+  std::string stage_, detail_;
   std::FILE* out_;
   double start_fraction_;
   bool redraw_;
