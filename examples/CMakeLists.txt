@@ -291,6 +291,16 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND prepare --out ${_smoke}_e15 ${_smoke_args} --pour-restitution 1.5)
   set_tests_properties(example_prepare_pour_restitution_refused PROPERTIES LABELS example
                        PASS_REGULAR_EXPRESSION "--pour-restitution: Value 1.5 not in range 0[.0]* to 1")
+  # an option that cannot act in the run it is given to is refused, never left unused
+  add_test(NAME example_prepare_refuses_unused_option
+           COMMAND prepare --out ${_smoke}_unused ${_smoke_args} --tap-height 0.01)
+  set_tests_properties(example_prepare_refuses_unused_option PROPERTIES LABELS "example;cli" PASS_REGULAR_EXPRESSION
+    "--tap-height is the height a tapped bed is trimmed to; without --tap nothing is tapped")
+  add_test(NAME example_shock_refuses_unused_option
+           COMMAND shock --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.001 --dump-at 0.5
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/shock_unused --no-plot)
+  set_tests_properties(example_shock_refuses_unused_option PROPERTIES DEPENDS example_prepare_resume LABELS "example;cli"
+    PASS_REGULAR_EXPRESSION "--dump-at 0.5 s is past the run's end \\(--duration 0.001 s\\): that dump would never be written")
   # The channel programs' command line, as for the others above; prepare and
   # shock with a short run for the --write-config / --config round trip.
   add_test(NAME cli_prepare

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include <graindem/graindem.hpp>
@@ -182,6 +183,77 @@ TEST_CASE("settling stops on the mean-force criterion, and at the time limit oth
   CHECK(limited.history.size() == 4);
   CHECK(limited.elapsed == doctest::Approx(0.004));
   CHECK(error_of([&] { gd::settle(sim, {.zero_every = 0}); }).find("must be positive") != std::string::npos);
+}
+
+TEST_CASE("a settling stopped part-way and resumed from a checkpoint is the settling never stopped, bit for bit") {
+  gd::particles layer;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 12; ++j)
+      layer.add({.radius = R, .mass = gd::sphere_mass(R, gd::paper::density),
+                 .position = {(i + 0.5) * width / 6, (j + 0.5) * length / 12, (1.02 + 0.01 * ((i + j) % 3)) * R}});
+  const gd::settle_params params{.zero_every = 0.001, .threshold = 1e-300, .time_limit = 0.006};
+  auto unbroken = channel_sim(layer);
+  unbroken.set_materials(gd::paper::materials());
+  const gd::settle_result whole = gd::settle(unbroken, params);
+  REQUIRE(whole.history.size() == 6);
+
+  // stopped at the 7th check: every 150 steps, six inside each 1000-step
+  // interval (none at its end, where the velocities are zeroed), so the
+  // first check of the second interval
+  const std::string path = (std::filesystem::temp_directory_path() / "graindem_test_settle_progress.gdck").string();
+  {
+    auto first = channel_sim(layer);
+    first.set_materials(gd::paper::materials());
+    gd::settle_progress at;
+    int checks = 0;
+    const gd::settle_result part = gd::settle(
+        first, params, at, [](const auto&, const gd::settle_sample&) { return true; },
+        [&](const auto&) { return ++checks == 7; }, 150);
+    CHECK(part.stopped);
+    CHECK_FALSE(part.settled);
+    CHECK(at.history.size() == 1);
+    CHECK(at.into_interval == 150);
+    gd::io::checkpoint_writer w;
+    gd::io::put_simulation(w, first);
+    at.save_state(w.section("settle"));
+    w.write(path);
+  }
+  auto resumed = channel_sim();
+  resumed.set_materials(gd::paper::materials());
+  gd::settle_progress at;
+  {
+    gd::io::checkpoint_reader r(path);
+    auto s = r.section("simulation");
+    resumed.load_state(s);
+    auto st = r.section("settle");
+    at.load_state(st);
+  }
+  std::filesystem::remove(path);
+  const gd::settle_result rest = gd::settle(
+      resumed, params, at, [](const auto&, const gd::settle_sample&) { return true; }, [](const auto&) { return false; },
+      150);
+  CHECK_FALSE(rest.stopped);
+  REQUIRE(rest.history.size() == whole.history.size());
+  for (std::size_t k = 0; k < whole.history.size(); ++k) {
+    CHECK(rest.history[k].time == whole.history[k].time);
+    CHECK(rest.history[k].mean_force == whole.history[k].mean_force);
+    CHECK(rest.history[k].kinetic_energy == whole.history[k].kinetic_energy);
+  }
+  CHECK(rest.elapsed == whole.elapsed);
+  const gd::particles &a = resumed.state(), &b = unbroken.state();
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a.position(i).x == b.position(i).x);
+    CHECK(a.position(i).z == b.position(i).z);
+    CHECK(a.velocity(i).z == b.velocity(i).z);
+  }
+  // a progress from another time step is refused, not misread
+  gd::settle_progress far;
+  far.begun = true;
+  far.into_interval = 5000;
+  CHECK(error_of([&] { gd::settle(resumed, params, far, [](const auto&, const gd::settle_sample&) { return true; },
+                                  [](const auto&) { return false; }, 150); })
+            .find("5000 steps into an interval of 1000") != std::string::npos);
 }
 
 TEST_CASE("trimming removes every particle above the height and reports them; the floor sheet taps") {

@@ -289,6 +289,18 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
   if (!given.empty()) o.world_source += ", with " + channel_example::joined(given) + " as given";
   o.provenance = cli.provenance();
   if (o.trim && o.from.empty()) usage("--trim cuts a bed given with --from down to --height; there is no --from");
+  // an option that cannot act in this run is refused, not left unused (for
+  // those with a default: another value than it, since a file written by
+  // --write-config holds every default)
+  const options defaults;
+  if (o.tap_height > 0 && o.tap <= 0)
+    usage("--tap-height is the height a tapped bed is trimmed to; without --tap nothing is tapped");
+  if (o.tolerance != defaults.tolerance && o.expect_phi <= 0)
+    usage("--tolerance is the points --expect-phi allows; without --expect-phi nothing is checked");
+  if (o.margin != defaults.margin && o.particles > 0)
+    usage("--margin scales the preset's particle count; --particles gives the count itself");
+  if (!o.from.empty() && (o.particles > 0 || o.rate > 0))
+    usage(std::string(o.particles > 0 ? "--particles" : "--rate") + " sets the pour; a bed from --from is not poured");
   if (o.tap_height == 0) o.tap_height = 0.75 * o.height;  // the paper trims tapped 20 cm beds to 15 cm
   return o;
 }
