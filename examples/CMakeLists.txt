@@ -234,6 +234,13 @@ if(GRAINDEM_BUILD_TESTS)
                    ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/kill_resume 4 1)
   set_tests_properties(example_kill_resume PROPERTIES DEPENDS example_prepare_resume LABELS example
                        PASS_REGULAR_EXPRESSION "kill and resume: all 4 shock and 4 prepare runs equal")
+  # A full disk under the sensor record and under a checkpoint, a read-only
+  # output folder (size-limited tmpfs mounts; skipped, with the reason, where
+  # the test cannot mount them).
+  add_test(NAME example_full_disk
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/full_disk.sh $<TARGET_FILE:prepare> $<TARGET_FILE:shock>
+                   ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/full_disk)
+  set_tests_properties(example_full_disk PROPERTIES DEPENDS example_prepare_resume LABELS example SKIP_RETURN_CODE 77)
   add_test(NAME example_kill_resume_twenty
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/programs/kill_resume.sh $<TARGET_FILE:prepare> $<TARGET_FILE:shock>
                    ${_smoke}/bed.gdck ${CMAKE_CURRENT_BINARY_DIR}/kill_resume_twenty 20 7)

@@ -136,6 +136,16 @@ class checkpoint_writer {
     std::uint64_t size = 8;
     for (const auto& [name, n] : sizes) size += 8 + name.size() + 8 + n;
     const std::string partial = path + ".partial";
+    // a write that fails (a full disk) leaves neither a partial file taking
+    // the space nor any change to `path`: the checkpoint there stays whole
+    struct remove_unless_done {
+      const std::string& file;
+      bool done = false;
+      ~remove_unless_done() {
+        std::error_code ignored;
+        if (!done) std::filesystem::remove(file, ignored);
+      }
+    } cleanup{partial};
     {
       std::ofstream out(partial, std::ios::binary | std::ios::trunc);
       if (!out) throw io_error(graindem::detail::message("cannot create checkpoint file ", partial));
@@ -172,6 +182,7 @@ class checkpoint_writer {
     std::error_code ec;
     std::filesystem::rename(partial, path, ec);
     if (ec) throw io_error(graindem::detail::message("cannot move ", partial, " to ", path, ": ", ec.message()));
+    cleanup.done = true;
   }
 
  private:
