@@ -224,7 +224,10 @@ int shock_program(int argc, char** argv) {
                    : variant == "bottom" ? w::extent::bottom_half
                                          : w::extent::full;
   if (both_ends) o.source.where = w::ends::both;
-  // an option that cannot act in this run is refused, not left unused
+  // an option that cannot act in this run is refused, not left unused (for an
+  // option with a default: another value than it, since a file written by
+  // --write-config holds every default)
+  const shock_example::shock_options defaults;
   auto text = [](double v) {
     std::ostringstream t;
     t << v;
@@ -234,8 +237,6 @@ int shock_program(int argc, char** argv) {
     if (at > o.duration)
       channel_cli::usage(program, "--dump-at " + text(at) + " s is past the run's end (--duration " + text(o.duration) +
                                       " s): that dump would never be written");
-  // (another value than the default: a file from --write-config holds every default)
-  const shock_example::shock_options defaults;
   if (o.wave == 'P' && o.frequency != defaults.frequency)
     channel_cli::usage(program, "--frequency sets the bender's period (an S wave); the piston of a P wave has none");
   if (o.source.half_depth != defaults.source.half_depth && variant != "top" && variant != "bottom")
@@ -248,6 +249,20 @@ int shock_program(int argc, char** argv) {
     channel_cli::usage(program, "--checkpoint-every " + text(o.checkpoint_every) + " s is not shorter than the run (--duration " +
                                     text(o.duration) + " s): no checkpoint would be written");
   o.source.freeze_floor = !no_frozen_floor;
+  if (!o.source.freeze_floor && (o.source.floor_in_piston || o.source.floor_height != defaults.source.floor_height))
+    channel_cli::usage(program, std::string(o.source.floor_in_piston ? "--floor-in-piston" : "--frozen-floor-height") +
+                                    " concerns the frozen floor; --no-frozen-floor leaves the floor free");
+  if (shock_example::ends_with(o.bed, ".gdck") && (o.resettle != defaults.resettle || o.resettle_threshold != defaults.resettle_threshold ||
+                                    o.resettle_dt != defaults.resettle_dt))
+    channel_cli::usage(program, "--resettle, --resettle-threshold and --resettle-dt settle a dump (no contact history); "
+                                "the checkpoint " + o.bed + " is taken as it is");
+  if (o.gzip_dumps && o.dump_at.empty())
+    channel_cli::usage(program, "--gzip-dumps compresses the --dump-at dumps; no --dump-at is given");
+  if (!plot_scripts.empty() && no_plot)
+    channel_cli::usage(program, "--plot-scripts is where the figure's script is found; --no-plot makes no figure");
+  if (o.analysis.baseline_samples != defaults.analysis.baseline_samples &&
+      o.analysis.arrival != graindem::analyze::arrival_rule::baseline)
+    channel_cli::usage(program, "--baseline-samples is the baseline rule's; --arrival is not baseline");
   const bool plot = !no_plot;
 #if defined(GRAINDEM_EXAMPLE_MPI)
   const std::array<int, 3> grid = run.grid();
