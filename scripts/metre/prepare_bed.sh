@@ -12,8 +12,9 @@
 # last stage whose report says "reached" is the bed (OUT/bed -> that stage).
 # The programs are those of build-native (cmake -DGRAINDEM_EXAMPLES_NATIVE=ON),
 # or PREPARE; PREPARE_OPTIONS adds options to every stage (e.g.
-# "--coulomb total_force"); STOP_AFTER ends a stage after that many seconds
-# of wall time with a checkpoint (STAGE/partial.gdck) the next call resumes;
+# "--coulomb total_force"); STOP_AFTER ends the call after that many seconds
+# of wall time, the stage it is in with a checkpoint (STAGE/partial.gdck)
+# that the next call resumes;
 # each stage also writes that checkpoint every CHECKPOINT_EVERY_WALL seconds
 # of wall time (900 by default; 0: none), so a stage killed outright loses at
 # most that much, and SIGTERM, SIGINT or SIGUSR1 stop it with its checkpoint
@@ -28,13 +29,20 @@ common=(--length "$length" --height "$height" --preset "$preset" --seed "$seed" 
 # shellcheck disable=SC2206
 [ -n "${PREPARE_OPTIONS:-}" ] && common+=(${PREPARE_OPTIONS})
 mkdir -p "$out"
-budget=(); [ -n "${STOP_AFTER:-}" ] && budget=(--stop-after "$STOP_AFTER")
+started=$(date +%s)
 every="${CHECKPOINT_EVERY_WALL:-900}"
 periodic=(); [ "$every" != 0 ] && periodic=(--checkpoint-every-wall "$every")
 # One stage into DIR: continued from its checkpoint where it has one, else
 # started with the given options; ends the script where the stage stopped.
 stage() {
   local dir="$1"; shift
+  # STOP_AFTER is the whole call's budget: what is left of it is this stage's
+  local budget=()
+  if [ -n "${STOP_AFTER:-}" ]; then
+    local left=$(( ${STOP_AFTER%.*} - ($(date +%s) - started) ))
+    [ "$left" -gt 0 ] || { echo "the budget is spent before $dir: run the same command again to go on"; exit 0; }
+    budget=(--stop-after "$left")
+  fi
   if [ -f "$dir/partial.gdck" ]; then
     "$prepare" --out "$dir" "${common[@]}" --settle-limit 0.5 --resume "$dir/partial.gdck" "${budget[@]}" "${periodic[@]}"
   else
