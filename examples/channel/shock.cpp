@@ -245,9 +245,7 @@ int shock_program(int argc, char** argv) {
   if (o.pause_at > 0 && o.pause_at >= o.duration)
     channel_cli::usage(program, "--pause-at " + text(o.pause_at) + " s is not before the run's end (--duration " +
                                     text(o.duration) + " s): it would never pause");
-  if (o.checkpoint_every > 0 && o.checkpoint_every >= o.duration)
-    channel_cli::usage(program, "--checkpoint-every " + text(o.checkpoint_every) + " s is not shorter than the run (--duration " +
-                                    text(o.duration) + " s): no checkpoint would be written");
+  if (const std::string why = shock_example::unused_option(o); !why.empty()) channel_cli::usage(program, why);
   o.source.freeze_floor = !no_frozen_floor;
   if (!o.source.freeze_floor && (o.source.floor_in_piston || o.source.floor_height != defaults.source.floor_height))
     channel_cli::usage(program, std::string(o.source.floor_in_piston ? "--floor-in-piston" : "--frozen-floor-height") +
@@ -260,9 +258,6 @@ int shock_program(int argc, char** argv) {
     channel_cli::usage(program, "--gzip-dumps compresses the --dump-at dumps; no --dump-at is given");
   if (!plot_scripts.empty() && no_plot)
     channel_cli::usage(program, "--plot-scripts is where the figure's script is found; --no-plot makes no figure");
-  if (o.analysis.baseline_samples != defaults.analysis.baseline_samples &&
-      o.analysis.arrival != graindem::analyze::arrival_rule::baseline)
-    channel_cli::usage(program, "--baseline-samples is the baseline rule's; --arrival is not baseline");
   const bool plot = !no_plot;
 #if defined(GRAINDEM_EXAMPLE_MPI)
   const std::array<int, 3> grid = run.grid();

@@ -266,6 +266,22 @@ inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const
   return p;
 }
 
+// Why one of the options shock and sweep share cannot act in a run of
+// them (empty: each can). An option with a default counts as given when it
+// has another value, since a file written by --write-config holds every
+// default.
+inline std::string unused_option(const shock_options& o) {
+  const shock_options defaults;
+  std::ostringstream why;
+  if (o.checkpoint_every > 0 && o.checkpoint_every >= o.duration)
+    why << "--checkpoint-every " << o.checkpoint_every << " s is not shorter than the run (--duration " << o.duration
+        << " s): no checkpoint would be written";
+  else if (o.analysis.baseline_samples != defaults.analysis.baseline_samples &&
+           o.analysis.arrival != ga::arrival_rule::baseline)
+    why << "--baseline-samples is the baseline rule's; --arrival is not baseline";
+  return why.str();
+}
+
 inline bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }

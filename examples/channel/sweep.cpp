@@ -112,6 +112,11 @@ int sweep_program(int argc, char** argv) {
   analysis.apply(base.analysis);
   base.world_overrides = world.overrides();
   base.provenance = cli.provenance();
+  // an option that cannot act in these runs is refused, not left unused
+  if (const std::string why = shock_example::unused_option(base); !why.empty()) {
+    if (root) std::fprintf(stderr, "sweep: %s\n(sweep --help lists the options)\n", why.c_str());
+    return 2;
+  }
   // the sweep's own budget and resume; each run gets what is left of it
   const double stop_after = base.stop_after;  // [s] of wall time for this invocation (0: no limit)
   const bool resume = base.resume, plot = !no_plot;
