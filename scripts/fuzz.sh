@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
 # Fuzzes the file readers with libFuzzer (Clang, with AddressSanitizer and
 # UndefinedBehaviorSanitizer): the checkpoint reader and state loaders, the
-# dump reader and the data-file reader, each for SECONDS (default 600)
+# dump reader, the data-file reader and the --config file reader, each for SECONDS (default 600)
 # starting from the committed corpus (as many targets at a time as there are
 # cores), then merges what was found into the
 # corpus (keeping only inputs that add coverage). A defect is reported with
 # libFuzzer's report, the input that caused it in build-fuzz/findings/ and a
 # failing exit status.
 #
-# usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: checkpoint dump data_file)
+# usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: checkpoint dump data_file config)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(checkpoint dump data_file)
+[ ${#targets[@]} -eq 0 ] && targets=(checkpoint dump data_file config)
 "$root/scripts/setup.sh" clang libclang-rt-14-dev
 build="$root/build-fuzz"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \

@@ -156,7 +156,10 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
-    const auto [t, nt] = this_thread();
+    // (named variables, not a structured binding: the lambdas below use
+    // them, which Clang before 16 refuses for bindings)
+    const team_place place = this_thread();
+    const int t = place.thread, nt = place.threads;
     // (a team smaller than asked for splits the rows evenly)
     const auto row_start = [&](int q) {
       if (nt == nthreads) return shares.row_start[std::size_t(q)];
