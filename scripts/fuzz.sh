@@ -8,13 +8,13 @@
 # libFuzzer's report, the input that caused it in build-fuzz/findings/ and a
 # failing exit status.
 #
-# usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: checkpoint dump data_file config)
+# usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: checkpoint dump data_file config model_words sensor_record)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(checkpoint dump data_file config)
+[ ${#targets[@]} -eq 0 ] && targets=(checkpoint dump data_file config model_words sensor_record)
 "$root/scripts/setup.sh" clang libclang-rt-14-dev
 build="$root/build-fuzz"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \

@@ -6,7 +6,7 @@
 # With -DGRAINDEM_BUILD_FUZZERS=ON and Clang: the libFuzzer executables
 # fuzz_<target> (with AddressSanitizer and UndefinedBehaviorSanitizer), run
 # by scripts/fuzz.sh.
-set(_fuzz_targets checkpoint dump data_file config)
+set(_fuzz_targets checkpoint dump data_file config model_words sensor_record)
 
 foreach(t ${_fuzz_targets})
   add_executable(replay_${t} replay_main.cpp fuzz_${t}.cpp)
