@@ -439,7 +439,6 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   };
   // a stop signal on any process stops every one (collective)
   auto signal_now = [&] { return int(whole.max(double(graindem_programs::stop_signal()))); };
-  graindem_programs::checkpoint_schedule schedule(o.checkpoint_every, o.checkpoint_every_wall, sim.time());
   const std::string partial_path = (fs::path(o.out) / "partial.gdck").string();
   const std::string previous_path = (fs::path(o.out) / "partial.previous.gdck").string();
   // the last two kept: the one being replaced stays whole until the new one is in place
@@ -482,6 +481,9 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
              << " particles inserted\n";
     }
   }
+  // the periodic checkpoints, at whole multiples of the period on the simulation's clock (made after a
+  // resume has set it)
+  graindem_programs::checkpoint_schedule schedule(o.checkpoint_every, o.checkpoint_every_wall, sim.time());
   if (settle_resumed) {
   } else if (o.from.empty()) {
     report << "pouring: " << total << " particles at " << rate << " particles/s (preset " << pre.name
