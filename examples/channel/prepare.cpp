@@ -690,7 +690,9 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     if (settle_file) settle_file->finish();
     const int status = stopped_by ? graindem_programs::stopped_status(stopped_by) : 0;
     if (!root) return status;
-    const std::string why = stopped_by ? graindem_programs::stopped_text(stopped_by) : "at the wall-time budget";
+    const std::string why = stopped_by ? "by signal " + std::to_string(stopped_by) + " (" +
+                                             graindem_programs::signal_name(stopped_by) + ")"
+                                       : "at the wall-time budget";
     std::printf("\nsettling stopped %s at t = %.4f s, %.4f s into it: %s. Continue with --resume %s\n", why.c_str(),
                 sim.time(), sr.elapsed, graindem_programs::throughput_text(sw, bar.elapsed()).c_str(),
                 partial_path.c_str());
