@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../common/command_line.hpp"
+#include "../common/checkpoint_schedule.hpp"
 #include "shock_run.hpp"
 
 namespace shock_example {
@@ -175,16 +176,9 @@ struct run_inputs {
                         "stop after this much wall time with DIR/resume.gdck (continue with --resume)", "s")
         ->check(cli.positive)
         ->group(g);
-    cli.optional_number("--checkpoint-every", o.checkpoint_every,
-                        "write DIR/resume.gdck every this much simulated time after the start and go on (the one "
-                        "before kept as resume.previous.gdck; --resume continues from it after any stop)",
-                        "s")
-        ->check(cli.positive)
-        ->group(g);
-    cli.optional_number("--checkpoint-every-wall", o.checkpoint_every_wall,
-                        "write DIR/resume.gdck every this much wall time and go on (as --checkpoint-every)", "s")
-        ->check(cli.positive)
-        ->group(g);
+    graindem_programs::add_checkpoint_options(cli, o.checkpoint_every, o.checkpoint_every_wall, "DIR/resume.gdck",
+                                              "resume.previous.gdck; --resume continues from it after any stop",
+                                              "after the start", g);
     cli.flag("--resume", o.resume,
              "continue a stopped run from its resume.gdck, or resume.previous.gdck where that one cannot be read "
              "(the same options)")

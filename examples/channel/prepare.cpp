@@ -232,16 +232,8 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
                                                     "with DIR/partial.gdck (continue with --resume)", "s")
       ->check(cli.positive)
       ->group(r);
-  cli.optional_number("--checkpoint-every", o.checkpoint_every,
-                      "write DIR/partial.gdck every this much simulated time while pouring and settling and go on "
-                      "(the one before kept as partial.previous.gdck)",
-                      "s")
-      ->check(cli.positive)
-      ->group(r);
-  cli.optional_number("--checkpoint-every-wall", o.checkpoint_every_wall,
-                      "write DIR/partial.gdck every this much wall time and go on (as --checkpoint-every)", "s")
-      ->check(cli.positive)
-      ->group(r);
+  graindem_programs::add_checkpoint_options(cli, o.checkpoint_every, o.checkpoint_every_wall, "DIR/partial.gdck",
+                                            "partial.previous.gdck", "while pouring and settling", r);
   cli.text("--resume", o.resume,
            "continue a stopped pour or settling (DIR/partial.gdck; where it cannot be read, its "
            "partial.previous.gdck is taken)",

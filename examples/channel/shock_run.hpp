@@ -470,6 +470,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     // kept: this stage has no resumable point
     gd::io::progress_bar bar("re-settling the dump", root && o.progress ? stderr : nullptr);
     const double t_start = sim.time(), n = whole.sum(double(sim.share_count()));
+    auto show = [&](double t) { bar.update((t - t_start) / o.resettle, t, n * std::round((t - t_start) / sim.dt())); };
     gd::settle_progress at;
     const gd::settle_result sr = gd::settle(
         sim, {.zero_every = std::min(0.025, o.resettle), .threshold = o.resettle_threshold, .time_limit = o.resettle},
@@ -478,11 +479,11 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
           char v[96];
           std::snprintf(v, sizeof v, "mean |f| %.3g N, to reach %.3g N", x.mean_force, o.resettle_threshold);
           bar.set_detail(v);
-          bar.update((s.time() - t_start) / o.resettle, s.time(), n * std::round((s.time() - t_start) / s.dt()));
+          show(s.time());
           return true;
         },
         [&](const auto& s) {
-          bar.update((s.time() - t_start) / o.resettle, s.time(), n * std::round((s.time() - t_start) / s.dt()));
+          show(s.time());
           if (const int signal = int(whole.max(double(graindem_programs::stop_signal()))))
             throw graindem_programs::stopped_by_signal(
                 signal, "the re-settling of a dump has no resumable point; nothing of this run is kept (start it "

@@ -9,6 +9,8 @@
 #include <string>
 #include <system_error>
 
+#include "command_line.hpp"
+
 namespace graindem_programs {
 
 class checkpoint_schedule {
@@ -37,6 +39,23 @@ class checkpoint_schedule {
  private:
   double every_ = 0, every_wall_ = 0, next_ = 0, last_wall_ = 0;
 };
+
+// The two options that set a schedule, for a program whose checkpoint is
+// `file` (kept before replacement as `previous`); `after` says from when the
+// simulated period counts ("while pouring and settling", "after the start").
+inline void add_checkpoint_options(command_line& cli, double& every, double& every_wall, const std::string& file,
+                                   const std::string& previous, const std::string& after, const std::string& group) {
+  cli.optional_number("--checkpoint-every", every,
+                      "write " + file + " every this much simulated time " + after + " and go on (the one before kept as " +
+                          previous + ")",
+                      "s")
+      ->check(cli.positive)
+      ->group(group);
+  cli.optional_number("--checkpoint-every-wall", every_wall,
+                      "write " + file + " every this much wall time and go on (as --checkpoint-every)", "s")
+      ->check(cli.positive)
+      ->group(group);
+}
 
 // Before a new checkpoint replaces `path` (the writer renames it into place,
 // so `path` is whole at every moment), the one there now is kept as

@@ -119,10 +119,16 @@ done
 # the settling alone (from the poured bed), stopped by SIGTERM part-way and
 # resumed: the settling's own resumable point, whatever the moments above hit
 "$prepare" --out "$out/settle_whole" "${prep[@]}" --from "$out/prepare_whole/poured.gdck" > /dev/null
-stop_at TERM "$(calc "$wall * 0.3")" "$prepare" --out "$out/settle_stopped" "${prep[@]}" --from "$out/prepare_whole/poured.gdck"
+# (the signal sent once its first periodic checkpoint shows it is settling, not after a guessed time)
+"$prepare" --out "$out/settle_stopped" "${prep[@]}" --from "$out/prepare_whole/poured.gdck" --checkpoint-every 0.01 \
+    > /dev/null 2>&1 &
+pid=$!
+for ((i = 0; i < 600; ++i)); do [ -e "$out/settle_stopped/partial.gdck" ] && break; sleep 0.1; done
+kill -s TERM "$pid" 2> /dev/null || true
+status=0; wait "$pid" || status=$?
 check_stopped "the settling" "$out/settle_stopped" TERM "$status" partial.gdck
-[ "$status" -eq 143 ] || fail "the settling was not stopped by SIGTERM (status $status): the test's moment came too late"
-"$prepare" --out "$out/settle_stopped" "${prep[@]}" --resume "$out/settle_stopped/partial.gdck" > /dev/null
+[ "$status" -eq 143 ] || fail "the settling was not stopped by SIGTERM (status $status)"
+"$prepare" --out "$out/settle_stopped" "${prep[@]}" --checkpoint-every 0.01 --resume "$out/settle_stopped/partial.gdck" > /dev/null
 grep -q "^resumed settling from" "$out/settle_stopped/report.txt" || fail "the settling did not resume part-way"
 for f in bed.gdck bed.dump settle.csv packing.csv; do
   cmp -s "$out/settle_whole/$f" "$out/settle_stopped/$f" || fail "the settling stopped and resumed: $f differs"
