@@ -4,7 +4,7 @@
 // y < 2R a 10 m/s +y velocity (the virtual piston) and runs N steps.
 //
 // usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference]
-//                  [--sort-every N] [--length L] [--density RHO]
+//                  [--sort-every N] [--length L] [--density RHO] [--relist-share F]
 //                  [--replicate K]   tile the bed K times along the channel (K x length)
 //                  [--check]         compare the vectorized and reference forces after one step
 // Prints the throughput and the peak memory per particle.
@@ -25,12 +25,13 @@ namespace gd = graindem;
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: bench_run BED.dump STEPS [--threads N] [--loop vectorized|reference] [--skin S] [--near F] "
-                         "[--profile] [--length L] [--density RHO]\n");
+                         "[--profile] [--length L] [--density RHO] [--sort-every N] [--relist-share F]\n");
     return 2;
   }
   const std::string path = argv[1];
   const long steps = std::atol(argv[2]);
   double length = 0.2, density = 2500, skin = 5e-4, near = gd::simulation_options{}.near_skin_fraction;
+  double relist_share = 0.0;  // (a re-listing needs --sort-every above 1: a sorting rebuild is a full one)
   int threads = 1, replicate = 1;
   bool check = false, profile = false;
   std::size_t sort_every = 1;
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     else if (a == "--density") density = std::atof(v.c_str());
     else if (a == "--skin") skin = std::atof(v.c_str());
     else if (a == "--near") near = std::atof(v.c_str());
+    else if (a == "--relist-share") relist_share = std::atof(v.c_str());
     else if (a == "--threads") threads = std::atoi(v.c_str());
     else if (a == "--sort-every") sort_every = std::size_t(std::atol(v.c_str()));
     else if (a == "--replicate") replicate = std::max(1, std::atoi(v.c_str()));
@@ -81,7 +83,7 @@ int main(int argc, char** argv) {
       std::printf("bench_run --check: after one step the vectorized and reference forces differ by at most %.3g "
                   "of the particle's force (%.3g of the largest force)\n", worst, worst_abs);
     }
-    auto sim = bench::make_run(p, bed, {.dt = 1e-6, .skin = skin, .near_skin_fraction = near, .sort_every = sort_every, .loop = loop, .threads = threads});
+    auto sim = bench::make_run(p, bed, {.dt = 1e-6, .skin = skin, .near_skin_fraction = near, .sort_every = sort_every, .relist_share = relist_share, .loop = loop, .threads = threads});
     sim.run(0);
     sim.set_profiling(profile);
     const auto t0 = std::chrono::steady_clock::now();

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <utility>
 
 #include <graindem/graindem.hpp>
 
@@ -279,16 +281,29 @@ TEST_CASE_TEMPLATE("the near pairs change the time, never the result", L, law, r
   auto start = make_near<L>(falling_bed(1000, box, 8), box, 0.0, 1);
   start.run(8000);
   REQUIRE(start.contact_count() > 100);
-  auto run = [&](double fraction, int threads) {
+  auto run = [&](double fraction, int threads, gd::vec3d velocity = {0, 0, 2.0}) {
     auto s = make_near<L>(start.state(), box, fraction, threads);
     const std::uint32_t piston = s.define_group("piston");
     REQUIRE(s.add_to_group(piston, [&](std::size_t i) { return s.state().position(i).z < 3 * radius; }) > 20);
-    s.drive(piston, gd::prescribed_velocity{.velocity = {0, 0, 2.0}});
+    s.drive(piston, gd::prescribed_velocity{.velocity = velocity});
     s.run(3000);
     return s;
   };
   auto every_pair = run(0.0, 1);
   CHECK(every_pair.near_pair_measurements() == 0);
+  {
+    // the floor sheet ploughing along x at 12 m/s: measured again every
+    // third step, were its grains' pairs and those of the grains it pushes
+    // not all near pairs (fast: near_skin / 2 in under 16 steps)
+    auto every_pair_fast = run(0.0, 1, {12.0, 0, 0});
+    for (const int threads : {1, 2}) {
+      auto near = run(0.15, threads, {12.0, 0, 0});
+      std::printf("  plough at 12 m/s, %d thread(s): near pairs measured %zu times in 3000 steps, %zu rebuilds\n",
+                  threads, near.near_pair_measurements(), near.rebuild_count());
+      CHECK(near.near_pair_measurements() < 3 * near.rebuild_count());
+      check_same_state(every_pair_fast, near, L::history_size);
+    }
+  }
   for (const auto& [fraction, threads] : {std::pair{0.3, 1}, {0.3, 3}, {0.05, 2}, {1.0, 1}}) {
     CAPTURE(fraction);
     CAPTURE(threads);
@@ -341,4 +356,80 @@ TEST_CASE("the threads' shares of the rows follow their measured speed") {
   w.busy = {1.0, 0.0};
   for (int c = 0; c < gd::detail::thread_shares::calls_per_share_update; ++c) gd::detail::update_shares(w);
   CHECK(w.row_start[1] == 408);
+}
+
+TEST_CASE("re-listing only what moved gives the state of full rebuilds, bit for bit") {
+  // A plough: a sheet of floor grains driven along x at 10 m/s through a
+  // settling bed, across the periodic boundary, the grains it pushes fast
+  // too, so most rebuilds re-list a few particles and some must be full.
+  const double box = 0.04;
+  auto start = make(falling_bed(800, box, 11), box, gd::force_loop::vectorized, 1);
+  start.run(30000);
+  REQUIRE(start.contact_count() > 150);
+  auto run = [&](double share, int threads, bool sorted) {
+    auto s = gd::make_simulation(start.state(), cell(box), gd::test::paper_materials(), law{}, gd::velocity_verlet{},
+                                 {.dt = 1e-6, .sort_every = sorted ? 4u : 0u, .relist_share = share, .threads = threads},
+                                 gd::gravity::lunar(), gd::plane_wall<law>({.normal = gd::axis::z}));
+    const std::uint32_t plough = s.define_group("plough");
+    REQUIRE(s.add_to_group(plough, [&](std::size_t i) {
+      const gd::vec3d x = s.state().position(i);
+      return x.z < 2.5 * radius && x.y < 0.15 * box;
+    }) > 5);
+    s.drive(plough, gd::prescribed_velocity{.velocity = {10, 0, 0}});
+    s.run(4500);
+    return s;
+  };
+  for (const bool sorted : {false, true}) {
+    CAPTURE(sorted);
+    auto full = run(0.0, 1, sorted);
+    CHECK(full.relist_count() == 0);
+    for (const auto& [share, threads] : {std::pair{0.25, 1}, {0.25, 2}, {0.1, 3}}) {
+      CAPTURE(share);
+      CAPTURE(threads);
+      auto relisted = run(share, threads, sorted);
+      std::printf("  %s, share %.2f, %d thread(s): %zu rebuilds, %zu of them re-listings, %zu new grids"
+                  " (full rebuilds: %zu)\n",
+                  sorted ? "sorted every 4 rebuilds" : "never sorted", share, threads, relisted.rebuild_count(),
+                  relisted.relist_count(), relisted.neighbors().regrid_count(), full.rebuild_count());
+      CHECK(relisted.rebuild_count() == full.rebuild_count());
+      CHECK(relisted.relist_count() > (share > 0.2 ? relisted.rebuild_count() / 3 : 0));
+      CHECK(relisted.relist_count() < relisted.rebuild_count());
+      if (share > 0.2) CHECK(relisted.neighbors().regrid_count() > 0);
+      const gd::particles& a = full.state();
+      const gd::particles& b = relisted.state();
+      REQUIRE(a.size() == b.size());
+      for (gd::field f : {gd::field::x, gd::field::y, gd::field::z, gd::field::vx, gd::field::vy, gd::field::vz,
+                          gd::field::wx, gd::field::wy, gd::field::wz, gd::field::fx, gd::field::fy, gd::field::fz,
+                          gd::field::tx, gd::field::ty, gd::field::tz})
+        CHECK(std::memcmp(a[f], b[f], a.size() * sizeof(double)) == 0);
+      CHECK(full.contact_count() == relisted.contact_count());
+      CHECK(full.template external<1>().touching() == relisted.template external<1>().touching());
+      // every record of a touching pair, found by the pair (the lists may
+      // differ in pairs listed beyond their reach, and in slots)
+      std::map<std::pair<std::int64_t, std::int64_t>, std::array<double, law::history_size>> records;
+      auto collect = [&](const auto& sim, bool fill) {
+        std::size_t found = 0, same = 0;
+        const auto& list = sim.neighbors();
+        const auto& h = sim.history();
+        for (std::size_t k = 0; k < list.pair_count(); ++k) {
+          if (!h.touched(k)) continue;
+          const std::pair key{sim.state().id()[list.owners()[k]], sim.state().id()[list.partner(k)]};
+          std::array<double, law::history_size> v{};
+          for (std::size_t c = 0; c < law::history_size; ++c) v[c] = h.value(k, c);
+          if (fill) {
+            records[key] = v;
+          } else {
+            ++found;
+            const auto it = records.find(key);
+            same += it != records.end() && std::memcmp(it->second.data(), v.data(), sizeof v) == 0;
+          }
+        }
+        return std::pair{found, same};
+      };
+      collect(full, true);
+      const auto [found, same] = collect(relisted, false);
+      CHECK(found == records.size());
+      CHECK(same == found);
+    }
+  }
 }

@@ -142,6 +142,12 @@ struct run_inputs {
         ->check(cli.positive)
         ->group(g);
     cli.count("--threads", o.threads, "threads (0: all the machine's)")->group(g);
+    cli.number("--relist-share", o.relist_share,
+               "a neighbour rebuild lists again only the particles that moved while they are at most this share "
+               "of the bed (0: every rebuild a full one); the same bits either way, faster where few grains move "
+               "fast (a plough, a front); serial runs only")
+        ->check(CLI::Range(0.0, 1.0))
+        ->group(g);
     cli.flag("--zero-velocities", o.zero_velocities,
              "set every translational velocity to 0 and take one step before the wave (the authors' script)")
         ->group(g);

@@ -281,7 +281,7 @@ int shock_program(int argc, char** argv) {
     log->note("neighbour lists: " + std::to_string(r.piece_rebuilds) + " rebuilds in this piece's " +
               std::to_string(r.piece_steps) + " steps (one every " +
               std::to_string(r.piece_rebuilds ? r.piece_steps / std::int64_t(r.piece_rebuilds) : r.piece_steps) +
-              " steps)");
+              " steps), " + std::to_string(r.piece_relists) + " of them listing again only the particles that moved");
   if (r.stopped) {
     char at[96];
     std::snprintf(at, sizeof at, "at t = %.6g s (--pause-at)", r.paused_at);

@@ -73,6 +73,10 @@ struct shock_options {
   bool gzip_dumps = false;         // the dumps written gzip-compressed (dump_T.dump.gz, as LAMMPS' dump custom/gz)
   bool vtk = false;
   int threads = 0;
+  // a rebuild lists again only the particles that moved while they are at
+  // most this share of the bed (simulation_options::relist_share); the same
+  // bits either way, so, like threads, not part of the run's identity
+  double relist_share = 1.0 / 16;
   // the run stops (writing DIR/stopped.gdck) if a contact overlaps by more
   // than this fraction of the radius, checked every guard_every steps
   double max_overlap = 0.3;
@@ -136,7 +140,7 @@ struct shock_outcome {
   double wall = 0, work = 0;  // [s], particle-steps
   // this piece's steps and neighbour-list rebuilds (process 0's), for the log
   std::int64_t piece_steps = 0;
-  std::size_t piece_rebuilds = 0;
+  std::size_t piece_rebuilds = 0, piece_relists = 0;
   std::string record_path;
   // stopped at the wall-time budget or at --pause-at (paused): nothing
   // analysed, continue from resume_path
@@ -377,7 +381,8 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   shock_outcome out;
   bed_info& bed = out.bed;
   bed.source = o.bed;
-  gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+  gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .relist_share = o.relist_share,
+                            .threads = o.threads};
   // the guard checks the step against the grains meeting at twice v_p
   so.guard.expected_speed = o.source.speed;
   // the bed's (or the stopped run's) meta: its world, length, width, height
@@ -658,7 +663,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   }
 
   const std::int64_t steps = std::llround(o.duration / sim.dt()), done_before = done;
-  const std::size_t rebuilds_before = sim.rebuild_count();
+  const std::size_t rebuilds_before = sim.rebuild_count(), relists_before = sim.relist_count();
   const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr,
                            double(done_before) / double(steps));
@@ -732,6 +737,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
       out.work = at.work;
       out.piece_steps = done - done_before;
       out.piece_rebuilds = sim.rebuild_count() - rebuilds_before;
+      out.piece_relists = sim.relist_count() - relists_before;
       out.bed = bed;
       out.wall = at.wall;
       out.resume_path = resume_path;
@@ -746,6 +752,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   out.work = work_before + piece_work;
   out.piece_steps = done - done_before;
   out.piece_rebuilds = sim.rebuild_count() - rebuilds_before;
+  out.piece_relists = sim.relist_count() - relists_before;
   if (o.progress) bar.finish(sim.time() - t0, piece_work);
   out.wall = wall_before + whole.max(bar.elapsed());
   // the ploughing floor particles (--floor-in-piston) leave through the far

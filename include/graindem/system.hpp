@@ -94,6 +94,16 @@ struct simulation_options {
   double near_skin_fraction = 0.15;
   time_step_guard guard{};      // refuses unsafe time steps at the start of a run
   std::size_t sort_every = 0;   // reorder particles spatially every N rebuilds (0: never)
+  // A rebuild lists again only the particles that moved (verlet_list::relist)
+  // while they are at most this share of the particles (0: every rebuild a
+  // full build); the
+  // list then reaches relist_margin * skin further. The rebuilds come when
+  // they would anyway and the state is the same bits; what differs is the
+  // time (less where few particles move fast, a little more where none do,
+  // the list being longer) and the memory (24 bytes a particle, and the
+  // longer list). Serial runs only.
+  double relist_share = 0.0;
+  double relist_margin = 0.25;
   force_loop loop = force_loop::vectorized;
   int threads = 1;              // threads for the vectorized loop (0: OpenMP's default)
 };
@@ -154,6 +164,12 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
       throw configuration_error(
           detail::message("near_skin_fraction ", o_.near_skin_fraction, " must be in [0, 1] (a fraction of the skin)"));
     work_.set_near_skin(o_.near_skin_fraction * o_.skin);
+    if (!(o_.relist_share >= 0 && o_.relist_share <= 1))
+      throw configuration_error(
+          detail::message("relist_share ", o_.relist_share, " must be in [0, 1] (a share of the particles)"));
+    if (o_.relist_share > 0 && !(o_.relist_margin > 0 && o_.relist_margin <= 4))
+      throw configuration_error(detail::message("relist_margin ", o_.relist_margin,
+                                                " must be in (0, 4] (a fraction of the skin) when relist_share > 0"));
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
     coefficients_.rebuild(law_, m_);
     std::size_t k = 0;
@@ -339,6 +355,9 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   }
 
   std::size_t rebuild_count() const { return list_.build_count(); }
+  // Of those, the rebuilds that re-listed only the particles that moved
+  // (simulation_options::relist_share).
+  std::size_t relist_count() const { return list_.relist_count(); }
   // How often the vectorized loop measured its near pairs (see near_skin_fraction).
   std::size_t near_pair_measurements() const { return work_.near_measurements(); }
   std::size_t contact_count() const { return contacts_; }
@@ -597,6 +616,8 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   }
 
   void rebuild() {
+    if constexpr (!Decomposition::distributed)
+      if (!pending_ && !rebuild_due_ && relist_movers()) return;
     if (pending_)
       std::swap(saved_, *pending_);
     else
@@ -615,6 +636,28 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
     reach_ = law_reach();
     work_.set_reach(reach_);
     dec_.add_ghosts_and_list(p_, d_, o_.skin + reach_, [&](std::size_t owned) { build_lists(owned); }, step_);
+  }
+
+  // The rebuild as a re-listing of the particles that moved (or must be
+  // wrapped into the box), when they are few: false, with nothing changed,
+  // when a full build is due instead (too many, a particle outside a bounded
+  // axis or with a position that is not finite, whose full build stops the
+  // run or removes it, or a spatial sort due). What it changes is what a
+  // full build would: the wrapped positions, the list (up to pairs listed
+  // beyond its reach, which touch nothing), the records kept, the walls'
+  // near lists.
+  bool relist_movers() {
+    const std::size_t n = p_.size();
+    if (!(o_.relist_share > 0) || n == 0) return false;
+    if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) return false;
+    if (!list_.can_relist(p_)) return false;
+    const std::size_t limit = std::size_t(o_.relist_share * double(n));
+    if (!detail::find_movers(p_, d_, list_.listed_positions(), list_.relist_distance(), limit, movers_)) return false;
+    detail::wrap_movers(p_, d_, movers_);
+    list_.relist(p_, d_, movers_, relisted_from_);
+    history_.follow(list_, p_, d_, relisted_from_, o_.threads, reach_);
+    std::apply([&](auto&... e) { (detail::rebuild_near(e, p_, m_, o_.skin), ...); }, ext_);
+    return true;
   }
 
   // How far beyond touching the law may act in this bed (0 for a law acting
@@ -642,7 +685,8 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   // The neighbour list of particles [0, owned) and their ghosts, the pair
   // history handed back to it, the walls' near lists.
   void build_lists(std::size_t owned) {
-    list_.build(p_, d_, o_.skin, o_.threads, owned, reach_);
+    const bool relisting = !Decomposition::distributed && o_.relist_share > 0;
+    list_.build(p_, d_, o_.skin, o_.threads, owned, reach_, relisting ? o_.relist_margin * o_.skin : 0.0);
     history_.restore(list_, p_, d_, saved_, o_.threads, reach_);
     std::apply([&](auto&... e) { (detail::rebuild_near(e, p_, m_, o_.skin), ...); }, ext_);
   }
@@ -672,6 +716,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   bool profiling_ = false;
   step_profile profile_{};
   pair_history::saved saved_;  // the history across a rebuild (scratch, kept for its buffers)
+  std::vector<std::uint32_t> movers_, relisted_from_;  // scratch of relist_movers()
   Decomposition dec_;
 };
 

@@ -20,6 +20,9 @@
 #   PAUSE_AT      stop each run at this simulated time [s] and analyse what it
 #                 has recorded (shock --pause-at); a larger PAUSE_AT, or none,
 #                 goes on from there
+#   CHECKPOINT_EVERY_WALL  a run also writes its resume.gdck every so many
+#                 seconds of wall time (default 900), so a machine lost mid-run
+#                 loses at most that much; SIGTERM or SIGINT stop a run with it
 #   GRAINDEM_BIN  folder of prepare, shock and analyze (default build-native/examples)
 # The bed's stages are OUT/bed/stage*, its settled stage OUT/bed/bed; each run
 # OUT/runs/NAME with its command.txt. docs/paper_scale.md has what was run.
@@ -70,7 +73,8 @@ all_runs=(
   "vp0.01_ploughs|0.01|total_force|$ploughs"
 )
 common=(--wave P --dt 5e-6 --threads "$threads" --max-overlap 10
-        --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --no-plot --duration "$duration")
+        --cw-window 0,0.15 --cp-window 0.30,0.50 --margin 0.5 --no-plot --duration "$duration"
+        --checkpoint-every-wall "${CHECKPOINT_EVERY_WALL:-900}")
 pause=(); [ -n "${PAUSE_AT:-}" ] && pause=(--pause-at "$PAUSE_AT")
 # the run in DIR has been paused at PAUSE_AT or later (and analysed there)
 paused_there() {

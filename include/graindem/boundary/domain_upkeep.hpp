@@ -92,4 +92,56 @@ inline void wrap_and_remove_lost(particles& p, const domain& d, std::int64_t ste
   for (particle& q : p.remove_if(outside)) lost.push_back({q, step, time});
 }
 
+namespace detail {
+// The particles a re-listing rebuild takes (system.hpp, relist_movers): those
+// more than `distance` from their hold (3 doubles per particle, the same
+// test as the list's rebuild check) and those outside the box on a periodic
+// axis, which the rebuild wraps. False, with `movers` partial, if there are
+// more than `limit`, or if a particle is outside a bounded axis or has a
+// position that is not finite: a full rebuild then stops the run or
+// removes it, naming it.
+inline bool find_movers(const particles& p, const domain& d, const double* hold, double distance, std::size_t limit,
+                        std::vector<std::uint32_t>& movers) {
+  movers.clear();
+  const std::size_t n = p.size();
+  const double* x[3] = {p[field::x], p[field::y], p[field::z]};
+  const double trigger = distance * distance;
+  double lo[3], hi[3];
+  bool periodic[3], bounded[3];
+  for (int a = 0; a < 3; ++a) {
+    const axis_bounds& b = d.axes[std::size_t(a)];
+    lo[a] = b.lo;
+    hi[a] = b.hi;
+    periodic[a] = b.kind == axis_kind::periodic;
+    bounded[a] = b.kind == axis_kind::bounded;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x[0][i] - hold[3 * i], dy = x[1][i] - hold[3 * i + 1], dz = x[2][i] - hold[3 * i + 2];
+    bool out_periodic = false, out_bounded = false;
+    for (int a = 0; a < 3; ++a) {
+      const bool out = x[a][i] < lo[a] || x[a][i] >= hi[a];
+      out_periodic |= out & periodic[a];
+      out_bounded |= out & bounded[a];
+    }
+    const bool moved = !(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger);
+    if (!(moved | out_periodic | out_bounded)) continue;
+    if (out_bounded || !std::isfinite(x[0][i]) || !std::isfinite(x[1][i]) || !std::isfinite(x[2][i])) return false;
+    if (movers.size() == limit) return false;
+    movers.push_back(std::uint32_t(i));
+  }
+  return true;
+}
+
+// Wraps the movers' coordinates into the box along periodic axes, as
+// wrap_and_remove_lost does for every particle.
+inline void wrap_movers(particles& p, const domain& d, const std::vector<std::uint32_t>& movers) {
+  for (int a = 0; a < 3; ++a) {
+    const axis_bounds& b = d.axes[std::size_t(a)];
+    if (b.kind != axis_kind::periodic) continue;
+    double* x = p[static_cast<field>(a)];
+    for (const std::uint32_t i : movers) x[i] = wrap_periodic(x[i], b.lo, b.hi);
+  }
+}
+}  // namespace detail
+
 }  // namespace graindem

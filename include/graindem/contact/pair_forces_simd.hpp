@@ -153,6 +153,9 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
   for (std::size_t c = 0; c < H; ++c) hist[c] = history.slot_values(c);
   const bool near = work.near_skin > 0;
   if (near && work.near_at.size() < 3 * rows) work.near_at.resize(3 * rows);
+  if (near && work.near_fast.size() < p.size()) work.near_fast.resize(p.size(), 0);
+  // a row this fast moves near_skin / 2 in sixteen steps
+  const double fast_sq = near ? (work.near_skin / (32 * dt)) * (work.near_skin / (32 * dt)) : 0.0;
 
   GRAINDEM_OMP(parallel num_threads(nthreads))
   {
@@ -185,10 +188,22 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     auto scope = detail::search_scope::every_pair;
     if (near) {
       const bool same_rows = !new_list && work.near_rows(t) == std::pair{r0, r1};
-      work.near_moved(t) = !same_rows || detail::moved_beyond(p, work.near_at.data(), 0.5 * work.near_skin, r0, r1);
+      work.near_moved(t) = !same_rows || detail::moved_beyond_unflagged(p, work.near_at.data(), 0.5 * work.near_skin,
+                                                                        r0, r1, work.near_fast.data());
       GRAINDEM_OMP(barrier)
       scope = work.any_near_moved(nt) ? detail::search_scope::every_pair_and_near : detail::search_scope::near_pairs;
       // (every thread has read every flag before any thread writes its own next step)
+      if (scope == detail::search_scope::every_pair_and_near) {
+        // which rows are fast now, every thread's before any thread's search reads them
+        std::uint8_t* fast = work.near_fast.data();
+        for (std::size_t i = r0; i < r1; ++i) {
+          const double v2 = view.vx[i] * view.vx[i] + view.vy[i] * view.vy[i] + view.vz[i] * view.vz[i];
+          fast[i] = std::uint8_t(!(v2 <= fast_sq));
+        }
+        if (t == nt - 1)
+          for (std::size_t i = rows; i < p.size(); ++i) fast[i] = 0;  // a distributed run's ghosts
+        GRAINDEM_OMP(barrier)
+      }
     }
     // this thread's busy time for its share: from here to the end of the evaluation
     const clock::time_point started = clock::now();
@@ -203,7 +218,8 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     const auto search = [&]<bool uniform, detail::search_scope s>(std::uint32_t q0, std::uint32_t q1) {
       return detail::find_contacts<reset_history, W, uniform, s>(r0, q0, q1, list, x, y, z, p[field::radius],
                                                                  shift.data(), work.near_skin, work.reach, near_list,
-                                                                 near_found, found, history.slots());
+                                                                 near_found, found, history.slots(),
+                                                                 work.near_fast.data());
     };
     const auto search_in = [&]<detail::search_scope s>(std::uint32_t q0, std::uint32_t q1) {
       return view.uniform ? search.template operator()<true, s>(q0, q1) : search.template operator()<false, s>(q0, q1);

@@ -31,8 +31,23 @@ class cell_grid {
   // Bins the first n particles; cutoff is the largest centre distance at
   // which two particles can be partners.
   void build(const particles& p, const domain& d, double cutoff) {
-    const std::size_t n = p.size();
-    const double* xs[3] = {p[field::x], p[field::y], p[field::z]};
+    build(p[field::x], p[field::y], p[field::z], 1, p.size(), d, cutoff);
+  }
+  // The same for n points whose coordinates are x[k * stride], y[k * stride], z[k * stride].
+  void build(const double* x, const double* y, const double* z, std::size_t stride, std::size_t n, const domain& d,
+             double cutoff) {
+    if (stride != 1) {
+      strided_.resize(3 * n);
+      for (std::size_t k = 0; k < n; ++k) {
+        strided_[k] = x[k * stride];
+        strided_[n + k] = y[k * stride];
+        strided_[2 * n + k] = z[k * stride];
+      }
+      x = strided_.data();
+      y = x + n;
+      z = y + n;
+    }
+    const double* xs[3] = {x, y, z};
     double lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       periodic_[a] = d.periodic(a);
@@ -155,6 +170,7 @@ class cell_grid {
   }
 
   std::vector<double> scratch_;  // coordinates, for the outliers' range
+  std::vector<double> strided_;  // strided coordinates made contiguous
   double lo_[3]{}, size_[3]{1, 1, 1};
   long count_[3]{1, 1, 1};
   bool periodic_[3]{};

@@ -15,6 +15,7 @@
 // the partner, every component changes sign (LIGGGHTS' convention for shear
 // displacement and rolling torque).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -26,6 +27,23 @@
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
+
+namespace detail {
+// The rebuild's rule for a pair's history: it is kept while the pair
+// overlaps (within `reach` beyond touching) at the rebuild's positions.
+// One expression, with its fused multiply-adds written out, for a full
+// build (restore) and a re-listing (follow) alike, so both keep the same
+// records to the last bit.
+inline bool keeps_history(const double* x, const double* y, const double* z, const double* rad, std::size_t i,
+                          std::size_t j, const vec3d& sh, double reach) {
+  const double dx = x[i] - (x[j] + sh.x);
+  const double dy = y[i] - (y[j] + sh.y);
+  const double dz = z[i] - (z[j] + sh.z);
+  const double rsq = std::fma(dz, dz, std::fma(dy, dy, dx * dx));
+  const double radsum = rad[i] + rad[j] + reach;
+  return rsq < radsum * radsum;
+}
+}  // namespace detail
 
 class pair_history {
  public:
@@ -276,13 +294,7 @@ class pair_history {
       const std::size_t i = std::size_t(r);
       for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
         const std::size_t j = list.partner(k);
-        const vec3d& sh = shifts.shift[list.image(k)];
-        const double dx = x[i] - (x[j] + sh.x);
-        const double dy = y[i] - (y[j] + sh.y);
-        const double dz = z[i] - (z[j] + sh.z);
-        const double rsq = dx * dx + dy * dy + dz * dz;
-        const double radsum = rad[i] + rad[j] + reach;
-        if (!(rsq < radsum * radsum)) continue;
+        if (!detail::keeps_history(x, y, z, rad, i, j, shifts.shift[list.image(k)], reach)) continue;
         if (!find(i, p.id()[j], k, 0)) find(j, p.id()[i], k, 1);
       }
     }
@@ -298,6 +310,39 @@ class pair_history {
       const double sign = match_[k] % 2 ? -1.0 : 1.0;
       for (std::size_t c = 0; c < components_; ++c) values_[c][slot_[k]] = sign * s.values[e * components_ + c];
     }
+  }
+
+  // Follows a re-listed list (verlet_list::relist): each entry takes the
+  // record of the entry it was (`from`), and, as at a full build, a record
+  // is kept only while its pair overlaps now (keeps_history), so a
+  // re-listing and a full build leave the same records. Slots stay where
+  // they are (records are not copied) until more than half are out of use;
+  // then they are handed out again in entry order, as restore() does.
+  void follow(const verlet_list& list, const particles& p, const domain& d, const std::vector<std::uint32_t>& from,
+              int threads = 1, double reach = 0.0) {
+    const std::size_t pairs = list.pair_count();
+    const image_shifts shifts(d);
+    const double* x = p[field::x];
+    const double* y = p[field::y];
+    const double* z = p[field::z];
+    const double* rad = p[field::radius];
+    follow_.resize(pairs);
+    const std::uint32_t* owners = list.owners();
+    const std::uint32_t* partners = list.partners();
+    const std::uint8_t* images = list.images();
+    const long entries = long(pairs);
+    std::size_t live = 0;
+    GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(static) reduction(+ : live))
+    for (long q = 0; q < entries; ++q) {
+      const std::size_t k = std::size_t(q);
+      std::uint32_t s = from[k] == verlet_list::no_entry ? no_slot : slot_[from[k]];
+      if (s != no_slot && !detail::keeps_history(x, y, z, rad, owners[k], partners[k], shifts.shift[images[k]], reach))
+        s = no_slot;
+      follow_[k] = s;
+      live += s != no_slot;
+    }
+    slot_.swap(follow_);
+    if (used_ > 2 * live + 256) compact();
   }
 
  private:
@@ -317,6 +362,27 @@ class pair_history {
   std::size_t used_ = 1;                         // slots handed out, with the spare slot 0
   std::vector<std::int64_t> match_;              // scratch of restore()
   std::vector<std::ptrdiff_t> row_;              // scratch of restore()
+  std::vector<std::uint32_t> follow_;            // scratch of follow()
+
+  // Slots handed out again in entry order, the records moved with them.
+  void compact() {
+    std::size_t next = 1;
+    for (auto& v : values_) {
+      std::vector<double>& keep = compact_;
+      keep.assign(v.begin(), v.begin() + std::ptrdiff_t(used_));
+      std::size_t q = 1;
+      for (const std::uint32_t s : slot_)
+        if (s != no_slot) v[q++] = keep[s];
+      next = q;
+    }
+    if (values_.empty())
+      for (const std::uint32_t s : slot_) next += s != no_slot;
+    std::size_t q = 1;
+    for (std::uint32_t& s : slot_)
+      if (s != no_slot) s = std::uint32_t(q++);
+    used_ = next;
+  }
+  std::vector<double> compact_;                  // scratch of compact()
 };
 
 }  // namespace graindem

@@ -4,6 +4,11 @@
 // (r <= R_i + R_j + skin), and the list is rebuilt once any particle has moved
 // more than skin/2 since the last build, the LAMMPS rule
 // (`neigh_modify delay 0 every 1 check yes`).
+//
+// Each row is sorted by partner, so the entries that touch come in one order
+// whichever way the list was made: a rebuild that re-lists only the
+// particles that moved (relist) gives the forces of a full build bit for bit.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -69,6 +74,21 @@ inline bool moved_beyond(const particles& p, const double* __restrict at, double
   }
   return flag != 0;
 }
+
+// moved_beyond for the particles of [begin, end) not flagged in `skip`.
+inline bool moved_beyond_unflagged(const particles& p, const double* __restrict at, double distance,
+                                   std::size_t begin, std::size_t end, const std::uint8_t* __restrict skip) {
+  const double trigger = distance * distance;
+  const double* __restrict x = p[field::x];
+  const double* __restrict y = p[field::y];
+  const double* __restrict z = p[field::z];
+  unsigned flag = 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    const double dx = x[i] - at[3 * i], dy = y[i] - at[3 * i + 1], dz = z[i] - at[3 * i + 2];
+    flag |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger)) & unsigned(skip[i] == 0);
+  }
+  return flag != 0;
+}
 }  // namespace detail
 
 class verlet_list {
@@ -86,12 +106,17 @@ class verlet_list {
   //
   // `reach` (a law acting beyond touching, contact_law::reach) lists pairs
   // up to R_i + R_j + reach + skin; the rebuild rule keeps skin/2.
+  //
+  // `relist_margin` > 0 readies the list for relist(): pairs are listed that
+  // much further out, so particles may wander that much beyond skin/2 from
+  // where they were listed before they must be listed again.
   void build(const particles& p, const domain& d, double skin, int threads = 1,
-             std::size_t owned = std::size_t(-1), double reach = 0.0) {
+             std::size_t owned = std::size_t(-1), double reach = 0.0, double relist_margin = 0.0) {
     const std::size_t n = p.size();
     owned_ = std::uint32_t(std::min<std::size_t>(owned, n));
     skin_ = skin;
-    const double list_skin = skin + reach;
+    relist_margin_ = relist_margin;
+    const double list_skin = skin + relist_margin + reach;
     cutoff_ = 2 * p.max_radius() + list_skin;
     for (int a = 0; a < 3; ++a)
       if (d.periodic(a) && n > 1 && d.length(a) < 2 * cutoff_)
@@ -137,6 +162,7 @@ class verlet_list {
 
     if (nt > 1) arrange_rows_in_threads(n);
     else arrange_rows(n);
+    sort_rows(threads);
     hold_.resize(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
       hold_[3 * i] = p[field::x][i];
@@ -144,7 +170,19 @@ class verlet_list {
       hold_[3 * i + 2] = p[field::z][i];
     }
     ++builds_;
+    ++full_builds_;
     ++version_;
+    list_skin_ = list_skin;
+    // the grid serves relist() while it holds every particle where it was listed
+    grid_valid_ = relist_margin > 0 && owned_ == n;
+    stale_.clear();
+    if (grid_valid_) {
+      listed_ = hold_;
+      is_stale_.assign(n, 0);
+    } else {
+      listed_.clear();
+      is_stale_.clear();
+    }
   }
 
   // True if every partner has a lower index than its row, as build() makes
@@ -172,6 +210,8 @@ class verlet_list {
     for (std::size_t k = 0; k < partner_.size(); ++k) all.pairs[k] = {owner_[k], partner_[k], image_[k]};
     std::vector<entry_move> moves;
     arrange_rows(rows(), &moves);
+    sort_rows(1, &moves);
+    grid_valid_ = false;
     return moves;
   }
 
@@ -196,6 +236,173 @@ class verlet_list {
     return detail::moved_beyond(p, hold_.data(), 0.5 * skin_, begin, end);
   }
 
+  // ---- re-listing only the particles that moved ----
+  //
+  // A rebuild where few particles have moved far (a driven sheet, the grains
+  // it pushes, a shock front) need not list every pair again. The rebuilds
+  // come when they would anyway (once a particle has moved skin/2 since the
+  // last one); what changes is what each does. A list built with a
+  // `relist_margin` m lists pairs out to skin + m beyond touching, from where
+  // each particle was when it was last listed; relist() lists again only the
+  // particles more than m/2 from there (the movers), around where they are
+  // now, and keeps every other pair. A particle not listed again has moved
+  // at most m/2 from where it was listed and at most skin/2 more before the
+  // next rebuild, so every pair that can touch by then is listed. The pairs
+  // that touch are those of a full build, in the same order (rows sorted by
+  // partner): the forces are the same bits.
+  //
+  // The movers' pairs are found in a cell grid of where the particles were
+  // listed, made at the full build, and one by one among the few listed
+  // again since it was made (stale in it); once those are many, the grid is
+  // made again (of where every particle was listed: O(n), far less than a
+  // full build). The stale ones are at most n/256 (64 at least): each mover
+  // meets each of them.
+
+  // Whether relist() can serve now: a list built for it over these
+  // particles, without ghosts.
+  bool can_relist(const particles& p) const {
+    return grid_valid_ && built_for(p) && listed_.size() == hold_.size();
+  }
+  // Particles listed again since the grid was made.
+  std::size_t stale_count() const { return stale_.size(); }
+  // Where each particle was when its pairs were last listed (3 doubles a
+  // particle; relist() only), and how far it may be from there unlisted.
+  const double* listed_positions() const { return listed_.data(); }
+  double relist_distance() const { return 0.5 * relist_margin_; }
+
+  // Re-lists `movers` (ascending, at their current positions, which the
+  // caller has wrapped into the box on periodic axes) and keeps every other
+  // pair. `from[k]` is the entry that new entry k was before, or no_entry for
+  // a pair listed now for the first time, so the pairs' history follows
+  // (pair_history::follow).
+  static constexpr std::uint32_t no_entry = 0xffffffffu;
+  void relist(const particles& p, const domain& d, const std::vector<std::uint32_t>& movers,
+              std::vector<std::uint32_t>& from) {
+    const std::size_t n = p.size();
+    const double* x = p[field::x];
+    const double* y = p[field::y];
+    const double* z = p[field::z];
+    const double* rad = p[field::radius];
+    is_mover_.assign(n, 0);
+    for (const std::uint32_t m : movers) {
+      is_mover_[m] = 1;
+      listed_[3 * m] = x[m];
+      listed_[3 * m + 1] = y[m];
+      listed_[3 * m + 2] = z[m];
+    }
+    if (stale_.size() + movers.size() > std::max<std::size_t>(64, n / 256)) {
+      grid_.build(listed_.data(), listed_.data() + 1, listed_.data() + 2, 3, n, d, cutoff_);
+      for (const std::uint32_t q : stale_) is_stale_[q] = 0;
+      stale_.clear();
+      ++regrids_;
+    } else {
+      for (const std::uint32_t m : movers)
+        if (!is_stale_[m]) {
+          is_stale_[m] = 1;
+          stale_.push_back(m);
+        }
+    }
+    // the movers' pairs at their new holds
+    const double len[3] = {d.length(0), d.length(1), d.length(2)};
+    const bool per[3] = {d.periodic(0), d.periodic(1), d.periodic(2)};
+    added_.clear();
+    const auto consider = [&](std::uint32_t a, std::uint32_t b) {
+      const std::uint32_t row = std::max(a, b), partner = std::min(a, b);
+      const double* hr = listed_.data() + 3 * row;
+      const double* hp = listed_.data() + 3 * partner;
+      int s[3] = {0, 0, 0};
+      double dd[3];
+      for (int k = 0; k < 3; ++k) {
+        if (per[k]) s[k] = detail::minimum_image(hr[k], hp[k], len[k]);
+        dd[k] = hr[k] - (hp[k] + s[k] * len[k]);
+      }
+      const double reach = rad[row] + list_skin_ + rad[partner];
+      if (dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2] <= reach * reach)
+        added_.push_back({row, partner, periodic_image::code(s[0], s[1], s[2])});
+    };
+    for (const std::uint32_t m : movers) {
+      const double* h = listed_.data() + 3 * m;
+      grid_.for_each_adjacent(grid_.coordinates(h[0], h[1], h[2]), [&](std::size_t c) {
+        for (const std::uint32_t* q = grid_.begin(c); q != grid_.end(c); ++q)
+          if (!is_stale_[*q] && !(is_mover_[*q] && *q >= m)) consider(m, *q);
+      });
+      // the stale ones (each mover pair once, from its higher mover)
+      for (const std::uint32_t q : stale_)
+        if (q != m && !(is_mover_[q] && q > m)) consider(m, q);
+    }
+    std::sort(added_.begin(), added_.end(), [](const found_pair& a, const found_pair& b) {
+      return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
+    // The rows again: a mover's row is its new pairs; any other row keeps
+    // its entries without a mover partner and takes the new pairs it holds,
+    // merged by partner. An entry that was listed before keeps its place in
+    // `from` (a mover's pair found again is matched in the old row).
+    const std::size_t old_count = partner_.size();
+    new_partner_.resize(old_count + added_.size());
+    new_image_.resize(old_count + added_.size());
+    from.resize(old_count + added_.size());
+    new_offset_.resize(n + 1);
+    new_offset_[0] = 0;
+    std::size_t out = 0, next = 0;
+    const auto old_entry = [&](std::uint32_t row, std::uint32_t partner) {
+      for (std::uint32_t k = offset_[row]; k < offset_[row + 1]; ++k)
+        if (partner_[k] == partner) return k;
+      return no_entry;
+    };
+    for (std::size_t r = 0; r < n; ++r) {
+      const std::uint32_t k0 = offset_[r], k1 = offset_[r + 1];
+      const bool row_moved = is_mover_[r] != 0;
+      std::size_t a0 = next;
+      while (next < added_.size() && added_[next].i == r) ++next;
+      const std::size_t a1 = next;
+      if (a0 == a1 && !row_moved) {
+        // the common row: copied, less any entry with a mover
+        for (std::uint32_t k = k0; k < k1; ++k) {
+          if (is_mover_[partner_[k]]) continue;
+          new_partner_[out] = partner_[k];
+          new_image_[out] = image_[k];
+          from[out++] = k;
+        }
+      } else {
+        std::uint32_t k = row_moved ? k1 : k0;
+        while (true) {
+          while (k < k1 && is_mover_[partner_[k]]) ++k;
+          const bool take_old = k < k1 && (a0 == a1 || partner_[k] < added_[a0].j);
+          if (take_old) {
+            new_partner_[out] = partner_[k];
+            new_image_[out] = image_[k];
+            from[out++] = k++;
+          } else if (a0 < a1) {
+            const found_pair& e = added_[a0++];
+            new_partner_[out] = e.j;
+            new_image_[out] = e.image;
+            from[out++] = old_entry(e.i, e.j);
+          } else {
+            break;
+          }
+        }
+      }
+      new_offset_[r + 1] = std::uint32_t(out);
+    }
+    new_partner_.resize(out);
+    new_image_.resize(out);
+    from.resize(out);
+    partner_.swap(new_partner_);
+    image_.swap(new_image_);
+    offset_.swap(new_offset_);
+    owner_.resize(out);
+    for (std::size_t r = 0; r < n; ++r)
+      std::fill(owner_.begin() + offset_[r], owner_.begin() + offset_[r + 1], std::uint32_t(r));
+    // the next rebuild is due once a particle has moved skin/2 from here
+    for (std::size_t i = 0; i < n; ++i) {
+      hold_[3 * i] = x[i];
+      hold_[3 * i + 1] = y[i];
+      hold_[3 * i + 2] = z[i];
+    }
+    ++builds_;
+    ++version_;
+  }
+
   std::size_t rows() const { return offset_.empty() ? 0 : offset_.size() - 1; }
   std::size_t pair_count() const { return partner_.size(); }
   std::uint32_t begin(std::size_t i) const { return offset_[i]; }
@@ -208,7 +415,12 @@ class verlet_list {
   const std::uint8_t* images() const { return image_.data(); }
   double skin() const { return skin_; }
   double cutoff() const { return cutoff_; }
+  // Rebuilds of either kind (full builds and re-listings of what moved).
   std::size_t build_count() const { return builds_; }
+  std::size_t full_build_count() const { return full_builds_; }
+  std::size_t relist_count() const { return builds_ - full_builds_; }
+  // Times relist() made its cell grid again.
+  std::size_t regrid_count() const { return regrids_; }
   // Changes whenever the list does (build, reorient, load), so a loop can
   // keep what it derived from the list and its particles until then.
   std::uint64_t version() const { return version_; }
@@ -241,6 +453,8 @@ class verlet_list {
     r.get_array(partner_, "list partners");
     r.get_array(image_, "list images");
     r.get_array(hold_, "positions at the last build");
+    grid_valid_ = false;
+    full_builds_ = builds_;
     if (offset_.empty()) {
       if (!partner_.empty() || !image_.empty()) r.fail("a neighbour list without rows has entries");
       return;
@@ -446,6 +660,32 @@ class verlet_list {
       }
   }
 
+  // Sorts each row by partner (entry_move records follow, if given), so the
+  // order of a row's entries depends on the pairs alone, not on the cells
+  // they were found in.
+  void sort_rows(int threads, std::vector<entry_move>* moves = nullptr) {
+    const long n = long(rows());
+    GRAINDEM_OMP(parallel for num_threads(moves ? 1 : thread_count(threads)) schedule(static, 4096))
+    for (long r = 0; r < n; ++r) {
+      const std::uint32_t k0 = offset_[std::size_t(r)], k1 = offset_[std::size_t(r) + 1];
+      // rows are short: insertion sort
+      for (std::uint32_t k = k0 + 1; k < k1; ++k) {
+        const std::uint32_t pk = partner_[k];
+        const std::uint8_t ik = image_[k];
+        const entry_move mk = moves ? (*moves)[k] : entry_move{};
+        std::uint32_t q = k;
+        for (; q > k0 && partner_[q - 1] > pk; --q) {
+          partner_[q] = partner_[q - 1];
+          image_[q] = image_[q - 1];
+          if (moves) (*moves)[q] = (*moves)[q - 1];
+        }
+        partner_[q] = pk;
+        image_[q] = ik;
+        if (moves) (*moves)[q] = mk;
+      }
+    }
+  }
+
   double skin_ = 0, cutoff_ = 0;
   std::vector<std::uint32_t> offset_, partner_, owner_;
   std::vector<pair_part> parts_;  // the pairs of the last build, by thread
@@ -453,8 +693,18 @@ class verlet_list {
   std::vector<std::uint8_t> image_;
   std::vector<double> hold_;
   cell_grid grid_;
-  std::size_t builds_ = 0;
+  std::size_t builds_ = 0, full_builds_ = 0, regrids_ = 0;
   std::uint64_t version_ = 0;
+  // re-listing (relist): the list's reach beyond touching, whether grid_
+  // holds every particle at its hold, the particles re-listed since
+  double list_skin_ = 0, relist_margin_ = 0;
+  bool grid_valid_ = false;
+  std::vector<double> listed_;
+  std::vector<std::uint32_t> stale_;
+  std::vector<std::uint8_t> is_stale_, is_mover_;
+  std::vector<found_pair> added_;
+  std::vector<std::uint32_t> new_offset_, new_partner_;
+  std::vector<std::uint8_t> new_image_;
 };
 
 }  // namespace graindem

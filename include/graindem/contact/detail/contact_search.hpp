@@ -62,7 +62,8 @@ inline std::uint32_t search_length(search_scope scope, std::size_t r0, std::size
 // was found apart when they were measured). When measuring, the near pairs
 // go on from near[n] (n counts them). The loop runs over list entries, not
 // rows, so it has no branch on the row lengths; and it is a function of
-// its own, so the compiler has every register for it.
+// its own, so the compiler has every register for it. Every pair of a
+// particle flagged in `fast` is a near pair (pair_scratch::near_fast).
 //
 // The caller takes the entries a block at a time and evaluates each
 // block's contacts at once, while they are in cache: at the paper's scale
@@ -75,7 +76,8 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
                                             const double* __restrict shift, double near_skin, double reach,
                                             std::vector<std::uint32_t>& near, std::size_t& n,
                                             found_contacts& found,
-                                            std::uint32_t* __restrict slots) {
+                                            std::uint32_t* __restrict slots,
+                                            const std::uint8_t* __restrict fast) {
   if (q1 <= q0) return 0;
   constexpr bool measure = scope == search_scope::every_pair_and_near;
   // uniform: every radius is rad[0], so the contact distance is one number
@@ -128,7 +130,7 @@ template <bool reset_history, std::size_t lanes, bool uniform, search_scope scop
     m += hit;
     if constexpr (measure) {
       near_out[n] = k;
-      n += d2 < near_reach_sq;
+      n += (d2 < near_reach_sq) | (fast[i] != 0) | (fast[j] != 0);
     }
     // a pair found apart loses its record (its slot is not reused before the rebuild)
     if constexpr (reset_history) slots[k] = hit ? slot : pair_history::no_slot;

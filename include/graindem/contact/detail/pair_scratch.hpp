@@ -88,6 +88,11 @@ struct pair_scratch {
   // largest over the bed; 0 for a law acting only in contact).
   double reach = 0.0;
   aligned_vector<double> near_at;  // positions at the measurement, 3 per row
+  // Rows fast at the measurement (moving near_skin / 2 in 16 steps: a
+  // driven sheet, the grains it pushes): their pairs are all near pairs,
+  // and their moving does not call for a measurement, so a few fast grains
+  // do not make every step test every listed pair.
+  std::vector<std::uint8_t> near_fast;
   std::size_t near_passes = 0;     // measurements so far
   std::vector<std::uint32_t>& near(int t) { return near_[std::size_t(t)].entry; }
   std::pair<std::size_t, std::size_t>& near_rows(int t) { return near_[std::size_t(t)].rows; }
