@@ -497,6 +497,25 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
       });
       const double done_work = whole.sum(work.work);
       bar.update(std::min(1.0, sim.time() / expected), sim.time(), done_work);
+      // landed: the last batch has had time to fall to the floor and the bed
+      // is nearly still. Asked before a stop is: a pour stopped at the check
+      // that ends it would be resumed into a further chunk of pouring, which
+      // the unbroken run never steps (the stop is the settling's to take).
+      if (pour.done()) {
+        const speeds v = bed_speeds(sim, whole);
+        const double vmean = v.mean, vmax = v.max;
+        if (sim.time() > pour.end_time() + fall_time && vmean < landed_speed) {
+          t_rest = sim.time();
+          report << "  landed: mean speed " << vmean << " m/s, max " << vmax << " m/s\n";
+          break;
+        }
+        if (sim.time() > pour.end_time() + fall_time + 1.0) {
+          t_rest = sim.time();
+          report << "  (the bed was still moving, mean speed " << vmean << " m/s, max " << vmax
+                 << " m/s, 1 s after the last particles landed)\n";
+          break;
+        }
+      }
       const int signal = signal_now();
       const double wall = wall_now();
       if (signal || (o.stop_after > 0 && wall > o.stop_after)) {
@@ -521,21 +540,6 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
         return status;
       }
       if (schedule.due(sim.time(), wall, sim.dt())) pour_checkpoint();
-      if (!pour.done()) continue;
-      // landed: the last batch has had time to fall to the floor and the bed is nearly still
-      const speeds v = bed_speeds(sim, whole);
-      const double vmean = v.mean, vmax = v.max;
-      if (sim.time() > pour.end_time() + fall_time && vmean < landed_speed) {
-        t_rest = sim.time();
-        report << "  landed: mean speed " << vmean << " m/s, max " << vmax << " m/s\n";
-        break;
-      }
-      if (sim.time() > pour.end_time() + fall_time + 1.0) {
-        t_rest = sim.time();
-        report << "  (the bed was still moving, mean speed " << vmean << " m/s, max " << vmax
-               << " m/s, 1 s after the last particles landed)\n";
-        break;
-      }
     }
     const double poured_work = whole.sum(work.work);
     bar.finish(sim.time(), poured_work);
