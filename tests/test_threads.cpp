@@ -432,4 +432,33 @@ TEST_CASE("re-listing only what moved gives the state of full rebuilds, bit for 
       CHECK(same == found);
     }
   }
+  // A run saved and restored part-way re-lists as the unbroken one does, so
+  // it writes the same bytes at the end (the list with its pairs beyond
+  // reach, the records entry by entry).
+  auto bytes_of = [](const auto& sim) {
+    gd::io::binary_writer w;
+    sim.save_state(w);
+    return w.contiguous();
+  };
+  auto straight = run(0.25, 2, false);
+  auto first = gd::make_simulation(start.state(), cell(box), gd::test::paper_materials(), law{}, gd::velocity_verlet{},
+                                   {.dt = 1e-6, .relist_share = 0.25, .threads = 1}, gd::gravity::lunar(),
+                                   gd::plane_wall<law>({.normal = gd::axis::z}));
+  const std::uint32_t plough = first.define_group("plough");
+  first.add_to_group(plough, [&](std::size_t i) {
+    const gd::vec3d x = first.state().position(i);
+    return x.z < 2.5 * radius && x.y < 0.15 * box;
+  });
+  first.drive(plough, gd::prescribed_velocity{.velocity = {10, 0, 0}});
+  first.run(2203);
+  REQUIRE(first.relist_count() > 10);
+  const std::vector<unsigned char> middle = bytes_of(first);
+  auto second = gd::make_simulation(start.state(), cell(box), gd::test::paper_materials(), law{}, gd::velocity_verlet{},
+                                    {.dt = 1e-6, .relist_share = 0.25, .threads = 2}, gd::gravity::lunar(),
+                                    gd::plane_wall<law>({.normal = gd::axis::z}));
+  gd::io::binary_reader r(middle.data(), middle.size(), "the middle of the run");
+  second.load_state(r);
+  second.run(4500 - 2203);
+  CHECK(second.relist_count() > 10);
+  CHECK(bytes_of(second) == bytes_of(straight));
 }

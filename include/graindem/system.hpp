@@ -651,6 +651,10 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
     if (!(o_.relist_share > 0) || n == 0) return false;
     if (o_.sort_every > 0 && list_.build_count() % o_.sort_every == 0) return false;
     if (!list_.can_relist(p_)) return false;
+    // a law whose reach changed (new materials) is listed again in full
+    if (law_reach() != reach_) return false;
+    // the full path's check of every per-particle value, here too
+    check_finite();
     const std::size_t limit = std::size_t(o_.relist_share * double(n));
     if (!detail::find_movers(p_, d_, list_.listed_positions(), list_.relist_distance(), limit, movers_)) return false;
     detail::wrap_movers(p_, d_, movers_);

@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -115,6 +116,11 @@ class verlet_list {
     const std::size_t n = p.size();
     owned_ = std::uint32_t(std::min<std::size_t>(owned, n));
     skin_ = skin;
+    // (a periodic axis too short for the margin: listed without it, and not
+    // re-listed, as a list without the margin would be built)
+    for (int a = 0; a < 3; ++a)
+      if (d.periodic(a) && n > 1 && d.length(a) < 2 * (2 * p.max_radius() + skin + relist_margin + reach))
+        relist_margin = 0.0;
     relist_margin_ = relist_margin;
     const double list_skin = skin + relist_margin + reach;
     cutoff_ = 2 * p.max_radius() + list_skin;
@@ -175,6 +181,7 @@ class verlet_list {
     list_skin_ = list_skin;
     // the grid serves relist() while it holds every particle where it was listed
     grid_valid_ = relist_margin > 0 && owned_ == n;
+    grid_made_ = grid_valid_;
     stale_.clear();
     if (grid_valid_) {
       listed_ = hold_;
@@ -290,10 +297,11 @@ class verlet_list {
       listed_[3 * m + 1] = y[m];
       listed_[3 * m + 2] = z[m];
     }
-    if (stale_.size() + movers.size() > std::max<std::size_t>(64, n / 256)) {
+    if (!grid_made_ || stale_.size() + movers.size() > std::max<std::size_t>(64, n / 256)) {
       grid_.build(listed_.data(), listed_.data() + 1, listed_.data() + 2, 3, n, d, cutoff_);
-      for (const std::uint32_t q : stale_) is_stale_[q] = 0;
+      is_stale_.assign(n, 0);
       stale_.clear();
+      grid_made_ = true;
       ++regrids_;
     } else {
       for (const std::uint32_t m : movers)
@@ -428,10 +436,14 @@ class verlet_list {
 
   // The list itself and the positions it was built from, so a restored
   // simulation continues with exactly the list (and the rebuild schedule) it
-  // had; the cell grid is scratch space of the build and is not kept.
+  // had; the cell grid is scratch space of the build and is not kept. A list
+  // ready for relist() keeps where each particle was listed too (another
+  // block tag: files of lists without it are as before), so a restored run
+  // re-lists as the unbroken one does and writes the same files.
   template <archive_writer W>
   void save_state(W& w) const {
-    w.tag("verlet_list");
+    const bool relisting = grid_valid_;
+    w.tag(relisting ? "verlet_list_relisting" : "verlet_list");
     w.put(skin_);
     w.put(cutoff_);
     w.put(std::uint64_t(builds_));
@@ -439,12 +451,20 @@ class verlet_list {
     w.put_array(partner_);
     w.put_array(image_);
     w.put_array(hold_);
+    if (relisting) {
+      w.put(relist_margin_);
+      w.put(list_skin_);
+      w.put_array(listed_);
+    }
   }
   // (The list may describe more or fewer particles than there are now, if
   // particles were added or removed since the build; the owner checks.)
   template <archive_reader R>
   void load_state(R& r) {
-    r.expect_tag("verlet_list");
+    const std::string tag = r.get_string("block tag");
+    const bool relisting = tag == "verlet_list_relisting";
+    if (!relisting && tag != "verlet_list")
+      r.fail(detail::concat("expected block 'verlet_list', found '", tag.substr(0, 40), "'"));
     skin_ = r.template get<double>("neighbour skin");
     cutoff_ = r.template get<double>("neighbour cutoff");
     builds_ = std::size_t(r.template get<std::uint64_t>("build count"));
@@ -453,7 +473,17 @@ class verlet_list {
     r.get_array(partner_, "list partners");
     r.get_array(image_, "list images");
     r.get_array(hold_, "positions at the last build");
-    grid_valid_ = false;
+    grid_valid_ = grid_made_ = false;
+    listed_.clear();
+    if (relisting) {
+      relist_margin_ = r.template get<double>("re-listing margin");
+      list_skin_ = r.template get<double>("listed reach beyond touching");
+      r.get_array(listed_, "positions where the particles were listed");
+      if (listed_.size() != hold_.size() || !(relist_margin_ > 0) || !(list_skin_ >= relist_margin_))
+        r.fail("the re-listing data do not match the neighbour list");
+      // the grid is made again from listed_ at the first re-listing
+      grid_valid_ = true;
+    }
     full_builds_ = builds_;
     if (offset_.empty()) {
       if (!partner_.empty() || !image_.empty()) r.fail("a neighbour list without rows has entries");
@@ -698,7 +728,8 @@ class verlet_list {
   // re-listing (relist): the list's reach beyond touching, whether grid_
   // holds every particle at its hold, the particles re-listed since
   double list_skin_ = 0, relist_margin_ = 0;
-  bool grid_valid_ = false;
+  bool grid_valid_ = false;  // listed_ holds where every particle was listed: relist() can serve
+  bool grid_made_ = false;   // grid_ holds them there, but for the stale ones
   std::vector<double> listed_;
   std::vector<std::uint32_t> stale_;
   std::vector<std::uint8_t> is_stale_, is_mover_;
