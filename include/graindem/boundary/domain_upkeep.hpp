@@ -13,6 +13,7 @@
 #include <graindem/core/error.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/material/time_step.hpp>
+#include <graindem/neighbor/moved_beyond.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
@@ -116,14 +117,13 @@ inline bool find_movers(const particles& p, const domain& d, const double* hold,
     bounded[a] = b.kind == axis_kind::bounded;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = x[0][i] - hold[3 * i], dy = x[1][i] - hold[3 * i + 1], dz = x[2][i] - hold[3 * i + 2];
     bool out_periodic = false, out_bounded = false;
     for (int a = 0; a < 3; ++a) {
       const bool out = x[a][i] < lo[a] || x[a][i] >= hi[a];
       out_periodic |= out & periodic[a];
       out_bounded |= out & bounded[a];
     }
-    const bool moved = !(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger);
+    const bool moved = beyond_trigger(x[0][i] - hold[3 * i], x[1][i] - hold[3 * i + 1], x[2][i] - hold[3 * i + 2], trigger);
     if (!(moved | out_periodic | out_bounded)) continue;
     if (out_bounded || !std::isfinite(x[0][i]) || !std::isfinite(x[1][i]) || !std::isfinite(x[2][i])) return false;
     if (movers.size() == limit) return false;

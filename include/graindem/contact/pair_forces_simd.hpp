@@ -39,6 +39,7 @@
 #include <graindem/contact/pair_forces.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/contact/law_coefficients.hpp>
+#include <graindem/neighbor/moved_beyond.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 
@@ -188,8 +189,8 @@ pair_force_stats compute_pair_forces_simd(particles& p, const verlet_list& list,
     auto scope = detail::search_scope::every_pair;
     if (near) {
       const bool same_rows = !new_list && work.near_rows(t) == std::pair{r0, r1};
-      work.near_moved(t) = !same_rows || detail::moved_beyond_unflagged(p, work.near_at.data(), 0.5 * work.near_skin,
-                                                                        r0, r1, work.near_fast.data());
+      work.near_moved(t) =
+          !same_rows || detail::moved_beyond(p, work.near_at.data(), 0.5 * work.near_skin, r0, r1, work.near_fast.data());
       GRAINDEM_OMP(barrier)
       scope = work.any_near_moved(nt) ? detail::search_scope::every_pair_and_near : detail::search_scope::near_pairs;
       // (every thread has read every flag before any thread writes its own next step)

@@ -20,6 +20,7 @@
 #include <graindem/core/archive.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/neighbor/cell_grid.hpp>
+#include <graindem/neighbor/moved_beyond.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
@@ -56,39 +57,6 @@ inline int minimum_image(double xi, double xj, double length) {
   if (d > 0.5 * length) return 1;
   if (d < -0.5 * length) return -1;
   return 0;
-}
-
-// Whether a particle of [begin, end) is more than `distance` from where `at`
-// (3 doubles per particle) has it, or has a non-finite position. An unsigned
-// flag and explicit fma, so the loop vectorizes and every particle gets the
-// same arithmetic whichever thread's range it falls in.
-inline bool moved_beyond(const particles& p, const double* __restrict at, double distance, std::size_t begin,
-                         std::size_t end) {
-  const double trigger = distance * distance;
-  const double* __restrict x = p[field::x];
-  const double* __restrict y = p[field::y];
-  const double* __restrict z = p[field::z];
-  unsigned flag = 0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const double dx = x[i] - at[3 * i], dy = y[i] - at[3 * i + 1], dz = z[i] - at[3 * i + 2];
-    flag |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger));
-  }
-  return flag != 0;
-}
-
-// moved_beyond for the particles of [begin, end) not flagged in `skip`.
-inline bool moved_beyond_unflagged(const particles& p, const double* __restrict at, double distance,
-                                   std::size_t begin, std::size_t end, const std::uint8_t* __restrict skip) {
-  const double trigger = distance * distance;
-  const double* __restrict x = p[field::x];
-  const double* __restrict y = p[field::y];
-  const double* __restrict z = p[field::z];
-  unsigned flag = 0;
-  for (std::size_t i = begin; i < end; ++i) {
-    const double dx = x[i] - at[3 * i], dy = y[i] - at[3 * i + 1], dz = z[i] - at[3 * i + 2];
-    flag |= unsigned(!(std::fma(dz, dz, std::fma(dy, dy, dx * dx)) <= trigger)) & unsigned(skip[i] == 0);
-  }
-  return flag != 0;
 }
 }  // namespace detail
 
@@ -169,12 +137,7 @@ class verlet_list {
     if (nt > 1) arrange_rows_in_threads(n);
     else arrange_rows(n);
     sort_rows(threads);
-    hold_.resize(3 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      hold_[3 * i] = p[field::x][i];
-      hold_[3 * i + 1] = p[field::y][i];
-      hold_[3 * i + 2] = p[field::z][i];
-    }
+    hold_positions(p);
     ++builds_;
     ++full_builds_;
     ++version_;
@@ -290,7 +253,8 @@ class verlet_list {
     const double* y = p[field::y];
     const double* z = p[field::z];
     const double* rad = p[field::radius];
-    is_mover_.assign(n, 0);
+    // (is_mover_ is all 0 between re-listings: only the movers are set, and cleared at the end)
+    if (is_mover_.size() != n) is_mover_.assign(n, 0);
     for (const std::uint32_t m : movers) {
       is_mover_[m] = 1;
       listed_[3 * m] = x[m];
@@ -348,6 +312,7 @@ class verlet_list {
     const std::size_t old_count = partner_.size();
     new_partner_.resize(old_count + added_.size());
     new_image_.resize(old_count + added_.size());
+    new_owner_.resize(old_count + added_.size());
     from.resize(old_count + added_.size());
     new_offset_.resize(n + 1);
     new_offset_[0] = 0;
@@ -390,6 +355,7 @@ class verlet_list {
           }
         }
       }
+      std::fill(new_owner_.begin() + new_offset_[r], new_owner_.begin() + std::ptrdiff_t(out), std::uint32_t(r));
       new_offset_[r + 1] = std::uint32_t(out);
     }
     new_partner_.resize(out);
@@ -398,15 +364,11 @@ class verlet_list {
     partner_.swap(new_partner_);
     image_.swap(new_image_);
     offset_.swap(new_offset_);
-    owner_.resize(out);
-    for (std::size_t r = 0; r < n; ++r)
-      std::fill(owner_.begin() + offset_[r], owner_.begin() + offset_[r + 1], std::uint32_t(r));
+    new_owner_.resize(out);
+    owner_.swap(new_owner_);
+    for (const std::uint32_t m : movers) is_mover_[m] = 0;
     // the next rebuild is due once a particle has moved skin/2 from here
-    for (std::size_t i = 0; i < n; ++i) {
-      hold_[3 * i] = x[i];
-      hold_[3 * i + 1] = y[i];
-      hold_[3 * i + 2] = z[i];
-    }
+    hold_positions(p);
     ++builds_;
     ++version_;
   }
@@ -734,8 +696,22 @@ class verlet_list {
   std::vector<std::uint32_t> stale_;
   std::vector<std::uint8_t> is_stale_, is_mover_;
   std::vector<found_pair> added_;
-  std::vector<std::uint32_t> new_offset_, new_partner_;
+  std::vector<std::uint32_t> new_offset_, new_partner_, new_owner_;
   std::vector<std::uint8_t> new_image_;
+
+  // where the next rebuild's trigger measures from
+  void hold_positions(const particles& p) {
+    const std::size_t n = p.size();
+    const double* x = p[field::x];
+    const double* y = p[field::y];
+    const double* z = p[field::z];
+    hold_.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      hold_[3 * i] = x[i];
+      hold_[3 * i + 1] = y[i];
+      hold_[3 * i + 2] = z[i];
+    }
+  }
 };
 
 }  // namespace graindem
