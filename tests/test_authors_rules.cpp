@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <vector>
 
 #include <graindem/analyze/authors_rules.hpp>
+#include <graindem/analyze/dump_series.hpp>
 #include <graindem/analyze/sensor_record.hpp>
 #include <graindem/analyze/tracked_columns.hpp>
 
@@ -165,4 +168,82 @@ TEST_CASE("the authors' analysis of a record: speeds, the shifted columns, delta
   CHECK(back.tracked_authors_height_series(65).back() == a.rec.tracked_authors_height_series(65).back());
   CHECK(ga::analyze_shock_authors(back, p, {.source_speed = 1}).dz.mean == r.dz.mean);
   std::filesystem::remove(path);
+}
+
+// The authors' overlaps: LIGGGHTS' own delta of every contact (compute
+// pair/gran/local id delta, dumped as the authors' script dumps it beside
+// frames at LAMMPS' default 6 digits), on the packing case of
+// tests/liggghts (in.pairs; regenerate.sh).
+TEST_CASE("the contacts' dump local gives a 6-digit frame the overlaps of its 17-digit twin; its positions do not") {
+  const std::string ref = GRAINDEM_TEST_DATA "/liggghts/reference/";
+  const std::vector<gd::io::dump_frame> exact = gd::io::read_dump(ref + "pairs_exact.dump");
+  const std::vector<gd::io::dump_frame> six = gd::io::read_dump(ref + "pairs_frames.dump");
+  const std::vector<gd::io::dump_frame> local = gd::io::read_dump(ref + "pairs_local.dump");
+  REQUIRE(exact.size() == 3);
+  REQUIRE(six.size() == 3);
+  REQUIRE(local.size() == 3);
+  CHECK(local[2].local);
+  CHECK_FALSE(six[2].local);
+  CHECK(local[2].atoms() > 100);  // contacts at the last frame
+  const gd::particles pe = ga::frame_particles(exact[2]), p6 = ga::frame_particles(six[2]);
+  const ga::particle_measures me = ga::frame_measures(pe, exact[2].box(), exact[2]);
+  const ga::particle_measures ml = ga::frame_measures(p6, six[2].box(), six[2], &local[2]);
+  const ga::particle_measures m6 = ga::frame_measures(p6, six[2].box(), six[2]);
+  // the 17-digit frame is sorted by id; the 6-digit one is not
+  std::map<std::int64_t, std::size_t> row;
+  for (std::size_t i = 0; i < p6.size(); ++i) row[p6.id()[i]] = i;
+  double worst_listed = 0, worst_positions = 0;
+  std::size_t touching = 0;
+  for (std::size_t i = 0; i < pe.size(); ++i) {
+    const std::size_t k = row.at(pe.id()[i]);
+    CHECK(ml.contacts[k] == me.contacts[i]);
+    if (me.contacts[i] == 0) continue;
+    ++touching;
+    worst_listed = std::max(worst_listed, std::fabs(ml.overlap_sum[k] / me.overlap_sum[i] - 1));
+    worst_positions = std::max(worst_positions, std::fabs(m6.overlap_sum[k] / me.overlap_sum[i] - 1));
+  }
+  CHECK(touching > 150);
+  CHECK(worst_listed < 1e-5);     // LAMMPS' %g: 6 digits of each delta
+  CHECK(worst_positions > 1e-2);  // 6-digit positions: overlaps off by percents
+
+  // through a record: the authors' per-bin overlap of the 6-digit frames with
+  // their dump local is the 17-digit frames' to 6 digits
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graindem_pairs_test";
+  std::filesystem::create_directories(dir);
+  ga::record_layout layout{.grid = {.y_lo = 0, .y_hi = 0.015, .z_lo = 0, .z_hi = 0.02, .bin = 0.005, .width = 0.015,
+                                    .inside_bins = true},
+                           .columns = {.y_lo = 0, .y_hi = 0.015, .bin = 0.005, .width = 0.015}};
+  const ga::sensor_record re = ga::record_from_dumps({ref + "pairs_exact.dump"}, layout, {.dt = 1e-6});
+  const ga::sensor_record rl =
+      ga::record_from_dumps({ref + "pairs_frames.dump"}, layout, {.dt = 1e-6, .pair_files = {ref + "pairs_local.dump"}});
+  REQUIRE(re.samples() == 3);
+  REQUIRE(rl.samples() == 3);
+  std::size_t bins = 0;
+  const std::size_t q = re.quantity("overlap_pp_in");
+  for (std::size_t b = 0; b < re.bins(); ++b) {
+    const double a = re.value(2, q, b), l = rl.value(2, q, b);
+    if (!(a > 0)) continue;
+    ++bins;
+    CHECK(l == doctest::Approx(a).epsilon(1e-5));
+  }
+  CHECK(bins > 5);
+
+  // a dump local missing a frame's step, or naming a particle the frame lacks, is refused by name
+  const std::string missing = (dir / "missing.dump").string(), stranger = (dir / "stranger.dump").string();
+  {
+    std::ofstream f(missing);
+    f << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS pp pp ff\n0 0.015\n0 0.015\n0 0.06\n"
+         "ITEM: ENTRIES c_d[1] c_d[2] c_d[4]\n";
+    std::ofstream g(stranger);
+    g << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS pp pp ff\n0 0.015\n0 0.015\n0 0.06\n"
+         "ITEM: ENTRIES c_d[1] c_d[2] c_d[4]\n1 99999 1e-6\n";
+  }
+  CHECK_THROWS_WITH_AS(ga::record_from_dumps({ref + "pairs_frames.dump"}, layout, {.dt = 1e-6, .pair_files = {missing}}),
+                       doctest::Contains("end before the frame of step 10000"), gd::io_error);
+  CHECK_THROWS_WITH_AS(
+      ga::record_from_dumps({ref + "pairs_frames.dump"}, layout, {.dt = 1e-6, .pair_files = {stranger}}),
+      doctest::Contains("names particle 99999, which the frame does not hold"), gd::io_error);
+  // a contacts' file is no frame of atoms
+  CHECK_THROWS_WITH_AS(ga::frame_particles(local[2]), doctest::Contains("is a dump local"), gd::io_error);
+  std::filesystem::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include <graindem/analyze/grain_line.hpp>
 #include <graindem/analyze/sensors.hpp>
 #include <graindem/analyze/tracked_columns.hpp>
 #include <graindem/graindem.hpp>
@@ -175,6 +176,26 @@ TEST_CASE("columns: mean height of the top N_h centres; N_h = w * bin / (pi R^2)
   const std::vector<double> hd = deflt.sample(sim.state());
   CHECK(deflt.top_count(sim.state()) == 20);
   for (double x : hd) CHECK(x == doctest::Approx((14 * ztop + 6 * znext) / 20).epsilon(1e-14));
+}
+
+TEST_CASE("the authors' grain line: the mean over 1 cm cells of the highest z + r, empty cells 0; rows down from it") {
+  const double ztop = 0.002 + (nz - 1) * s;
+  // y cells (0, 1], (1, 2], (2, 3] cm below max y = 3.55 cm; x measured from
+  // the lowest centre, whose own column (x = 0) lies below every cell
+  auto sim = make(lattice());
+  CHECK(ga::grain_line_of(sim, {.width = W}) == doctest::Approx(ztop + R).epsilon(1e-15));
+  // the middle cells emptied count 0: two of six cells
+  gd::particles q;
+  const gd::particles all = lattice();
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (!(all.position(i).y > 0.01 && all.position(i).y <= 0.02))
+      q.add({.radius = R, .mass = all.mass(i), .position = all.position(i)});
+  auto holed = make(std::move(q));
+  CHECK(ga::grain_line_of(holed, {.width = W}) == doctest::Approx(4.0 / 6.0 * (ztop + R)).epsilon(1e-15));
+  // whole bins down from it, the partial bin at the floor dropped
+  CHECK(ga::rows_from_grain_line(0.0123, 0.005) == doctest::Approx(0.0023).epsilon(1e-12));
+  CHECK_THROWS_WITH_AS(ga::rows_from_grain_line(0.004, 0.005), doctest::Contains("holds no whole bin"),
+                       gd::configuration_error);
 }
 
 TEST_CASE("tracked columns: the same top N_h particles from t = 0, two-sigma outliers left out") {

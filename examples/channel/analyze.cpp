@@ -11,13 +11,17 @@
 //                [--measures paper|centre] [--bins inside|centre] [--overlap particle|contact]
 //                [--vm velocity|speed] [--maxima whole|after-arrival] [--fit position|time] [--choices]
 //                [--wave P|S] [--speed V] [--density RHO] [--keep-complete] [--no-plot]
+//                [--pair-dumps a.local[,...]] [--bins-from floor|grain-line]
 // (--help lists every option with its unit and default; --config FILE and
 // --write-config FILE read and write them as TOML, examples/common/command_line.hpp)
 // For dumps: the channel length and width come from the box (y and x), the
 // fill height from the surface columns unless given; --dt is the run's time
 // step (1e-6 s), --start-step the step at which the source moved (default:
 // the first frame's); --density is for frames without mass or density
-// columns. --keep-complete reads a record whose last sample was
+// columns; --pair-dumps gives the contacts' overlaps as LIGGGHTS computed
+// them (a dump local per frame), which 6-digit frames cannot give, and
+// --bins-from grain-line counts the rows down from the grain line as the
+// authors' MATLAB does. --keep-complete reads a record whose last sample was
 // cut short (a run that stopped while writing). --choices also analyses the
 // record under each definition the analysis offers (one changed at a time)
 // and writes the table to DIR/choices.md and choices.csv.
@@ -53,7 +57,21 @@ int main(int argc, char** argv) try {
       "c_stress[1..6] for the stress); writes the same CSVs, report and plot as shock.");
   const std::string in = "Input", c = "Channel (default: from the record or the dumps' box)";
   CLI::Option* rec = cli.text("--record", record, "a sensor record", "FILE")->check(CLI::ExistingFile)->group(in);
-  cli.list("--dumps", dumps, "dump files of a shock run, in time order", "A.dump,B.dump,...")->excludes(rec)->group(in);
+  CLI::Option* dumps_opt =
+      cli.list("--dumps", dumps, "dump files of a shock run, in time order", "A.dump,B.dump,...")->excludes(rec)->group(in);
+  std::vector<std::string> pair_dumps;
+  cli.list("--pair-dumps", pair_dumps,
+           "dump local files of the dumps' contacts, id1 id2 ... delta at every frame's step, in time order (the "
+           "authors' `compute pair/gran/local id delta`): the overlaps from them, not from the frames' positions",
+           "A.dump,B.dump,...")
+      ->needs(dumps_opt)
+      ->group(in);
+  std::string bins_from = "floor";
+  CLI::Option* bins_opt = graindem_programs::command_line::without_default(
+      cli.choice("--bins-from", bins_from, {"floor", "grain-line"},
+                 "dumps: the rows up from the floor (graindem's) or down from the first frame's grain line in "
+                 "whole bins (the authors' MATLAB); a record's rows are those its sensors had"));
+  bins_opt->needs(dumps_opt)->group(in);
   cli.text("--out", out, "folder for the outputs", "DIR")->group(in);
   cli.optional_number("--length", length, "channel length along y", "m")->check(cli.positive)->group(c);
   cli.optional_number("--width", width, "periodic width along x", "m")->check(cli.positive)->group(c);
@@ -147,6 +165,13 @@ int main(int argc, char** argv) try {
       height = ga::sensor_columns(l.columns).surface_height(
           ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import));
     l.grid.z_hi = std::ceil(height / 0.005 - 1e-9) * 0.005;
+    if (bins_from == "grain-line") {
+      const double line = ga::grain_line(ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import),
+                                         {.width = width});
+      l.grid.z_lo = ga::rows_from_grain_line(line, l.grid.bin);
+      l.grid.z_hi = line;
+      l.meta += "bins_from grain_line " + channel_example::exact(line) + "\n";
+    }
     // the source as the in-situ record keeps it, so every measurement that
     // needs v_p (the authors' rules: their thresholds and baselines) has it
     if (o.source.speed > 0) {
@@ -155,7 +180,8 @@ int main(int argc, char** argv) try {
       m << "wave " << o.wave << "\nspeed " << o.source.speed << '\n';
       l.meta += m.str();
     }
-    r.record = ga::record_from_dumps(dumps, l, {.dt = dt, .start_step = start_step, .import = import});
+    r.record = ga::record_from_dumps(dumps, l,
+                                     {.dt = dt, .start_step = start_step, .import = import, .pair_files = pair_dumps});
     o.dt = dt;
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
     // the grains' sizes and density from the first frame, the rest of the material from the options

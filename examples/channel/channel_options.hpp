@@ -133,6 +133,7 @@ struct sampling_inputs {
 struct run_inputs {
   std::string wave = "P";
   std::vector<int> grid_list;  // MPI: processes along x, y, z (empty: slabs along y)
+  std::string bins_from = "floor";
 
   void add(graindem_programs::command_line& cli, shock_options& o) {
     const std::string g = "Run";
@@ -147,6 +148,10 @@ struct run_inputs {
                "of the bed (0: every rebuild a full one); the same bits either way, faster where few grains move "
                "fast (a plough, a front); serial runs only")
         ->check(CLI::Range(0.0, 1.0))
+        ->group(g);
+    cli.choice("--bins-from", bins_from, {"floor", "grain-line"},
+               "the sensor rows: up from the floor (graindem's), or down from the grain line in whole bins, the "
+               "partial bin at the floor dropped (the authors' MATLAB; analyze/grain_line.hpp)")
         ->group(g);
     cli.flag("--zero-velocities", o.zero_velocities,
              "set every translational velocity to 0 and take one step before the wave (the authors' script)")
@@ -193,7 +198,10 @@ struct run_inputs {
     cli.list("--grid", grid_list, "MPI processes along x, y and z (0,0,0: slabs along y)", "PX,PY,PZ", 3)->group(g);
 #endif
   }
-  void apply(shock_options& o) const { o.wave = wave[0]; }
+  void apply(shock_options& o) const {
+    o.wave = wave[0];
+    o.bins_from_grain_line = bins_from == "grain-line";
+  }
   std::array<int, 3> grid() const {
     return grid_list.size() == 3 ? std::array<int, 3>{grid_list[0], grid_list[1], grid_list[2]}
                                  : std::array<int, 3>{0, 0, 0};

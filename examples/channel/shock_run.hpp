@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <graindem/analyze/sensor_record.hpp>
+#include <graindem/analyze/grain_line.hpp>
 #include <graindem/analyze/authors_rules.hpp>
 #include <graindem/analyze/shock_analysis.hpp>
 #include <graindem/drive/wave_generator.hpp>
@@ -68,6 +69,10 @@ struct shock_options {
   double length = 0, width = 0, height = 0;  // [m] 0: from the bed
   ga::sampling when{};             // fine_every <= 0: scaled from the paper's for the channel length
   bool scale_sampling = true;
+  // the sensor rows counted down from the grain line in whole bins, the
+  // partial bin at the floor dropped, as the authors' MATLAB bins a frame
+  // (analyze/grain_line.hpp); false: up from the floor, graindem's own
+  bool bins_from_grain_line = false;
   ga::shock_analysis_params analysis{};
   std::vector<double> dump_at;     // [s] after the start: full dumps (LAMMPS text, and VTK if vtk)
   bool gzip_dumps = false;         // the dumps written gzip-compressed (dump_T.dump.gz, as LAMMPS' dump custom/gz)
@@ -195,6 +200,7 @@ inline std::string run_fingerprint(const shock_options& o) {
   if (!o.coulomb.empty() && o.coulomb != "liggghts") f << "coulomb " << o.coulomb << '\n';
   if (!o.pair_granular.empty()) f << "pair_granular " << o.pair_granular << "\nwall_granular " << o.wall_granular << '\n';
   if (o.source.floor_height > 0) f << "floor_height " << o.source.floor_height << '\n';
+  if (o.bins_from_grain_line) f << "bins_from grain_line\n";
   return f.str();
 }
 
@@ -582,6 +588,12 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     work_before = resumed->work;
     out.started = resumed->started;
   } else {
+    if (o.bins_from_grain_line) {
+      const double line = ga::grain_line_of(sim, {.width = bed.width});
+      layout.grid.z_lo = ga::rows_from_grain_line(line, layout.grid.bin);
+      layout.grid.z_hi = line;
+      layout.meta += "bins_from grain_line " + channel_example::exact(line) + "\n";
+    }
     // N_h from the whole bed's mean radius
     layout.columns.top = ga::sensor_columns(layout.columns).top_count_of(sim);
     // the authors' column heights: the same N_h particles all along the run

@@ -124,9 +124,10 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
 
   static_assert(decomposition_policy<Decomposition>,
                 "[graindem] simulation: the decomposition must be serial_decomposition or model "
-                "graindem::decomposition_policy (the collectives any, max, sum, sum_in_place, gather, allgather, "
-                "rank, size, and holds_whole_bed, ghosts, owned_of, share_of, exchange_ghosts, restart, checkpoint; "
-                "see decompose/serial.hpp)");
+                "graindem::decomposition_policy (the collectives any, max, min, sum, sum_in_place, gather, "
+                "allgather, together, rank, size; holds_whole_bed, ghosts, owned_of, share_of, share_pending, "
+                "checkpoint; the hooks exchange_ghosts, restart, prepare_carried_fields, before_structural_change, "
+                "redistribute, add_ghosts_and_list; see decompose/serial.hpp)");
   static_assert(contact_law_type<Law>,
                 "[graindem] simulation: the pair law must be a graindem::contact_law<normal, tangential, "
                 "cohesion, rolling> (or provide lifetime, history_size and apply(contact&, coefficients, history*))");

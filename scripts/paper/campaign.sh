@@ -58,7 +58,9 @@ bed="${BED:-$out/bed/bed/bed.gdck}"
 # (SID_runout input_scripts/decay_velocity/in.decay: the floor z < 2R, set
 # back to rest after the sheet gets v_p). Both zero every velocity and take
 # one step first, as both scripts do. The limit: total_force, the corrected
-# one the paper's text names; the plough run again with LIGGGHTS' own. The
+# one the paper's text names; the plough run again with LIGGGHTS' own, and
+# again with the sensor rows counted down from the grain line as the
+# authors' MATLAB bins (shock --bins-from grain-line). The
 # sweep's other speeds (v_p = 10^n, n = 0.5, 0, -1, -2) with the procedure
 # and limit the 10 m/s runs showed closer (docs/paper_scale.md).
 ploughs="--floor-in-piston --frozen-floor-height 0.002 --zero-velocities"
@@ -67,6 +69,7 @@ all_runs=(
   "vp10_ploughs|10|total_force|$ploughs"
   "vp10_reset|10|total_force|$reset"
   "vp10_ploughs_liggghts|10|liggghts|$ploughs"
+  "vp10_ploughs_grainline|10|total_force|$ploughs --bins-from grain-line"
   "vp3.16_ploughs|3.16227766016838|total_force|$ploughs"
   "vp1_ploughs|1|total_force|$ploughs"
   "vp0.1_ploughs|0.1|total_force|$ploughs"

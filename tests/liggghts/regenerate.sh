@@ -2,7 +2,9 @@
 # Regenerates the LIGGGHTS reference data in reference/ with Debian's
 # liggghts 3.8.0 package (installed if missing). Each case is an input script
 # in this folder; `e`, `every` and `name` are passed as variables. The
-# packing case starts from packing.data, written by make_packing_data.py.
+# packing case starts from packing.data, written by make_packing_data.py, and
+# so does the pairs case (the authors' dumps: 6-digit frames and a dump local
+# of the contacts' overlaps, beside 17-digit frames).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 if ! command -v liggghts >/dev/null; then
@@ -31,4 +33,6 @@ python3 make_packing_data.py
 cp packing.data "$here/reference/"
 liggghts -in in.packing -var name packing -var e 0.5 -var every 2000 -log packing.log -echo none -screen none
 cp packing.dump packing.thermo "$here/reference/"
+liggghts -in in.pairs -var e 0.5 -log pairs.log -echo none -screen none
+cp pairs_exact.dump pairs_frames.dump pairs_local.dump "$here/reference/"
 echo "reference data written to $here/reference"

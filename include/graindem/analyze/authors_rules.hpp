@@ -31,9 +31,10 @@
 //             l.3140-3227, CS l.1340-1348)
 // The windows of the speed fits are the caller's (the paper's text gives
 // [0, 15] and [30, 50] cm; the code's own are columns 2..12 or 2..35 and
-// 20..40). The authors count rows down from the grain line; this record's
-// rows are counted up from the floor, which in a bed trimmed at H puts its
-// bins a fraction of a millimetre lower (docs/paper_scale.md).
+// 20..40). The authors count rows down from the grain line; a record's rows
+// are those its sensors were given: up from the floor (graindem's, which in
+// a bed trimmed at H puts the bins a fraction of a millimetre lower) or down
+// from the grain line (shock --bins-from grain-line, analyze/grain_line.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>

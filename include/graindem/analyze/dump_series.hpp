@@ -12,13 +12,29 @@
 // are NaN, since a dump holds no contact forces. A frame without velocity or
 // force columns is refused, naming the step and the column.
 //
+// Overlaps can come instead from a `dump local` of the contacts written at
+// the same steps, as the authors' shock script writes them and their MATLAB
+// reads them (SID_sensitivity piston_impacts/base/in.shock, SID_runout
+// overlap_Finder_PID.m): rows of id1 id2 ... delta, the first two columns
+// the ids and the last the overlap (`compute d all pair/gran/local id
+// delta` dumped as c_d[1] c_d[2] c_d[4]). LAMMPS' default %g keeps 6
+// digits: in a 2 m channel that puts positions 1 um apart, a fifth of the
+// paper's overlaps, so a 6-digit frame's overlaps must come from LIGGGHTS'
+// own delta (tests/liggghts/in.pairs: recomputed from 6-digit positions a
+// contact's overlap is off by up to 20 % in a 1.5 cm box; the local dump's
+// delta by 4e-6).
+//
 //   LIGGGHTS:  compute s all stress/atom
 //              dump d all custom 1000 shock.*.dump id type radius mass x y z vx vy vz fx fy fz c_s[1] c_s[2] ...
+//              compute o all pair/gran/local id delta
+//              dump l all local 1000 pairs.*.dump c_o[1] c_o[2] c_o[4]
 #include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <graindem/analyze/sensor_record.hpp>
@@ -28,20 +44,63 @@
 
 namespace graindem::analyze {
 
-// Overlaps of the touching pairs of a frame, and the frame's stress columns.
-inline particle_measures frame_measures(const particles& p, const domain& d, const io::dump_frame& f) {
+// The overlaps of a `dump local` frame of contacts (id1 id2 ... delta), each
+// counted for both particles of the frame `p`; an id the frame does not
+// hold, a frame of another step or an overlap that is not positive is an
+// error naming it.
+inline void add_listed_overlaps(particle_measures& pm, const particles& p, std::int64_t step,
+                                const io::dump_frame& pairs) {
+  if (!pairs.local)
+    throw io_error(graindem::detail::message("the contacts at step ", pairs.timestep,
+                                             " are not a dump local (ITEM: ENTRIES)"));
+  if (pairs.timestep != step)
+    throw io_error(graindem::detail::message("the contacts are of step ", pairs.timestep, ", the frame of step ",
+                                             step, ": a dump local is needed at every frame's step"));
+  const std::size_t nc = pairs.columns.size();
+  if (nc < 3)
+    throw io_error(graindem::detail::message("the contacts at step ", step, " have ", nc,
+                                             " columns; they need id1 id2 ... delta"));
+  std::unordered_map<std::int64_t, std::size_t> index;
+  index.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) index.emplace(p.id()[i], i);
+  const auto particle = [&](double v, std::size_t row) {
+    const auto id = std::int64_t(v);
+    const auto it = double(id) == v ? index.find(id) : index.end();
+    if (it == index.end())
+      throw io_error(graindem::detail::message("contact ", row + 1, " at step ", step, " names particle ", v,
+                                               ", which the frame does not hold"));
+    return it->second;
+  };
+  for (std::size_t e = 0; e < pairs.atoms(); ++e) {
+    const std::size_t i = particle(pairs.at(e, 0), e), j = particle(pairs.at(e, 1), e);
+    const double delta = pairs.at(e, nc - 1);
+    if (!(delta > 0) || !std::isfinite(delta))
+      throw io_error(graindem::detail::message("contact ", e + 1, " at step ", step, " (particles ", p.id()[i], " and ",
+                                               p.id()[j], ") has overlap ", delta, "; a contact's is positive"));
+    pm.add_overlap(i, j, delta);
+  }
+}
+
+// Overlaps of the touching pairs of a frame (recomputed from its positions,
+// or those of `pairs`, its contacts' dump local), and the frame's stress columns.
+inline particle_measures frame_measures(const particles& p, const domain& d, const io::dump_frame& f,
+                                        const io::dump_frame* pairs = nullptr) {
   particle_measures pm;
   pm.resize(p.size());
-  verlet_list list;
-  list.build(p, d, 0.0);
-  const image_shifts shifts(d);
-  for (std::size_t i = 0; i < list.rows(); ++i)
-    for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
-      const std::size_t j = list.partner(k);
-      const vec3d dij = p.position(i) - (p.position(j) + shifts.shift[list.image(k)]);
-      const double r = norm(dij), overlap = p.radius(i) + p.radius(j) - r;
-      if (overlap > 0) pm.add_overlap(i, j, overlap);
-    }
+  if (pairs) {
+    add_listed_overlaps(pm, p, f.timestep, *pairs);
+  } else {
+    verlet_list list;
+    list.build(p, d, 0.0);
+    const image_shifts shifts(d);
+    for (std::size_t i = 0; i < list.rows(); ++i)
+      for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+        const std::size_t j = list.partner(k);
+        const vec3d dij = p.position(i) - (p.position(j) + shifts.shift[list.image(k)]);
+        const double r = norm(dij), overlap = p.radius(i) + p.radius(j) - r;
+        if (overlap > 0) pm.add_overlap(i, j, overlap);
+      }
+  }
   std::array<std::ptrdiff_t, 6> cs{};
   bool stress = true;
   for (int c = 0; c < 6; ++c) {
@@ -65,6 +124,7 @@ inline particle_measures frame_measures(const particles& p, const domain& d, con
 
 // Particles of a frame with their net forces (fx fy fz) set.
 inline particles frame_particles(const io::dump_frame& f, const io::particle_import& opt = {}) {
+  if (f.local) return io::to_particles(f, opt);  // which refuses it by name
   for (const char* c : {"vx", "vy", "vz", "fx", "fy", "fz"})
     if (f.column(c) < 0)
       throw io_error(graindem::detail::message("dump frame at step ", f.timestep, " has no '", c,
@@ -80,6 +140,9 @@ struct dump_series_options {
   double dt = 1e-6;             // [s] per timestep of the run
   std::int64_t start_step = -1; // the shock's start (sample time 0); -1: the first frame's step
   io::particle_import import{};
+  // `dump local` files of the contacts (id1 id2 ... delta), a frame at every
+  // frame's step, in time order: the overlaps from them (empty: recomputed)
+  std::vector<std::string> pair_files;
 };
 
 // One record of the frames, in the order given (each a timestep later than
@@ -93,6 +156,23 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
   tracked_columns tracked;
   const tracers followed(layout.tracer_ids);
   std::int64_t start = o.start_step, last = std::numeric_limits<std::int64_t>::min();
+  // the contacts' frames, read alongside: the next one at or after a frame's step
+  std::size_t pair_file = 0;
+  std::unique_ptr<io::dump_reader> pair_reader;
+  std::optional<io::dump_frame> contacts;
+  const auto contacts_at = [&](std::int64_t step) -> const io::dump_frame& {
+    while (!contacts || contacts->timestep < step) {
+      if (!pair_reader) {
+        if (pair_file == o.pair_files.size())
+          throw io_error(graindem::detail::message("the contacts' dump local files end before the frame of step ",
+                                                   step));
+        pair_reader = std::make_unique<io::dump_reader>(o.pair_files[pair_file++]);
+      }
+      contacts = pair_reader->next();
+      if (!contacts) pair_reader.reset();
+    }
+    return *contacts;
+  };
   for (const std::string& path : files) {
     io::dump_reader reader(path);
     while (auto f = reader.next()) {
@@ -115,7 +195,8 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
         layout.tracked_ids = tracked.ids();
         rec = sensor_record(layout);
       }
-      grid_sample g = grid->sample(p, frame_measures(p, d, *f), double(f->timestep - start) * o.dt);
+      const io::dump_frame* pairs = o.pair_files.empty() ? nullptr : &contacts_at(f->timestep);
+      grid_sample g = grid->sample(p, frame_measures(p, d, *f, pairs), double(f->timestep - start) * o.dt);
       rec.append(g, columns->sample(p), followed.sample(p), tracked.sample(p));
     }
   }

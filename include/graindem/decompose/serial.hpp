@@ -84,17 +84,34 @@ struct serial_decomposition {
   void restart(start_layout) {}
 };
 
+// Stand-ins for the callables the simulation hands its decomposition's
+// hooks, so the concept below can ask for the hooks as the simulation calls
+// them: an action (park or unpark the walls' history, the rebuild's upkeep,
+// a step's work) and a list build over the first `owned` particles.
+namespace decomposition_probe {
+struct action {
+  void operator()() const {}
+};
+struct list_build {
+  void operator()(std::size_t /*owned*/) const {}
+};
+}  // namespace decomposition_probe
+
 // A decomposition a simulation can run over: the collectives above and the
-// hooks, with the serial one's meaning over several processes.
+// hooks, with the serial one's meaning over several processes. Every member
+// the simulation calls is named here, so a decomposition that lacks one is
+// refused where it is composed, with the message of basic_simulation.
 template <class D>
 concept decomposition_policy =
     requires(D& d, const D& cd, particles& p, const particles& cp, pair_history::saved& s, const domain& dom,
-             double x, bool flag, std::vector<double>& v) {
+             double x, bool flag, std::vector<double>& v, std::int64_t step, decomposition_probe::action act,
+             decomposition_probe::list_build build) {
       { D::distributed } -> std::convertible_to<bool>;
       { D::hands_out_ids } -> std::convertible_to<bool>;
       typename D::checkpoint;                                 // saves and loads a simulation's state
       { cd.any(flag) } -> std::same_as<bool>;                 // true if any process's flag is
       { cd.max(x) } -> std::same_as<double>;                  // largest over processes
+      { cd.min(x) } -> std::same_as<double>;                  // smallest over processes
       { cd.sum(x) } -> std::same_as<double>;
       { cd.sum_in_place(v) };                                 // element-wise sums
       { cd.gather(std::vector<double>{}) } -> std::same_as<std::vector<double>>;     // all to process 0
@@ -105,8 +122,14 @@ concept decomposition_policy =
       { cd.ghosts() } -> std::convertible_to<std::size_t>;
       { cd.owned_of(cp) } -> std::convertible_to<std::size_t>;  // particles [0, owned) are this process's
       { cd.share_of(cp) } -> std::convertible_to<std::size_t>;  // particles [0, share) count in a sum over the bed
+      { cd.share_pending() } -> std::same_as<bool>;           // the bed is yet to be cut into shares
+      { cd.together(act, step) };                             // runs it on every process; an error is all of theirs
       { d.exchange_ghosts(p) };                               // ghosts take their owners' state
       { d.restart(start_layout::replicated) };                // every process holds the whole bed again
+      { d.prepare_carried_fields(act, act) };                 // park, unpark: fields that travel with a particle
+      { d.before_structural_change(p, act) };                 // before particles are added or removed
+      { d.redistribute(p, s, dom, act, act, step) };          // the rebuild: particles to their owners, history too
+      { d.add_ghosts_and_list(p, dom, x, build, step) };      // ghosts made, then the pairs listed
     };
 
 // A decomposition over several processes. Ghosts are the particles of other

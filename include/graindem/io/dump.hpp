@@ -9,6 +9,9 @@
 // Recognised columns: id type radius|diameter mass|density x y z | xs ys zs
 // (scaled) | xu yu zu (unwrapped), vx vy vz, omegax omegay omegaz, fx fy fz,
 // tqx tqy tqz. Other columns are kept in the frame but not interpreted.
+// `dump local` files (ITEM: NUMBER OF ENTRIES, ITEM: ENTRIES: one row per
+// contact, e.g. LIGGGHTS' compute pair/gran/local) read the same way, the
+// frame marked local, its rows entries instead of atoms.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,6 +38,7 @@ struct dump_frame {
   std::array<std::string, 3> boundary{"pp", "pp", "pp"};  // LAMMPS flags per axis
   std::vector<std::string> columns;
   std::vector<double> values;  // atoms() rows of columns.size() values
+  bool local = false;          // a `dump local` frame: its rows are entries (contacts), not atoms
 
   std::size_t atoms() const { return columns.empty() ? 0 : values.size() / columns.size(); }
   std::ptrdiff_t column(const std::string& name) const {
@@ -78,9 +82,13 @@ class dump_reader {
       }
       if (detail::trim(line) != "ITEM: TIMESTEP") fail("expected 'ITEM: TIMESTEP'", line);
       f.timestep = detail::to_int(detail::trim(require_line()), path_, line_);
-      expect_item("ITEM: NUMBER OF ATOMS");
+      const std::string count = require_line();
+      if (detail::trim(count) == "ITEM: NUMBER OF ENTRIES")
+        f.local = true;
+      else if (detail::trim(count) != "ITEM: NUMBER OF ATOMS")
+        fail("expected 'ITEM: NUMBER OF ATOMS' (or ENTRIES, a dump local)", count);
       const std::int64_t n = detail::to_int(detail::trim(require_line()), path_, line_);
-      if (n < 0) fail("negative number of atoms", std::to_string(n));
+      if (n < 0) fail(f.local ? "negative number of entries" : "negative number of atoms", std::to_string(n));
       const std::string box = require_line();
       if (!detail::starts_with(box, "ITEM: BOX BOUNDS")) fail("expected 'ITEM: BOX BOUNDS'", box);
       auto flags = detail::split(std::string_view(box).substr(16));
@@ -96,9 +104,10 @@ class dump_reader {
         f.hi[a] = detail::to_double(t[1], path_, line_);
       }
       const std::string atoms = require_line();
-      if (!detail::starts_with(atoms, "ITEM: ATOMS")) fail("expected 'ITEM: ATOMS'", atoms);
-      for (auto c : detail::split(std::string_view(atoms).substr(11))) f.columns.emplace_back(c);
-      if (f.columns.empty()) fail("no columns in the ATOMS line", atoms);
+      const std::string_view item = f.local ? "ITEM: ENTRIES" : "ITEM: ATOMS";
+      if (!detail::starts_with(atoms, item)) fail("expected '" + std::string(item) + "'", atoms);
+      for (auto c : detail::split(std::string_view(atoms).substr(item.size()))) f.columns.emplace_back(c);
+      if (f.columns.empty()) fail("no columns in the " + std::string(item.substr(6)) + " line", atoms);
       // the count is only a claim until the rows are there: reserve a bounded amount
       f.values.reserve(std::size_t(std::min<std::int64_t>(n, 1 << 16)) * f.columns.size());
       for (std::int64_t r = 0; r < n; ++r) {
@@ -168,6 +177,9 @@ struct particle_import {
 // Particles of a frame, in row order. Ids, types and every state column are
 // taken as written; missing velocities are zero.
 inline particles to_particles(const dump_frame& f, const particle_import& opt = {}) {
+  if (f.local)
+    throw io_error(graindem::detail::message("dump frame at step ", f.timestep,
+                                             " is a dump local (one row per contact), not a frame of atoms"));
   auto col = [&](const char* n) { return f.column(n); };
   const std::ptrdiff_t cid = col("id"), ctype = col("type");
   const std::ptrdiff_t crad = col("radius"), cdia = col("diameter");
