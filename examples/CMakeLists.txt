@@ -303,6 +303,12 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND prepare --out ${_smoke}_unused ${_smoke_args} --tap-height 0.01)
   set_tests_properties(example_prepare_refuses_unused_option PROPERTIES LABELS "example;cli" PASS_REGULAR_EXPRESSION
     "--tap-height is the height a tapped bed is trimmed to; without --tap nothing is tapped")
+  # --profile: where a piece's wall time went, per step, in its log
+  add_test(NAME example_shock_profile
+           COMMAND shock --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.002 --profile
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/shock_profile --no-plot)
+  set_tests_properties(example_shock_profile PROPERTIES DEPENDS example_prepare_resume LABELS example
+    PASS_REGULAR_EXPRESSION "step profile \\(ms per step over this piece's [0-9]+ steps\\): first pass [0-9.]+, rebuild check [0-9.]+, rebuild [0-9.]+, pair forces [0-9.]+ \\(search [0-9.]+, evaluation [0-9.]+, sums [0-9.]+\\)")
   add_test(NAME example_shock_refuses_unused_option
            COMMAND shock --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.001 --dump-at 0.5
                    --out ${CMAKE_CURRENT_BINARY_DIR}/shock_unused --no-plot)

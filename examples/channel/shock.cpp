@@ -181,6 +181,11 @@ int shock_program(int argc, char** argv) {
                       "s")
       ->check(cli.positive)
       ->group("Run");
+  cli.flag("--profile", o.profile,
+           "time each part of the step and report it per step at the end of the piece (stdout and run.log): the "
+           "first pass, the rebuild, the pair search, evaluation and sums, the walls; and the rest of the wall "
+           "time (not part of the run's options)")
+      ->group("Run");
   shock_example::sampling_inputs sampling;
   sampling.add(cli);
   shock_example::analysis_inputs analysis;
@@ -282,6 +287,23 @@ int shock_program(int argc, char** argv) {
               std::to_string(r.piece_steps) + " steps (one every " +
               std::to_string(r.piece_rebuilds ? r.piece_steps / std::int64_t(r.piece_rebuilds) : r.piece_steps) +
               " steps), " + std::to_string(r.piece_relists) + " of them listing again only the particles that moved");
+  if (o.profile && r.profile.steps > 0) {
+    // where this piece's wall time went, per step (thread 0's parts of the pair loop)
+    const graindem::step_profile& pr = r.profile;
+    const double per = 1e3 / double(pr.steps);
+    char line[640];
+    std::snprintf(line, sizeof line,
+                  "step profile (ms per step over this piece's %lld steps): first pass %.3f, rebuild check %.3f, "
+                  "rebuild %.3f, pair forces %.3f (search %.3f, evaluation %.3f, sums %.3f), walls, gravity and "
+                  "the second half kick %.3f; the step %.3f of the piece's %.3f, the rest (sensors, dumps, "
+                  "checkpoints, progress) %.3f",
+                  static_cast<long long>(pr.steps), pr.integration * per, pr.rebuild_check * per, pr.rebuild * per,
+                  pr.pair_forces * per, pr.contact_search * per, pr.contact_evaluation * per,
+                  pr.contact_sums * per, pr.external_forces * per, pr.total() * per, r.piece_wall * per,
+                  (r.piece_wall - pr.total()) * per);
+    std::printf("shock: %s\n", line);
+    log->note(line);
+  }
   if (r.stopped) {
     char at[96];
     std::snprintf(at, sizeof at, "at t = %.6g s (--pause-at)", r.paused_at);

@@ -88,6 +88,9 @@ struct shock_options {
   long guard_every = 1000;
   double dt = graindem::paper::time_step;  // [s] of the shock; a checkpoint of another step goes on with this one
   bool progress = true;
+  // time each part of the step (simulation::set_profiling) and report it
+  // per step at the end of the piece; like threads, not part of the run's identity
+  bool profile = false;
   std::vector<std::int64_t> tracer_ids;
   // long runs in pieces: stop after this much wall time (0: never) with
   // DIR/resume.gdck, which a run with the same options and `resume` continues
@@ -146,6 +149,9 @@ struct shock_outcome {
   // this piece's steps and neighbour-list rebuilds (process 0's), for the log
   std::int64_t piece_steps = 0;
   std::size_t piece_rebuilds = 0, piece_relists = 0;
+  // with shock_options::profile: this piece's step parts (this process's) and its wall time
+  gd::step_profile profile{};
+  double piece_wall = 0;  // [s]
   std::string record_path;
   // stopped at the wall-time budget or at --pause-at (paused): nothing
   // analysed, continue from resume_path
@@ -676,6 +682,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
 
   const std::int64_t steps = std::llround(o.duration / sim.dt()), done_before = done;
   const std::size_t rebuilds_before = sim.rebuild_count(), relists_before = sim.relist_count();
+  if (o.profile) sim.set_profiling(true);
   const gd::stability_guard guard({.max_overlap = o.max_overlap, .every = o.guard_every});
   gd::io::progress_bar bar(o.wave == 'P' ? "P wave" : "S wave", root ? stderr : nullptr,
                            double(done_before) / double(steps));
@@ -750,6 +757,8 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
       out.piece_steps = done - done_before;
       out.piece_rebuilds = sim.rebuild_count() - rebuilds_before;
       out.piece_relists = sim.relist_count() - relists_before;
+      out.profile = sim.profile();
+      out.piece_wall = whole.max(bar.elapsed());
       out.bed = bed;
       out.wall = at.wall;
       out.resume_path = resume_path;
@@ -766,6 +775,8 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   out.piece_rebuilds = sim.rebuild_count() - rebuilds_before;
   out.piece_relists = sim.relist_count() - relists_before;
   if (o.progress) bar.finish(sim.time() - t0, piece_work);
+  out.profile = sim.profile();
+  out.piece_wall = whole.max(bar.elapsed());
   out.wall = wall_before + whole.max(bar.elapsed());
   // the ploughing floor particles (--floor-in-piston) leave through the far
   // wall by design: counted apart from the particles the bed lost
