@@ -149,11 +149,21 @@ add_test(NAME headers_include_order
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/check_headers.cmake)
 set_tests_properties(headers_include_order PROPERTIES LABELS headers)
 add_subdirectory(fuzz)
+# The folders of include/graindem/ are layers: no include cycle between them
+# (and the check finds one where there is).
+find_program(GRAINDEM_PYTHON3 python3 REQUIRED)
+add_test(NAME include_layers
+         COMMAND ${GRAINDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/headers/include_layers.py ${PROJECT_SOURCE_DIR}/include)
+set_tests_properties(include_layers PROPERTIES LABELS headers PASS_REGULAR_EXPRESSION "no cycle between the")
+add_test(NAME include_layers_finds_a_cycle
+         COMMAND ${GRAINDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/headers/include_layers.py
+                 ${CMAKE_CURRENT_SOURCE_DIR}/headers/cycle_fixture)
+set_tests_properties(include_layers_finds_a_cycle PROPERTIES LABELS headers
+  PASS_REGULAR_EXPRESSION "cycle: alpha <-> beta\n  alpha/a.hpp -> beta/b.hpp\n  beta/b.hpp -> alpha/a.hpp\n1 cycle")
 
 # The metre runs' comparison with the paper's tables (docs/metre_runs/comparison.md)
 # stays honest: every run the manifest names has its summary and matches one
 # row of the paper's table, and the key comparisons read as docs/metre.md says.
-find_program(GRAINDEM_PYTHON3 python3 REQUIRED)
 set(_check_exit "\"$0\" \"$1\" \"$2\" --check 2>&1; echo \"exit status $?\"")
 add_test(NAME paper_compare_metre_runs
          COMMAND sh -c "${_check_exit}" ${GRAINDEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/paper/compare_runs.py

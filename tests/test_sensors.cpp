@@ -196,6 +196,14 @@ TEST_CASE("the authors' grain line: the mean over 1 cm cells of the highest z + 
   CHECK(ga::rows_from_grain_line(0.0123, 0.005) == doctest::Approx(0.0023).epsilon(1e-12));
   CHECK_THROWS_WITH_AS(ga::rows_from_grain_line(0.004, 0.005), doctest::Contains("holds no whole bin"),
                        gd::configuration_error);
+  // a record's layout: those rows, and the line in its meta as text that reads back exactly
+  ga::record_layout l{.grid = {.y_lo = 0, .y_hi = 0.1, .z_lo = 0, .z_hi = 1.0, .bin = 0.005, .width = W}};
+  ga::bin_from_grain_line(l, 0.0123);
+  CHECK(l.grid.z_lo == doctest::Approx(0.0023).epsilon(1e-12));
+  CHECK(l.grid.z_hi == 0.0123);
+  CHECK(l.meta == "bins_from grain_line 0.0123\n");
+  CHECK(l.nz() == 2);
+  CHECK_THROWS_AS(ga::bin_from_grain_line(l, 0.004), gd::configuration_error);
 }
 
 TEST_CASE("tracked columns: the same top N_h particles from t = 0, two-sigma outliers left out") {

@@ -155,23 +155,18 @@ int main(int argc, char** argv) try {
   } else {
     graindem::io::particle_import import;
     if (density > 0) import.density = density;
-    const graindem::io::dump_frame first = graindem::io::read_last_frame(dumps.front());
+    // the first frame read once: its box, surface, grain line and grains
+    const graindem::io::dump_frame first = graindem::io::read_first_frame(dumps.front());
+    const graindem::particles grains = ga::frame_particles(first, import);
     if (!(width > 0)) width = first.hi[0] - first.lo[0];
     if (!(length > 0)) length = first.hi[1] - first.lo[1];
     ga::record_layout l{.grid = {.y_lo = 0, .y_hi = length, .z_lo = 0, .z_hi = 1.0, .bin = 0.005, .width = width,
                                  .inside_bins = true},
                         .columns = {.y_lo = 0, .y_hi = length, .bin = 0.005, .width = width}};
     if (!(height > 0))  // the first frame's surface
-      height = ga::sensor_columns(l.columns).surface_height(
-          ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import));
+      height = ga::sensor_columns(l.columns).surface_height(grains);
     l.grid.z_hi = std::ceil(height / 0.005 - 1e-9) * 0.005;
-    if (bins_from == "grain-line") {
-      const double line = ga::grain_line(ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import),
-                                         {.width = width});
-      l.grid.z_lo = ga::rows_from_grain_line(line, l.grid.bin);
-      l.grid.z_hi = line;
-      l.meta += "bins_from grain_line " + channel_example::exact(line) + "\n";
-    }
+    if (bins_from == "grain-line") ga::bin_from_grain_line(l, ga::grain_line(grains, {.width = width}));
     // the source as the in-situ record keeps it, so every measurement that
     // needs v_p (the authors' rules: their thresholds and baselines) has it
     if (o.source.speed > 0) {
@@ -185,7 +180,6 @@ int main(int argc, char** argv) try {
     o.dt = dt;
     r.bed.source = dumps.front() + (dumps.size() > 1 ? " ..." : "");
     // the grains' sizes and density from the first frame, the rest of the material from the options
-    const graindem::particles grains = ga::frame_particles(graindem::io::read_dump(dumps.front()).front(), import);
     double rsum = 0, rmax = 0, rmin = 1e300, msum = 0, vsum = 0;
     for (std::size_t i = 0; i < grains.size(); ++i) {
       const double rad = grains.radius(i);

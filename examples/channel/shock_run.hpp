@@ -249,7 +249,7 @@ inline resume_point read_resume_point(const gd::io::checkpoint_reader& ck, const
     std::string differ;
     for (const auto& [k, v] : a)
       if (!b.count(k) || b.at(k) != v) differ += "\n  " + k + ": started with '" + v + "', now '" + (b.count(k) ? b.at(k) : "") + "'";
-    throw gd::configuration_error(gd::detail::message(
+    throw gd::configuration_error(gd::message(
         "shock --resume: give the options the run was started with; these differ:", differ));
   }
   resume_point p;
@@ -388,8 +388,8 @@ bool gather_for_dump(const Sim& sim, const dump_fields& f, gd::particles& all, d
 template <class Laws, class Materials, class Decomposition>
 shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const Laws& laws, const Materials& materials) {
   if (o.wave != 'P' && o.wave != 'S')
-    throw gd::configuration_error(gd::detail::message("shock: wave '", o.wave, "' is not P or S"));
-  if (!(o.duration > 0)) throw gd::configuration_error(gd::detail::message("shock: duration ", o.duration, " s"));
+    throw gd::configuration_error(gd::message("shock: wave '", o.wave, "' is not P or S"));
+  if (!(o.duration > 0)) throw gd::configuration_error(gd::message("shock: duration ", o.duration, " s"));
   shock_outcome out;
   bed_info& bed = out.bed;
   bed.source = o.bed;
@@ -408,7 +408,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
   const std::string previous_path = (fs::path(o.out) / "resume.previous.gdck").string();
   if (o.resume) {
     if (!fs::exists(resume_path) && !fs::exists(previous_path))
-      throw gd::configuration_error(gd::detail::message("shock --resume: ", resume_path,
+      throw gd::configuration_error(gd::message("shock --resume: ", resume_path,
                                                         " does not exist (the run was not stopped, or finished)"));
     // the newest intact checkpoint: resume.gdck, or where it cannot be read
     // (damaged after it was written) the one before it
@@ -435,7 +435,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
       if (given > 0) return given;
       const auto it = meta.find(key);
       if (it == meta.end())
-        throw gd::configuration_error(gd::detail::message("shock: ", o.bed, " does not record the channel's ", key,
+        throw gd::configuration_error(gd::message("shock: ", o.bed, " does not record the channel's ", key,
                                                           "; give it with --", key));
       return std::stod(it->second);
     };
@@ -448,7 +448,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     bed.width = o.width > 0 ? o.width : frame->hi[0] - frame->lo[0];
     bed.length = o.length > 0 ? o.length : frame->hi[1] - frame->lo[1];
     if (frame->lo[0] != 0 || frame->lo[1] != 0)
-      throw gd::configuration_error(gd::detail::message("shock: the dump's box starts at x = ", frame->lo[0], ", y = ",
+      throw gd::configuration_error(gd::message("shock: the dump's box starts at x = ", frame->lo[0], ", y = ",
                                                         frame->lo[1], "; the channel runs from 0"));
   }
   bed.world = channel_example::resolved_world(bed_meta, o.world_overrides,
@@ -595,10 +595,7 @@ shock_outcome run_shock_as(shock_options o, Decomposition decomposition, const L
     out.started = resumed->started;
   } else {
     if (o.bins_from_grain_line) {
-      const double line = ga::grain_line_of(sim, {.width = bed.width});
-      layout.grid.z_lo = ga::rows_from_grain_line(line, layout.grid.bin);
-      layout.grid.z_hi = line;
-      layout.meta += "bins_from grain_line " + channel_example::exact(line) + "\n";
+      ga::bin_from_grain_line(layout, ga::grain_line_of(sim, {.width = bed.width}));
     }
     // N_h from the whole bed's mean radius
     layout.columns.top = ga::sensor_columns(layout.columns).top_count_of(sim);
@@ -825,7 +822,7 @@ inline void resolve_contact(shock_options& o) {
     const auto recorded = meta.find("pair_granular");
     const std::string bed_words = recorded == meta.end() ? "" : recorded->second;
     if (!o.pair_granular.empty() && o.pair_granular != bed_words)
-      throw gd::configuration_error(gd::detail::message(
+      throw gd::configuration_error(gd::message(
           "shock: --pair-granular \"", o.pair_granular, "\" differs from the models ", path, " was made with (",
           bed_words.empty() ? std::string("the paper's stack") : "pair_coeff * * " + bed_words,
           "): a checkpoint goes on under its own models; give a dump (--bed FILE.dump) to start afresh"));
@@ -942,14 +939,14 @@ struct summary {
   double operator[](const std::string& name) const {
     for (std::size_t k = 0; k < names.size() && k < values.size(); ++k)
       if (names[k] == name) return std::strtod(values[k].c_str(), nullptr);
-    throw gd::io_error(gd::detail::message("summary.csv has no column ", name));
+    throw gd::io_error(gd::message("summary.csv has no column ", name));
   }
 };
 inline summary read_summary(const std::string& dir) {
   std::ifstream in(dir + "/summary.csv");
   std::string header, row;
   if (!std::getline(in, header) || !std::getline(in, row))
-    throw gd::io_error(gd::detail::message("cannot read ", dir, "/summary.csv"));
+    throw gd::io_error(gd::message("cannot read ", dir, "/summary.csv"));
   return {channel_cli::split(header), channel_cli::split(row)};
 }
 // The summary of a run in memory, read as its summary.csv would be.

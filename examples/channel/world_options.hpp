@@ -82,7 +82,7 @@ struct world {
     if (sizes == "discrete") return any_sizes(gd::discrete_sizes(radii, mass_fractions, gd::fraction_basis::mass));
     if (sizes == "lognormal") {
       if (lognormal.size() != 4)
-        throw gd::configuration_error(gd::detail::message("--lognormal takes MEDIAN,SIGMA,MIN,MAX (", lognormal.size(),
+        throw gd::configuration_error(gd::message("--lognormal takes MEDIAN,SIGMA,MIN,MAX (", lognormal.size(),
                                                           " values given)"));
       return any_sizes(gd::lognormal_sizes(lognormal[0], lognormal[1], lognormal[2], lognormal[3]));
     }
@@ -129,12 +129,12 @@ struct world {
     (void)materials(true);
     (void)size_distribution();
     if (!(density > 0) || !std::isfinite(density))
-      throw gd::configuration_error(gd::detail::message("--density ", density, " kg/m^3 must be positive"));
+      throw gd::configuration_error(gd::message("--density ", density, " kg/m^3 must be positive"));
     if (!(gravity >= 0) || !std::isfinite(gravity))
-      throw gd::configuration_error(gd::detail::message("--gravity ", gravity, " m/s^2 must be finite and >= 0"));
+      throw gd::configuration_error(gd::message("--gravity ", gravity, " m/s^2 must be finite and >= 0"));
     const auto& d = gravity_direction;
     if (!(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > 0))
-      throw gd::configuration_error(gd::detail::message("--gravity-direction ", d[0], ",", d[1], ",", d[2],
+      throw gd::configuration_error(gd::message("--gravity-direction ", d[0], ",", d[1], ",", d[2],
                                                         " has no direction"));
   }
 
@@ -154,7 +154,7 @@ struct world {
     const double hertz = gd::hertz_time(m, r, youngs_effective, 2 * expected_speed);
     const double limit = gd::time_step_guard{}.max_fraction * std::min(rayleigh, hertz);
     if (!(dt <= limit))
-      throw gd::configuration_error(gd::detail::message(
+      throw gd::configuration_error(gd::message(
           "--dt ", dt, " s exceeds ", gd::time_step_guard{}.max_fraction, " of the Rayleigh time ", rayleigh,
           " s or of the Hertz time ", hertz, " s of the smallest grain (R = ", r, " m, E = ", youngs_modulus,
           " Pa, rho = ", density, " kg/m^3) meeting at ", 2 * expected_speed, " m/s; use --dt <= ", limit, " s"));
@@ -257,7 +257,7 @@ struct world {
     double v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
     if (r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v))
-      throw gd::configuration_error(gd::detail::message("the recorded world.", key, " '", t, "' is not a number"));
+      throw gd::configuration_error(gd::message("the recorded world.", key, " '", t, "' is not a number"));
     return v;
   }
 };

@@ -16,7 +16,7 @@ class output_file : public std::ofstream {
  public:
   explicit output_file(const std::filesystem::path& p) : std::ofstream(p), path_(p) {
     if (!is_open())
-      throw graindem::io_error(graindem::detail::message("cannot open '", p.string(), "' for writing"));
+      throw graindem::io_error(graindem::message("cannot open '", p.string(), "' for writing"));
   }
   // Flushes and closes; throws if a write failed on the way.
   void finish() {
@@ -24,7 +24,7 @@ class output_file : public std::ofstream {
     close();
     if (fail())
       throw graindem::io_error(
-          graindem::detail::message("writing '", path_.string(), "' failed (a full disk, or the folder removed?)"));
+          graindem::message("writing '", path_.string(), "' failed (a full disk, or the folder removed?)"));
   }
 
  private:

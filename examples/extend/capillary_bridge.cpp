@@ -49,7 +49,7 @@ struct capillary_bridge {
   }
   coefficients<double> derive(const gd::material_table&, int, int) const {
     if (!(p.surface_tension >= 0) || !(p.volume > 0) || !(p.contact_angle >= 0 && p.contact_angle < M_PI / 2))
-      throw gd::configuration_error(gd::detail::message(
+      throw gd::configuration_error(gd::message(
           "capillary_bridge: surface tension ", p.surface_tension, " N/m, volume ", p.volume,
           " m^3 and contact angle ", p.contact_angle, " rad must be >= 0, > 0 and in [0, pi/2)"));
     return {p.surface_tension * std::cos(p.contact_angle), p.volume,

@@ -42,7 +42,7 @@ struct linear_spring {
   }
   coefficients<double> derive(const gd::material_table&, int, int) const {
     if (!(p.stiffness > 0) || !(p.damping >= 0))
-      throw gd::configuration_error(gd::detail::message("linear_spring: stiffness ", p.stiffness, " N/m and damping ",
+      throw gd::configuration_error(gd::message("linear_spring: stiffness ", p.stiffness, " N/m and damping ",
                                                         p.damping, " kg/s must be positive and non-negative"));
     return {p.stiffness, p.damping};
   }

@@ -40,7 +40,7 @@
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/boundary/domain_upkeep.hpp>
 #include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>

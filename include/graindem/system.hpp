@@ -39,7 +39,7 @@
 #include <utility>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/boundary/domain_upkeep.hpp>
 #include <graindem/boundary/external_hooks.hpp>
 #include <graindem/boundary/force_context.hpp>
@@ -158,18 +158,18 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
         d_(std::move(d)), law_(std::move(law)), o_(o), dec_(std::move(dec)) {
     d_.validate();
     if (!(o_.skin >= 0) || !std::isfinite(o_.skin))
-      throw configuration_error(detail::message("neighbour skin ", o_.skin, " m must be non-negative"));
+      throw configuration_error(message("neighbour skin ", o_.skin, " m must be non-negative"));
     if (!(o_.dt > 0) || !std::isfinite(o_.dt))
-      throw configuration_error(detail::message("time step ", o_.dt, " s must be positive and finite"));
+      throw configuration_error(message("time step ", o_.dt, " s must be positive and finite"));
     if (!(o_.near_skin_fraction >= 0 && o_.near_skin_fraction <= 1))
       throw configuration_error(
-          detail::message("near_skin_fraction ", o_.near_skin_fraction, " must be in [0, 1] (a fraction of the skin)"));
+          message("near_skin_fraction ", o_.near_skin_fraction, " must be in [0, 1] (a fraction of the skin)"));
     work_.set_near_skin(o_.near_skin_fraction * o_.skin);
     if (!(o_.relist_share >= 0 && o_.relist_share <= 1))
       throw configuration_error(
-          detail::message("relist_share ", o_.relist_share, " must be in [0, 1] (a share of the particles)"));
+          message("relist_share ", o_.relist_share, " must be in [0, 1] (a share of the particles)"));
     if (o_.relist_share > 0 && !(o_.relist_margin > 0 && o_.relist_margin <= 4))
-      throw configuration_error(detail::message("relist_margin ", o_.relist_margin,
+      throw configuration_error(message("relist_margin ", o_.relist_margin,
                                                 " must be in (0, 4] (a fraction of the skin) when relist_share > 0"));
     for (std::size_t i = 0; i < p_.size(); ++i) m_.check_range(p_.type()[i]);
     coefficients_.rebuild(law_, m_);
@@ -187,7 +187,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   template <class F>
   void run(std::int64_t steps, F&& after_step) {
     if (steps < 0)
-      throw configuration_error(detail::message("run of ", steps, " steps: the count must be non-negative"));
+      throw configuration_error(message("run of ", steps, " steps: the count must be non-negative"));
     if (!ready_) setup();
     for (std::int64_t s = 0; s < steps; ++s) {
       advance();
@@ -247,7 +247,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
             particle q = batch[k];
             if constexpr (Decomposition::hands_out_ids) {
               if (q.id != -1)
-                throw configuration_error(detail::message("add_particles: particle ", k, " of the batch has id ", q.id,
+                throw configuration_error(message("add_particles: particle ", k, " of the batch has id ", q.id,
                                                           "; a distributed run hands out the ids itself (leave them -1)"));
               q.id = first + std::int64_t(k);
             }
@@ -408,7 +408,7 @@ class basic_simulation : private simulation_state<Law, Integrator, Externals...>
   template <class Visit>
   std::size_t visit_contacts(Visit&& visit) const {
     if (list_.rows() != p_.size() || rebuild_due_)
-      throw configuration_error(detail::message("visit_contacts at step ", step_,
+      throw configuration_error(message("visit_contacts at step ", step_,
                                                 ": particles changed since the last step; run a step first"));
     return visit_pair_contacts<false>(p_, list_, history_, coefficients_, law_, d_, o_.dt, false, std::forward<Visit>(visit));
   }

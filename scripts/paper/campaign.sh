@@ -13,8 +13,12 @@
 #   BED_LEVEL     the settling level [N] the runs start from (default 1e-11,
 #                 the paper's); the stages go on to it first
 #   BED           a bed to run on instead (e.g. an earlier stage, OUT/bed/stage3/bed.gdck)
-#   BED_COULOMB   the bed's Coulomb limit, total_force (default) or liggghts
-#                 (the paper's phi_0 points to the latter: docs/paper_scale.md)
+#   BED_COULOMB   the bed's Coulomb limit in the pour and the settling:
+#                 liggghts (default: LIGGGHTS 3.8.0's own, the spring alone
+#                 capped, with which the bed has the paper's phi_0, 54.76 +-
+#                 1.73 % against 54.72 +- 1.67 %; the text's corrected limit,
+#                 total_force, gives 55.63: docs/paper_scale.md "phi_0") or
+#                 total_force
 #   RUNS          the runs to make, by name (default: all, in the order below)
 #   DURATION      simulated time of each run [s] (default 1.5, the paper's)
 #   PAUSE_AT      stop each run at this simulated time [s] and analyse what it
@@ -43,10 +47,11 @@ if [ ! -x "$bin/shock" ] || [ ! -x "$bin/prepare" ] || [ ! -x "$bin/analyze" ]; 
 fi
 mkdir -p "$out/runs"
 
-# The bed: the Coulomb limit on the whole tangential force, the model the
-# paper's text says its authors corrected LIGGGHTS to and published.
+# The bed: poured and settled with LIGGGHTS' own Coulomb limit, as the
+# paper's packing fraction shows its beds were (the runs keep the text's
+# corrected limit, which at 10 m/s changes the wave by a fifth of a sigma).
 if [ -z "${BED:-}" ]; then
-  PREPARE="$bin/prepare" PREPARE_OPTIONS="--coulomb ${BED_COULOMB:-total_force}" STOP_AFTER="$(left)" \
+  PREPARE="$bin/prepare" PREPARE_OPTIONS="--coulomb ${BED_COULOMB:-liggghts}" STOP_AFTER="$(left)" \
     "$root/scripts/metre/prepare_bed.sh" "$out/bed" loose 2 0.2 1 "$level" "$threads"
   [ -e "$out/bed/bed/bed.gdck" ] || { echo "the bed is not settled to $level N yet: run the same command again"; exit 0; }
 fi

@@ -145,10 +145,10 @@ inline shock_result analyze_shock_authors(const sensor_record& r, shock_analysis
                                           const authors_rule_params& a) {
   using namespace authors_detail;
   if (r.samples() < 3)
-    throw configuration_error(graindem::detail::message("authors' analysis: the record has ", r.samples(),
+    throw configuration_error(graindem::message("authors' analysis: the record has ", r.samples(),
                                                         " samples; at least 3 are needed"));
   if (!(a.source_speed > 0))
-    throw configuration_error(graindem::detail::message("authors' analysis: the source speed ", a.source_speed,
+    throw configuration_error(graindem::message("authors' analysis: the source speed ", a.source_speed,
                                                         " m/s must be positive (their rules depend on it)"));
   shock_result out;
   out.params = params = resolve(params, r.layout().grid.bin);

@@ -51,14 +51,14 @@ namespace graindem::analyze {
 inline void add_listed_overlaps(particle_measures& pm, const particles& p, std::int64_t step,
                                 const io::dump_frame& pairs) {
   if (!pairs.local)
-    throw io_error(graindem::detail::message("the contacts at step ", pairs.timestep,
+    throw io_error(graindem::message("the contacts at step ", pairs.timestep,
                                              " are not a dump local (ITEM: ENTRIES)"));
   if (pairs.timestep != step)
-    throw io_error(graindem::detail::message("the contacts are of step ", pairs.timestep, ", the frame of step ",
+    throw io_error(graindem::message("the contacts are of step ", pairs.timestep, ", the frame of step ",
                                              step, ": a dump local is needed at every frame's step"));
   const std::size_t nc = pairs.columns.size();
   if (nc < 3)
-    throw io_error(graindem::detail::message("the contacts at step ", step, " have ", nc,
+    throw io_error(graindem::message("the contacts at step ", step, " have ", nc,
                                              " columns; they need id1 id2 ... delta"));
   std::unordered_map<std::int64_t, std::size_t> index;
   index.reserve(p.size());
@@ -67,7 +67,7 @@ inline void add_listed_overlaps(particle_measures& pm, const particles& p, std::
     const auto id = std::int64_t(v);
     const auto it = double(id) == v ? index.find(id) : index.end();
     if (it == index.end())
-      throw io_error(graindem::detail::message("contact ", row + 1, " at step ", step, " names particle ", v,
+      throw io_error(graindem::message("contact ", row + 1, " at step ", step, " names particle ", v,
                                                ", which the frame does not hold"));
     return it->second;
   };
@@ -75,7 +75,7 @@ inline void add_listed_overlaps(particle_measures& pm, const particles& p, std::
     const std::size_t i = particle(pairs.at(e, 0), e), j = particle(pairs.at(e, 1), e);
     const double delta = pairs.at(e, nc - 1);
     if (!(delta > 0) || !std::isfinite(delta))
-      throw io_error(graindem::detail::message("contact ", e + 1, " at step ", step, " (particles ", p.id()[i], " and ",
+      throw io_error(graindem::message("contact ", e + 1, " at step ", step, " (particles ", p.id()[i], " and ",
                                                p.id()[j], ") has overlap ", delta, "; a contact's is positive"));
     pm.add_overlap(i, j, delta);
   }
@@ -127,7 +127,7 @@ inline particles frame_particles(const io::dump_frame& f, const io::particle_imp
   if (f.local) return io::to_particles(f, opt);  // which refuses it by name
   for (const char* c : {"vx", "vy", "vz", "fx", "fy", "fz"})
     if (f.column(c) < 0)
-      throw io_error(graindem::detail::message("dump frame at step ", f.timestep, " has no '", c,
+      throw io_error(graindem::message("dump frame at step ", f.timestep, " has no '", c,
                                                "' column; the sensors need velocities and forces"));
   particles p = io::to_particles(f, opt);
   const std::ptrdiff_t cf[3] = {f.column("fx"), f.column("fy"), f.column("fz")};
@@ -149,7 +149,7 @@ struct dump_series_options {
 // the last). The layout's N_h is fixed from the first frame.
 inline sensor_record record_from_dumps(const std::vector<std::string>& files, record_layout layout,
                                        const dump_series_options& o = {}) {
-  if (files.empty()) throw configuration_error(graindem::detail::message("record_from_dumps: no dump files given"));
+  if (files.empty()) throw configuration_error(graindem::message("record_from_dumps: no dump files given"));
   sensor_record rec;
   std::unique_ptr<sensor_grid> grid;
   std::unique_ptr<sensor_columns> columns;
@@ -164,7 +164,7 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
     while (!contacts || contacts->timestep < step) {
       if (!pair_reader) {
         if (pair_file == o.pair_files.size())
-          throw io_error(graindem::detail::message("the contacts' dump local files end before the frame of step ",
+          throw io_error(graindem::message("the contacts' dump local files end before the frame of step ",
                                                    step));
         pair_reader = std::make_unique<io::dump_reader>(o.pair_files[pair_file++]);
       }
@@ -177,7 +177,7 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
     io::dump_reader reader(path);
     while (auto f = reader.next()) {
       if (f->timestep <= last)
-        throw io_error(graindem::detail::message(path, ": frame at step ", f->timestep, " does not follow step ", last));
+        throw io_error(graindem::message(path, ": frame at step ", f->timestep, " does not follow step ", last));
       last = f->timestep;
       const particles p = frame_particles(*f, o.import);
       const domain d = f->box();
@@ -200,7 +200,7 @@ inline sensor_record record_from_dumps(const std::vector<std::string>& files, re
       rec.append(g, columns->sample(p), followed.sample(p), tracked.sample(p));
     }
   }
-  if (!grid) throw io_error(graindem::detail::message("record_from_dumps: the files hold no frame"));
+  if (!grid) throw io_error(graindem::message("record_from_dumps: the files hold no frame"));
   return rec;
 }
 

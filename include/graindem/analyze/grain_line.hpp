@@ -15,8 +15,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <charconv>
+#include <string>
 #include <vector>
 
+#include <graindem/analyze/sensor_record.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -57,13 +60,27 @@ inline std::vector<double> cell_tops(const particles& p, std::size_t n, double x
 
 inline void check(const grain_line_spec& g) {
   if (!(g.width > 0) || !(g.cell > 0))
-    throw configuration_error(graindem::detail::message("grain line: cells of ", g.cell, " m over a width of ",
+    throw configuration_error(graindem::message("grain line: cells of ", g.cell, " m over a width of ",
                                                         g.width, " m"));
 }
 
 // The cells of the bounds 0:cell:w and 0:cell:ymax, as MATLAB's colon makes them.
 inline std::size_t cells_to(double extent, double cell) {
   return extent > 0 ? std::size_t(std::floor(extent / cell * (1 + 1e-12))) : 0;
+}
+
+// The lowest centre's x and the highest centre's y of particles [0, n): the
+// origin of their MATLAB's x cells and the end of their y cells.
+struct cell_origin {
+  double xmin = HUGE_VAL, ymax = -HUGE_VAL;
+};
+inline cell_origin origin_of(const particles& p, std::size_t n) {
+  cell_origin o;
+  for (std::size_t i = 0; i < n; ++i) {
+    o.xmin = std::min(o.xmin, p.position(i).x);
+    o.ymax = std::max(o.ymax, p.position(i).y);
+  }
+  return o;
 }
 
 inline double mean(const std::vector<double>& cells) {
@@ -77,14 +94,10 @@ inline double mean(const std::vector<double>& cells) {
 // The grain line [m] of particles (a frame of a run).
 inline double grain_line(const particles& p, grain_line_spec g = {}) {
   grain_line_detail::check(g);
-  double xmin = HUGE_VAL, ymax = -HUGE_VAL;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    xmin = std::min(xmin, p.position(i).x);
-    ymax = std::max(ymax, p.position(i).y);
-  }
-  const std::size_t nx = grain_line_detail::cells_to(g.width, g.cell), ny = grain_line_detail::cells_to(ymax, g.cell);
+  const auto o = grain_line_detail::origin_of(p, p.size());
+  const std::size_t nx = grain_line_detail::cells_to(g.width, g.cell), ny = grain_line_detail::cells_to(o.ymax, g.cell);
   if (nx == 0 || ny == 0) return 0.0;
-  return grain_line_detail::mean(grain_line_detail::cell_tops(p, p.size(), xmin, nx, ny, g.cell));
+  return grain_line_detail::mean(grain_line_detail::cell_tops(p, p.size(), o.xmin, nx, ny, g.cell));
 }
 
 // The grain line [m] of a simulation's whole bed (collective when
@@ -94,11 +107,7 @@ double grain_line_of(const Sim& sim, grain_line_spec g = {}) {
   grain_line_detail::check(g);
   const particles& p = sim.state();
   const std::size_t n = sim.share_count();
-  double xmin = HUGE_VAL, ymax = -HUGE_VAL;
-  for (std::size_t i = 0; i < n; ++i) {
-    xmin = std::min(xmin, p.position(i).x);
-    ymax = std::max(ymax, p.position(i).y);
-  }
+  auto [xmin, ymax] = grain_line_detail::origin_of(p, n);
   xmin = -sim.decomposition().max(-xmin);
   ymax = sim.decomposition().max(ymax);
   const std::size_t nx = grain_line_detail::cells_to(g.width, g.cell), ny = grain_line_detail::cells_to(ymax, g.cell);
@@ -115,9 +124,20 @@ double grain_line_of(const Sim& sim, grain_line_spec g = {}) {
 // down from it in bins of `bin`, the partial bin at the floor dropped.
 inline double rows_from_grain_line(double grain_line, double bin) {
   if (!(bin > 0) || !(grain_line >= bin))
-    throw configuration_error(graindem::detail::message("grain line ", grain_line, " m holds no whole bin of ", bin,
+    throw configuration_error(graindem::message("grain line ", grain_line, " m holds no whole bin of ", bin,
                                                         " m"));
   return grain_line - std::floor(grain_line / bin) * bin;
+}
+
+// A sensor record's rows counted down from the grain line `line` (the whole
+// bins below it) and the line kept in its meta, where a reader of the
+// record finds which rows it holds.
+inline void bin_from_grain_line(record_layout& l, double line) {
+  l.grid.z_lo = rows_from_grain_line(line, l.grid.bin);
+  l.grid.z_hi = line;
+  char b[32];  // the shortest text that reads back as the same double
+  const auto r = std::to_chars(b, b + sizeof b, line);
+  l.meta += "bins_from grain_line " + std::string(b, r.ptr) + "\n";
 }
 
 }  // namespace graindem::analyze

@@ -24,12 +24,12 @@ struct line_fit {
 inline line_fit fit_line(const std::vector<double>& x, const std::vector<double>& y,
                          const std::vector<bool>& use = {}) {
   if (x.size() != y.size())
-    throw configuration_error(graindem::detail::message("fit_line: ", x.size(), " x values for ", y.size(), " y values"));
+    throw configuration_error(graindem::message("fit_line: ", x.size(), " x values for ", y.size(), " y values"));
   line_fit f;
   f.used = use.empty() ? std::vector<bool>(x.size(), true) : use;
   std::size_t n = 0;
   for (bool u : f.used) n += u;
-  if (n < 2) throw configuration_error(graindem::detail::message("fit_line: ", n, " points cannot define a line"));
+  if (n < 2) throw configuration_error(graindem::message("fit_line: ", n, " points cannot define a line"));
   Eigen::MatrixXd a(n, 2);
   Eigen::VectorXd b(n);
   for (std::size_t i = 0, k = 0; i < x.size(); ++i)

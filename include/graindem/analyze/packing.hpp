@@ -12,7 +12,7 @@
 #include <vector>
 
 #include <graindem/analyze/theory.hpp>
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/rounding.hpp>
 #include <graindem/neighbor/verlet_list.hpp>
@@ -138,7 +138,7 @@ struct packing_volumes {
 };
 inline packing_volumes volumes_in_bins(const particles& p, std::size_t n, const packing_grid& g) {
   if (!(g.bin > 0) || !(g.y_hi > g.y_lo) || !(g.z_hi > g.z_lo) || !(g.width > 0))
-    throw configuration_error(graindem::detail::message("packing grid: bin ", g.bin, " m, y [", g.y_lo, ", ", g.y_hi,
+    throw configuration_error(graindem::message("packing grid: bin ", g.bin, " m, y [", g.y_lo, ", ", g.y_hi,
                                                         "], z [", g.z_lo, ", ", g.z_hi, "], width ", g.width,
                                                         " m must be non-empty"));
   packing_volumes r;

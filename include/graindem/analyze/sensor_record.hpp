@@ -110,7 +110,7 @@ class sensor_record {
       if (names_[q] == name) return q;
     std::string known;
     for (const auto& n : names_) known += " " + n;
-    throw configuration_error(graindem::detail::message("sensor record: no quantity '", name, "'; it has", known));
+    throw configuration_error(graindem::message("sensor record: no quantity '", name, "'; it has", known));
   }
   double y_center(std::size_t j) const { return layout_.grid.y_lo + (double(j) + 0.5) * layout_.grid.bin; }
   double z_center(std::size_t k) const { return layout_.grid.z_lo + (double(k) + 0.5) * layout_.grid.bin; }
@@ -161,13 +161,13 @@ class sensor_record {
   void append(const grid_sample& g, const std::vector<double>& heights, const std::vector<tracer_sample>& tr,
               const std::vector<double>& tracked = {}, const std::vector<double>& tracked_authors = {}) {
     if (!tracked_authors.empty() && tracked_authors.size() != tracked.size())
-      throw configuration_error(graindem::detail::message("sensor record: ", tracked_authors.size(),
+      throw configuration_error(graindem::message("sensor record: ", tracked_authors.size(),
                                                           " tracked heights under the authors' cut for ",
                                                           tracked.size(), " tracked heights"));
     if (g.count.size() != bins() || heights.size() != nc_ || tr.size() != layout_.tracer_ids.size() ||
         (layout_.grid.packing && g.phi.size() != bins()) || tracked.size() != (has_tracked() ? nc_ : 0) ||
         (layout_.grid.inside_bins && (g.overlap_pp.size() != bins() || g.inside.count.size() != bins())))
-      throw configuration_error(graindem::detail::message("sensor record: a sample of ", g.count.size(), " bins, ",
+      throw configuration_error(graindem::message("sensor record: a sample of ", g.count.size(), " bins, ",
                                                           heights.size(), " columns, ", tr.size(), " tracers and ",
                                                           tracked.size(), " tracked heights does not fit the record's ",
                                                           bins(), ", ", nc_, ", ", layout_.tracer_ids.size(), " and ",
@@ -238,10 +238,10 @@ class sensor_record {
 
   void write(const std::string& path) const {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    if (!out) throw io_error(graindem::detail::message("cannot open '", path, "' for writing"));
+    if (!out) throw io_error(graindem::message("cannot open '", path, "' for writing"));
     write_header(out);
     for (std::size_t k = 0; k < samples(); ++k) write_block(out, sample_bytes(k));
-    if (!out.flush()) throw io_error(graindem::detail::message("writing '", path, "' failed"));
+    if (!out.flush()) throw io_error(graindem::message("writing '", path, "' failed"));
   }
   void write_header(std::ostream& out) const {
     out.write(sensor_magic, 8);
@@ -262,9 +262,9 @@ class sensor_record {
   // always refused.
   static sensor_record read(const std::string& path, bool keep_complete = false, std::size_t* dropped = nullptr) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw io_error(graindem::detail::message("cannot open sensor record '", path, "'"));
+    if (!in) throw io_error(graindem::message("cannot open sensor record '", path, "'"));
     const std::vector<unsigned char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    auto fail = [&](const std::string& why) -> void { throw io_error(graindem::detail::message(path, ": ", why)); };
+    auto fail = [&](const std::string& why) -> void { throw io_error(graindem::message(path, ": ", why)); };
     if (bytes.size() < 16 || std::memcmp(bytes.data(), sensor_magic, 8) != 0)
       fail("not a graindem sensor record (no GDSENSOR header)");
     std::uint32_t version, bom;
@@ -371,7 +371,7 @@ class sensor_record {
   // Keeps the first n samples (a run resumed from a checkpoint taken then).
   void keep_first(std::size_t n) {
     if (n > samples())
-      throw configuration_error(graindem::detail::message("sensor record: ", n, " samples asked for, it holds ", samples()));
+      throw configuration_error(graindem::message("sensor record: ", n, " samples asked for, it holds ", samples()));
     times_.resize(n);
     grid_.resize(n * names_.size() * bins());
     heights_.resize(n * nc_);
@@ -408,7 +408,7 @@ class sensor_set {
         record_(l), path_(std::move(path)) {
     if (!path_.empty()) {
       out_ = std::make_unique<std::ofstream>(path_, std::ios::binary | std::ios::trunc);
-      if (!*out_) throw io_error(graindem::detail::message("cannot open '", path_, "' for writing"));
+      if (!*out_) throw io_error(graindem::message("cannot open '", path_, "' for writing"));
       record_.write_header(*out_);
       out_->flush();
     }
@@ -423,11 +423,11 @@ class sensor_set {
   static sensor_set resume(const std::string& path, sampling when, std::size_t samples) {
     sensor_record r = sensor_record::read(path, true);
     if (r.version() != sensor_version)
-      throw io_error(graindem::detail::message("sensor record '", path, "' is in format version ", r.version(),
+      throw io_error(graindem::message("sensor record '", path, "' is in format version ", r.version(),
                                                "; this build appends only to version ", sensor_version,
                                                " records: go on with the graindem that began the run, or start again"));
     if (r.samples() < samples)
-      throw io_error(graindem::detail::message("sensor record '", path, "' holds ", r.samples(),
+      throw io_error(graindem::message("sensor record '", path, "' holds ", r.samples(),
                                                " complete samples; the checkpoint it is resumed with was taken after ",
                                                samples));
     r.keep_first(samples);
@@ -438,7 +438,7 @@ class sensor_set {
   static sensor_set read_only(const std::string& path, sampling when, std::size_t samples) {
     sensor_record r = sensor_record::read(path, true);
     if (r.samples() < samples)
-      throw io_error(graindem::detail::message("sensor record '", path, "' holds ", r.samples(),
+      throw io_error(graindem::message("sensor record '", path, "' holds ", r.samples(),
                                                " complete samples, fewer than the checkpoint's ", samples));
     r.keep_first(samples);
     return sensor_set(std::move(r), when, std::string{});
@@ -464,7 +464,7 @@ class sensor_set {
                    tracked_authors);
     if (out_) {
       sensor_record::write_block(*out_, record_.sample_bytes(record_.samples() - 1));
-      if (!out_->flush()) throw io_error(graindem::detail::message("writing sensor record '", path_, "' failed"));
+      if (!out_->flush()) throw io_error(graindem::message("writing sensor record '", path_, "' failed"));
     }
   }
   const sensor_record& record() const { return record_; }
@@ -477,7 +477,7 @@ class sensor_set {
         tracked_(tracked_of(r.layout())), when_(when), record_(std::move(r)), path_(std::move(path)) {
     if (path_.empty()) return;
     out_ = std::make_unique<std::ofstream>(path_, std::ios::binary | std::ios::app);
-    if (!*out_) throw io_error(graindem::detail::message("cannot open '", path_, "' to append to it"));
+    if (!*out_) throw io_error(graindem::message("cannot open '", path_, "' to append to it"));
   }
   static tracked_columns tracked_of(const record_layout& l) {
     if (l.tracked_ids.empty()) return {};

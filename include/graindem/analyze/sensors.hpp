@@ -134,7 +134,7 @@ class sensor_grid {
  public:
   explicit sensor_grid(grid_spec g) : g_(g) {
     if (!(g_.bin > 0) || !(g_.y_hi > g_.y_lo) || !(g_.z_hi > g_.z_lo) || !(g_.width > 0))
-      throw configuration_error(graindem::detail::message("sensor grid: bin ", g_.bin, " m over y [", g_.y_lo, ", ",
+      throw configuration_error(graindem::message("sensor grid: bin ", g_.bin, " m over y [", g_.y_lo, ", ",
                                                           g_.y_hi, "], z [", g_.z_lo, ", ", g_.z_hi, "], width ",
                                                           g_.width, " m"));
     ny_ = std::size_t(std::ceil((g_.y_hi - g_.y_lo) / g_.bin - 1e-9));
@@ -192,7 +192,7 @@ class sensor_grid {
   // simulation, or from a dump: see analyze/dump_series.hpp).
   grid_sample sample(const particles& p, const particle_measures& pm, double time) const {
     if (pm.overlap_sum.size() != p.size() || pm.contacts.size() != p.size() || pm.virial.size() != p.size())
-      throw configuration_error(graindem::detail::message("sensor grid: contact measures for ", pm.overlap_sum.size(),
+      throw configuration_error(graindem::message("sensor grid: contact measures for ", pm.overlap_sum.size(),
                                                           " particles, the particle data has ", p.size()));
     grid_sample s;
     std::vector<double> ocnt, ocnt_in;
@@ -300,7 +300,7 @@ class sensor_columns {
  public:
   explicit sensor_columns(column_spec c) : c_(c) {
     if (!(c_.bin > 0) || !(c_.y_hi > c_.y_lo) || !(c_.width > 0))
-      throw configuration_error(graindem::detail::message("sensor columns: bin ", c_.bin, " m over y [", c_.y_lo, ", ",
+      throw configuration_error(graindem::message("sensor columns: bin ", c_.bin, " m over y [", c_.y_lo, ", ",
                                                           c_.y_hi, "], width ", c_.width, " m"));
     n_ = std::size_t(std::ceil((c_.y_hi - c_.y_lo) / c_.bin - 1e-9));
   }

@@ -137,7 +137,7 @@ struct shock_result {
 // The windows and margin for a channel of this length, unless given.
 inline shock_analysis_params resolve(shock_analysis_params p, double bin) {
   if (!(p.length > 0) || !(p.fill_height > 0))
-    throw configuration_error(graindem::detail::message("shock analysis: length ", p.length, " m and fill height ",
+    throw configuration_error(graindem::message("shock analysis: length ", p.length, " m and fill height ",
                                                         p.fill_height, " m must be positive"));
   // at least 8 bins for c_w and 6 for c_p: fewer points cannot reject an
   // outlier at 2 sigma, and the front's speed-up next to the source weighs
@@ -153,11 +153,11 @@ inline shock_analysis_params resolve(shock_analysis_params p, double bin) {
   if (!std::isfinite(p.margin)) p.margin = 0.25 * p.length;
   for (const auto& w : {p.cw_window, p.cp_window})
     if (!(w[1] > w[0]) || w[0] < 0 || w[1] > p.length + 1e-12)
-      throw configuration_error(graindem::detail::message("shock analysis: window [", w[0], ", ", w[1],
+      throw configuration_error(graindem::message("shock analysis: window [", w[0], ", ", w[1],
                                                           "] m must be increasing and inside the channel of length ",
                                                           p.length, " m"));
   if (!(p.margin >= 0) || 2 * p.margin >= p.length)
-    throw configuration_error(graindem::detail::message("shock analysis: margin ", p.margin,
+    throw configuration_error(graindem::message("shock analysis: margin ", p.margin,
                                                         " m leaves no measurement region in a channel of ", p.length,
                                                         " m"));
   return p;
@@ -165,7 +165,7 @@ inline shock_analysis_params resolve(shock_analysis_params p, double bin) {
 
 inline shock_result analyze_shock(const sensor_record& r, shock_analysis_params params) {
   if (r.samples() < 3)
-    throw configuration_error(graindem::detail::message("shock analysis: the record has ", r.samples(),
+    throw configuration_error(graindem::message("shock analysis: the record has ", r.samples(),
                                                         " samples; at least 3 are needed"));
   shock_result out;
   out.params = params = resolve(params, r.layout().grid.bin);

@@ -33,7 +33,7 @@ class tracked_columns {
       : nh_(nh), ids_(std::move(ids)) {
     n_ = sensor_columns(c).columns();
     if (ids_.size() != n_ * nh_)
-      throw configuration_error(graindem::detail::message("tracked columns: ", ids_.size(), " ids for ", n_,
+      throw configuration_error(graindem::message("tracked columns: ", ids_.size(), " ids for ", n_,
                                                           " columns of ", nh_));
     index();
   }

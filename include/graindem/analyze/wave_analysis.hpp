@@ -61,10 +61,10 @@ inline double arrival_baseline(const std::vector<double>& series, const arrival_
 inline double arrival_time(const std::vector<double>& times, const std::vector<double>& series,
                            const arrival_params& a) {
   if (times.size() != series.size())
-    throw configuration_error(graindem::detail::message("arrival_time: ", times.size(), " times for ", series.size(),
+    throw configuration_error(graindem::message("arrival_time: ", times.size(), " times for ", series.size(),
                                                         " values"));
   if (!(a.factor > 0))
-    throw configuration_error(graindem::detail::message("arrival_time: factor ", a.factor, " must be positive"));
+    throw configuration_error(graindem::message("arrival_time: factor ", a.factor, " must be positive"));
   const double f0 = arrival_baseline(series, a);
   if (series.size() < 3 || !(f0 > 0)) return no_arrival;
   const double level = a.rule == arrival_rule::baseline ? (1 + a.factor) * f0 : a.factor * f0;
@@ -125,7 +125,7 @@ enum class speed_fit_axis { time_on_position, position_on_time };
 inline speed_fit wave_speed(const std::vector<double>& y, const std::vector<double>& t, double y_lo, double y_hi,
                             speed_fit_axis axis = speed_fit_axis::time_on_position) {
   if (y.size() != t.size())
-    throw configuration_error(graindem::detail::message("wave_speed: ", y.size(), " positions for ", t.size(), " times"));
+    throw configuration_error(graindem::message("wave_speed: ", y.size(), " positions for ", t.size(), " times"));
   std::vector<double> ys, ts;
   for (std::size_t i = 0; i < y.size(); ++i)
     if (y[i] >= y_lo && y[i] <= y_hi && std::isfinite(t[i])) {
@@ -191,9 +191,9 @@ inline dilation surface_dilation(const std::vector<double>& times, const std::ve
                                  const std::vector<double>& y, double length, double margin, double fill_height,
                                  double tail = 0.2, double radius = 1.25e-3) {
   if (heights.size() != y.size())
-    throw configuration_error(graindem::detail::message("surface_dilation: ", heights.size(), " columns for ", y.size(),
+    throw configuration_error(graindem::message("surface_dilation: ", heights.size(), " columns for ", y.size(),
                                                         " positions"));
-  if (times.empty()) throw configuration_error(graindem::detail::message("surface_dilation: no samples"));
+  if (times.empty()) throw configuration_error(graindem::message("surface_dilation: no samples"));
   dilation d;
   d.dz.assign(heights.size(), std::numeric_limits<double>::quiet_NaN());
   const double t_end = times.back();

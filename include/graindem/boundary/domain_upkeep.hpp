@@ -9,7 +9,7 @@
 #include <iterator>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/material/time_step.hpp>
@@ -48,7 +48,7 @@ inline void check_finite_state(const particles& p, const material_table& m, doub
       if (std::isfinite(v[i])) continue;
       const vec3d x = p.position(i), u = p.velocity(i);
       const time_step_estimate e = estimate_time_step(p, m);
-      throw instability_error(detail::message(
+      throw instability_error(message(
           "particle ", p.id()[i], " has ", names[f], " = ", v[i], " at step ", step, " (t = ", time,
           " s): position (", x.x, ", ", x.y, ", ", x.z, "), velocity (", u.x, ", ", u.y, ", ", u.z,
           "); dt = ", dt, " s against the Rayleigh time ", e.rayleigh, " s and the Hertz time ", e.hertz,
@@ -85,7 +85,7 @@ inline void wrap_and_remove_lost(particles& p, const domain& d, std::int64_t ste
     for (std::size_t i = 0; i < p.size(); ++i)
       if (outside(i)) {
         const vec3d x = p.position(i);
-        throw instability_error(detail::message("particle ", p.id()[i], " left the domain at step ", step,
+        throw instability_error(message("particle ", p.id()[i], " left the domain at step ", step,
                                                 " (t = ", time, " s) at (", x.x, ", ", x.y, ", ", x.z,
                                                 "); set domain.on_lost to remove_and_report to continue without it"));
       }

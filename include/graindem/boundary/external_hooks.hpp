@@ -17,11 +17,18 @@
 #include <cstddef>
 
 #include <graindem/boundary/force_context.hpp>
-#include <graindem/io/binary_archive.hpp>
 #include <graindem/material/material_table.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {
+
+// The checkpoint hooks' archive types, named here but defined in
+// io/binary_archive.hpp: an interaction that saves state includes it, and
+// the hooks' contract does not pull io/ under boundary/.
+namespace io {
+class binary_writer;
+class binary_reader;
+}  // namespace io
 
 struct external_hooks {
   // add_forces_range(force_context&, size_t begin, size_t end, int thread):

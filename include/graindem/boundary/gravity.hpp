@@ -21,7 +21,7 @@ struct gravity {
     const double length = std::sqrt(direction.x * direction.x + direction.y * direction.y +
                                     direction.z * direction.z);
     if (!(length > 0) || !std::isfinite(length) || !std::isfinite(magnitude))
-      throw configuration_error(detail::message("gravity direction (", direction.x, ", ", direction.y,
+      throw configuration_error(message("gravity direction (", direction.x, ", ", direction.y,
                                                 ", ", direction.z, ") or magnitude ", magnitude,
                                                 " is not usable"));
     return {{magnitude * (direction.x / length), magnitude * (direction.y / length),

@@ -57,7 +57,7 @@ class plane_wall {
   plane_wall() = default;
   explicit plane_wall(params p) : p_(std::move(p)) {
     if (!std::isfinite(p_.position))
-      throw configuration_error(detail::message("plane wall position ", p_.position, " must be finite"));
+      throw configuration_error(message("plane wall position ", p_.position, " must be finite"));
   }
 
   const params& parameters() const { return p_; }

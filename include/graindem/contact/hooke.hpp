@@ -54,7 +54,7 @@ struct hooke {
   coefficients<double> derive(const material_table& m, int ti, int tj) const {
     const double v = p.characteristic_velocity;
     if (!(v > 0) || !std::isfinite(v))
-      throw configuration_error(detail::message("hooke: characteristic velocity ", v,
+      throw configuration_error(message("hooke: characteristic velocity ", v,
                                                 " m/s must be positive and finite (LIGGGHTS characteristicVelocity)"));
     return {m.mixed(ti, tj).youngs_effective, std::log(m.interaction(ti, tj).restitution), v};
   }

@@ -85,16 +85,16 @@ void check_same_coefficients(const saved_coefficients& file, const law_coefficie
     return s;
   };
   if (file.names != mine.names)
-    throw io_error(detail::message(source, ": written by a contact law with the coefficients (", list(file.names),
+    throw io_error(message(source, ": written by a contact law with the coefficients (", list(file.names),
                                    "); this simulation's law has (", list(mine.names), ")"));
   if (file.type_count != mine.type_count || file.values.size() != mine.values.size())
-    throw io_error(detail::message(source, ": its coefficient table covers ", file.type_count,
+    throw io_error(message(source, ": its coefficient table covers ", file.type_count,
                                    " material types, this simulation's ", mine.type_count));
   const std::size_t f = mine.names.size();
   auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
   for (std::size_t k = 0; k < mine.values.size(); ++k)
     if (!same(file.values[k], mine.values[k]))
-      throw io_error(detail::message(source, ": its run used ", mine.names[k % f], " = ", file.values[k],
+      throw io_error(message(source, ": its run used ", mine.names[k % f], " = ", file.values[k],
                                      " for types ", k / f / std::size_t(file.type_count) + 1, " and ",
                                      k / f % std::size_t(file.type_count) + 1, "; this simulation's law derives ",
                                      mine.values[k], " from the same materials: give the law the file's parameters "

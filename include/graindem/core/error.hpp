@@ -47,10 +47,16 @@ std::string concat(Args&&... args) {
   return out.str();
 }
 
+}  // namespace detail
+
+// The text of an error graindem raises: "[graindem] " and the values
+// concatenated, doubles with enough digits to name the offending number
+// exactly. Public, so that a user's own policies and programs word their
+// errors as the library does:
+//   throw graindem::configuration_error(graindem::message("wall ", k, ": stiffness ", kn, " N/m"));
 template <class... Args>
 std::string message(Args&&... args) {
-  return concat("[graindem] ", std::forward<Args>(args)...);
+  return detail::concat("[graindem] ", std::forward<Args>(args)...);
 }
 
-}  // namespace detail
 }  // namespace graindem

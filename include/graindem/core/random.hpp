@@ -39,7 +39,7 @@ class random_stream {
   std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
   void set_state(const std::array<std::uint64_t, 4>& s) {
     if ((s[0] | s[1] | s[2] | s[3]) == 0)
-      throw configuration_error(detail::message("random stream state of all zeros is invalid for xoshiro256**"));
+      throw configuration_error(message("random stream state of all zeros is invalid for xoshiro256**"));
     for (int k = 0; k < 4; ++k) s_[k] = s[std::size_t(k)];
   }
 

@@ -145,7 +145,7 @@ class mpi_communicator {
     }
     if (!any(!why.empty())) return;
     const bool unstable = any(instability);
-    if (why.empty()) why = detail::message("another process stopped the run at step ", step, " (its message says why)");
+    if (why.empty()) why = message("another process stopped the run at step ", step, " (its message says why)");
     if (unstable) throw instability_error(why);
     throw configuration_error(why);
   }
@@ -187,7 +187,7 @@ class mpi_communicator {
   void fits_in_a_message(std::size_t mine) const {
     const std::uint64_t all = sum(std::uint64_t(mine));
     if (all > std::uint64_t(std::numeric_limits<int>::max()))
-      throw error(detail::message("mpi_slabs: ", all, " values in one exchange, more than MPI's ",
+      throw error(message("mpi_slabs: ", all, " values in one exchange, more than MPI's ",
                                   std::numeric_limits<int>::max(), " (messages are not split yet)"));
   }
 

@@ -44,7 +44,7 @@
 #include <utility>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/boundary/plane_wall.hpp>  // graindem::axis
 #include <graindem/core/error.hpp>
 #include <graindem/decompose/gathered_checkpoint.hpp>
@@ -89,7 +89,7 @@ class mpi_slabs : public mpi_communicator {
       grid_[std::size_t(o_.along)] = size();
     }
     if (grid_[0] < 1 || grid_[1] < 1 || grid_[2] < 1 || grid_[0] * grid_[1] * grid_[2] != size())
-      throw configuration_error(detail::message("mpi_slabs: a grid of ", grid_[0], " x ", grid_[1], " x ", grid_[2],
+      throw configuration_error(message("mpi_slabs: a grid of ", grid_[0], " x ", grid_[1], " x ", grid_[2],
                                                 " processes for a communicator of ", size(),
                                                 "; the three counts must be at least 1 and multiply to ", size()));
     place_ = {rank() % grid_[0], (rank() / grid_[0]) % grid_[1], rank() / (grid_[0] * grid_[1])};
@@ -121,11 +121,11 @@ class mpi_slabs : public mpi_communicator {
   void set_bounds(axis a, const std::vector<double>& inner) {
     const int along = grid_[std::size_t(a)];
     if (inner.size() + 1 != std::size_t(along))
-      throw configuration_error(detail::message("mpi_slabs::set_bounds: ", inner.size(), " boundaries along ",
+      throw configuration_error(message("mpi_slabs::set_bounds: ", inner.size(), " boundaries along ",
                                                 "xyz"[int(a)], " for ", along, " processes; give ", along - 1));
     for (std::size_t k = 0; k < inner.size(); ++k)
       if (!std::isfinite(inner[k]) || (k > 0 && !(inner[k] >= inner[k - 1])))
-        throw configuration_error(detail::message("mpi_slabs::set_bounds: boundary ", k, " along ", "xyz"[int(a)],
+        throw configuration_error(message("mpi_slabs::set_bounds: boundary ", k, " along ", "xyz"[int(a)],
                                                   " = ", inner[k], " is not finite or not above the one before"));
     requested_[std::size_t(a)] = inner;
   }
@@ -287,7 +287,7 @@ class mpi_slabs : public mpi_communicator {
     }
     std::vector<double> arrived = alltoallv(out, sent_.rebuilds);
     if (arrived.size() % rec != 0)
-      throw error(detail::message("mpi_slabs: process ", rank(), " received ", arrived.size(),
+      throw error(message("mpi_slabs: process ", rank(), " received ", arrived.size(),
                                             " values, not whole particles of ", rec));
     p.remove_if([&](std::size_t i) { return dest[i] != rank(); });
     // an error here must not leave the other processes in move_history's collectives
@@ -300,7 +300,7 @@ class mpi_slabs : public mpi_communicator {
     owned_ = p.size();
     move_history(s, leaving, leaving_to, arrived.size() / rec, components_of(s));
     if (any(!why.empty()))
-      throw error(why.empty() ? detail::message("mpi_slabs: another process failed to take its particles") : why);
+      throw error(why.empty() ? message("mpi_slabs: another process failed to take its particles") : why);
   }
 
   // Appends, after the owned particles, a copy of every other process's
@@ -380,7 +380,7 @@ class mpi_slabs : public mpi_communicator {
   void keep_initial_share(particles& p) {
     const double lo = min(double(p.size())), hi = max(double(p.size()));
     if (lo != hi)
-      throw configuration_error(detail::message(
+      throw configuration_error(message(
           "mpi_slabs: the processes were given ", lo, " to ", hi,
           " particles; with start::replicated each must be given the same bed (or use start::partitioned)"));
     for (std::size_t a = 0; a < 3; ++a) {

@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/io/simulation_archive.hpp>
 #include <graindem/neighbor/pair_history.hpp>
 #include <graindem/storage/particles.hpp>

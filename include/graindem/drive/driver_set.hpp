@@ -40,12 +40,12 @@ class driver_set {
   static void validate(const group_motion& m) {
     if (const auto* t = std::get_if<prescribed_trajectory>(&m))
       if (!t->displacement || !t->velocity)
-        throw configuration_error(detail::message("prescribed_trajectory needs both a displacement and a velocity function"));
+        throw configuration_error(message("prescribed_trajectory needs both a displacement and a velocity function"));
     if (const auto* o = std::get_if<oscillation>(&m)) {
       const vec3d a = o->amplitude;
       if (!(o->frequency > 0) || !std::isfinite(o->frequency) || !std::isfinite(a.x) || !std::isfinite(a.y) ||
           !std::isfinite(a.z) || !(o->duration >= 0))
-        throw configuration_error(detail::message("oscillation: frequency ", o->frequency, " Hz must be positive, amplitude (",
+        throw configuration_error(message("oscillation: frequency ", o->frequency, " Hz must be positive, amplitude (",
                                                   a.x, ", ", a.y, ", ", a.z, ") m finite, duration ", o->duration,
                                                   " s non-negative"));
     }
@@ -63,9 +63,9 @@ class driver_set {
       if (!(p.groups()[i] & mask)) continue;
       for (const driver& other : drivers_)
         if (p.groups()[i] & other.mask)
-          throw configuration_error(detail::message("particle ", p.id()[i], " is already driven by another group motion"));
+          throw configuration_error(message("particle ", p.id()[i], " is already driven by another group motion"));
       if (p.motion_of()[i] == motion::held)
-        throw configuration_error(detail::message("particle ", p.id()[i],
+        throw configuration_error(message("particle ", p.id()[i],
                                                   " is left out of the integration (held); integrate it again before "
                                                   "driving it"));
       p.set_motion(i, motion::driven);
@@ -112,7 +112,7 @@ class driver_set {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!(p.groups()[i] & mask)) continue;
       if (p.driven(i))
-        throw configuration_error(detail::message("particle ", p.id()[i],
+        throw configuration_error(message("particle ", p.id()[i],
                                                   " is driven by a group motion; it cannot also be left unintegrated"));
       p.set_motion(i, motion::held);
       ++n;
@@ -254,7 +254,7 @@ class driver_set {
             w.put(m.frequency);
             w.put(m.duration);
           } else if constexpr (std::is_same_v<M, prescribed_trajectory>) {
-            throw configuration_error(detail::message(
+            throw configuration_error(message(
                 "a prescribed_trajectory (a user function) cannot be stored in a checkpoint; use "
                 "oscillation or prescribed_velocity, or release the group before saving"));
           }

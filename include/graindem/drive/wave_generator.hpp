@@ -79,22 +79,22 @@ inline bool in_extent(const vec3d& x, const channel_frame& f, const source_param
 template <class Sim>
 void check(const Sim&, const channel_frame& f, const source_params& s, const char* who) {
   if (!(f.length > 0) || !(f.radius > 0) || !(f.surface > 0))
-    throw configuration_error(graindem::detail::message(who, ": the channel frame needs length ", f.length,
+    throw configuration_error(graindem::message(who, ": the channel frame needs length ", f.length,
                                                         " m, surface ", f.surface, " m and radius ", f.radius,
                                                         " m, all positive"));
   if (!std::isfinite(s.speed) || !(s.half_depth > 0))
-    throw configuration_error(graindem::detail::message(who, ": speed ", s.speed, " m/s must be finite, half depth ",
+    throw configuration_error(graindem::message(who, ": speed ", s.speed, " m/s must be finite, half depth ",
                                                         s.half_depth, " m positive"));
   if (!(s.floor_height >= 0) || !std::isfinite(s.floor_height) ||
       (s.floor_height > 0 && !(s.floor_height > f.radius)))
-    throw configuration_error(graindem::detail::message(
+    throw configuration_error(graindem::message(
         who, ": the frozen floor's height ", s.floor_height, " m must be 0 (2R) or above the grains' radius ",
         f.radius, " m (below it no grain's centre lies)"));
   if (s.floor_height > 0 && !s.freeze_floor)
-    throw configuration_error(graindem::detail::message(who, ": a frozen floor's height ", s.floor_height,
+    throw configuration_error(graindem::message(who, ": a frozen floor's height ", s.floor_height,
                                                         " m is given without the frozen floor"));
   if (s.floor_in_piston && !s.freeze_floor)
-    throw configuration_error(graindem::detail::message(
+    throw configuration_error(graindem::message(
         who, ": floor_in_piston moves the frozen floor's piston particles; it needs the frozen floor"));
 }
 
@@ -143,7 +143,7 @@ started select(Sim& sim, const channel_frame& f, const source_params& s, const s
   whole(r.far_source_mask, r.far_source_particles);
   whole(r.floor_source_mask, r.floor_source_particles);
   if (r.source_particles == 0)
-    throw configuration_error(graindem::detail::message(name, ": no particle lies in the source sheet (y < ", R2,
+    throw configuration_error(graindem::message(name, ": no particle lies in the source sheet (y < ", R2,
                                                         " m with the chosen extent)"));
   if (s.freeze_floor) sim.drive(r.floor_mask, frozen{});
   return r;
@@ -179,7 +179,7 @@ struct virtual_bender {
   started start(Sim& sim, const channel_frame& f) const {
     detail::check(sim, f, params, "virtual_bender");
     if (!(frequency > 0) || !std::isfinite(frequency))
-      throw configuration_error(graindem::detail::message("virtual_bender: frequency ", frequency, " Hz must be positive"));
+      throw configuration_error(graindem::message("virtual_bender: frequency ", frequency, " Hz must be positive"));
     if (params.floor_in_piston)
       throw configuration_error("virtual_bender: floor_in_piston is a piston's option");
     const started r = detail::select(sim, f, params, "bender");

@@ -154,7 +154,7 @@ struct limited_velocity_verlet {
  private:
   void check(double) const {
     if (!(max_displacement > 0) || !std::isfinite(max_displacement))
-      throw configuration_error(detail::message("limited_velocity_verlet: max_displacement ",
+      throw configuration_error(message("limited_velocity_verlet: max_displacement ",
                                                 max_displacement, " m must be positive and finite"));
   }
   // Caps particle i's speed; returns 1 if it had to.

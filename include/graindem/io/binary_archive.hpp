@@ -140,7 +140,7 @@ class binary_reader {
   std::size_t position() const { return pos_; }
 
   [[noreturn]] void fail(const std::string& why) const {
-    throw io_error(graindem::detail::message(source_, ": ", why, " (at byte ", pos_, " of ", size_, ")"));
+    throw io_error(graindem::message(source_, ": ", why, " (at byte ", pos_, " of ", size_, ")"));
   }
 
  private:

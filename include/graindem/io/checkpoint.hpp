@@ -103,7 +103,7 @@ class checkpoint_writer {
  public:
   // The writer of the named section (created on first use).
   binary_writer& section(const std::string& name) {
-    if (streamed_.count(name)) throw configuration_error(graindem::detail::message("checkpoint section '", name, "' is made twice"));
+    if (streamed_.count(name)) throw configuration_error(graindem::message("checkpoint section '", name, "' is made twice"));
     return sections_[name];
   }
   // A section made when the file is written, by fill(stream_writer&),
@@ -116,7 +116,7 @@ class checkpoint_writer {
   template <class F>
   void section_from(const std::string& name, F fill) {
     if (sections_.count(name) || streamed_.count(name))
-      throw configuration_error(graindem::detail::message("checkpoint section '", name, "' is made twice"));
+      throw configuration_error(graindem::message("checkpoint section '", name, "' is made twice"));
     streamed_.emplace(name, std::function<void(stream_writer&)>(std::move(fill)));
   }
 
@@ -148,7 +148,7 @@ class checkpoint_writer {
     } cleanup{partial};
     {
       std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-      if (!out) throw io_error(graindem::detail::message("cannot create checkpoint file ", partial));
+      if (!out) throw io_error(graindem::message("cannot create checkpoint file ", partial));
       binary_writer head;
       for (char c : checkpoint_magic) head.put(c);
       head.put(checkpoint_version);
@@ -169,7 +169,7 @@ class checkpoint_writer {
             const std::uint64_t before = payload.size();
             streamed_.at(name)(payload);
             if (payload.size() - before != n)
-              throw io_error(graindem::detail::message("checkpoint section '", name, "' wrote ", payload.size() - before,
+              throw io_error(graindem::message("checkpoint section '", name, "' wrote ", payload.size() - before,
                                                        " bytes the second time, ", n, " the first"));
           }
         }
@@ -177,11 +177,11 @@ class checkpoint_writer {
       out.seekp(24);
       out.write(reinterpret_cast<const char*>(&checksum), 8);
       out.flush();
-      if (!out) throw io_error(graindem::detail::message("writing checkpoint file ", partial, " failed (disk full?)"));
+      if (!out) throw io_error(graindem::message("writing checkpoint file ", partial, " failed (disk full?)"));
     }
     std::error_code ec;
     std::filesystem::rename(partial, path, ec);
-    if (ec) throw io_error(graindem::detail::message("cannot move ", partial, " to ", path, ": ", ec.message()));
+    if (ec) throw io_error(graindem::message("cannot move ", partial, " to ", path, ": ", ec.message()));
     cleanup.done = true;
   }
 
@@ -194,17 +194,17 @@ class checkpoint_reader {
  public:
   explicit checkpoint_reader(std::string path) : path_(std::move(path)) {
     std::ifstream in(path_, std::ios::binary);
-    if (!in) throw io_error(graindem::detail::message("cannot open checkpoint file ", path_));
+    if (!in) throw io_error(graindem::message("cannot open checkpoint file ", path_));
     in.seekg(0, std::ios::end);
     const std::streamoff size = in.tellg();
     in.seekg(0);
     constexpr std::size_t head_size = 32;
     if (size < std::streamoff(head_size))
-      throw io_error(graindem::detail::message(path_, ": ", size, " bytes is too short for a checkpoint header (truncated?)"));
+      throw io_error(graindem::message(path_, ": ", size, " bytes is too short for a checkpoint header (truncated?)"));
     unsigned char head[head_size];
     in.read(reinterpret_cast<char*>(head), head_size);
     if (std::memcmp(head, checkpoint_magic, 8) != 0)
-      throw io_error(graindem::detail::message(path_, " is not a graindem checkpoint (wrong magic bytes)"));
+      throw io_error(graindem::message(path_, " is not a graindem checkpoint (wrong magic bytes)"));
     std::uint32_t version, order;
     std::uint64_t payload_size, checksum;
     std::memcpy(&version, head + 8, 4);
@@ -212,13 +212,13 @@ class checkpoint_reader {
     std::memcpy(&payload_size, head + 16, 8);
     std::memcpy(&checksum, head + 24, 8);
     if (order != checkpoint_byte_order)
-      throw io_error(graindem::detail::message(path_, " was written on a machine of the other byte order; "
+      throw io_error(graindem::message(path_, " was written on a machine of the other byte order; "
                                      "convert it there (e.g. to a LAMMPS dump) to move it"));
     if (version != checkpoint_version)
-      throw io_error(graindem::detail::message(path_, " has checkpoint format version ", version, "; this graindem reads version ",
+      throw io_error(graindem::message(path_, " has checkpoint format version ", version, "; this graindem reads version ",
                                      checkpoint_version));
     if (payload_size != std::uint64_t(size) - head_size)
-      throw io_error(graindem::detail::message(path_, ": the header announces ", payload_size, " bytes of content, the file holds ",
+      throw io_error(graindem::message(path_, ": the header announces ", payload_size, " bytes of content, the file holds ",
                                      std::uint64_t(size) - head_size, " (truncated or appended to)"));
     // the checksum over the file, a piece at a time (the sections are read
     // from the file when asked for, never held whole)
@@ -228,15 +228,15 @@ class checkpoint_reader {
       while (left > 0) {
         const std::size_t n = std::size_t(std::min<std::uint64_t>(left, piece.size()));
         in.read(reinterpret_cast<char*>(piece.data()), std::streamsize(n));
-        if (!in) throw io_error(graindem::detail::message(path_, ": reading the content failed"));
+        if (!in) throw io_error(graindem::message(path_, ": reading the content failed"));
         h = fnv1a64_more(h, piece.data(), n);
         left -= n;
       }
-      if (h != checksum) throw io_error(graindem::detail::message(path_, ": checksum mismatch, the file is corrupted"));
+      if (h != checksum) throw io_error(graindem::message(path_, ": checksum mismatch, the file is corrupted"));
     }
     in.close();
     file_ = std::make_shared<std::ifstream>(path_, std::ios::binary);
-    if (!*file_) throw io_error(graindem::detail::message("cannot open checkpoint file ", path_));
+    if (!*file_) throw io_error(graindem::message("cannot open checkpoint file ", path_));
     binary_reader r(file_, head_size, std::size_t(payload_size), path_);
     const auto n = r.get<std::uint64_t>("section count");
     if (n > 4096) r.fail(graindem::detail::concat(n, " sections is not plausible"));
@@ -257,7 +257,7 @@ class checkpoint_reader {
   binary_reader section(const std::string& name) const {
     const auto it = sections_.find(name);
     if (it == sections_.end())
-      throw io_error(graindem::detail::message(path_, " has no section '", name, "'"));
+      throw io_error(graindem::message(path_, " has no section '", name, "'"));
     return binary_reader(file_, it->second.first, it->second.second, path_ + " [" + name + "]");
   }
 

@@ -12,7 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/io/detail/text.hpp>
 #include <graindem/storage/particles.hpp>
 
@@ -26,9 +26,9 @@ struct data_file {
 
 inline data_file read_data_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw io_error(graindem::detail::message("cannot open data file '", path, "'"));
+  if (!in) throw io_error(graindem::message("cannot open data file '", path, "'"));
   auto fail = [&](std::size_t line, const std::string& what) {
-    throw io_error(graindem::detail::message(path, ":", line, ": ", what));
+    throw io_error(graindem::message(path, ":", line, ": ", what));
   };
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
@@ -124,7 +124,7 @@ inline data_file read_data_file(const std::string& path) {
     try {
       out.atoms.add(q);
     } catch (const configuration_error& e) {
-      throw io_error(graindem::detail::message(path, ": ", std::string(e.what()).substr(11)));
+      throw io_error(graindem::message(path, ": ", std::string(e.what()).substr(11)));
     }
   }
   return out;
@@ -134,7 +134,7 @@ inline data_file read_data_file(const std::string& path) {
 // full double precision. The density column is m / (4/3 pi R^3).
 inline void write_data_file(const std::string& path, const particles& p, const domain& d, int atom_types = 0) {
   std::FILE* out = std::fopen(path.c_str(), "w");
-  if (!out) throw io_error(graindem::detail::message("cannot open '", path, "' for writing"));
+  if (!out) throw io_error(graindem::message("cannot open '", path, "' for writing"));
   int types = atom_types;
   for (std::size_t i = 0; i < p.size(); ++i) types = std::max(types, p.type()[i]);
   std::fprintf(out, "graindem data file\n\n%zu atoms\n%d atom types\n\n", p.size(), std::max(types, 1));
@@ -163,7 +163,7 @@ inline void write_data_file(const std::string& path, const particles& p, const d
   }
   const bool failed = std::ferror(out) != 0;
   std::fclose(out);
-  if (failed) throw io_error(graindem::detail::message("writing '", path, "' failed"));
+  if (failed) throw io_error(graindem::message("writing '", path, "' failed"));
 }
 
 }  // namespace graindem::io

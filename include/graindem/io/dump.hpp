@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/io/detail/text.hpp>
 #include <graindem/io/detail/text_stream.hpp>
@@ -134,7 +134,7 @@ class dump_reader {
   std::string require_line() {
     std::string line;
     if (!getline(line))
-      throw io_error(graindem::detail::message(path_, ":", line_, ": file ends in the middle of a frame"));
+      throw io_error(graindem::message(path_, ":", line_, ": file ends in the middle of a frame"));
     return line;
   }
   void expect_item(const char* item) {
@@ -142,7 +142,7 @@ class dump_reader {
     if (detail::trim(l) != item) fail(std::string("expected '") + item + "'", l);
   }
   [[noreturn]] void fail(const std::string& what, const std::string& line) const {
-    throw io_error(graindem::detail::message(path_, ":", line_, ": ", what, " (found '",
+    throw io_error(graindem::message(path_, ":", line_, ": ", what, " (found '",
                                              line.substr(0, 80), "')"));
   }
 
@@ -158,12 +158,20 @@ inline std::vector<dump_frame> read_dump(const std::string& path) {
   return frames;
 }
 
+// The first frame of a dump file, the rest of it unread.
+inline dump_frame read_first_frame(const std::string& path) {
+  dump_reader r(path);
+  std::optional<dump_frame> first = r.next();
+  if (!first) throw io_error(graindem::message("dump file '", path, "' holds no frame"));
+  return *first;
+}
+
 // The last frame of a dump file (e.g. the settled bed at the end of a preparation run).
 inline dump_frame read_last_frame(const std::string& path) {
   dump_reader r(path);
   std::optional<dump_frame> last;
   while (auto f = r.next()) last = std::move(f);
-  if (!last) throw io_error(graindem::detail::message("dump file '", path, "' holds no frame"));
+  if (!last) throw io_error(graindem::message("dump file '", path, "' holds no frame"));
   return *last;
 }
 
@@ -178,18 +186,18 @@ struct particle_import {
 // taken as written; missing velocities are zero.
 inline particles to_particles(const dump_frame& f, const particle_import& opt = {}) {
   if (f.local)
-    throw io_error(graindem::detail::message("dump frame at step ", f.timestep,
+    throw io_error(graindem::message("dump frame at step ", f.timestep,
                                              " is a dump local (one row per contact), not a frame of atoms"));
   auto col = [&](const char* n) { return f.column(n); };
   const std::ptrdiff_t cid = col("id"), ctype = col("type");
   const std::ptrdiff_t crad = col("radius"), cdia = col("diameter");
   const std::ptrdiff_t cmass = col("mass"), cdens = col("density");
-  if (cid < 0) throw io_error(graindem::detail::message("dump frame at step ", f.timestep, " has no 'id' column"));
+  if (cid < 0) throw io_error(graindem::message("dump frame at step ", f.timestep, " has no 'id' column"));
   if (crad < 0 && cdia < 0 && !opt.radius)
-    throw io_error(graindem::detail::message("dump frame at step ", f.timestep,
+    throw io_error(graindem::message("dump frame at step ", f.timestep,
                                              " has no 'radius' or 'diameter' column and no radius was given"));
   if (cmass < 0 && cdens < 0 && !opt.density)
-    throw io_error(graindem::detail::message("dump frame at step ", f.timestep,
+    throw io_error(graindem::message("dump frame at step ", f.timestep,
                                              " has no 'mass' or 'density' column and no density was given"));
   std::array<std::ptrdiff_t, 3> cx{}, cs{}, cu{};
   const char* xs[] = {"x", "y", "z"};
@@ -200,7 +208,7 @@ inline particles to_particles(const dump_frame& f, const particle_import& opt = 
     cs[a] = col(ss[a]);
     cu[a] = col(us[a]);
     if (cx[a] < 0 && cs[a] < 0 && cu[a] < 0)
-      throw io_error(graindem::detail::message("dump frame at step ", f.timestep, " has no '", xs[a],
+      throw io_error(graindem::message("dump frame at step ", f.timestep, " has no '", xs[a],
                                                "', '", ss[a], "' or '", us[a], "' column"));
   }
   const std::array<std::ptrdiff_t, 3> cv{col("vx"), col("vy"), col("vz")};
@@ -214,13 +222,13 @@ inline particles to_particles(const dump_frame& f, const particle_import& opt = 
     // conversion (converting one out of range is undefined)
     const double idv = get(cid);
     if (!(idv >= 0 && idv < 9.2e18 && std::floor(idv) == idv))
-      throw io_error(graindem::detail::message("dump frame at step ", f.timestep, ", row ", r + 1,
+      throw io_error(graindem::message("dump frame at step ", f.timestep, ", row ", r + 1,
                                                ": id ", idv, " is not a non-negative integer"));
     q.id = static_cast<std::int64_t>(idv);
     if (ctype >= 0) {
       const double t = get(ctype);
       if (!(t >= 1 && t <= 1e6 && std::floor(t) == t))
-        throw io_error(graindem::detail::message("dump frame at step ", f.timestep, ", row ", r + 1, ": type ", t,
+        throw io_error(graindem::message("dump frame at step ", f.timestep, ", row ", r + 1, ": type ", t,
                                                  " is not a whole number from 1 to a million"));
       q.type = static_cast<int>(t);
     }
@@ -238,7 +246,7 @@ inline particles to_particles(const dump_frame& f, const particle_import& opt = 
     try {
       p.add(q);
     } catch (const configuration_error& e) {
-      throw io_error(graindem::detail::message("dump frame at step ", f.timestep, ", row ", r + 1, ": ",
+      throw io_error(graindem::message("dump frame at step ", f.timestep, ", row ", r + 1, ": ",
                                                std::string(e.what()).substr(11)));
     }
   }
@@ -268,7 +276,7 @@ class dump_writer {
     for (const std::string& c : columns_) {
       bool ok = false;
       for (const char* k : known) ok = ok || c == k;
-      if (!ok) throw configuration_error(graindem::detail::message("dump column '", c, "' is not known"));
+      if (!ok) throw configuration_error(graindem::message("dump column '", c, "' is not known"));
     }
     stream_.emplace(path_, detail::text_stream::mode::write, "dump file");
     out_ = stream_->get();
@@ -286,10 +294,10 @@ class dump_writer {
   }
 
   void write(const particles& p, const domain& d, std::int64_t step, const std::vector<extra_column>& extra = {}) {
-    if (!out_) throw io_error(graindem::detail::message("'", path_, "' is closed"));
+    if (!out_) throw io_error(graindem::message("'", path_, "' is closed"));
     for (const extra_column& e : extra)
       if (!e.values || e.values->size() != p.size())
-        throw configuration_error(graindem::detail::message("dump column '", e.name, "' has ",
+        throw configuration_error(graindem::message("dump column '", e.name, "' has ",
                                                             e.values ? e.values->size() : 0, " values for ", p.size(),
                                                             " particles"));
     std::fprintf(out_, "ITEM: TIMESTEP\n%lld\nITEM: NUMBER OF ATOMS\n%zu\nITEM: BOX BOUNDS",
@@ -328,7 +336,7 @@ class dump_writer {
         std::fprintf(out_, "%.*g%s", precision_, (*extra[k].values)[i], k + 1 < extra.size() ? " " : "\n");
     }
     std::fflush(out_);
-    if (std::ferror(out_)) throw io_error(graindem::detail::message("writing '", path_, "' failed"));
+    if (std::ferror(out_)) throw io_error(graindem::message("writing '", path_, "' failed"));
   }
 
  private:

@@ -17,11 +17,11 @@ inline void write_vtk(const std::string& path, const particles& p, double time,
                       const std::vector<extra_column>& extra = {}) {
   for (const extra_column& e : extra)
     if (!e.values || e.values->size() != p.size())
-      throw configuration_error(graindem::detail::message("VTK field '", e.name, "' has ",
+      throw configuration_error(graindem::message("VTK field '", e.name, "' has ",
                                                           e.values ? e.values->size() : 0, " values for ", p.size(),
                                                           " particles"));
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw io_error(graindem::detail::message("cannot open '", path, "' for writing"));
+  if (!f) throw io_error(graindem::message("cannot open '", path, "' for writing"));
   const std::size_t n = p.size();
   std::fprintf(f, "# vtk DataFile Version 3.0\ngraindem particles, t = %.17g s\nASCII\nDATASET POLYDATA\n", time);
   std::fprintf(f, "FIELD FieldData 1\nTIME 1 1 double\n%.17g\n", time);
@@ -57,7 +57,7 @@ inline void write_vtk(const std::string& path, const particles& p, double time,
     for (double v : *e.values) std::fprintf(f, "%.9g\n", v);
   }
   const bool failed = std::ferror(f) != 0;
-  if (std::fclose(f) != 0 || failed) throw io_error(graindem::detail::message("writing '", path, "' failed"));
+  if (std::fclose(f) != 0 || failed) throw io_error(graindem::message("writing '", path, "' failed"));
 }
 
 }  // namespace graindem::io

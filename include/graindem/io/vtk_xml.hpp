@@ -64,7 +64,7 @@ inline std::string xml_unescaped(const std::string& s) {
     const std::string name = end == std::string::npos ? "" : s.substr(i + 1, end - i - 1);
     const char c = name == "amp" ? '&' : name == "lt" ? '<' : name == "gt" ? '>' : name == "quot" ? '"'
                    : name == "apos" ? '\'' : '\0';
-    if (!c) throw io_error(graindem::detail::message("an XML entity '&", name, ";' that VTK files do not use"));
+    if (!c) throw io_error(graindem::message("an XML entity '&", name, ";' that VTK files do not use"));
     out += c;
     i = end;
   }
@@ -94,14 +94,14 @@ class appended_arrays {
 
 inline void write_file(const std::string& path, const std::string& xml_head, const std::string& appended) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw io_error(graindem::detail::message("cannot open '", path, "' for writing"));
+  if (!f) throw io_error(graindem::message("cannot open '", path, "' for writing"));
   const std::string tail = "\n</AppendedData>\n</VTKFile>\n";
   bool ok = std::fwrite(xml_head.data(), 1, xml_head.size(), f) == xml_head.size();
   ok = ok && std::fputs("<AppendedData encoding=\"raw\">\n_", f) >= 0;
   ok = ok && std::fwrite(appended.data(), 1, appended.size(), f) == appended.size();
   ok = ok && std::fwrite(tail.data(), 1, tail.size(), f) == tail.size();
   ok = std::ferror(f) == 0 && ok;
-  if (std::fclose(f) != 0 || !ok) throw io_error(graindem::detail::message("writing '", path, "' failed"));
+  if (std::fclose(f) != 0 || !ok) throw io_error(graindem::message("writing '", path, "' failed"));
 }
 
 inline std::string file_head() {
@@ -127,7 +127,7 @@ inline void write_vtp_particles(const std::string& path, const particles& p, dou
   const std::size_t n = p.size();
   for (const extra_column& e : extra)
     if (!e.values || e.values->size() != n)
-      throw configuration_error(graindem::detail::message("VTK field '", e.name, "' has ",
+      throw configuration_error(graindem::message("VTK field '", e.name, "' has ",
                                                           e.values ? e.values->size() : 0, " values for ", n,
                                                           " particles"));
   vtk_detail::appended_arrays a;
@@ -175,7 +175,7 @@ struct vtk_polygon {
 // [lo, hi] in the other two coordinates, corners in order.
 inline vtk_polygon axis_rectangle(int axis, double at, vec3d lo, vec3d hi, int label) {
   if (axis < 0 || axis > 2)
-    throw configuration_error(graindem::detail::message("axis_rectangle: axis ", axis, " is not 0, 1 or 2"));
+    throw configuration_error(graindem::message("axis_rectangle: axis ", axis, " is not 0, 1 or 2"));
   const int u = (axis + 1) % 3, v = (axis + 2) % 3;
   auto corner = [&](double a, double b) {
     double c[3] = {0, 0, 0};
@@ -197,7 +197,7 @@ inline void write_vtp_polygons(const std::string& path, const std::vector<vtk_po
   std::vector<std::int32_t> labels;
   for (const vtk_polygon& q : polygons) {
     if (q.corners.size() < 3)
-      throw configuration_error(graindem::detail::message("VTK polygon with label ", q.label, " has ",
+      throw configuration_error(graindem::message("VTK polygon with label ", q.label, " has ",
                                                           q.corners.size(), " corners (at least 3)"));
     for (const vec3d& c : q.corners) {
       connectivity.push_back(std::int64_t(points.size() / 3));
@@ -250,7 +250,7 @@ class pvd_series {
   };
   void read_existing() {
     std::FILE* f = std::fopen(path_.c_str(), "rb");
-    if (!f) throw io_error(graindem::detail::message("cannot open '", path_, "' for reading"));
+    if (!f) throw io_error(graindem::message("cannot open '", path_, "' for reading"));
     std::string xml;
     char buf[4096];
     for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) xml.append(buf, n);
@@ -258,13 +258,13 @@ class pvd_series {
     auto attribute = [&](std::size_t at, std::size_t end, const std::string& name) {
       const std::size_t a = xml.find(" " + name + "=\"", at);
       if (a == std::string::npos || a > end)
-        throw io_error(graindem::detail::message("'", path_, "': a DataSet without ", name));
+        throw io_error(graindem::message("'", path_, "': a DataSet without ", name));
       const std::size_t b = a + name.size() + 3, e = xml.find('"', b);
       return vtk_detail::xml_unescaped(xml.substr(b, e - b));
     };
     for (std::size_t at = 0; (at = xml.find("<DataSet ", at)) != std::string::npos;) {
       const std::size_t end = xml.find("/>", at);
-      if (end == std::string::npos) throw io_error(graindem::detail::message("'", path_, "': an unfinished DataSet"));
+      if (end == std::string::npos) throw io_error(graindem::message("'", path_, "': an unfinished DataSet"));
       entries_.push_back({std::stod(attribute(at, end, "timestep")), attribute(at, end, "file"),
                           std::stoi(attribute(at, end, "part"))});
       at = end;
@@ -283,13 +283,13 @@ class pvd_series {
     // written beside and renamed over, so a reader never sees half a file
     const std::string tmp = path_ + ".part";
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw io_error(graindem::detail::message("cannot open '", tmp, "' for writing"));
+    if (!f) throw io_error(graindem::message("cannot open '", tmp, "' for writing"));
     bool ok = std::fwrite(xml.data(), 1, xml.size(), f) == xml.size();
     ok = std::ferror(f) == 0 && ok;
-    if (std::fclose(f) != 0 || !ok) throw io_error(graindem::detail::message("writing '", tmp, "' failed"));
+    if (std::fclose(f) != 0 || !ok) throw io_error(graindem::message("writing '", tmp, "' failed"));
     std::error_code ec;
     std::filesystem::rename(tmp, path_, ec);
-    if (ec) throw io_error(graindem::detail::message("cannot rename '", tmp, "' to '", path_, "': ", ec.message()));
+    if (ec) throw io_error(graindem::message("cannot rename '", tmp, "' to '", path_, "': ", ec.message()));
   }
   std::string path_;
   std::vector<entry> entries_;

@@ -76,7 +76,7 @@ class material_table {
   material_table(std::vector<type_properties> types, const interaction_properties& all_pairs)
       : types_(std::move(types)) {
     if (types_.empty())
-      throw configuration_error(detail::message("a material table needs at least one type"));
+      throw configuration_error(message("a material table needs at least one type"));
     for (std::size_t t = 0; t < types_.size(); ++t) detail::check_type(types_[t], int(t) + 1);
     interactions_.assign(types_.size() * types_.size(), all_pairs);
     detail::check_interaction(all_pairs, 1, 1);
@@ -112,7 +112,7 @@ class material_table {
 
   void check_range(int t) const {
     if (t < 1 || t > type_count())
-      throw configuration_error(detail::message("material type ", t, " is not defined (the table has ",
+      throw configuration_error(message("material type ", t, " is not defined (the table has ",
                                                 type_count(), " type", type_count() == 1 ? "" : "s", ")"));
   }
 

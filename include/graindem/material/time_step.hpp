@@ -69,12 +69,12 @@ struct time_step_guard {
 
   void check(const particles& p, const material_table& m, double dt) const {
     if (!(dt > 0) || !std::isfinite(dt))
-      throw configuration_error(detail::message("time step ", dt, " s must be positive and finite"));
+      throw configuration_error(message("time step ", dt, " s must be positive and finite"));
     if (allow_unsafe || p.empty()) return;
     const time_step_estimate e = estimate_time_step(p, m, expected_speed);
     const double limit = max_fraction * std::min(e.rayleigh, e.hertz);
     if (dt > limit)
-      throw configuration_error(detail::message(
+      throw configuration_error(message(
           "time step ", dt, " s exceeds ", max_fraction, " of the Rayleigh time ", e.rayleigh,
           " s or of the Hertz time ", e.hertz, " s (at relative speed ", e.relative_speed,
           " m/s); use dt <= ", limit, " s, or set time_step_guard.allow_unsafe to run anyway"));

@@ -20,7 +20,7 @@
 #include <iterator>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/core/rounding.hpp>
 #include <graindem/storage/particles.hpp>
 

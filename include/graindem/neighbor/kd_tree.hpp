@@ -12,7 +12,7 @@
 
 #include <nanoflann.hpp>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/storage/particles.hpp>
 
 namespace graindem {

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/core/archive.hpp>
 #include <graindem/core/parallel.hpp>
 #include <graindem/neighbor/cell_grid.hpp>
@@ -94,7 +94,7 @@ class verlet_list {
     cutoff_ = 2 * p.max_radius() + list_skin;
     for (int a = 0; a < 3; ++a)
       if (d.periodic(a) && n > 1 && d.length(a) < 2 * cutoff_)
-        throw configuration_error(detail::message(
+        throw configuration_error(message(
             "periodic axis ", "xyz"[a], " has length ", d.length(a),
             " m, less than twice the neighbour cutoff ", cutoff_,
             " m (largest diameter plus skin): a particle would meet two images of another"));

@@ -9,7 +9,7 @@
 //   auto sim = graindem::channel::make(graindem::particles{}, {.length = 0.2}, graindem::paper::materials());
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/boundary/gravity.hpp>
 #include <graindem/boundary/plane_wall.hpp>
 #include <graindem/contact/contact_law.hpp>
@@ -67,7 +67,7 @@ auto make(Decomposition dec, particles p, const geometry& g, material_table m, s
           const laws_of<Law>& l = {}) {
   using wall = plane_wall<Law>;
   if (!(g.length > 0) || !(g.width > 0))
-    throw configuration_error(detail::message("channel: length ", g.length, " m and width ", g.width, " m must be positive"));
+    throw configuration_error(message("channel: length ", g.length, " m and width ", g.width, " m must be positive"));
   std::vector<wall> walls{wall({.normal = axis::z, .position = 0, .type = l.wall_type, .law = l.walls}),
                           wall({.normal = axis::y, .position = 0, .type = l.wall_type, .law = l.walls}),
                           wall({.normal = axis::y, .position = g.length, .type = l.wall_type, .law = l.walls})};

@@ -137,13 +137,13 @@ template <class Sim, class OnSample, class ShouldStop>
 settle_result settle(Sim& sim, const settle_params& o, settle_progress& at, OnSample&& on_sample,
                      ShouldStop&& should_stop, std::int64_t check_every) {
   if (!(o.zero_every > 0) || !(o.threshold > 0) || !(o.time_limit >= 0))
-    throw configuration_error(detail::message("settle: zero_every ", o.zero_every, " s and threshold ", o.threshold,
+    throw configuration_error(message("settle: zero_every ", o.zero_every, " s and threshold ", o.threshold,
                                               " N must be positive, time limit ", o.time_limit, " s non-negative"));
   if (check_every < 0)
-    throw configuration_error(detail::message("settle: check_every ", check_every, " steps must be non-negative"));
+    throw configuration_error(message("settle: check_every ", check_every, " steps must be non-negative"));
   const std::int64_t per = std::max<std::int64_t>(1, std::llround(o.zero_every / sim.dt()));
   if (at.into_interval >= per)
-    throw configuration_error(detail::message("settle: the settling to resume is ", at.into_interval,
+    throw configuration_error(message("settle: the settling to resume is ", at.into_interval,
                                               " steps into an interval of ", per, " (another time step or zero_every)"));
   if (!at.begun) {
     at = settle_progress{.start_time = sim.time(), .into_interval = 0, .history = {}, .begun = true};

@@ -17,7 +17,7 @@ namespace graindem {
 // distributed decomposition each process returns those it owned.
 template <class Sim>
 std::vector<particle> trim_above(Sim& sim, double height) {
-  if (!std::isfinite(height)) throw configuration_error(detail::message("trim height ", height, " m must be finite"));
+  if (!std::isfinite(height)) throw configuration_error(message("trim height ", height, " m must be finite"));
   const double* z = sim.state()[field::z];
   return sim.remove_particles([&](std::size_t i) { return z[i] > height; });
 }
@@ -32,7 +32,7 @@ struct sheet {
 template <class Sim>
 sheet select_sheet(Sim& sim, const std::string& name, int axis, double lo, double hi) {
   if (axis < 0 || axis > 2 || !(hi > lo))
-    throw configuration_error(detail::message("sheet '", name, "': axis ", axis, ", bounds [", lo, ", ", hi, ")"));
+    throw configuration_error(message("sheet '", name, "': axis ", axis, ", bounds [", lo, ", ", hi, ")"));
   sheet s;
   s.mask = sim.define_group(name);
   const double* x = sim.state()[static_cast<field>(axis)];
@@ -57,7 +57,7 @@ struct tapping_params {
 template <class Sim, class Progress>
 void tap(Sim& sim, std::uint32_t sheet_mask, const tapping_params& t, Progress&& progress) {
   if (!(t.amplitude >= 0) || !(t.frequency > 0) || !(t.duration >= 0))
-    throw configuration_error(detail::message("tapping: amplitude ", t.amplitude, " m, frequency ", t.frequency,
+    throw configuration_error(message("tapping: amplitude ", t.amplitude, " m, frequency ", t.frequency,
                                               " Hz, duration ", t.duration, " s"));
   sim.drive(sheet_mask, oscillation{{0, 0, t.amplitude}, t.frequency, t.duration});
   const std::int64_t steps = std::llround(t.duration / sim.dt());

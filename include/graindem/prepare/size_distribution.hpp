@@ -48,19 +48,19 @@ class discrete_sizes {
   discrete_sizes(std::vector<double> radii, std::vector<double> fractions, fraction_basis basis = fraction_basis::mass)
       : radii_(std::move(radii)) {
     if (radii_.empty() || radii_.size() != fractions.size())
-      throw configuration_error(detail::message("discrete size distribution: ", radii_.size(), " radii and ",
+      throw configuration_error(message("discrete size distribution: ", radii_.size(), " radii and ",
                                                 fractions.size(), " fractions (both must be non-empty and equal in number)"));
     double total = 0;
     std::vector<double> number(radii_.size());
     for (std::size_t k = 0; k < radii_.size(); ++k) {
       detail::check_radius(radii_[k], "discrete size distribution:");
       if (!(fractions[k] >= 0) || !std::isfinite(fractions[k]))
-        throw configuration_error(detail::message("discrete size distribution: fraction ", fractions[k], " of radius ",
+        throw configuration_error(message("discrete size distribution: fraction ", fractions[k], " of radius ",
                                                   radii_[k], " m must be non-negative"));
       number[k] = basis == fraction_basis::number ? fractions[k] : fractions[k] / std::pow(radii_[k], 3);
       total += number[k];
     }
-    if (!(total > 0)) throw configuration_error(detail::message("discrete size distribution: all fractions are zero"));
+    if (!(total > 0)) throw configuration_error(message("discrete size distribution: all fractions are zero"));
     double c = 0;
     for (std::size_t k = 0; k < radii_.size(); ++k) {
       number_.push_back(number[k] / total);
@@ -101,9 +101,9 @@ class lognormal_sizes {
     detail::check_radius(min_radius, "log-normal minimum");
     detail::check_radius(max_radius, "log-normal maximum");
     if (!(sigma >= 0) || !std::isfinite(sigma))
-      throw configuration_error(detail::message("log-normal sigma ", sigma, " must be non-negative and finite"));
+      throw configuration_error(message("log-normal sigma ", sigma, " must be non-negative and finite"));
     if (!(min_ <= median_ && median_ <= max_))
-      throw configuration_error(detail::message("log-normal bounds [", min_, ", ", max_, "] m must contain the median ",
+      throw configuration_error(message("log-normal bounds [", min_, ", ", max_, "] m must contain the median ",
                                                 median_, " m"));
     // mean of r^3 for the truncated distribution, by quadrature in ln r
     const int n = 4000;
@@ -125,7 +125,7 @@ class lognormal_sizes {
       const double r = median_ * std::exp(sigma_ * rng.normal());
       if (r >= min_ && r <= max_) return r;
     }
-    throw configuration_error(detail::message("log-normal bounds [", min_, ", ", max_,
+    throw configuration_error(message("log-normal bounds [", min_, ", ", max_,
                                               "] m hold almost none of the distribution"));
   }
   double max_radius() const { return max_; }

@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/core/archive.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/core/random.hpp>
@@ -68,7 +68,7 @@ template <size_distribution Sizes>
 class stream_insertion {
  public:
   stream_insertion(stream_params p, Sizes sizes) : p_(std::move(p)), sizes_(std::move(sizes)), rng_(p_.seed) {
-    auto bad = [](const std::string& what) { throw configuration_error(detail::message("stream insertion: ", what)); };
+    auto bad = [](const std::string& what) { throw configuration_error(message("stream insertion: ", what)); };
     if (!(p_.x_hi > p_.x_lo) || !(p_.y_hi > p_.y_lo) || !std::isfinite(p_.x_lo + p_.x_hi + p_.y_lo + p_.y_hi + p_.z_face))
       bad(detail::concat("the insertion face [", p_.x_lo, ", ", p_.x_hi, "] x [", p_.y_lo, ", ", p_.y_hi,
                          "] at z = ", p_.z_face, " m must be a finite, non-empty rectangle"));
@@ -141,7 +141,7 @@ class stream_insertion {
                nz = std::max(1L, long(p_.extrude / cell)) + 2;  // + a layer below the face for old particles
     const double cx = lx / double(nx), cy = ly / double(ny), cz = p_.extrude / double(nz - 2);
     if (double(nx) * double(ny) * double(nz) > 5e8)
-      throw configuration_error(detail::message("stream insertion: the insertion volume is ",
+      throw configuration_error(message("stream insertion: the insertion volume is ",
                                                 double(nx) * double(ny) * double(nz), " cells of one particle diameter; "
                                                 "reduce the extrusion or the face"));
     std::vector<std::vector<std::array<double, 4>>> grid(std::size_t(nx * ny * nz));
@@ -237,7 +237,7 @@ class stream_insertion {
       rng_ = saved_rng;  // the refused batch leaves no trace
       double vol = 0;
       for (const particle& q : batch) vol += detail::sphere_volume(q.radius);
-      throw insertion_error(detail::message(
+      throw insertion_error(message(
           "stream insertion, batch ", batches_ + 1, " at t = ", sim.time(), " s (step ", sim.step_count(), "): placed ",
           batch.size(), " of ", want, " particles without overlap in ", budget, " attempts; the batch alone would fill ",
           100.0 * double(want) * sizes_.mean_volume() / (lx * ly * p_.extrude), "% of the insertion volume (",

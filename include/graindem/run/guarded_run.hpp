@@ -28,10 +28,10 @@ void run_guarded(Sim& sim, std::int64_t steps, const stability_guard& guard, con
     try {
       io::save_checkpoint(checkpoint, sim);
     } catch (const error& w) {
-      throw instability_error(detail::message(std::string(e.what()).substr(11), "; the final checkpoint could not be written: ",
+      throw instability_error(message(std::string(e.what()).substr(11), "; the final checkpoint could not be written: ",
                                               std::string(w.what()).substr(11)));
     }
-    throw instability_error(detail::message(std::string(e.what()).substr(11), "; the state at the stop is in ", checkpoint));
+    throw instability_error(message(std::string(e.what()).substr(11), "; the state at the stop is in ", checkpoint));
   }
 }
 

@@ -26,7 +26,7 @@ class stability_guard {
  public:
   explicit stability_guard(stability_limits l = {}) : l_(l) {
     if (!(l_.max_overlap > 0) || l_.every < 1)
-      throw configuration_error(detail::message("stability guard: max_overlap ", l_.max_overlap,
+      throw configuration_error(message("stability guard: max_overlap ", l_.max_overlap,
                                                 " must be positive and every ", l_.every, " at least 1"));
   }
   const stability_limits& limits() const { return l_; }
@@ -61,7 +61,7 @@ class stability_guard {
       const std::size_t i = p.id()[a] < p.id()[b] ? a : b, j = i == a ? b : a;
       const time_step_estimate e = estimate_time_step(p, sim.materials());
       const vec3d xi = p.position(i), xj = p.position(j);
-      throw instability_error(detail::message(
+      throw instability_error(message(
           "particles ", p.id()[i], " and ", p.id()[j], " overlap by ", c.deltan, " m (", c.deltan / r,
           " of the smaller radius, limit ", l_.max_overlap, ") at step ", sim.step_count(), " (t = ", sim.time(),
           " s), at (", xi.x, ", ", xi.y, ", ", xi.z, ") and (", xj.x, ", ", xj.y, ", ", xj.z, "); dt = ", sim.dt(),

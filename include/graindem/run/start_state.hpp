@@ -15,7 +15,7 @@
 #include <limits>
 #include <string>
 
-#include <graindem/boundary/domain.hpp>
+#include <graindem/core/domain.hpp>
 #include <graindem/core/error.hpp>
 #include <graindem/neighbor/kd_tree.hpp>
 #include <graindem/storage/particles.hpp>
@@ -62,7 +62,7 @@ inline start_overlap largest_start_overlap(const particles& p, const domain& d) 
 // radius), particles 12 and 40; 3,210 pairs overlap".
 inline std::string describe(const start_overlap& s) {
   if (s.id_i < 0) return "no two particles overlap";
-  return graindem::detail::message("largest overlap ", s.overlap, " m (", 100 * s.fraction,
+  return graindem::message("largest overlap ", s.overlap, " m (", 100 * s.fraction,
                                    " % of the smaller radius), particles ", s.id_i, " and ", s.id_j, "; ",
                                    s.overlapping_pairs, " pairs overlap");
 }
@@ -73,11 +73,11 @@ inline std::string describe(const start_overlap& s) {
 inline start_overlap check_start_overlap(const particles& p, const domain& d, double max_fraction, bool allow,
                                          const std::string& how_to_allow = "") {
   if (!(max_fraction >= 0) || !std::isfinite(max_fraction))
-    throw configuration_error(graindem::detail::message("start state: the largest overlap allowed, ", max_fraction,
+    throw configuration_error(graindem::message("start state: the largest overlap allowed, ", max_fraction,
                                                         " of a radius, must be finite and not negative"));
   const start_overlap s = largest_start_overlap(p, d);
   if (!allow && s.fraction > max_fraction)
-    throw configuration_error(graindem::detail::message(
+    throw configuration_error(graindem::message(
         "start state: particles ", s.id_i, " and ", s.id_j, " overlap by ", s.overlap, " m, ", 100 * s.fraction,
         " % of the smaller radius, beyond the ", 100 * max_fraction, " % allowed (", s.overlapping_pairs,
         " pairs overlap); such a state is thrown apart by its first contact forces",

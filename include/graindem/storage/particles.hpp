@@ -104,12 +104,12 @@ class particles {
   // Adds a particle after checking it; returns its storage index.
   std::size_t add(particle p) {
     if (p.id < -1)
-      throw configuration_error(detail::message("particle id ", p.id, " is negative"));
+      throw configuration_error(message("particle id ", p.id, " is negative"));
     if (p.id == -1) p.id = next_id_;
     check(p);
     ensure_index();
     if (index_.count(p.id))
-      throw configuration_error(detail::message("particle id ", p.id, " is used twice"));
+      throw configuration_error(message("particle id ", p.id, " is used twice"));
     const std::size_t i = n_;
     resize(n_ + 1);
     set(i, p);
@@ -156,7 +156,7 @@ class particles {
     const std::int64_t id = std::bit_cast<std::int64_t>(in[field_count + 1]);
     ensure_index();
     if (index_.count(id))
-      throw configuration_error(detail::message("particle id ", id, " arrives twice"));
+      throw configuration_error(message("particle id ", id, " arrives twice"));
     resize(n_ + 1);
     for (std::size_t f = 0; f < field_count; ++f) fields_[f][i] = *in++;
     type_[i] = int(*in++);
@@ -218,7 +218,7 @@ class particles {
   std::size_t attach(std::string name, std::size_t components) {
     for (std::size_t h = 0; h < attached_.size(); ++h)
       if (attached_[h].name == name)
-        throw configuration_error(detail::message("attached field '", name, "' exists already"));
+        throw configuration_error(message("attached field '", name, "' exists already"));
     attached_.push_back({std::move(name), components, {}});
     attached_.back().values.assign(round_up(n_) * components, 0.0);
     return attached_.size() - 1;
@@ -241,7 +241,7 @@ class particles {
         group_names_[b] = name;
         return std::uint32_t{1} << b;
       }
-    throw configuration_error(detail::message("cannot define group '", name,
+    throw configuration_error(message("cannot define group '", name,
                                               "': all 32 group bits are in use"));
   }
   // The bit of a defined group, 0 if no group has this name.
@@ -273,7 +273,7 @@ class particles {
   // The fields are independent of one another: `threads` permute them side by side.
   void permute(const std::vector<std::size_t>& order, int threads = 1) {
     if (order.size() != n_)
-      throw configuration_error(detail::message("permutation of ", order.size(),
+      throw configuration_error(message("permutation of ", order.size(),
                                                 " entries for ", n_, " particles"));
     const long nf = long(fields_.size());
     GRAINDEM_OMP(parallel for num_threads(thread_count(threads)) schedule(dynamic, 1))
@@ -411,16 +411,16 @@ class particles {
       return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
     };
     if (!(p.radius > 0) || !std::isfinite(p.radius))
-      throw configuration_error(detail::message("particle ", p.id, ": radius ", p.radius,
+      throw configuration_error(message("particle ", p.id, ": radius ", p.radius,
                                                 " must be positive and finite"));
     if (!(p.mass > 0) || !std::isfinite(p.mass))
-      throw configuration_error(detail::message("particle ", p.id, ": mass ", p.mass,
+      throw configuration_error(message("particle ", p.id, ": mass ", p.mass,
                                                 " must be positive and finite"));
     if (p.type < 1)
-      throw configuration_error(detail::message("particle ", p.id, ": type ", p.type,
+      throw configuration_error(message("particle ", p.id, ": type ", p.type,
                                                 " must be 1 or more (types are 1-based)"));
     if (!finite3(p.position) || !finite3(p.velocity) || !finite3(p.angular_velocity))
-      throw configuration_error(detail::message(
+      throw configuration_error(message(
           "particle ", p.id, ": position, velocity and angular velocity must be finite"));
   }
 

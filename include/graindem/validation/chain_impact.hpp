@@ -58,7 +58,7 @@ struct chain_reference {
 // Reads the seed paper's 1D property table (data/paper/chain1d_properties.csv).
 inline std::vector<chain_reference> read_chain_references(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw io_error(graindem::detail::message("cannot open chain property table '", path, "'"));
+  if (!in) throw io_error(graindem::message("cannot open chain property table '", path, "'"));
   std::vector<chain_reference> out;
   std::string line;
   bool header = true;
@@ -74,12 +74,12 @@ inline std::vector<chain_reference> read_chain_references(const std::string& pat
     std::stringstream s(line);
     for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
     if (cells.size() != 10)
-      throw io_error(graindem::detail::message(path, ":", number, ": expected 10 columns, found ", cells.size()));
+      throw io_error(graindem::message(path, ":", number, ": expected 10 columns, found ", cells.size()));
     auto num = [&](std::size_t k) {
       try {
         return std::stod(cells[k]);
       } catch (const std::exception&) {
-        throw io_error(graindem::detail::message(path, ":", number, ": '", cells[k], "' is not a number"));
+        throw io_error(graindem::message(path, ":", number, ": '", cells[k], "' is not a number"));
       }
     };
     chain_reference r;
@@ -331,7 +331,7 @@ impact_result measure(Sim& sim, const impact_case& c, const std::vector<std::siz
 
 inline impact_result run_impact(const impact_case& c) {
   const chain_material& m = c.material;
-  auto refuse = [](auto... what) { throw configuration_error(graindem::detail::message("impact_case: ", what...)); };
+  auto refuse = [](auto... what) { throw configuration_error(graindem::message("impact_case: ", what...)); };
   if (c.length < 3) refuse("length ", c.length, " must be at least 3");
   if (!(c.impact_speed > 0)) refuse("impact speed ", c.impact_speed, " m/s must be positive");
   if (c.precompression < 0) refuse("precompression ", c.precompression, " N must not be negative");
@@ -427,7 +427,7 @@ inline double predicted_sound_speed(const impact_case& c, const impact_result& r
 // n per decade from lo to hi, both included.
 inline std::vector<double> log_spaced(double lo, double hi, int per_decade) {
   if (!(lo > 0) || !(hi >= lo) || per_decade < 1)
-    throw configuration_error(graindem::detail::message("log_spaced: need 0 < lo <= hi and per_decade >= 1, got ", lo,
+    throw configuration_error(graindem::message("log_spaced: need 0 < lo <= hi and per_decade >= 1, got ", lo,
                                                         ", ", hi, ", ", per_decade));
   std::vector<double> v;
   const int n = int(std::lround(std::log10(hi / lo) * per_decade));

@@ -83,7 +83,7 @@ struct words {
   const char* what;  // "pair_coeff" or "fix wall/gran"
   bool more() const { return at < w.size(); }
   [[noreturn]] void fail(const std::string& why) const {
-    throw configuration_error(graindem::detail::message("LAMMPS ", what, " model string: ", why));
+    throw configuration_error(graindem::message("LAMMPS ", what, " model string: ", why));
   }
   const std::string& next(const std::string& for_what) {
     if (!more()) fail("'" + for_what + "' needs more values: the string ends");

@@ -86,11 +86,11 @@ inline double tsuji_alpha_wall(double e) {
 }
 inline void require_positive(const char* slot, const char* what, double v) {
   if (!(v > 0) || !std::isfinite(v))
-    throw configuration_error(graindem::detail::message(slot, ": ", what, " ", v, " must be positive and finite"));
+    throw configuration_error(graindem::message(slot, ": ", what, " ", v, " must be positive and finite"));
 }
 inline void require_non_negative(const char* slot, const char* what, double v) {
   if (!(v >= 0) || !std::isfinite(v))
-    throw configuration_error(graindem::detail::message(slot, ": ", what, " ", v, " must be non-negative and finite"));
+    throw configuration_error(graindem::message(slot, ": ", what, " ", v, " must be non-negative and finite"));
 }
 
 template <class Model>
@@ -209,7 +209,7 @@ struct normal {
                                  p.damping);
     if constexpr (std::is_same_v<Damping, damping_model::tsuji>) {
       if (p.damping > 1)
-        throw configuration_error(graindem::detail::message(name, ": restitution ", p.damping, " must be in [0, 1]"));
+        throw configuration_error(graindem::message(name, ": restitution ", p.damping, " must be in [0, 1]"));
       k.damping = p.wall ? detail::tsuji_alpha_wall(p.damping) : detail::tsuji_alpha(p.damping);
     } else {
       k.damping = p.damping;

@@ -137,11 +137,11 @@ struct tangential {
                                                     b.poisson_ratio);
         }
       } else {
-        throw configuration_error(graindem::detail::message(
+        throw configuration_error(graindem::message(
             name, ": needs its stiffness k_t (only the mindlin models derive it from the material, LAMMPS' NULL)"));
       }
     } else if (p.stiffness) {
-      throw configuration_error(graindem::detail::message(name, ": has no stiffness, but k_t = ", *p.stiffness,
+      throw configuration_error(graindem::message(name, ": has no stiffness, but k_t = ", *p.stiffness,
                                                           " was given"));
     }
     detail::require_non_negative(name, "damping ratio x_gamma_t", p.damping_ratio);

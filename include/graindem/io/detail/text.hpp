@@ -42,7 +42,7 @@ inline double to_double(std::string_view tok, const std::string& file, std::size
   if (!tok.empty() && *b == '+') ++b;
   auto [ptr, ec] = std::from_chars(b, e, v);
   if (ec != std::errc() || ptr != e || tok.empty())
-    throw io_error(graindem::detail::message(file, ":", line, ": '", tok, "' is not a number"));
+    throw io_error(graindem::message(file, ":", line, ": '", tok, "' is not a number"));
   return v;
 }
 
@@ -53,7 +53,7 @@ inline std::int64_t to_int(std::string_view tok, const std::string& file, std::s
   if (!tok.empty() && *b == '+') ++b;
   auto [ptr, ec] = std::from_chars(b, e, v);
   if (ec != std::errc() || ptr != e || tok.empty())
-    throw io_error(graindem::detail::message(file, ":", line, ": '", tok, "' is not an integer"));
+    throw io_error(graindem::message(file, ":", line, ": '", tok, "' is not an integer"));
   return v;
 }
 

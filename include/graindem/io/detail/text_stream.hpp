@@ -80,20 +80,20 @@ class text_stream {
       child_ = -1;
     }
     if (stream_error || close_failed)
-      throw io_error(graindem::detail::message(mode_ == mode::read ? "reading '" : "writing '", path_, "' failed"));
+      throw io_error(graindem::message(mode_ == mode::read ? "reading '" : "writing '", path_, "' failed"));
     if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-      throw io_error(graindem::detail::message("gzip ", mode_ == mode::read ? "reading '" : "writing '", path_,
+      throw io_error(graindem::message("gzip ", mode_ == mode::read ? "reading '" : "writing '", path_,
                                                "' exited with status ", WEXITSTATUS(status),
                                                mode_ == mode::read ? " (not a gzip file, or cut short)" : ""));
     if (WIFSIGNALED(status))
-      throw io_error(graindem::detail::message("gzip for '", path_, "' ended by signal ", WTERMSIG(status)));
+      throw io_error(graindem::message("gzip for '", path_, "' ended by signal ", WTERMSIG(status)));
   }
 
  private:
   void spawn_gzip() {
     if (mode_ == mode::read && access(path_.c_str(), R_OK) != 0) throw io_error(cannot_open(errno));
     int fds[2];
-    if (pipe(fds) != 0) throw io_error(graindem::detail::message("cannot make a pipe for '", path_, "'"));
+    if (pipe(fds) != 0) throw io_error(graindem::message("cannot make a pipe for '", path_, "'"));
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     std::string arg0 = "gzip", flags = mode_ == mode::read ? "-dc" : "-c", end = "--";
@@ -117,19 +117,19 @@ class text_stream {
     ::close(mode_ == mode::read ? fds[1] : fds[0]);
     if (rc != 0) {
       ::close(ours);
-      throw io_error(graindem::detail::message("cannot start gzip for '", path_, "': ", std::strerror(rc),
+      throw io_error(graindem::message("cannot start gzip for '", path_, "': ", std::strerror(rc),
                                                " (a .gz file needs the gzip program)"));
     }
     child_ = pid;
     file_ = fdopen(ours, mode_ == mode::read ? "r" : "w");
     if (!file_) {
       ::close(ours);
-      throw io_error(graindem::detail::message("cannot open the pipe for '", path_, "'"));
+      throw io_error(graindem::message("cannot open the pipe for '", path_, "'"));
     }
   }
 
   std::string cannot_open(int err) const {
-    return graindem::detail::message("cannot open ", what_, " '", path_, "' for ",
+    return graindem::message("cannot open ", what_, " '", path_, "' for ",
                                      mode_ == mode::read ? "reading" : "writing", ": ", std::strerror(err));
   }
 

@@ -40,7 +40,7 @@ struct domain {
       const axis_bounds& b = axes[std::size_t(a)];
       if (b.kind == axis_kind::open) continue;
       if (!std::isfinite(b.lo) || !std::isfinite(b.hi) || !(b.hi > b.lo))
-        throw configuration_error(detail::message("domain axis ", names[a], ": bounds [", b.lo, ", ",
+        throw configuration_error(message("domain axis ", names[a], ": bounds [", b.lo, ", ",
                                                   b.hi, "] must be finite with hi > lo"));
     }
   }

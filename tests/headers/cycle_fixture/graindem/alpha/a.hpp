@@ -1,0 +1,2 @@
+#pragma once
+#include <graindem/beta/b.hpp>

@@ -1,0 +1,2 @@
+#pragma once
+#include <graindem/alpha/a.hpp>
