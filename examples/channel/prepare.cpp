@@ -131,11 +131,24 @@ struct options {
   channel_example::contact_choice contact() const { return {coulomb, torsion_torque, pair_granular, wall_granular}; }
   std::uint64_t seed = 1;
   int threads = 0;
+  // a neighbour rebuild lists again only the grains that moved while they
+  // are at most this share of the bed: the falling stream of a pour and the
+  // settling bed's few movers, not the whole bed each time
+  double relist_share = 1.0 / 16;
   bool plot = true;
   std::string plot_scripts;      // folder of plot_packing.gp; empty: share/graindem/plots
   bool progress = true;  // --quiet: none
   bool trim = false;  // with --from: cut the loaded bed down to --height first
 };
+
+// The neighbour rebuilds since (builds, relists) were counted: how many, and
+// how many of them re-listed only the grains that moved (this invocation's:
+// the counts start again in a resumed run).
+template <class Sim>
+std::string rebuilds_text(const Sim& sim, std::size_t builds, std::size_t relists) {
+  return std::to_string(sim.rebuild_count() - builds) + " neighbour rebuilds, " +
+         std::to_string(sim.relist_count() - relists) + " of them re-listings (this invocation)";
+}
 
 [[noreturn]] void usage(const std::string& why) { channel_cli::usage("prepare", why); }
 
@@ -219,6 +232,11 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
            "WORDS")
       ->group(b);
   cli.count("--threads", o.threads, "threads (0: all the machine's)")->group(r);
+  cli.number("--relist-share", o.relist_share,
+             "a neighbour rebuild lists again only the grains that moved while they are at most this share of the "
+             "bed (0: every rebuild a full one); the same bits either way; serial runs only")
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(r);
   cli.number("--dt", o.dt, "time step (a bed from --from is loaded with its own, then goes on with this one)", "s")
       ->check(cli.positive)
       ->group(r);
@@ -489,6 +507,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     // (a resumed pour starts part-way)
     gd::io::progress_bar bar("pouring", progress_out, std::min(1.0, sim.time() / expected));
     const std::int64_t check = std::llround(0.005 / o.dt);
+    const std::size_t pour_builds = sim.rebuild_count(), pour_relists = sim.relist_count();
     double t_rest = -1;
     while (true) {
       sim.run(check, [&](auto& s) {
@@ -544,7 +563,8 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     const double poured_work = whole.sum(work.work);
     bar.finish(sim.time(), poured_work);
     report << "  poured in " << t_rest << " s of simulated time, " << bar.elapsed() << " s of wall time, "
-           << poured_work / bar.elapsed() / 1e6 << " M particle-steps/s\n";
+           << poured_work / bar.elapsed() / 1e6 << " M particle-steps/s; "
+           << rebuilds_text(sim, pour_builds, pour_relists) << "\n";
     sim.set_materials(materials(o.world, false));
     const double trimmed = whole.sum(double(gd::trim_above(sim, o.height).size()));
     report << "trim to " << o.height << " m: " << trimmed << " particles removed, " << sim.total_count()
@@ -573,7 +593,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
       report << "trim to " << o.height << " m: " << trimmed << " particles removed, " << sim.total_count()
              << " remain\n";
       if (sim.total_count() == 0)
-        throw gd::configuration_error(gd::detail::message("--trim to ", o.height, " m removed every particle of ", o.from));
+        throw gd::configuration_error(gd::message("--trim to ", o.height, " m removed every particle of ", o.from));
     }
   }
 
@@ -636,6 +656,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   const double settling = double(sim.total_count());
   // this invocation's particle-steps (its throughput)
   const double t_piece = sim.time();
+  const std::size_t settle_builds = sim.rebuild_count(), settle_relists = sim.relist_count();
   auto settle_work = [&](double t) { return settling * std::round((t - t_piece) / sim.dt()); };
   // process 0's file; the others' stream stays empty
   std::optional<graindem_programs::output_file> settle_file;
@@ -701,7 +722,8 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   if (settle_file) settle_file->finish();
   report << "settling: " << (sr.settled ? "reached" : "did not reach") << " mean |f| < " << o.threshold << " N after "
          << sr.elapsed << " s; last mean |f| " << sr.history.back().mean_force << " N, max "
-         << sr.history.back().max_force << " N\n";
+         << sr.history.back().max_force << " N; " << rebuilds_text(sim, settle_builds, settle_relists)
+         << "\n";
 
   // the prepared bed
   const std::string bed_path = (fs::path(o.out) / "bed.gdck").string();
@@ -755,7 +777,8 @@ int main(int argc, char** argv) {
     const options& o = std::get<options>(parsed);
     const gd::channel::geometry geo{.length = o.length, .width = o.width, .gravity = o.world.gravity,
                                     .gravity_direction = o.world.gravity_vector_direction()};
-    gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .threads = o.threads};
+    gd::simulation_options so{.dt = o.dt, .skin = 5e-4, .sort_every = 20, .relist_share = o.relist_share,
+                              .threads = o.threads};
     // a bed from --from is loaded with the step it was made with, then goes on with --dt
     if (!o.from.empty()) so.dt = gd::saved_time_step(gd::io::checkpoint_reader(o.from).section("simulation"));
     // the pour's grains meet at up to the insertion speed plus their fall from the insertion plane
