@@ -303,6 +303,20 @@ if(GRAINDEM_BUILD_TESTS)
            COMMAND prepare --out ${_smoke}_unused ${_smoke_args} --tap-height 0.01)
   set_tests_properties(example_prepare_refuses_unused_option PROPERTIES LABELS "example;cli" PASS_REGULAR_EXPRESSION
     "--tap-height is the height a tapped bed is trimmed to; without --tap nothing is tapped")
+  # a bed from --from was poured already: the pour's options are its own
+  add_test(NAME example_prepare_from_refuses_another_seed
+           COMMAND prepare --out ${_smoke}_seed ${_smoke_args} --from ${_smoke}/poured.gdck --seed 7)
+  set_tests_properties(example_prepare_from_refuses_another_seed PROPERTIES DEPENDS example_prepare_resume
+    LABELS "example;cli" PASS_REGULAR_EXPRESSION "--seed 7 seeds a pour; the bed of --from .*poured.gdck was poured with seed 1")
+  add_test(NAME example_prepare_from_refuses_another_height
+           COMMAND prepare --out ${_smoke}_height --length 0.06 --height 0.05 --dt 4e-6 --settle-limit 0.05 --no-plot
+                   --from ${_smoke}/bed.gdck)
+  set_tests_properties(example_prepare_from_refuses_another_height PROPERTIES DEPENDS example_prepare_resume
+    LABELS "example;cli" PASS_REGULAR_EXPRESSION "--height 0.05 m is not the height of the bed of --from .*bed.gdck \\(0.015 m\\); --trim cuts it down")
+  add_test(NAME example_prepare_from_refuses_pour_options
+           COMMAND prepare --out ${_smoke}_pour ${_smoke_args} --from ${_smoke}/poured.gdck --pour-restitution 0.06)
+  set_tests_properties(example_prepare_from_refuses_pour_options PROPERTIES DEPENDS example_prepare_resume
+    LABELS "example;cli" PASS_REGULAR_EXPRESSION "--pour-restitution acts while pouring; a bed from --from is not poured")
   # --profile: where a piece's wall time went, per step, in its log
   add_test(NAME example_shock_profile
            COMMAND shock --bed ${_smoke}/bed.gdck --dt 4e-6 --speed 1 --duration 0.002 --profile

@@ -64,6 +64,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <variant>
 
 #include <graindem/graindem.hpp>
@@ -182,10 +183,13 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
   cli.set_root(root);
   const std::string b = "Bed", r = "Run", t = "Tests";
   cli.text("--out", o.out, "folder for the outputs", "DIR")->group(b);
-  cli.number("--length", o.length, "channel length along y", "m")->check(CLI::Range(0.05, 100.0))->group(b);
-  cli.number("--width", o.width, "periodic width along x", "m")->check(CLI::Range(0.005, 10.0))->group(b);
-  cli.number("--height", o.height, "fill height", "m")->check(CLI::Range(0.005, 10.0))->group(b);
-  cli.choice("--preset", o.preset, {"loose", "medium", "compact"},
+  CLI::Option* length_opt =
+      cli.number("--length", o.length, "channel length along y", "m")->check(CLI::Range(0.05, 100.0))->group(b);
+  CLI::Option* width_opt =
+      cli.number("--width", o.width, "periodic width along x", "m")->check(CLI::Range(0.005, 10.0))->group(b);
+  CLI::Option* height_opt =
+      cli.number("--height", o.height, "fill height", "m")->check(CLI::Range(0.005, 10.0))->group(b);
+  CLI::Option* preset_opt = cli.choice("--preset", o.preset, {"loose", "medium", "compact"},
              "the paper's insertion rate for its loose, medium or compact bed, scaled by the floor area")
       ->group(b);
   cli.optional_number("--rate", o.rate, "insertion rate instead of the preset's", "particles/s")
@@ -195,7 +199,7 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
       ->check(cli.positive)
       ->group(b);
   cli.number("--margin", o.margin, "extra fraction poured for the trim to remove")->check(cli.non_negative)->group(b);
-  cli.count("--seed", o.seed, "seed of the insertion")->group(b);
+  CLI::Option* seed_opt = cli.count("--seed", o.seed, "seed of the insertion")->group(b);
   cli.number("--tap", o.tap, "tapping time (floor sheet z0 + A sin(2 pi f t), A = 0.5 mm, f = 30 Hz)", "s")
       ->check(cli.non_negative)
       ->group(b);
@@ -292,6 +296,58 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
       o.pair_granular = c.pair_granular;
       o.wall_granular = c.wall_granular;
     }
+  }
+  // the pour's own options: a bed from --from was poured already, with the
+  // preset and seed its meta records, which its outputs go on recording; a
+  // different one given is a contradiction, not a choice
+  if (!o.from.empty()) {
+    const gd::io::checkpoint_reader r(o.from);
+    const auto meta = r.has("meta") ? gd::analyze::parse_meta(r.section("meta").get_string("meta"))
+                                    : std::map<std::string, std::string>{};
+    if (meta.count("seed")) {
+      const std::uint64_t poured = std::stoull(meta.at("seed"));
+      if (graindem_programs::command_line::given(seed_opt) && o.seed != poured)
+        usage("--seed " + std::to_string(o.seed) + " seeds a pour; the bed of --from " + o.from +
+              " was poured with seed " + std::to_string(poured));
+      o.seed = poured;
+    }
+    if (meta.count("preset") && meta.at("preset") != "custom") {
+      if (graindem_programs::command_line::given(preset_opt) && o.preset != meta.at("preset"))
+        usage("--preset " + o.preset + " sets a pour; the bed of --from " + o.from + " was poured with preset " +
+              meta.at("preset"));
+      o.preset = meta.at("preset");
+    }
+    // its channel
+    for (auto [key, value, opt] : {std::tuple{"length", &o.length, length_opt}, {"width", &o.width, width_opt}}) {
+      if (!meta.count(key)) continue;
+      const double bed = std::stod(meta.at(key));
+      if (graindem_programs::command_line::given(opt) && *value != bed)
+        usage(std::string("--") + key + " " + channel_example::exact(*value) + " m is not the " + key +
+              " of the bed of --from " + o.from + " (" + channel_example::exact(bed) + " m)");
+      *value = bed;
+    }
+    // its fill height, unless --trim cuts it lower
+    if (meta.count("height")) {
+      const double bed_height = std::stod(meta.at("height"));
+      if (o.trim) {
+        if (!(o.height < bed_height))
+          usage("--trim to --height " + channel_example::exact(o.height) + " m: the bed of --from " + o.from +
+                " is " + channel_example::exact(bed_height) + " m high already");
+      } else {
+        if (graindem_programs::command_line::given(height_opt) && o.height != bed_height)
+          usage("--height " + channel_example::exact(o.height) + " m is not the height of the bed of --from " +
+                o.from + " (" + channel_example::exact(bed_height) + " m); --trim cuts it down");
+        o.height = bed_height;
+      }
+    }
+    if (o.margin != options{}.margin)
+      usage("--margin scales a pour's particle count; a bed from --from is not poured");
+    // (compared with the bed's, not by being given: a --write-config file holds them all)
+    const channel_example::world bed_world = recorded ? *recorded : channel_example::world{};
+    if (o.world.pour_restitution != bed_world.pour_restitution)
+      usage("--pour-restitution acts while pouring; a bed from --from is not poured");
+    if (o.world.pour_rolling_damping != bed_world.pour_rolling_damping)
+      usage("--pour-rolling-damping acts while pouring; a bed from --from is not poured");
   }
   o.world_source = recorded ? "from " + continued
                    : continued.empty() ? "the paper's"
@@ -457,12 +513,18 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     graindem_programs::keep_as_previous(partial_path, previous_path);
     w.write(partial_path);
   };
+  // what a poured bed records of its pour (read back by --from)
+  auto pour_meta = [&] {
+    return "preset " + std::string(o.rate > 0 ? "custom" : pre.name) + "\nseed " + std::to_string(o.seed) +
+           "\nheight " + channel_example::exact(o.height) + "\nlength " + channel_example::exact(o.length) +
+           "\nwidth " + channel_example::exact(o.width) + "\nmade_by " + graindem_programs::version_text("prepare") +
+           "\n" + o.contact().meta() + o.world.meta();
+  };
   auto pour_checkpoint = [&] {
     gd::io::checkpoint_writer w;
     gd::io::put_simulation(w, sim);
     pour.save_state(w.section("insertion"));
-    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
-                                 o.contact().meta() + o.world.meta());
+    w.section("meta").put_string(pour_meta());
     write_partial(w);
   };
 
@@ -572,8 +634,7 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
     gd::io::checkpoint_writer w;
     gd::io::put_simulation(w, sim);
     pour.save_state(w.section("insertion"));
-    w.section("meta").put_string("made_by " + graindem_programs::version_text("prepare") + "\n" +
-                                 o.contact().meta() + o.world.meta());
+    w.section("meta").put_string(pour_meta());
     if (root) {
       w.write((fs::path(o.out) / "poured.gdck").string());
       // the pour's checkpoints are spent: poured.gdck (--from) goes on from here
@@ -641,8 +702,9 @@ int prepare(Sim& sim, const options& o, graindem_programs::run_log* log, const M
   // the prepared bed's meta: what shock and the analyses read from it
   auto bed_meta = [&] {
     std::ostringstream m;
-    m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight " << final_height
-      << "\nlength " << o.length << "\nwidth " << o.width << "\nseed " << o.seed << "\ntapped " << o.tap
+    m << "preset " << (o.rate > 0 ? "custom" : pre.name) << "\nrate " << rate << "\nheight "
+      << channel_example::exact(final_height) << "\nlength " << channel_example::exact(o.length) << "\nwidth "
+      << channel_example::exact(o.width) << "\nseed " << o.seed << "\ntapped " << o.tap
       << "\ntorsion_torque " << (o.torsion_torque ? 1 : 0) << "\n" << o.contact().meta() << "made_by " << graindem_programs::version_text("prepare")
       << "\n" << o.world.meta();
     return m.str();
