@@ -281,29 +281,32 @@ std::variant<options, int> parse(int argc, char** argv, bool root) {
   if (!o.resume.empty()) o.resume = readable_resume(o.resume, root);
   // a bed continued with --from or --resume keeps the world it was made in, but for the options given
   const std::string& continued = o.resume.empty() ? o.from : o.resume;
+  // a checkpoint's meta section (none: nullopt), read once: opening one
+  // reads and checksums the whole file (a paper-scale bed's is 230 MB)
+  using meta_map = std::map<std::string, std::string>;
+  auto meta_of = [](const std::string& path) -> std::optional<meta_map> {
+    const gd::io::checkpoint_reader r(path);
+    if (!r.has("meta")) return std::nullopt;
+    return gd::analyze::parse_meta(r.section("meta").get_string("meta"));
+  };
+  const std::optional<meta_map> continued_meta = continued.empty() ? std::nullopt : meta_of(continued);
   const std::unique_ptr<channel_example::world> recorded =
-      continued.empty() ? nullptr : channel_example::recorded_world(continued);
+      continued_meta ? channel_example::world::from_meta(*continued_meta) : nullptr;
   std::vector<std::string> given;
   o.world = world.apply(recorded.get(), &given);
-  if (!continued.empty()) {
-    const gd::io::checkpoint_reader r(continued);
-    if (r.has("meta")) {
-      auto c = o.contact();
-      c.take_meta(gd::analyze::parse_meta(r.section("meta").get_string("meta")),
-                  graindem_programs::command_line::given(coulomb_opt),
-                  graindem_programs::command_line::given(pair_granular_opt));
-      o.coulomb = c.coulomb;
-      o.pair_granular = c.pair_granular;
-      o.wall_granular = c.wall_granular;
-    }
+  if (continued_meta) {
+    auto c = o.contact();
+    c.take_meta(*continued_meta, graindem_programs::command_line::given(coulomb_opt),
+                graindem_programs::command_line::given(pair_granular_opt));
+    o.coulomb = c.coulomb;
+    o.pair_granular = c.pair_granular;
+    o.wall_granular = c.wall_granular;
   }
   // the pour's own options: a bed from --from was poured already, with the
   // preset and seed its meta records, which its outputs go on recording; a
   // different one given is a contradiction, not a choice
   if (!o.from.empty()) {
-    const gd::io::checkpoint_reader r(o.from);
-    const auto meta = r.has("meta") ? gd::analyze::parse_meta(r.section("meta").get_string("meta"))
-                                    : std::map<std::string, std::string>{};
+    const meta_map meta = (continued == o.from ? continued_meta : meta_of(o.from)).value_or(meta_map{});
     if (meta.count("seed")) {
       const std::uint64_t poured = std::stoull(meta.at("seed"));
       if (graindem_programs::command_line::given(seed_opt) && o.seed != poured)

@@ -269,13 +269,6 @@ inline std::string joined(const std::vector<std::string>& words) {
   return s;
 }
 
-// The world a checkpoint's meta section records (nullptr: none recorded).
-inline std::unique_ptr<world> recorded_world(const std::string& checkpoint) {
-  const gd::io::checkpoint_reader r(checkpoint);
-  if (!r.has("meta")) return nullptr;
-  return world::from_meta(gd::analyze::parse_meta(r.section("meta").get_string("meta")));
-}
-
 // The world of a run: the one `meta` records (the paper's when it records
 // none) with `overrides` (world_inputs::overrides) over it; `source` says
 // which, naming `what` (the bed, the record) and the options given.
